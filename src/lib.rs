@@ -1,0 +1,26 @@
+//! # stablegrasp
+//!
+//! Stable precision grasps by underactuated fingers: the model of Kragten, Baril, Gosselin and
+//! Herder, *Stable Precision Grasps by Underactuated Fingers* (IEEE T-RO), as a library.
+//!
+//! A cable-driven two-phalanx finger pinches a cylinder that moves along the line of symmetry.
+//! Equilibria follow from the potential energy V (Eq. 15), their stability from its Hessian
+//! (Eq. 8). Data flows one way: [`design`] → [`geometry`] → [`energy`] → [`equilibrium`]
+//! (with [`roots`] and [`stability`]) → [`report`].
+//!
+//! Units: mm, N, rad; energy N·mm; stiffness K N·mm/rad.
+
+#![warn(missing_docs)]
+
+pub mod design;
+pub mod energy;
+pub mod equilibrium;
+pub mod error;
+pub mod geometry;
+pub mod report;
+pub mod roots;
+pub mod stability;
+
+pub use design::{Design, Param, RawDesign, Value};
+pub use equilibrium::{Equilibrium, State, Violation, find_equilibria};
+pub use error::{Error, Origin, Result};

@@ -1,0 +1,86 @@
+//! Stability of an equilibrium from the Hessian of the potential energy (Eq. 8): stable when it
+//! is positive definite, i.e. every eigenvalue is positive.
+
+use nalgebra::{DMatrix, SMatrix};
+
+/// What the Hessian says about an equilibrium.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stability {
+    /// Positive definite: a local minimum of V.
+    Stable,
+    /// At least one negative eigenvalue: a saddle or a maximum.
+    Unstable,
+    /// The smallest eigenvalue vanishes (within the tolerance) and none is negative: the
+    /// stable and unstable equilibria merge here.
+    Neutral,
+}
+
+/// Relative size below which an eigenvalue counts as zero.
+pub const NEUTRAL_TOLERANCE: f64 = 1e-9;
+
+/// The Hessian of V at an equilibrium, in the state's generalized coordinates, the object's
+/// coordinate (Y) last.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Hessian {
+    /// The matrix (units per coordinate pair: N·mm/rad², N/rad, N/mm).
+    pub matrix: DMatrix<f64>,
+    /// Its eigenvalues, ascending.
+    pub eigenvalues: Vec<f64>,
+    /// The object's stiffness along Y when the finger relaxes, 1 / (H⁻¹)_YY (N/mm): the slope
+    /// of the pull-out force at the equilibrium. d²V/dY² against the limit.
+    pub stiffness: f64,
+    /// Stable, unstable or neutral.
+    pub stability: Stability,
+}
+
+impl Hessian {
+    /// Analyse a symmetric N×N Hessian.
+    pub fn from_matrix<const N: usize>(m: SMatrix<f64, N, N>) -> Hessian {
+        let matrix = DMatrix::from_column_slice(N, N, m.as_slice());
+        let mut eigenvalues: Vec<f64> = matrix.clone().symmetric_eigenvalues().iter().copied().collect();
+        eigenvalues.sort_by(f64::total_cmp);
+        let scale = eigenvalues.iter().fold(0.0_f64, |s, e| s.max(e.abs()));
+        let smallest = eigenvalues.first().copied().unwrap_or(f64::NAN);
+        let stability = if smallest > NEUTRAL_TOLERANCE * scale {
+            Stability::Stable
+        } else if smallest < -NEUTRAL_TOLERANCE * scale || smallest.is_nan() {
+            Stability::Unstable
+        } else {
+            Stability::Neutral
+        };
+        let stiffness = match matrix.clone().try_inverse() {
+            Some(inv) => 1.0 / inv[(N - 1, N - 1)],
+            None => 0.0,
+        };
+        Hessian {
+            matrix,
+            eigenvalues,
+            stiffness,
+            stability,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+    use nalgebra::{Matrix1, Matrix2};
+
+    #[test]
+    fn classifies_by_the_smallest_eigenvalue() {
+        let h = Hessian::from_matrix(Matrix2::new(2.0, 1.0, 1.0, 2.0));
+        assert_eq!(h.stability, Stability::Stable);
+        assert_relative_eq!(h.eigenvalues[0], 1.0, max_relative = 1e-12);
+        assert_relative_eq!(h.eigenvalues[1], 3.0, max_relative = 1e-12);
+        // Schur complement: 2 - 1/2.
+        assert_relative_eq!(h.stiffness, 1.5, max_relative = 1e-12);
+        let h = Hessian::from_matrix(Matrix2::new(1.0, 2.0, 2.0, 1.0));
+        assert_eq!(h.stability, Stability::Unstable);
+        let h = Hessian::from_matrix(Matrix2::new(1.0, 1.0, 1.0, 1.0));
+        assert_eq!(h.stability, Stability::Neutral);
+        let h = Hessian::from_matrix(Matrix1::new(-0.2));
+        assert_eq!(h.stability, Stability::Unstable);
+        assert_relative_eq!(h.stiffness, -0.2);
+    }
+}
