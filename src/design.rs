@@ -342,7 +342,7 @@ pub enum Phalanx {
 /// A checked finger design with its object. Every length and radius is positive and finite
 /// (Rph may be infinite), Robj < Rph, Fa > 0, K >= 0, and every angle is finite. Build one with
 /// `Design::try_from(&raw)`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Clone, PartialEq)]
 pub struct Design {
     l0: f64,
     l1: f64,
@@ -357,6 +357,12 @@ pub struct Design {
     fa: f64,
     robj: f64,
     raw: RawDesign,
+}
+
+impl fmt::Debug for Design {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "Design {{ {} }}", self.summary())
+    }
 }
 
 impl Default for Design {

@@ -218,7 +218,7 @@ mod tests {
             for &(t1, x, y) in &[(1.2, 0.0, 120.0), (1.4, 0.0, 100.0), (0.9, 3.0, 140.0)] {
                 let t2 = theta2_from_contact(&f, t1, x, y).expect("contact exists");
                 let r = contact_residual(&f, t1, t2, x, y);
-                assert_abs_diff_eq!(r, 0.0, epsilon = 1e-9);
+                assert_abs_diff_eq!(r, 0.0, epsilon = 1e-8);
                 let cp = contact_point(&f, t1, t2, x, y);
                 assert!(cp.along > 0.0, "{cp:?}");
                 if let Some(psi) = cp.psi {

@@ -15,7 +15,7 @@ pub enum Stability {
     Neutral,
 }
 
-/// Relative size below which an eigenvalue counts as zero.
+/// Size below which an eigenvalue of the diagonally scaled Hessian counts as zero.
 pub const NEUTRAL_TOLERANCE: f64 = 1e-9;
 
 /// The Hessian of V at an equilibrium, in the state's generalized coordinates, the object's
@@ -35,15 +35,31 @@ pub struct Hessian {
 
 impl Hessian {
     /// Analyse a symmetric N×N Hessian.
+    ///
+    /// The coordinates have different units (rad, mm), so the eigenvalues' sizes cannot be
+    /// compared with each other. Definiteness is decided on the congruent matrix
+    /// S⁻¹ H S⁻¹ with S = diag(√|H_ii|), whose eigenvalues are dimensionless and have the same
+    /// signs as H's (Sylvester's law of inertia); an eigenvalue of it within
+    /// [`NEUTRAL_TOLERANCE`] of zero makes the equilibrium neutral.
     pub fn from_matrix<const N: usize>(m: SMatrix<f64, N, N>) -> Hessian {
         let matrix = DMatrix::from_column_slice(N, N, m.as_slice());
         let mut eigenvalues: Vec<f64> = matrix.clone().symmetric_eigenvalues().iter().copied().collect();
         eigenvalues.sort_by(f64::total_cmp);
-        let scale = eigenvalues.iter().fold(0.0_f64, |s, e| s.max(e.abs()));
-        let smallest = eigenvalues.first().copied().unwrap_or(f64::NAN);
-        let stability = if smallest > NEUTRAL_TOLERANCE * scale {
+        let s: Vec<f64> = (0..N)
+            .map(|i| {
+                let d = matrix[(i, i)].abs().sqrt();
+                if d > 0.0 { d } else { 1.0 }
+            })
+            .collect();
+        let scaled = DMatrix::from_fn(N, N, |i, j| matrix[(i, j)] / (s[i] * s[j]));
+        let smallest = scaled
+            .symmetric_eigenvalues()
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min);
+        let stability = if smallest > NEUTRAL_TOLERANCE {
             Stability::Stable
-        } else if smallest < -NEUTRAL_TOLERANCE * scale || smallest.is_nan() {
+        } else if smallest < -NEUTRAL_TOLERANCE || smallest.is_nan() {
             Stability::Unstable
         } else {
             Stability::Neutral
@@ -79,6 +95,10 @@ mod tests {
         assert_eq!(h.stability, Stability::Unstable);
         let h = Hessian::from_matrix(Matrix2::new(1.0, 1.0, 1.0, 1.0));
         assert_eq!(h.stability, Stability::Neutral);
+        // Badly scaled but clearly indefinite: H_θθ huge, the object's stiffness negative.
+        let h = Hessian::from_matrix(Matrix2::new(2.5e9, 15916.0, 15916.0, 0.0564));
+        assert_eq!(h.stability, Stability::Unstable);
+        assert!(h.stiffness < -0.04);
         let h = Hessian::from_matrix(Matrix1::new(-0.2));
         assert_eq!(h.stability, Stability::Unstable);
         assert_relative_eq!(h.stiffness, -0.2);
