@@ -266,7 +266,9 @@ impl RawDesign {
         let table: Table = toml::from_str(text).map_err(|e| {
             let offset = e.span().map_or(0, |s| s.start);
             let line = line_of(offset);
-            let line_start = text[..offset.min(text.len())].rfind('\n').map_or(0, |i| i + 1);
+            let line_start = text[..offset.min(text.len())]
+                .rfind('\n')
+                .map_or(0, |i| i + 1);
             Error::Toml {
                 path: path.to_path_buf(),
                 line,
@@ -294,7 +296,9 @@ impl RawDesign {
             let value = match value.into_inner() {
                 toml::Value::Float(x) => Value::Number(x),
                 toml::Value::Integer(i) => Value::Number(i as f64),
-                toml::Value::String(s) => Value::parse(&s).map_err(|r| bad(format!("\"{s}\""), r))?,
+                toml::Value::String(s) => {
+                    Value::parse(&s).map_err(|r| bad(format!("\"{s}\""), r))?
+                }
                 other => {
                     let reason = "expected a number, `inf` or \"none\"".to_string();
                     return Err(bad(other.to_string(), reason));
@@ -388,7 +392,10 @@ impl TryFrom<&RawDesign> for Design {
         // A number, finite unless `allow_inf`; `none` is rejected.
         let number = |p: Param, allow_inf: bool| -> Result<f64> {
             match raw.get(p).value {
-                Value::None => Err(invalid(p, "must be a number (`none` is only for theta2_ml)")),
+                Value::None => Err(invalid(
+                    p,
+                    "must be a number (`none` is only for theta2_ml)",
+                )),
                 Value::Number(x) if x.is_nan() => Err(invalid(p, "must be a number, not NaN")),
                 Value::Number(x) if x.is_infinite() && !(allow_inf && x > 0.0) => {
                     Err(invalid(p, "must be finite"))
@@ -434,14 +441,20 @@ impl TryFrom<&RawDesign> for Design {
             Value::Number(_) => {
                 let x = number(Param::Theta2Ml, false)?;
                 if x.abs() >= PI {
-                    return Err(invalid(Param::Theta2Ml, "must lie in (-π, π) rad, or be `none`"));
+                    return Err(invalid(
+                        Param::Theta2Ml,
+                        "must lie in (-π, π) rad, or be `none`",
+                    ));
                 }
                 Some(x)
             }
         };
         let k = number(Param::K, false)?;
         if k < 0.0 {
-            return Err(invalid(Param::K, "must not be negative (0 means no spring)"));
+            return Err(invalid(
+                Param::K,
+                "must not be negative (0 means no spring)",
+            ));
         }
         let theta2_0 = number(Param::Theta20, false)?;
         Ok(Design {

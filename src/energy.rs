@@ -53,10 +53,8 @@ pub struct Derivatives2 {
 /// ((N·mm/rad², N/rad), (N/rad, N/mm)).
 pub fn free_derivatives(f: &Design, theta1: f64, x: f64, y: f64) -> Option<Derivatives2> {
     let q = SVector::from([theta1, y]);
-    let (value, gradient, hessian) = hessian(
-        |v: SVector<_, 2>| free_energy(f, v[0].clone(), x.into(), v[1].clone()),
-        &q,
-    )?;
+    let (value, gradient, hessian) =
+        hessian(|v: SVector<_, 2>| free_energy(f, v[0], x.into(), v[1]), &q)?;
     Some(Derivatives2 {
         value,
         gradient,
@@ -73,10 +71,7 @@ pub fn limit_derivatives(
     x: f64,
     y: f64,
 ) -> Option<(f64, f64, f64)> {
-    second_derivative(
-        |y| limit_energy(f, theta2_ml, branch, x.into(), y),
-        y,
-    )
+    second_derivative(|y| limit_energy(f, theta2_ml, branch, x.into(), y), y)
 }
 
 #[cfg(test)]
@@ -87,7 +82,13 @@ mod tests {
     #[test]
     fn potential_is_eq15() {
         let f = Design::default().with(crate::design::Param::K, crate::design::Value::Number(70.0));
-        let f = f.unwrap().with(crate::design::Param::Theta20, crate::design::Value::Number(0.4)).unwrap();
+        let f = f
+            .unwrap()
+            .with(
+                crate::design::Param::Theta20,
+                crate::design::Value::Number(0.4),
+            )
+            .unwrap();
         let v: f64 = potential(&f, 1.2, 0.3);
         let expected = 12.8 * (15.5 * 1.2 + 4.7 * 0.3) + 0.5 * 70.0 * (0.3_f64 - 0.4).powi(2);
         assert_relative_eq!(v, expected, max_relative = 1e-15);

@@ -158,8 +158,8 @@ pub fn curve_point<D: DualNum<Primitive = f64>>(
     psi: D,
 ) -> Option<CurvePoint<D>> {
     let half = (psi.clone() * 0.5).sin();
-    let cos_t1 = (half.clone() * half * (2.0 * (radius + f.d())) + (f.l0() - f.robj() - f.d()))
-        / f.l1();
+    let cos_t1 =
+        (half.clone() * half * (2.0 * (radius + f.d())) + (f.l0() - f.robj() - f.d())) / f.l1();
     if !(cos_t1.re().abs() < 1.0) {
         return None;
     }
@@ -246,7 +246,10 @@ fn free_straight(f: &Design) -> Option<Equilibrium> {
         return None;
     }
     let y = f.l1() * theta1.sin() + p;
-    let cp = ContactPoint { psi: None, along: p };
+    let cp = ContactPoint {
+        psi: None,
+        along: p,
+    };
     classify_free(f, theta1, theta2, y, cp, p)
 }
 

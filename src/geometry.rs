@@ -19,7 +19,11 @@ use crate::design::{Design, Phalanx};
 /// The multiple of 2π to subtract from `angle` to bring it into (-π, π].
 fn wrap_shift(angle: f64) -> f64 {
     let wrapped = (angle + PI).rem_euclid(TAU) - PI;
-    let wrapped = if wrapped <= -PI { wrapped + TAU } else { wrapped };
+    let wrapped = if wrapped <= -PI {
+        wrapped + TAU
+    } else {
+        wrapped
+    };
     angle - wrapped
 }
 
@@ -247,7 +251,8 @@ mod tests {
         let (t1, t2, psi) = (1.1_f64, 0.5_f64, 0.3_f64);
         let alpha = t1 + t2 - FRAC_PI_2;
         let (r, d, ro) = (140.0, f.d(), f.robj());
-        let x = -f.l0() + f.l1() * t1.cos() + (r + d) * alpha.cos() - (r - ro) * (alpha - psi).cos();
+        let x =
+            -f.l0() + f.l1() * t1.cos() + (r + d) * alpha.cos() - (r - ro) * (alpha - psi).cos();
         let y = f.l1() * t1.sin() + (r + d) * alpha.sin() - (r - ro) * (alpha - psi).sin();
         let cp = contact_point(&f, t1, t2, x, y);
         assert_abs_diff_eq!(cp.psi.unwrap(), psi, epsilon = 1e-12);

@@ -11,6 +11,8 @@
 //! Units: mm, N, rad; energy N·mm; stiffness K N·mm/rad.
 
 #![warn(missing_docs)]
+// `!(x < y)` is deliberate throughout: it is true when x is NaN, so a NaN never passes a check.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod design;
 pub mod energy;

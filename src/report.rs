@@ -88,9 +88,17 @@ pub fn equilibria_table(design: &Design, equilibria: &[Equilibrium]) -> String {
     }
     let _ = writeln!(
         s,
-        "{:>2}  {:<5}  {:>8}  {:>8}  {:>8}  {:>7}  {:>12}  {:>7}  {:<21}  {:<6}  {}",
-        "#", "state", "Y [mm]", "θ1 [rad]", "θ2 [rad]", "Ψ [rad]", "contact [mm]", "F2 [N]",
-        "eigenvalues", "stable", "valid"
+        "{:>2}  {:<5}  {:>8}  {:>8}  {:>8}  {:>7}  {:>12}  {:>7}  {:<21}  {:<6}  valid",
+        "#",
+        "state",
+        "Y [mm]",
+        "θ1 [rad]",
+        "θ2 [rad]",
+        "Ψ [rad]",
+        "contact [mm]",
+        "F2 [N]",
+        "eigenvalues",
+        "stable",
     );
     for (i, e) in equilibria.iter().enumerate() {
         let psi = e.contact.psi.map_or("-".to_string(), |p| format!("{p:.4}"));

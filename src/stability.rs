@@ -43,7 +43,12 @@ impl Hessian {
     /// [`NEUTRAL_TOLERANCE`] of zero makes the equilibrium neutral.
     pub fn from_matrix<const N: usize>(m: SMatrix<f64, N, N>) -> Hessian {
         let matrix = DMatrix::from_column_slice(N, N, m.as_slice());
-        let mut eigenvalues: Vec<f64> = matrix.clone().symmetric_eigenvalues().iter().copied().collect();
+        let mut eigenvalues: Vec<f64> = matrix
+            .clone()
+            .symmetric_eigenvalues()
+            .iter()
+            .copied()
+            .collect();
         eigenvalues.sort_by(f64::total_cmp);
         let s: Vec<f64> = (0..N)
             .map(|i| {

@@ -59,7 +59,12 @@ const TABLE_III: [(&str, f64, [Cell; 3]); 10] = {
 fn table_iii_all_thirty_cells() {
     for (rph, r1, cells) in TABLE_III {
         for (robj, cell) in [20.0, 40.0, 55.0].into_iter().zip(cells) {
-            let f = design(&sets(rph, r1, robj).iter().map(String::as_str).collect::<Vec<_>>());
+            let f = design(
+                &sets(rph, r1, robj)
+                    .iter()
+                    .map(String::as_str)
+                    .collect::<Vec<_>>(),
+            );
             let eqs = find_equilibria(&f);
             let grasps = stable_grasps(&eqs);
             let limit: Vec<_> = eqs.iter().filter(|e| e.state == State::Limit).collect();
@@ -68,7 +73,11 @@ fn table_iii_all_thirty_cells() {
                 Cell::Value(y) => {
                     assert_eq!(grasps.len(), 1, "{at}");
                     assert_eq!(grasps[0].state, State::Limit, "{at}");
-                    assert!((grasps[0].y - y).abs() <= 0.5, "Y = {} vs {y}: {at}", grasps[0].y);
+                    assert!(
+                        (grasps[0].y - y).abs() <= 0.5,
+                        "Y = {} vs {y}: {at}",
+                        grasps[0].y
+                    );
                 }
                 Cell::Dash(why) => {
                     assert!(grasps.is_empty(), "{at}");
@@ -116,7 +125,11 @@ fn fig5_limit_adds_a_stable_grasp() {
     assert_eq!(eqs[1].state, State::Limit);
     assert!((eqs[1].y - 140.2).abs() <= 0.3);
     assert!(eqs[1].stable() && eqs[1].valid());
-    assert!((eqs[1].theta1 - 1.24).abs() < 0.01, "θ1 = {}", eqs[1].theta1);
+    assert!(
+        (eqs[1].theta1 - 1.24).abs() < 0.01,
+        "θ1 = {}",
+        eqs[1].theta1
+    );
 }
 
 #[test]
@@ -143,7 +156,14 @@ fn fig9_spring_of_the_experiments_gives_no_stable_grasp() {
 fn eq5_straight_phalanx_in_closed_form() {
     // Reference gripper of Section II.A: no thickness, K = 0: p2 = (r2/r1) L1 sin θ1 / (1 - r2/r1)
     // with L0 + L1 cos θ1 = Robj.
-    let f = design(&["Rph=inf", "d=0", "theta2_ml=none", "L0=30", "L1=70", "r1=12"]);
+    let f = design(&[
+        "Rph=inf",
+        "d=0",
+        "theta2_ml=none",
+        "L0=30",
+        "L1=70",
+        "r1=12",
+    ]);
     let eqs = find_equilibria(&f);
     assert_eq!(eqs.len(), 1);
     let theta1 = ((30.0_f64 - 20.0) / 70.0).acos(); // L0 - Robj = L1 cos θ1 in this frame

@@ -58,16 +58,29 @@ fn check_equilibrium(f: &Design, e: &Equilibrium) -> Result<(), TestCaseError> {
             // ∂V/∂θ1 is made of terms of size Fa r1, ∂V/∂Y of terms of size Fa r1 / L1; beyond
             // that, the gradient can only be as small as the rounding of the coordinates
             // allows (a few ulps times the Hessian's rows).
-            let ulps = |i: usize| 4.0 * f64::EPSILON * (d.hessian[(i, 0)].abs() * e.theta1.abs() + d.hessian[(i, 1)].abs() * e.y);
-            prop_assert!(d.gradient[0].abs() <= 1e-9 * scale + ulps(0), "{:?}", d.gradient);
-            prop_assert!(d.gradient[1].abs() <= 1e-9 * scale / f.l1() + ulps(1), "{:?}", d.gradient);
+            let ulps = |i: usize| {
+                4.0 * f64::EPSILON
+                    * (d.hessian[(i, 0)].abs() * e.theta1.abs() + d.hessian[(i, 1)].abs() * e.y)
+            };
+            prop_assert!(
+                d.gradient[0].abs() <= 1e-9 * scale + ulps(0),
+                "{:?}",
+                d.gradient
+            );
+            prop_assert!(
+                d.gradient[1].abs() <= 1e-9 * scale / f.l1() + ulps(1),
+                "{:?}",
+                d.gradient
+            );
             prop_assert!((d.hessian[(0, 1)] - d.hessian[(1, 0)]).abs() <= 1e-12 * d.hessian.norm());
             // The gradient against central differences of V, the Hessian against central
             // differences of the exact gradient, each within the difference quotient's own error
             // (estimated from halving the step: near the edge of contact V curves sharply).
             let grad = |t: f64, y: f64| {
                 let (_, g) = gradient(
-                    |q: SVector<DualSVec64<2>, 2>| free_energy(f, q[0], DualSVec64::from(0.0), q[1]),
+                    |q: SVector<DualSVec64<2>, 2>| {
+                        free_energy(f, q[0], DualSVec64::from(0.0), q[1])
+                    },
                     &SVector::from([t, y]),
                 )?;
                 Some(g)
@@ -85,8 +98,13 @@ fn check_equilibrium(f: &Design, e: &Equilibrium) -> Result<(), TestCaseError> {
             let size = d.hessian.norm();
             for i in 0..2 {
                 if let (Some(a), Some(b)) = (dv(i, 2e-6), dv(i, 1e-6)) {
-                    let tol = 4.0 * (a - b).abs() + 1e-8 * scale + 1e-9 * v(t, y).unwrap().abs() / 1e-6;
-                    prop_assert!((d.gradient[i] - b).abs() <= tol, "∇V {:?} vs FD {b}", d.gradient);
+                    let tol =
+                        4.0 * (a - b).abs() + 1e-8 * scale + 1e-9 * v(t, y).unwrap().abs() / 1e-6;
+                    prop_assert!(
+                        (d.gradient[i] - b).abs() <= tol,
+                        "∇V {:?} vs FD {b}",
+                        d.gradient
+                    );
                 }
                 for j in 0..2 {
                     if let (Some(a), Some(b)) = (dg(i, j, 2e-6), dg(i, j, 1e-6)) {
@@ -94,10 +112,13 @@ fn check_equilibrium(f: &Design, e: &Equilibrium) -> Result<(), TestCaseError> {
                         // over the step (1e-6 rad, or 1e-6 L1 mm).
                         let term = if i == 0 { scale } else { scale / f.l1() };
                         let step = if j == 0 { 1e-6 } else { 1e-6 * f.l1() };
-                        let tol = 4.0 * (a - b).abs() + 1e-7 * size + 100.0 * f64::EPSILON * term / step;
+                        let tol =
+                            4.0 * (a - b).abs() + 1e-7 * size + 100.0 * f64::EPSILON * term / step;
                         prop_assert!(
                             (d.hessian[(i, j)] - b).abs() <= tol,
-                            "H[{i}{j}] = {} vs FD {b} (step-halving gap {})", d.hessian[(i, j)], (a - b).abs()
+                            "H[{i}{j}] = {} vs FD {b} (step-halving gap {})",
+                            d.hessian[(i, j)],
+                            (a - b).abs()
                         );
                     }
                 }
@@ -112,7 +133,10 @@ fn check_equilibrium(f: &Design, e: &Equilibrium) -> Result<(), TestCaseError> {
             let h = 1e-3;
             if let (Some(a), Some(b), Some(c)) = (v(e.y - h), v(e.y), v(e.y + h)) {
                 let fd = (a - 2.0 * b + c) / (h * h);
-                prop_assert!((fd - d2v).abs() <= 1e-4 * d2v.abs() + 1e-6, "AD {d2v} vs FD {fd}");
+                prop_assert!(
+                    (fd - d2v).abs() <= 1e-4 * d2v.abs() + 1e-6,
+                    "AD {d2v} vs FD {fd}"
+                );
             }
             prop_assert!((e.hessian.eigenvalues[0] - d2v).abs() <= 1e-12 * d2v.abs());
         }
@@ -248,7 +272,10 @@ fn free_equilibria_match_the_k0_quadratic() {
                 let disc = q1 * q1 - 4.0 * q2 * q0;
                 let mut expected: Vec<f64> = Vec::new();
                 if disc >= 0.0 {
-                    for c in [(-q1 - disc.sqrt()) / (2.0 * q2), (-q1 + disc.sqrt()) / (2.0 * q2)] {
+                    for c in [
+                        (-q1 - disc.sqrt()) / (2.0 * q2),
+                        (-q1 + disc.sqrt()) / (2.0 * q2),
+                    ] {
                         if c.abs() >= 1.0 {
                             continue;
                         }
@@ -270,7 +297,11 @@ fn free_equilibria_match_the_k0_quadratic() {
                 }
                 expected.sort_by(f64::total_cmp);
                 let got: Vec<f64> = find_equilibria(&f).iter().map(|e| e.y).collect();
-                assert_eq!(got.len(), expected.len(), "Rph={rph} Robj={robj} r1={r1}: {got:?} vs {expected:?}");
+                assert_eq!(
+                    got.len(),
+                    expected.len(),
+                    "Rph={rph} Robj={robj} r1={r1}: {got:?} vs {expected:?}"
+                );
                 for (g, e) in got.iter().zip(&expected) {
                     assert!((g - e).abs() < 1e-8, "{g} vs {e}");
                 }
@@ -278,7 +309,10 @@ fn free_equilibria_match_the_k0_quadratic() {
             }
         }
     }
-    assert!(checked > 20, "the sweep should hold many equilibria, held {checked}");
+    assert!(
+        checked > 20,
+        "the sweep should hold many equilibria, held {checked}"
+    );
 }
 
 /// The limit equilibria of the closed form coincide with the points of the equilibrium curve
@@ -287,10 +321,12 @@ fn free_equilibria_match_the_k0_quadratic() {
 fn limit_equilibria_lie_on_the_curve() {
     for rph in [80.0, 140.0, 250.0] {
         for ml in [-0.2, 0.3, 0.78, 1.2] {
-            let f = Design::from_sources(None, &[format!("Rph={rph}"), format!("theta2_ml={ml}")]).unwrap();
+            let f = Design::from_sources(None, &[format!("Rph={rph}"), format!("theta2_ml={ml}")])
+                .unwrap();
             let (_, limit) = scan(&f, rph);
             let eqs = find_equilibria(&f);
-            let mut got: Vec<&Equilibrium> = eqs.iter().filter(|e| e.state == State::Limit).collect();
+            let mut got: Vec<&Equilibrium> =
+                eqs.iter().filter(|e| e.state == State::Limit).collect();
             got.sort_by(|a, b| a.contact.psi.unwrap().total_cmp(&b.contact.psi.unwrap()));
             assert_eq!(got.len(), limit.len(), "Rph={rph} θ2ML={ml}");
             for (e, psi) in got.iter().zip(limit) {
