@@ -113,6 +113,12 @@ pub enum Error {
         /// What it must satisfy.
         reason: String,
     },
+    /// A figure could not be drawn.
+    #[error("cannot draw the figure: {message}")]
+    Plot {
+        /// What the plotting library said.
+        message: String,
+    },
     /// An output file could not be written.
     #[error("cannot write {}: {source}", path.display())]
     WriteFile {

@@ -18,10 +18,14 @@ pub mod design;
 pub mod energy;
 pub mod equilibrium;
 pub mod error;
+pub mod figures;
 pub mod geometry;
+pub mod plot;
+pub mod pullout;
 pub mod report;
 pub mod roots;
 pub mod stability;
+pub mod variants;
 
 pub use design::{Design, Param, RawDesign, Value};
 pub use equilibrium::{Equilibrium, State, Violation, find_equilibria};

@@ -20,11 +20,14 @@ struct Cli {
 enum Command {
     /// Every equilibrium of finger and object, with its stability and validity.
     Equilibria(cli::equilibria::EquilibriaArgs),
+    /// Pull-out force curve: move the object along Y, the finger relaxing (Figs. 7-9).
+    Pullout(cli::pullout::PulloutArgs),
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Equilibria(args) => cli::equilibria::run(&args),
+        Command::Pullout(args) => cli::pullout::run(&args),
     }
 }
 

@@ -2,11 +2,13 @@
 //! output. Errors go back to `main`, which maps them to exit codes.
 
 pub mod equilibria;
+pub mod pullout;
 
 use std::path::PathBuf;
 
 use clap::Args;
-use stablegrasp::Design;
+use stablegrasp::variants::Variant;
+use stablegrasp::{Design, RawDesign};
 
 /// Where the design comes from: the embedded default (the paper's Fig. 5 finger), then a
 /// design file, then `--set` overrides.
@@ -23,6 +25,30 @@ pub struct DesignArgs {
 impl DesignArgs {
     /// The checked design.
     pub fn load(&self) -> stablegrasp::Result<Design> {
-        Design::from_sources(self.design.as_deref(), &self.sets)
+        Design::try_from(&self.raw()?)
+    }
+
+    /// The raw design, before checks (to derive variants from).
+    pub fn raw(&self) -> stablegrasp::Result<RawDesign> {
+        RawDesign::from_sources(self.design.as_deref(), &self.sets)
+    }
+}
+
+/// Several designs on one figure: variants of the base design.
+#[derive(Args, Debug, Clone)]
+pub struct VariantArgs {
+    /// One more design: comma-separated settings applied to the base, e.g. --series "Rph=90,r1=10"
+    /// (repeatable; each becomes a labelled line).
+    #[arg(long = "series", value_name = "KEY=VALUE,...")]
+    pub series: Vec<String>,
+    /// One line per value of one parameter, e.g. --vary Robj=20,40,55 or --vary Rph=80,140,inf.
+    #[arg(long, value_name = "KEY=V1,V2,...")]
+    pub vary: Option<String>,
+}
+
+impl VariantArgs {
+    /// The labelled designs.
+    pub fn expand(&self, design: &DesignArgs) -> stablegrasp::Result<Vec<Variant>> {
+        stablegrasp::variants::expand(&design.raw()?, &self.series, self.vary.as_deref())
     }
 }
