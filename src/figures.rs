@@ -1,7 +1,9 @@
 //! Figures built from the analyses: which data goes on which axis, with which label. The
 //! drawing itself is in [`crate::plot`].
 
-use crate::plot::{LineChart, Marker, Series, Stroke};
+use crate::design::Design;
+use crate::landscape::Landscape;
+use crate::plot::{ContourChart, LineChart, Marker, Series, Stroke, SurfaceChart, nice_levels};
 use crate::pullout::Pullout;
 
 /// Split samples into runs of consecutive points that satisfy `keep`.
@@ -66,5 +68,131 @@ pub fn pullout_chart(title: &str, runs: &[(String, &Pullout)]) -> LineChart {
         marker_note: Some(
             "equilibrium: filled = stable, open = unstable; dashed = beyond the tip".to_string(),
         ),
+    }
+}
+
+/// The energy landscape as a contour plot (Figs. 5, 6): labelled isolines of V, the region the
+/// mechanical limit excludes shaded, its lower bound on θ1 (solid where Eq. 13 holds,
+/// dash-dotted where it fails), the minimum-energy path dashed and the equilibria marked.
+pub fn landscape_contour(title: &str, l: &Landscape) -> ContourChart {
+    let (lo, hi) = finite_range(&l.energy);
+    let mut overlays = Vec::new();
+    if !l.bound.is_empty() {
+        overlays.push(Series {
+            label: "lower limit of θ1 (mechanical limit); dotted: Eq. 13 fails".to_string(),
+            pieces: pieces(&l.bound, |b| b.presses, |b| (b.y, b.theta1)),
+            dashed_pieces: pieces(&l.bound, |b| !b.presses, |b| (b.y, b.theta1)),
+            stroke: Stroke::Solid,
+            color: 1,
+        });
+    }
+    let o = &l.options;
+    let inside =
+        |y: f64, t: f64| y >= o.y_from && y <= o.y_to && t >= o.theta1_from && t <= o.theta1_to;
+    let path: Vec<(f64, f64)> = l
+        .path
+        .iter()
+        .copied()
+        .filter(|&(y, t)| inside(y, t))
+        .collect();
+    if !path.is_empty() {
+        overlays.push(Series {
+            label: "θ1 along the pull-out path".to_string(),
+            pieces: vec![path],
+            dashed_pieces: Vec::new(),
+            stroke: Stroke::Dashed,
+            color: 7,
+        });
+    }
+    let markers = l
+        .equilibria
+        .iter()
+        .filter(|e| inside(e.y, e.theta1))
+        .map(|e| Marker {
+            x: e.y,
+            y: e.theta1,
+            filled: e.stable(),
+            color: 0,
+        })
+        .collect();
+    let shade = (!l.bound.is_empty()).then(|| {
+        (
+            l.beyond_limit.clone(),
+            "excluded by the mechanical limit".to_string(),
+        )
+    });
+    ContourChart {
+        title: title.to_string(),
+        x_label: "Object position Yobj [mm]".to_string(),
+        y_label: "Angle of proximal phalanx θ1 [rad]".to_string(),
+        xs: o.ys(),
+        ys: o.theta1s(),
+        values: l.energy.clone(),
+        levels: nice_levels(lo, hi, 20),
+        shade,
+        overlays,
+        markers,
+        marker_note: Some("equilibrium: filled = stable, open = unstable".to_string()),
+    }
+}
+
+fn finite_range(v: &[f64]) -> (f64, f64) {
+    v.iter()
+        .filter(|x| x.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        })
+}
+
+/// The energy landscape as a 3-D surface (Fig. 4), on at most 60 × 60 of the grid's points, with
+/// the minimum-energy path on it and the equilibria marked.
+pub fn landscape_surface(title: &str, l: &Landscape, f: &Design) -> SurfaceChart {
+    let o = &l.options;
+    let (xs, ys) = (o.ys(), o.theta1s());
+    let pick = |n: usize| -> Vec<usize> {
+        let k = n.div_ceil(60).max(1);
+        let mut idx: Vec<usize> = (0..n).step_by(k).collect();
+        if idx.last() != Some(&(n - 1)) {
+            idx.push(n - 1);
+        }
+        idx
+    };
+    let (ix, iy) = (pick(xs.len()), pick(ys.len()));
+    let values = iy
+        .iter()
+        .flat_map(|&j| ix.iter().map(move |&i| (i, j)))
+        .map(|(i, j)| l.energy[l.index(i, j)])
+        .collect();
+    let inside =
+        |y: f64, t: f64| y >= o.y_from && y <= o.y_to && t >= o.theta1_from && t <= o.theta1_to;
+    let path = l
+        .path
+        .iter()
+        .filter(|&&(y, t)| inside(y, t))
+        .filter_map(|&(y, t)| Some((y, t, crate::energy::free_energy(f, t, 0.0, y)?)))
+        .collect();
+    let points = l
+        .equilibria
+        .iter()
+        .filter(|e| inside(e.y, e.theta1))
+        .map(|e| {
+            (
+                e.y,
+                e.theta1,
+                crate::energy::potential(f, e.theta1, e.theta2),
+                e.stable(),
+            )
+        })
+        .collect();
+    SurfaceChart {
+        title: title.to_string(),
+        x_label: "Yobj [mm]".to_string(),
+        y_label: "θ1 [rad]".to_string(),
+        z_label: "V [N·mm]".to_string(),
+        xs: ix.iter().map(|&i| xs[i]).collect(),
+        ys: iy.iter().map(|&j| ys[j]).collect(),
+        values,
+        path: Some((path, "θ1 along the pull-out path".to_string())),
+        points,
     }
 }

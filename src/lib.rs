@@ -15,13 +15,16 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod design;
+pub mod draw;
 pub mod energy;
 pub mod equilibrium;
 pub mod error;
 pub mod figures;
 pub mod geometry;
+pub mod landscape;
 pub mod plot;
 pub mod pullout;
+pub mod range;
 pub mod report;
 pub mod roots;
 pub mod stability;

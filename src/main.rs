@@ -22,12 +22,18 @@ enum Command {
     Equilibria(cli::equilibria::EquilibriaArgs),
     /// Pull-out force curve: move the object along Y, the finger relaxing (Figs. 7-9).
     Pullout(cli::pullout::PulloutArgs),
+    /// Energy landscape V(Y, θ1): contour plot, 3-D surface, grid as CSV (Figs. 4-6).
+    Landscape(cli::landscape::LandscapeArgs),
+    /// A to-scale drawing of the finger and the object (the paper's Fig. 2).
+    Draw(cli::draw::DrawArgs),
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Equilibria(args) => cli::equilibria::run(&args),
         Command::Pullout(args) => cli::pullout::run(&args),
+        Command::Landscape(args) => cli::landscape::run(&args),
+        Command::Draw(args) => cli::draw::run(&args),
     }
 }
 

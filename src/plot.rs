@@ -219,3 +219,429 @@ pub fn write_file(path: &Path, contents: &str) -> Result<()> {
         source,
     })
 }
+
+/// A contour plot of a field sampled on a regular grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContourChart {
+    /// Title above the chart.
+    pub title: String,
+    /// x-axis label with unit.
+    pub x_label: String,
+    /// y-axis label with unit.
+    pub y_label: String,
+    /// Grid abscissae (ascending, evenly spaced).
+    pub xs: Vec<f64>,
+    /// Grid ordinates (ascending, evenly spaced).
+    pub ys: Vec<f64>,
+    /// Field values, x fastest: value (i, j) at `j * xs.len() + i`; NaN where undefined.
+    pub values: Vec<f64>,
+    /// The levels to draw and label.
+    pub levels: Vec<f64>,
+    /// A second field whose region >= 0 is shaded, with its legend text.
+    pub shade: Option<(Vec<f64>, String)>,
+    /// Curves drawn over the contours.
+    pub overlays: Vec<Series>,
+    /// Marked points.
+    pub markers: Vec<Marker>,
+    /// A note in the legend for the markers.
+    pub marker_note: Option<String>,
+}
+
+/// About `count` round levels spanning [lo, hi] (steps of 1, 2 or 5 times a power of ten).
+pub fn nice_levels(lo: f64, hi: f64, count: usize) -> Vec<f64> {
+    if !(lo < hi) || count == 0 {
+        return Vec::new();
+    }
+    let raw = (hi - lo) / count as f64;
+    let mag = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * mag)
+        .find(|s| *s >= raw)
+        .unwrap_or(10.0 * mag);
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
+    (first..=last).map(|k| k as f64 * step).collect()
+}
+
+/// Map contour-crate coordinates (value i at pixel centre i + 0.5) to data coordinates.
+struct GridMap {
+    x0: f64,
+    dx: f64,
+    y0: f64,
+    dy: f64,
+    nx: usize,
+    ny: usize,
+}
+
+impl GridMap {
+    fn new(xs: &[f64], ys: &[f64]) -> GridMap {
+        let step = |v: &[f64]| {
+            if v.len() > 1 {
+                (v[v.len() - 1] - v[0]) / (v.len() - 1) as f64
+            } else {
+                1.0
+            }
+        };
+        GridMap {
+            x0: xs[0],
+            dx: step(xs),
+            y0: ys[0],
+            dy: step(ys),
+            nx: xs.len(),
+            ny: ys.len(),
+        }
+    }
+
+    fn builder(&self) -> contour::ContourBuilder {
+        contour::ContourBuilder::new(self.nx, self.ny, true)
+            .x_origin(self.x0 - 0.5 * self.dx)
+            .x_step(self.dx)
+            .y_origin(self.y0 - 0.5 * self.dy)
+            .y_step(self.dy)
+    }
+
+    /// Whether a data point lies inside the grid and away from undefined values.
+    fn drawable(&self, values: &[f64], x: f64, y: f64) -> bool {
+        let (fx, fy) = ((x - self.x0) / self.dx, (y - self.y0) / self.dy);
+        let eps = 1e-9;
+        if fx < -eps
+            || fy < -eps
+            || fx > (self.nx - 1) as f64 + eps
+            || fy > (self.ny - 1) as f64 + eps
+        {
+            return false;
+        }
+        let (i0, j0) = (fx.floor().max(0.0) as usize, fy.floor().max(0.0) as usize);
+        let (i1, j1) = ((i0 + 1).min(self.nx - 1), (j0 + 1).min(self.ny - 1));
+        [(i0, j0), (i1, j0), (i0, j1), (i1, j1)]
+            .iter()
+            .all(|&(i, j)| values[j * self.nx + i].is_finite())
+    }
+}
+
+/// Split an isoline ring into the pieces that lie inside the grid and away from NaN cells.
+fn drawable_pieces(map: &GridMap, values: &[f64], ring: &[contour::Pt]) -> Vec<Vec<(f64, f64)>> {
+    let mut out = Vec::new();
+    let mut cur: Vec<(f64, f64)> = Vec::new();
+    for p in ring {
+        if map.drawable(values, p.x, p.y) {
+            cur.push((p.x, p.y));
+        } else if cur.len() > 1 {
+            out.push(std::mem::take(&mut cur));
+        } else {
+            cur.clear();
+        }
+    }
+    if cur.len() > 1 {
+        out.push(cur);
+    }
+    out
+}
+
+fn level_label(level: f64, levels: &[f64]) -> String {
+    let step = levels
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(f64::INFINITY, f64::min);
+    let decimals = if step.is_finite() && step < 1.0 {
+        (-step.log10()).ceil() as usize
+    } else {
+        0
+    };
+    format!("{level:.decimals$}")
+}
+
+/// Render a contour chart to an SVG document.
+pub fn contour_chart_svg(chart: &ContourChart) -> Result<String> {
+    if chart.xs.len() < 2
+        || chart.ys.len() < 2
+        || chart.values.len() != chart.xs.len() * chart.ys.len()
+    {
+        return Err(Error::Plot {
+            message: "a contour plot needs a grid of at least 2 × 2 values".to_string(),
+        });
+    }
+    let map = GridMap::new(&chart.xs, &chart.ys);
+    let isolines = map
+        .builder()
+        .lines(&chart.values, &chart.levels)
+        .map_err(plot_error)?;
+    let shaded = match &chart.shade {
+        Some((field, _)) => map.builder().contours(field, &[0.0]).map_err(plot_error)?,
+        None => Vec::new(),
+    };
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        draw_contour_chart(&root, chart, &map, &isolines, &shaded).map_err(plot_error)?;
+        root.present().map_err(plot_error)?;
+    }
+    Ok(svg)
+}
+
+fn draw_contour_chart<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &ContourChart,
+    map: &GridMap,
+    isolines: &[contour::Line],
+    shaded: &[contour::Contour],
+) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    root.fill(&WHITE)?;
+    let (x0, x1) = (chart.xs[0], chart.xs[chart.xs.len() - 1]);
+    let (y0, y1) = (chart.ys[0], chart.ys[chart.ys.len() - 1]);
+    let mut ctx = ChartBuilder::on(root)
+        .caption(&chart.title, ("sans-serif", 24))
+        .margin(16)
+        .x_label_area_size(50)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    ctx.configure_mesh()
+        .disable_mesh()
+        .x_desc(&chart.x_label)
+        .y_desc(&chart.y_label)
+        .axis_desc_style(("sans-serif", 18))
+        .label_style(("sans-serif", 15))
+        .draw()?;
+    if let Some((_, label)) = &chart.shade {
+        let grey = RGBColor(200, 200, 200);
+        let mut first = true;
+        for c in shaded {
+            for poly in c.geometry() {
+                let pts: Vec<(f64, f64)> = poly
+                    .exterior()
+                    .points()
+                    .map(|p| (p.x().clamp(x0, x1), p.y().clamp(y0, y1)))
+                    .collect();
+                let drawn = ctx.draw_series([Polygon::new(pts, grey.mix(0.6).filled())])?;
+                if first {
+                    drawn.label(label).legend(move |(x, y)| {
+                        Rectangle::new([(x, y - 5), (x + 24, y + 5)], grey.filled())
+                    });
+                    first = false;
+                }
+            }
+        }
+    }
+    let line_color = RGBColor(60, 60, 140);
+    for (k, line) in isolines.iter().enumerate() {
+        let mut longest: Vec<(f64, f64)> = Vec::new();
+        for ls in line.geometry() {
+            let ring: Vec<contour::Pt> = ls.0.clone();
+            for piece in drawable_pieces(map, &chart.values, &ring) {
+                ctx.draw_series(LineSeries::new(
+                    piece.iter().copied(),
+                    line_color.stroke_width(1),
+                ))?;
+                if piece.len() > longest.len() {
+                    longest = piece;
+                }
+            }
+        }
+        if let Some(&(x, y)) = longest.get(longest.len() / 2) {
+            let text = level_label(line.threshold(), &chart.levels);
+            ctx.draw_series([Text::new(
+                text,
+                (x, y),
+                ("sans-serif", 12).into_font().color(&line_color),
+            )])?;
+        }
+        if k == 0 {
+            ctx.draw_series([PathElement::new(Vec::<(f64, f64)>::new(), line_color)])?
+                .label("V [N·mm] isolines")
+                .legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 24, y)], line_color.stroke_width(1))
+                });
+        }
+    }
+    for s in &chart.overlays {
+        let color = PALETTE[s.color % PALETTE.len()];
+        let mut first = true;
+        for piece in &s.pieces {
+            let drawn = match s.stroke {
+                Stroke::Solid => ctx.draw_series(LineSeries::new(
+                    piece.iter().copied(),
+                    color.stroke_width(2),
+                ))?,
+                Stroke::Dashed => ctx.draw_series(DashedLineSeries::new(
+                    piece.iter().copied(),
+                    8,
+                    5,
+                    color.stroke_width(2),
+                ))?,
+            };
+            if first {
+                let dashed = s.stroke == Stroke::Dashed;
+                drawn.label(&s.label).legend(move |(x, y)| {
+                    let end = if dashed { x + 10 } else { x + 24 };
+                    PathElement::new([(x, y), (end, y)], color.stroke_width(2))
+                });
+                first = false;
+            }
+        }
+        for piece in &s.dashed_pieces {
+            ctx.draw_series(DashedLineSeries::new(
+                piece.iter().copied(),
+                3,
+                6,
+                color.stroke_width(2),
+            ))?;
+        }
+    }
+    for m in &chart.markers {
+        let color = PALETTE[m.color % PALETTE.len()];
+        let style = if m.filled {
+            color.filled()
+        } else {
+            color.stroke_width(2)
+        };
+        ctx.draw_series([Circle::new((m.x, m.y), 6, style)])?;
+    }
+    if let Some(note) = &chart.marker_note {
+        ctx.draw_series([Circle::new((x0, y0), 0, BLACK.filled())])?
+            .label(note)
+            .legend(|(x, y)| Circle::new((x + 12, y), 4, BLACK.filled()));
+    }
+    ctx.configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 14))
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()?;
+    Ok(())
+}
+
+/// A point (x, y, z) of a surface chart.
+pub type Point3 = (f64, f64, f64);
+
+/// A 3-D surface z(x, y) over a grid (Fig. 4), with an optional path on it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SurfaceChart {
+    /// Title above the chart.
+    pub title: String,
+    /// Label of the x axis with unit.
+    pub x_label: String,
+    /// Label of the y axis with unit.
+    pub y_label: String,
+    /// Label of the vertical axis with unit.
+    pub z_label: String,
+    /// Grid abscissae.
+    pub xs: Vec<f64>,
+    /// Grid ordinates.
+    pub ys: Vec<f64>,
+    /// Values, x fastest (`j * xs.len() + i`); NaN where undefined.
+    pub values: Vec<f64>,
+    /// A path drawn on the surface, with its legend text.
+    pub path: Option<(Vec<Point3>, String)>,
+    /// Marked points (x, y, z, stable).
+    pub points: Vec<(f64, f64, f64, bool)>,
+}
+
+/// Render a surface chart to an SVG document.
+pub fn surface_chart_svg(chart: &SurfaceChart) -> Result<String> {
+    let (nx, ny) = (chart.xs.len(), chart.ys.len());
+    if nx < 2 || ny < 2 || chart.values.len() != nx * ny {
+        return Err(Error::Plot {
+            message: "a surface needs a grid of at least 2 × 2 values".to_string(),
+        });
+    }
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        draw_surface(&root, chart).map_err(plot_error)?;
+        root.present().map_err(plot_error)?;
+    }
+    Ok(svg)
+}
+
+fn draw_surface<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &SurfaceChart,
+) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    root.fill(&WHITE)?;
+    let (nx, ny) = (chart.xs.len(), chart.ys.len());
+    let (z0, z1) = padded_range(chart.values.iter().copied());
+    let (x0, x1) = (chart.xs[0], chart.xs[nx - 1]);
+    let (y0, y1) = (chart.ys[0], chart.ys[ny - 1]);
+    let mut ctx = ChartBuilder::on(root)
+        .caption(&chart.title, ("sans-serif", 24))
+        .margin(20)
+        .build_cartesian_3d(x0..x1, z0..z1, y0..y1)?;
+    ctx.with_projection(|mut p| {
+        p.yaw = 0.6;
+        p.pitch = 0.35;
+        p.scale = 0.85;
+        p.into_matrix()
+    });
+    ctx.configure_axes()
+        .light_grid_style(RGBColor(225, 225, 225))
+        .label_style(("sans-serif", 13))
+        .max_light_lines(3)
+        .draw()?;
+    let value = |i: usize, j: usize| chart.values[j * nx + i];
+    // Quads of the grid, coloured by height, drawn from the far corner (first x, first y) to the
+    // near one so that nearer quads cover farther ones; quads touching an undefined value are
+    // left out.
+    let mut order: Vec<(usize, usize)> = (0..ny - 1)
+        .flat_map(|j| (0..nx - 1).map(move |i| (i, j)))
+        .collect();
+    order.sort_by(|a, b| {
+        let depth = |(i, j): (usize, usize)| i as f64 / nx as f64 + j as f64 / ny as f64;
+        depth(*a).total_cmp(&depth(*b))
+    });
+    let mut quads = Vec::new();
+    for (i, j) in order {
+        {
+            let c = [(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)];
+            if c.iter().all(|&(a, b)| value(a, b).is_finite()) {
+                let mean = c.iter().map(|&(a, b)| value(a, b)).sum::<f64>() / 4.0;
+                let t = ((mean - z0) / (z1 - z0)).clamp(0.0, 1.0);
+                let color = HSLColor(0.66 - 0.66 * t, 0.7, 0.55);
+                let pts: Vec<(f64, f64, f64)> = c
+                    .iter()
+                    .map(|&(a, b)| (chart.xs[a], value(a, b), chart.ys[b]))
+                    .collect();
+                quads.push(Polygon::new(pts, color.mix(0.9).filled()));
+            }
+        }
+    }
+    ctx.draw_series(quads)?;
+    if let Some((path, label)) = &chart.path {
+        ctx.draw_series(LineSeries::new(
+            path.iter().map(|&(x, y, z)| (x, z, y)),
+            BLACK.stroke_width(2),
+        ))?
+        .label(label)
+        .legend(|(x, y)| PathElement::new([(x, y), (x + 24, y)], BLACK.stroke_width(2)));
+    }
+    for &(x, y, z, stable) in &chart.points {
+        let style = if stable {
+            RED.filled()
+        } else {
+            RED.stroke_width(2)
+        };
+        ctx.draw_series([Circle::new((x, z, y), 6, style)])?;
+    }
+    // Axis names, written beside the axes' ends.
+    let font = ("sans-serif", 16).into_font();
+    let (xm, ym) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+    ctx.draw_series([
+        Text::new(
+            chart.x_label.clone(),
+            (xm, z0, y1 + 0.12 * (y1 - y0)),
+            font.clone(),
+        ),
+        Text::new(
+            chart.y_label.clone(),
+            (x1 + 0.08 * (x1 - x0), z0, ym),
+            font.clone(),
+        ),
+        Text::new(chart.z_label.clone(), (x0, z1 + 0.05 * (z1 - z0), y0), font),
+    ])?;
+    ctx.configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 14))
+        .draw()?;
+    Ok(())
+}

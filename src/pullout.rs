@@ -494,6 +494,19 @@ fn find_crossings(samples: &[Sample], snaps: &[Snap]) -> Vec<Crossing> {
     out
 }
 
+/// Against the limit at object position `y` and θ1 = `theta1`: whether the contact presses the
+/// distal phalanx onto the limit (Eq. 13, in its energy form: V rises into the free side).
+/// `None` where the object cannot touch the phalanx there.
+pub fn presses_limit(f: &Design, y: f64, theta1: f64) -> Option<bool> {
+    probe(f, y, theta1).map(|p| limit_holds(&p).0)
+}
+
+/// The lowest θ1 the mechanical limit allows at object position `y` (Fig. 5's lower bound):
+/// the root of θ2(θ1, Y) = θ2ML nearest to `near`.
+pub fn limit_bound(f: &Design, y: f64, near: f64) -> Option<f64> {
+    limit_theta1(f, y, near)
+}
+
 /// Relax the finger at one object position from the open hand (as at the first sample).
 pub fn relaxed_at(f: &Design, y: f64) -> Option<Sample> {
     let start = first_touch(f, y)?;

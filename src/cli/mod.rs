@@ -1,7 +1,9 @@
 //! The subcommands of the binary, one file each: arguments, then a call into the library, then
 //! output. Errors go back to `main`, which maps them to exit codes.
 
+pub mod draw;
 pub mod equilibria;
+pub mod landscape;
 pub mod pullout;
 
 use std::path::PathBuf;

@@ -1,0 +1,123 @@
+//! `stablegrasp draw`: a to-scale drawing of finger and object (the paper's Fig. 2).
+
+use std::path::PathBuf;
+
+use anyhow::bail;
+use clap::Args;
+use stablegrasp::draw::{Pose, finger_svg};
+use stablegrasp::plot::write_file;
+use stablegrasp::pullout::{PathState, relaxed_at};
+use stablegrasp::{Error, find_equilibria};
+
+use super::DesignArgs;
+
+/// Draw the finger and the object: relaxed at an object position, or at an equilibrium (by
+/// default the first stable precision grasp, else the first equilibrium).
+#[derive(Args, Debug)]
+pub struct DrawArgs {
+    #[command(flatten)]
+    design: DesignArgs,
+    /// Draw the finger relaxed (closing from open) with the object at this Y [mm].
+    #[arg(
+        long,
+        value_name = "Y",
+        conflicts_with = "equilibrium",
+        allow_negative_numbers = true
+    )]
+    at: Option<f64>,
+    /// Draw the N-th equilibrium of `stablegrasp equilibria` (1 = lowest Y).
+    #[arg(long, value_name = "N")]
+    equilibrium: Option<usize>,
+    /// The SVG file to write.
+    #[arg(long, short, value_name = "FILE.svg")]
+    out: PathBuf,
+}
+
+/// Run the command.
+pub fn run(args: &DrawArgs) -> anyhow::Result<()> {
+    let design = args.design.load()?;
+    let pose = if let Some(y) = args.at {
+        if !y.is_finite() {
+            return Err(invalid("--at", y.to_string(), "must be a finite position in mm").into());
+        }
+        let Some(s) = relaxed_at(&design, y).filter(|s| s.state != PathState::NoContact) else {
+            return Err(invalid(
+                "--at",
+                y.to_string(),
+                "the finger cannot touch the object there",
+            )
+            .into());
+        };
+        let (Some(theta1), Some(theta2)) = (s.theta1, s.theta2) else {
+            bail!("no contact at Y = {y}")
+        };
+        Pose {
+            theta1,
+            theta2,
+            y,
+            contact_force: None,
+            caption: format!(
+                "relaxed at Y = {y:.1} mm ({}), pull-out force {:.3} N",
+                s.state.name(),
+                s.force
+            ),
+        }
+    } else {
+        let eqs = find_equilibria(&design);
+        if eqs.is_empty() {
+            return Err(invalid(
+                "--equilibrium",
+                "-".into(),
+                "the design has no equilibrium; use --at Y",
+            )
+            .into());
+        }
+        let index = match args.equilibrium {
+            Some(n) if n >= 1 && n <= eqs.len() => n - 1,
+            Some(n) => {
+                let reason = format!(
+                    "must be between 1 and {} (the design's equilibria)",
+                    eqs.len()
+                );
+                return Err(invalid("--equilibrium", n.to_string(), &reason).into());
+            }
+            None => eqs.iter().position(|e| e.is_stable_grasp()).unwrap_or(0),
+        };
+        let e = &eqs[index];
+        let kind = if e.stable() { "stable" } else { "unstable" };
+        let valid = if e.valid() {
+            "valid".to_string()
+        } else {
+            format!(
+                "invalid: {}",
+                e.violations
+                    .iter()
+                    .map(|v| v.name())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        };
+        Pose {
+            theta1: e.theta1,
+            theta2: e.theta2,
+            y: e.y,
+            contact_force: Some(e.contact_force),
+            caption: format!(
+                "equilibrium {} ({}, {kind}, {valid}) at Y = {:.1} mm",
+                index + 1,
+                e.state.name(),
+                e.y
+            ),
+        }
+    };
+    write_file(&args.out, &finger_svg(&design, &pose)?)?;
+    Ok(())
+}
+
+fn invalid(option: &str, value: String, reason: &str) -> Error {
+    Error::InvalidOption {
+        option: option.to_string(),
+        value,
+        reason: reason.to_string(),
+    }
+}
