@@ -2,6 +2,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use stablegrasp::Design;
+use stablegrasp::landscape::{LandscapeOptions, try_landscape};
 use stablegrasp::pullout::{PulloutOptions, try_pullout};
 
 fn bench(c: &mut Criterion) {
@@ -16,6 +17,17 @@ fn bench(c: &mut Criterion) {
     c.bench_function("pullout 1000 samples (default design)", |b| {
         b.iter(|| try_pullout(std::hint::black_box(&f), &opts).unwrap())
     });
+    let grid = LandscapeOptions {
+        y_points: 500,
+        theta1_points: 500,
+        ..LandscapeOptions::default()
+    };
+    let mut group = c.benchmark_group("landscape");
+    group.sample_size(20);
+    group.bench_function("500 x 500 grid (default design, rayon)", |b| {
+        b.iter(|| try_landscape(std::hint::black_box(&f), &grid, &|_| {}).unwrap())
+    });
+    group.finish();
 }
 
 criterion_group!(benches, bench);

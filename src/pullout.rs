@@ -432,7 +432,12 @@ pub fn try_pullout(f: &Design, opts: &PulloutOptions) -> Result<Pullout> {
             Some(Relaxed::Free(t)) | Some(Relaxed::Limit(t)) => Some(t),
             _ => first_touch(f, y),
         };
-        let r = start.map_or(Relaxed::NoContact, |t| relax(f, y, t));
+        let mut r = start.map_or(Relaxed::NoContact, |t| relax(f, y, t));
+        if r == Relaxed::NoContact && matches!(at, Some(Relaxed::Free(_) | Relaxed::Limit(_))) {
+            // The previous configuration no longer touches the object (a long step): the
+            // finger closes onto it again from open.
+            r = first_touch(f, y).map_or(Relaxed::NoContact, |t| relax(f, y, t));
+        }
         let (s, slope) = sample(f, y, r);
         samples.push(s);
         slopes.push(slope);

@@ -194,3 +194,19 @@ fn bad_ranges_are_errors() {
         assert!(try_pullout(&f, &opts).is_err(), "{opts:?}");
     }
 }
+
+#[test]
+fn long_steps_do_not_lose_the_object() {
+    // With 10 mm steps the previous θ1 may not touch the object at the next Y; the finger then
+    // closes onto it again rather than reporting a loss of contact.
+    let opts = PulloutOptions {
+        step: 10.0,
+        ..PulloutOptions::default()
+    };
+    let p = try_pullout(&fig7(20.0), &opts).unwrap();
+    assert!(
+        p.samples.iter().all(|s| s.state != PathState::NoContact),
+        "{:#?}",
+        p.samples
+    );
+}

@@ -1,0 +1,284 @@
+//! The pull-out, landscape and draw commands end to end: their JSON and CSV parsed back, their
+//! figures well-formed SVG with the expected series and axis labels, their bad input refused.
+
+use assert_cmd::Command;
+use serde_json::Value;
+
+fn stablegrasp() -> Command {
+    Command::cargo_bin("stablegrasp").expect("binary built")
+}
+
+fn out_dir() -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("stablegrasp-figures-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn run_ok(args: &[&str]) -> String {
+    let out = stablegrasp().args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn rejects(args: &[&str], fragments: &[&str]) {
+    let out = stablegrasp().args(args).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    for f in fragments {
+        assert!(err.contains(f), "{args:?}: {err:?} does not name {f:?}");
+    }
+}
+
+/// Parse an SVG file as XML and return all its text content (labels, legends, ticks).
+fn svg_texts(path: &std::path::Path) -> (Vec<String>, usize, usize) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let doc = roxmltree::Document::parse(&text)
+        .unwrap_or_else(|e| panic!("{path:?} is not well-formed: {e}"));
+    assert_eq!(doc.root_element().tag_name().name(), "svg");
+    let texts = doc
+        .descendants()
+        .filter(|n| n.tag_name().name() == "text")
+        .map(|n| n.text().unwrap_or("").trim().to_string())
+        .collect();
+    let polylines = doc
+        .descendants()
+        .filter(|n| n.tag_name().name() == "polyline")
+        .count();
+    let polygons = doc
+        .descendants()
+        .filter(|n| n.tag_name().name() == "polygon")
+        .count();
+    (texts, polylines, polygons)
+}
+
+#[test]
+fn pullout_json_has_the_documented_shape() {
+    let v: Value =
+        serde_json::from_str(&run_ok(&["pullout", "--json", "--set", "theta2_ml=0.78"])).unwrap();
+    let keys: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
+    assert_eq!(keys, ["samples", "crossings", "snaps"]);
+    let samples = v["samples"].as_array().unwrap();
+    assert_eq!(samples.len(), 321);
+    let mut k: Vec<&str> = samples[0]
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(String::as_str)
+        .collect();
+    k.sort();
+    assert_eq!(
+        k,
+        ["contact", "force", "psi", "state", "theta1", "theta2", "y"]
+    );
+    let states: Vec<&str> = samples
+        .iter()
+        .map(|s| s["state"].as_str().unwrap())
+        .collect();
+    for s in ["free", "limit", "beyond_tip"] {
+        assert!(states.contains(&s), "{s}");
+    }
+    let crossings = v["crossings"].as_array().unwrap();
+    assert_eq!(crossings.len(), 2);
+    assert_eq!(crossings[1]["stable"], true);
+    assert!((crossings[1]["y"].as_f64().unwrap() - 140.2).abs() < 0.5);
+    let snap = &v["snaps"][0];
+    assert!(snap["theta1_before"].as_f64().unwrap() > snap["theta1_after"].as_f64().unwrap());
+}
+
+#[test]
+fn pullout_series_plot_and_csv() {
+    let dir = out_dir();
+    let svg = dir.join("fig7.svg");
+    let csv = run_ok(&[
+        "pullout",
+        "--set",
+        "theta2_ml=0.78",
+        "--vary",
+        "Robj=20,40,55",
+        "--csv",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    let mut rows = csv.lines();
+    assert_eq!(
+        rows.next().unwrap(),
+        "series,y,force,theta1,theta2,psi,contact,state"
+    );
+    assert_eq!(rows.count(), 3 * 321);
+    let (texts, polylines, _) = svg_texts(&svg);
+    for label in [
+        "Robj=20",
+        "Robj=40",
+        "Robj=55",
+        "Object position Yobj [mm]",
+        "Pull-out force Fobj,y = ∂V/∂Y [N]",
+    ] {
+        assert!(
+            texts.iter().any(|t| t == label),
+            "{label} missing from {texts:?}"
+        );
+    }
+    assert!(polylines >= 3, "{polylines} polylines");
+    // Several series in JSON: one object per series with its label and design.
+    let v: Value = serde_json::from_str(&run_ok(&[
+        "pullout",
+        "--json",
+        "--vary",
+        "Rph=90,inf",
+        "--step",
+        "2",
+    ]))
+    .unwrap();
+    let series = v["series"].as_array().unwrap();
+    assert_eq!(series.len(), 2);
+    assert_eq!(series[1]["label"], "Rph=inf");
+    assert_eq!(series[1]["design"]["Rph"], "inf");
+    assert!(series[0]["samples"].as_array().unwrap().len() == 81);
+}
+
+#[test]
+fn landscape_contour_surface_and_csv() {
+    let dir = out_dir();
+    let (plot, surface) = (dir.join("fig5.svg"), dir.join("fig4.svg"));
+    let summary = run_ok(&[
+        "landscape",
+        "--y",
+        "105:150:61",
+        "--theta1",
+        "1.2:1.6:41",
+        "--plot",
+        plot.to_str().unwrap(),
+        "--surface",
+        surface.to_str().unwrap(),
+    ]);
+    assert!(
+        summary.contains("equilibrium (limit, stable) at Y = 140.19 mm"),
+        "{summary}"
+    );
+    let (texts, polylines, polygons) = svg_texts(&plot);
+    for label in [
+        "Object position Yobj [mm]",
+        "Angle of proximal phalanx θ1 [rad]",
+        "excluded by the mechanical limit",
+        "V [N·mm] isolines",
+    ] {
+        assert!(
+            texts.iter().any(|t| t == label),
+            "{label} missing from {texts:?}"
+        );
+    }
+    // Labelled levels: numbers between the energy's extremes of Fig. 5 (about 290 to 321 N·mm).
+    let levels: Vec<f64> = texts
+        .iter()
+        .filter_map(|t| t.parse::<f64>().ok())
+        .filter(|v| *v > 280.0 && *v < 330.0)
+        .collect();
+    assert!(levels.len() >= 8, "{levels:?}");
+    assert!(polylines >= 10 && polygons >= 1, "{polylines} {polygons}");
+    let (texts, _, polygons) = svg_texts(&surface);
+    assert!(texts.iter().any(|t| t == "V [N·mm]"));
+    assert!(polygons > 1000, "{polygons}");
+    let csv = run_ok(&[
+        "landscape",
+        "--y",
+        "105:150:11",
+        "--theta1",
+        "1.2:1.6:5",
+        "--csv",
+    ]);
+    let mut rows = csv.lines();
+    assert_eq!(rows.next().unwrap(), "y,theta1,energy,beyond_limit");
+    let rows: Vec<&str> = rows.collect();
+    assert_eq!(rows.len(), 55);
+    // The grid's energy is the model's V.
+    let f = stablegrasp::Design::default();
+    for row in rows {
+        let c: Vec<f64> = row.split(',').map(|x| x.parse().unwrap()).collect();
+        let v = stablegrasp::energy::free_energy(&f, c[1], 0.0, c[0]).unwrap();
+        assert!((v - c[2]).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn draw_an_equilibrium_and_a_relaxed_finger() {
+    let dir = out_dir();
+    let svg = dir.join("finger.svg");
+    run_ok(&["draw", "-o", svg.to_str().unwrap()]);
+    let (texts, _, polygons) = svg_texts(&svg);
+    for label in [
+        "object (Robj = 20 mm) at Y = 140.2 mm",
+        "contact force F2 = 1.42 N (10 mm/N)",
+        "x [mm]",
+        "y [mm]",
+    ] {
+        assert!(
+            texts.iter().any(|t| t == label),
+            "{label} missing from {texts:?}"
+        );
+    }
+    assert!(
+        texts
+            .iter()
+            .any(|t| t.starts_with("equilibrium 2 (limit, stable, valid)")),
+        "{texts:?}"
+    );
+    assert!(polygons >= 2);
+    run_ok(&[
+        "draw",
+        "--at",
+        "120",
+        "--set",
+        "Rph=inf",
+        "-o",
+        svg.to_str().unwrap(),
+    ]);
+    let (texts, _, _) = svg_texts(&svg);
+    assert!(
+        texts
+            .iter()
+            .any(|t| t.starts_with("relaxed at Y = 120.0 mm")),
+        "{texts:?}"
+    );
+}
+
+#[test]
+fn bad_options_exit_with_code_2() {
+    rejects(
+        &["pullout", "--from", "100", "--to", "50"],
+        &["--from", "100"],
+    );
+    rejects(&["pullout", "--step", "0"], &["--step", "positive"]);
+    rejects(&["pullout", "--step", "-1"], &["--step"]);
+    rejects(&["pullout", "--vary", "Robj"], &["--vary", "Robj"]);
+    rejects(&["pullout", "--vary", "Robj=200"], &["Robj", "200"]);
+    rejects(
+        &["pullout", "--plot", "/nonexistent/dir/x.svg"],
+        &["/nonexistent/dir/x.svg"],
+    );
+    rejects(
+        &["landscape", "--y", "100:150:20000", "--theta1", "1:2:20000"],
+        &["4e8", "1e8"],
+    );
+    rejects(&["landscape", "--y", "150:100:20"], &["--y", "150:100:20"]);
+    rejects(&["landscape", "--theta1", "1:2:1"], &["--theta1", "N >= 2"]);
+    rejects(
+        &["landscape", "--surface", "/nonexistent/s.svg"],
+        &["/nonexistent/s.svg"],
+    );
+    rejects(
+        &["draw", "--equilibrium", "5", "-o", "/tmp/x.svg"],
+        &["--equilibrium", "5", "between 1 and 2"],
+    );
+    rejects(
+        &["draw", "--at", "1000", "-o", "/tmp/x.svg"],
+        &["--at", "1000"],
+    );
+    rejects(
+        &["draw", "-o", "/nonexistent/dir/x.svg"],
+        &["/nonexistent/dir/x.svg"],
+    );
+}
