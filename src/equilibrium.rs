@@ -124,18 +124,42 @@ const CURVE_CELLS: usize = 48;
 
 /// Every equilibrium of the design in the physical domain, by increasing Y.
 pub fn find_equilibria(f: &Design) -> Vec<Equilibrium> {
-    let mut out = match f.phalanx() {
-        Phalanx::Curved { radius } => {
-            let mut v = free_curved(f, radius);
-            if let Some(ml) = f.limit() {
-                v.extend(limit_curved(f, radius, ml));
-            }
-            v
-        }
-        Phalanx::Straight => free_straight(f).into_iter().collect(),
-    };
+    let mut out = free_equilibria(f);
+    out.extend(limit_equilibria(f));
     out.sort_by(|a, b| a.y.total_cmp(&b.y));
     out
+}
+
+/// The free-state equilibria alone (unsorted). They do not depend on θ2ML except through the
+/// `exceeds_limit` violation, which [`with_limit`] re-evaluates for another limit.
+pub fn free_equilibria(f: &Design) -> Vec<Equilibrium> {
+    match f.phalanx() {
+        Phalanx::Curved { radius } => free_curved(f, radius),
+        Phalanx::Straight => free_straight(f).into_iter().collect(),
+    }
+}
+
+/// The equilibria against the mechanical limit alone (none without a limit, none for a
+/// straight phalanx).
+pub fn limit_equilibria(f: &Design) -> Vec<Equilibrium> {
+    match (f.phalanx(), f.limit()) {
+        (Phalanx::Curved { radius }, Some(ml)) => limit_curved(f, radius, ml),
+        _ => Vec::new(),
+    }
+}
+
+/// Free-state equilibria found for one limit, re-classified for another (`None`: no limit).
+pub fn with_limit(free: &[Equilibrium], limit: Option<f64>) -> Vec<Equilibrium> {
+    free.iter()
+        .map(|e| {
+            let mut e = e.clone();
+            e.violations.retain(|v| *v != Violation::ExceedsLimit);
+            if limit.is_some_and(|ml| e.theta2 > ml) {
+                e.violations.push(Violation::ExceedsLimit);
+            }
+            e
+        })
+        .collect()
 }
 
 /// A point of the equilibrium curve (curved phalanx) at contact angle Ψ.

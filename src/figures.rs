@@ -196,3 +196,73 @@ pub fn landscape_surface(title: &str, l: &Landscape, f: &Design) -> SurfaceChart
         points,
     }
 }
+
+/// The bounds of a parameter against another for each object (Figs. 11, 12): the upper end of
+/// each interval solid, the lower end dashed, one colour per object.
+pub fn limits_chart(
+    title: &str,
+    param: &str,
+    over: &str,
+    rows: &[crate::limits::Row],
+) -> LineChart {
+    let mut objects: Vec<f64> = rows.iter().map(|r| r.robj).collect();
+    objects.dedup();
+    let mut series = Vec::new();
+    for (c, &robj) in objects.iter().enumerate() {
+        let mine: Vec<&crate::limits::Row> = rows.iter().filter(|r| r.robj == robj).collect();
+        let most = mine.iter().map(|r| r.intervals.len()).max().unwrap_or(0);
+        for (end, stroke) in [("upper", Stroke::Solid), ("lower", Stroke::Dashed)] {
+            let mut all = Vec::new();
+            for k in 0..most {
+                let value = |r: &&crate::limits::Row| {
+                    r.intervals
+                        .get(k)
+                        .map(|i| if end == "upper" { i.upper } else { i.lower })
+                };
+                all.extend(pieces(
+                    &mine,
+                    |r| value(r).is_some(),
+                    |r| (r.over, value(r).unwrap_or(f64::NAN)),
+                ));
+            }
+            if !all.is_empty() {
+                series.push(Series {
+                    label: format!("Robj={robj} {end} limit"),
+                    pieces: all,
+                    dashed_pieces: Vec::new(),
+                    stroke,
+                    color: c,
+                });
+            }
+        }
+    }
+    LineChart {
+        title: title.to_string(),
+        x_label: over.to_string(),
+        y_label: param.to_string(),
+        series,
+        markers: Vec::new(),
+        zero_line: false,
+        marker_note: None,
+    }
+}
+
+/// A parameter's axis label with its unit, e.g. "Rph [mm]".
+pub fn axis_label(p: crate::design::Param) -> String {
+    use crate::design::Param::*;
+    let what = match p {
+        Rph => "Curvature of the distal phalanx Rph",
+        Theta2Ml => "Angle of the mechanical limit θ2ML",
+        Theta20 => "Initial angle of the spring θ20",
+        K => "Spring stiffness K",
+        R1 => "Proximal pulley radius r1",
+        R2 => "Distal pulley radius r2",
+        L0 => "Half palm width L0",
+        L1 => "Proximal phalanx length L1",
+        L2 => "Distal phalanx length L2",
+        D => "Distal thickness d",
+        Fa => "Cable tension Fa",
+        Robj => "Object radius Robj",
+    };
+    format!("{what} [{}]", p.unit())
+}

@@ -22,6 +22,7 @@ pub mod error;
 pub mod figures;
 pub mod geometry;
 pub mod landscape;
+pub mod limits;
 pub mod plot;
 pub mod pullout;
 pub mod range;

@@ -26,6 +26,8 @@ enum Command {
     Landscape(cli::landscape::LandscapeArgs),
     /// A to-scale drawing of the finger and the object (the paper's Fig. 2).
     Draw(cli::draw::DrawArgs),
+    /// Bounds of one parameter for a stable grasp against another (Figs. 11, 12).
+    Limits(cli::limits::LimitsArgs),
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
@@ -34,6 +36,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Pullout(args) => cli::pullout::run(&args),
         Command::Landscape(args) => cli::landscape::run(&args),
         Command::Draw(args) => cli::draw::run(&args),
+        Command::Limits(args) => cli::limits::run(&args),
     }
 }
 

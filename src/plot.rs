@@ -163,31 +163,7 @@ fn draw_line_chart<DB: DrawingBackend>(
         ))?;
     }
     for s in &chart.series {
-        let color = PALETTE[s.color % PALETTE.len()];
-        let style = color.stroke_width(2);
-        let mut first = true;
-        for piece in &s.pieces {
-            let drawn = match s.stroke {
-                Stroke::Solid => ctx.draw_series(LineSeries::new(piece.iter().copied(), style))?,
-                Stroke::Dashed => {
-                    ctx.draw_series(DashedLineSeries::new(piece.iter().copied(), 8, 5, style))?
-                }
-            };
-            if first {
-                drawn.label(&s.label).legend(move |(x, y)| {
-                    PathElement::new([(x, y), (x + 24, y)], color.stroke_width(2))
-                });
-                first = false;
-            }
-        }
-        for piece in &s.dashed_pieces {
-            ctx.draw_series(DashedLineSeries::new(
-                piece.iter().copied(),
-                4,
-                4,
-                color.stroke_width(1),
-            ))?;
-        }
+        draw_curve(&mut ctx, s)?;
     }
     for m in &chart.markers {
         let color = PALETTE[m.color % PALETTE.len()];
@@ -209,6 +185,48 @@ fn draw_line_chart<DB: DrawingBackend>(
         .label_font(("sans-serif", 15))
         .position(SeriesLabelPosition::UpperRight)
         .draw()?;
+    Ok(())
+}
+
+type Chart2d<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// Draw one series: its pieces solid or dashed (2 px) with one legend entry, then its extra
+/// dashed pieces thin and without legend.
+fn draw_curve<'a, DB: DrawingBackend + 'a>(
+    ctx: &mut Chart2d<'a, DB>,
+    s: &Series,
+) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let color = PALETTE[s.color % PALETTE.len()];
+    let style = color.stroke_width(2);
+    let mut first = true;
+    for piece in &s.pieces {
+        let points = piece.iter().copied();
+        let drawn = match s.stroke {
+            Stroke::Solid => ctx.draw_series(LineSeries::new(points, style))?,
+            Stroke::Dashed => ctx.draw_series(DashedLineSeries::new(points, 8, 5, style))?,
+        };
+        if first {
+            let gap = if s.stroke == Stroke::Dashed { 6 } else { 0 };
+            drawn.label(&s.label).legend(move |(x, y)| {
+                EmptyElement::at((x, y))
+                    + PathElement::new([(0, 0), (9, 0)], style)
+                    + PathElement::new([(9 + gap, 0), (24, 0)], style)
+            });
+            first = false;
+        }
+    }
+    for piece in &s.dashed_pieces {
+        ctx.draw_series(DashedLineSeries::new(
+            piece.iter().copied(),
+            4,
+            4,
+            color.stroke_width(1),
+        ))?;
+    }
     Ok(())
 }
 
@@ -455,38 +473,7 @@ fn draw_contour_chart<DB: DrawingBackend>(
         }
     }
     for s in &chart.overlays {
-        let color = PALETTE[s.color % PALETTE.len()];
-        let mut first = true;
-        for piece in &s.pieces {
-            let drawn = match s.stroke {
-                Stroke::Solid => ctx.draw_series(LineSeries::new(
-                    piece.iter().copied(),
-                    color.stroke_width(2),
-                ))?,
-                Stroke::Dashed => ctx.draw_series(DashedLineSeries::new(
-                    piece.iter().copied(),
-                    8,
-                    5,
-                    color.stroke_width(2),
-                ))?,
-            };
-            if first {
-                let dashed = s.stroke == Stroke::Dashed;
-                drawn.label(&s.label).legend(move |(x, y)| {
-                    let end = if dashed { x + 10 } else { x + 24 };
-                    PathElement::new([(x, y), (end, y)], color.stroke_width(2))
-                });
-                first = false;
-            }
-        }
-        for piece in &s.dashed_pieces {
-            ctx.draw_series(DashedLineSeries::new(
-                piece.iter().copied(),
-                3,
-                6,
-                color.stroke_width(2),
-            ))?;
-        }
+        draw_curve(&mut ctx, s)?;
     }
     for m in &chart.markers {
         let color = PALETTE[m.color % PALETTE.len()];

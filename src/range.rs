@@ -59,6 +59,57 @@ impl GridRange {
     }
 }
 
+/// Read a list of values: `A,B,C` or a range `FROM:TO:N` (`FROM:TO` takes `default_points`).
+pub fn parse_list(option: &str, text: &str, default_points: usize) -> Result<Vec<f64>> {
+    if text.contains(':') {
+        return Ok(GridRange::parse(option, text, default_points)?.values());
+    }
+    let values: Vec<f64> = text
+        .split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .map(|s| {
+            s.parse::<f64>().map_err(|_| Error::InvalidOption {
+                option: option.to_string(),
+                value: text.to_string(),
+                reason: format!("`{s}` is not a number"),
+            })
+        })
+        .collect::<Result<_>>()?;
+    if values.is_empty() {
+        return Err(Error::InvalidOption {
+            option: option.to_string(),
+            value: text.to_string(),
+            reason: "lists no value".to_string(),
+        });
+    }
+    Ok(values)
+}
+
+/// Read `NAME=FROM:TO:N`: a design parameter and its range.
+pub fn parse_sweep(
+    option: &str,
+    text: &str,
+    default_points: usize,
+) -> Result<(crate::design::Param, GridRange)> {
+    let (name, range) = text.split_once('=').ok_or_else(|| Error::InvalidOption {
+        option: option.to_string(),
+        value: text.to_string(),
+        reason: "expected NAME=FROM:TO:N, e.g. Rph=80:250:100".to_string(),
+    })?;
+    let param =
+        crate::design::Param::from_key(name.trim()).ok_or_else(|| Error::InvalidOption {
+            option: option.to_string(),
+            value: text.to_string(),
+            reason: format!(
+                "unknown parameter `{}` (known: {})",
+                name.trim(),
+                crate::design::Param::known_keys()
+            ),
+        })?;
+    Ok((param, GridRange::parse(option, range, default_points)?))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,10 +1,8 @@
 //! `stablegrasp landscape`: the potential energy over (Y, θ1), Figs. 4-6.
 
-use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use clap::Args;
-use indicatif::{ProgressBar, ProgressStyle};
 use stablegrasp::figures::{landscape_contour, landscape_surface};
 use stablegrasp::landscape::{Landscape, LandscapeOptions, try_landscape};
 use stablegrasp::plot::{contour_chart_svg, surface_chart_svg, write_file};
@@ -53,16 +51,7 @@ pub fn run(args: &LandscapeArgs) -> anyhow::Result<()> {
         theta1_points: t.points,
     };
     opts.validate()?;
-    let bar = if std::io::stdout().is_terminal() && std::io::stderr().is_terminal() {
-        let bar = ProgressBar::new(t.points as u64);
-        bar.set_style(ProgressStyle::with_template(
-            "{msg} [{bar:40}] {pos}/{len} rows ({eta})",
-        )?);
-        bar.set_message("energy grid");
-        bar
-    } else {
-        ProgressBar::hidden()
-    };
+    let bar = super::progress_bar(t.points as u64, "energy grid rows");
     let l = try_landscape(&design, &opts, &|n| bar.inc(n as u64))?;
     bar.finish_and_clear();
     if let Some(path) = &args.plot {

@@ -4,6 +4,7 @@
 pub mod draw;
 pub mod equilibria;
 pub mod landscape;
+pub mod limits;
 pub mod pullout;
 
 use std::path::PathBuf;
@@ -52,5 +53,22 @@ impl VariantArgs {
     /// The labelled designs.
     pub fn expand(&self, design: &DesignArgs) -> stablegrasp::Result<Vec<Variant>> {
         stablegrasp::variants::expand(&design.raw()?, &self.series, self.vary.as_deref())
+    }
+}
+
+/// A progress bar on stderr when both stdout and stderr are terminals; hidden otherwise.
+pub fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if std::io::stdout().is_terminal() && std::io::stderr().is_terminal() {
+        let bar = indicatif::ProgressBar::new(len);
+        if let Ok(style) =
+            indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} ({eta})")
+        {
+            bar.set_style(style);
+        }
+        bar.set_message(what.to_string());
+        bar
+    } else {
+        indicatif::ProgressBar::hidden()
     }
 }
