@@ -23,6 +23,7 @@ pub mod figures;
 pub mod geometry;
 pub mod landscape;
 pub mod limits;
+pub mod map;
 pub mod plot;
 pub mod pullout;
 pub mod range;

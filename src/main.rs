@@ -28,6 +28,8 @@ enum Command {
     Draw(cli::draw::DrawArgs),
     /// Bounds of one parameter for a stable grasp against another (Figs. 11, 12).
     Limits(cli::limits::LimitsArgs),
+    /// A design map over two parameters, each cell classified with its margins.
+    Map(cli::map::MapArgs),
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
@@ -37,6 +39,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Landscape(args) => cli::landscape::run(&args),
         Command::Draw(args) => cli::draw::run(&args),
         Command::Limits(args) => cli::limits::run(&args),
+        Command::Map(args) => cli::map::run(&args),
     }
 }
 

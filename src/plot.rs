@@ -632,3 +632,94 @@ fn draw_surface<DB: DrawingBackend>(
         .draw()?;
     Ok(())
 }
+
+/// A map of categories over a grid (design maps): each cell coloured by its class.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClassMap {
+    /// Title above the chart.
+    pub title: String,
+    /// x-axis label with unit.
+    pub x_label: String,
+    /// y-axis label with unit.
+    pub y_label: String,
+    /// Grid abscissae (ascending).
+    pub xs: Vec<f64>,
+    /// Grid ordinates (ascending).
+    pub ys: Vec<f64>,
+    /// Class index of each cell, x fastest (`j * xs.len() + i`).
+    pub classes: Vec<usize>,
+    /// Legend text and colour of each class index.
+    pub legend: Vec<(String, RGBColor)>,
+}
+
+/// Render a class map; a grid finer than 200 cells along an axis is drawn at 200 (each drawn
+/// block shows the class at its centre).
+pub fn class_map_svg(map: &ClassMap) -> Result<String> {
+    let (nx, ny) = (map.xs.len(), map.ys.len());
+    if nx == 0 || ny == 0 || map.classes.len() != nx * ny {
+        return Err(Error::Plot {
+            message: "a class map needs one class per grid cell".to_string(),
+        });
+    }
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        draw_class_map(&root, map).map_err(plot_error)?;
+        root.present().map_err(plot_error)?;
+    }
+    Ok(svg)
+}
+
+fn draw_class_map<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    map: &ClassMap,
+) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    root.fill(&WHITE)?;
+    let (nx, ny) = (map.xs.len(), map.ys.len());
+    let half = |v: &[f64]| if v.len() > 1 { 0.5 * (v[v.len() - 1] - v[0]) / (v.len() - 1) as f64 } else { 0.5 };
+    let (hx, hy) = (half(&map.xs), half(&map.ys));
+    let (x0, x1) = (map.xs[0] - hx, map.xs[nx - 1] + hx);
+    let (y0, y1) = (map.ys[0] - hy, map.ys[ny - 1] + hy);
+    let mut ctx = ChartBuilder::on(root)
+        .caption(&map.title, ("sans-serif", 24))
+        .margin(16)
+        .x_label_area_size(50)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    ctx.configure_mesh()
+        .disable_mesh()
+        .x_desc(&map.x_label)
+        .y_desc(&map.y_label)
+        .axis_desc_style(("sans-serif", 18))
+        .label_style(("sans-serif", 15))
+        .draw()?;
+    let (bx, by) = (nx.min(200), ny.min(200));
+    let (wx, wy) = ((x1 - x0) / bx as f64, (y1 - y0) / by as f64);
+    let mut rects = Vec::with_capacity(bx * by);
+    for b in 0..by {
+        for a in 0..bx {
+            let i = ((a as f64 + 0.5) * nx as f64 / bx as f64) as usize;
+            let j = ((b as f64 + 0.5) * ny as f64 / by as f64) as usize;
+            let class = map.classes[j.min(ny - 1) * nx + i.min(nx - 1)];
+            let color = map.legend.get(class).map_or(BLACK, |l| l.1);
+            let (xa, ya) = (x0 + a as f64 * wx, y0 + b as f64 * wy);
+            rects.push(Rectangle::new([(xa, ya), (xa + wx, ya + wy)], color.filled()));
+        }
+    }
+    ctx.draw_series(rects)?;
+    for (k, (label, color)) in map.legend.iter().enumerate() {
+        let color = *color;
+        if map.classes.contains(&k) {
+            ctx.draw_series([Rectangle::new([(x0, y0), (x0, y0)], color.filled())])?
+                .label(label)
+                .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 16, y + 6)], color.filled()));
+        }
+    }
+    ctx.configure_series_labels()
+        .background_style(WHITE)
+        .border_style(BLACK)
+        .label_font(("sans-serif", 15))
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()?;
+    Ok(())
+}

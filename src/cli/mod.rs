@@ -5,6 +5,7 @@ pub mod draw;
 pub mod equilibria;
 pub mod landscape;
 pub mod limits;
+pub mod map;
 pub mod pullout;
 
 use std::path::PathBuf;

@@ -1,0 +1,189 @@
+//! Design maps over two parameters: every cell classified (stable precision grasp, unstable
+//! only, no valid equilibrium, no equilibrium, invalid design) with the stable grasp's position,
+//! stiffness and its margin to each validity condition.
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::design::{Design, Param, Phalanx, Value};
+use crate::equilibrium::{Equilibrium, State, free_equilibria, limit_equilibria, with_limit};
+use crate::error::{Error, Result};
+use crate::range::GridRange;
+
+/// What a design offers the object.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CellClass {
+    /// A valid stable precision grasp exists.
+    Stable,
+    /// Valid equilibria exist, none stable.
+    UnstableOnly,
+    /// Equilibria exist, none a valid precision grasp (beyond the tip, off the limit, ...).
+    NoValid,
+    /// No equilibrium at all.
+    NoEquilibrium,
+    /// The parameter values make an invalid design (e.g. Robj >= Rph).
+    Invalid,
+}
+
+impl CellClass {
+    /// Every class, in legend order.
+    pub const ALL: [CellClass; 5] = [
+        CellClass::Stable,
+        CellClass::UnstableOnly,
+        CellClass::NoValid,
+        CellClass::NoEquilibrium,
+        CellClass::Invalid,
+    ];
+
+    /// The CSV and JSON name.
+    pub fn name(self) -> &'static str {
+        match self {
+            CellClass::Stable => "stable",
+            CellClass::UnstableOnly => "unstable_only",
+            CellClass::NoValid => "no_valid",
+            CellClass::NoEquilibrium => "no_equilibrium",
+            CellClass::Invalid => "invalid",
+        }
+    }
+}
+
+/// One cell of a map.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Cell {
+    /// Value of the x parameter.
+    pub x: f64,
+    /// Value of the y parameter.
+    pub y: f64,
+    /// The class.
+    pub class: CellClass,
+    /// The stable grasp's object position (mm).
+    pub grasp_y: Option<f64>,
+    /// Its stiffness along Y with the finger relaxed (N/mm).
+    pub stiffness: Option<f64>,
+    /// Distance of its contact from the tip along the phalanx (mm): L2 - contact (Eq. 12).
+    pub tip_margin: Option<f64>,
+    /// Eq. 13 margin against the limit (N·mm); `None` in the free state.
+    pub limit_margin: Option<f64>,
+    /// Contact force F2 (N): its margin to tensile contact.
+    pub contact_force: Option<f64>,
+    /// θ2ML - θ2 (rad) for a free-state grasp with a limit; `None` otherwise.
+    pub limit_clearance: Option<f64>,
+}
+
+/// The class of a design from its equilibria, with its stable grasp if it has one.
+pub fn classify(eqs: &[Equilibrium]) -> (CellClass, Option<&Equilibrium>) {
+    if let Some(g) = eqs.iter().find(|e| e.is_stable_grasp()) {
+        return (CellClass::Stable, Some(g));
+    }
+    if eqs.iter().any(Equilibrium::valid) {
+        (CellClass::UnstableOnly, None)
+    } else if eqs.is_empty() {
+        (CellClass::NoEquilibrium, None)
+    } else {
+        (CellClass::NoValid, None)
+    }
+}
+
+fn cell(f: &Design, x: f64, y: f64, eqs: &[Equilibrium]) -> Cell {
+    let (class, g) = classify(eqs);
+    // The tip lies min(L2, Rph) along a curved phalanx (an arc shorter than L2 ends at the
+    // quarter circle), L2 along a straight one.
+    let tip_along = match f.phalanx() {
+        Phalanx::Curved { radius } => f.l2().min(radius),
+        Phalanx::Straight => f.l2(),
+    };
+    let tip = |e: &Equilibrium| tip_along - e.contact.along;
+    Cell {
+        x,
+        y,
+        class,
+        grasp_y: g.map(|e| e.y),
+        stiffness: g.map(|e| e.hessian.stiffness),
+        tip_margin: g.map(tip),
+        limit_margin: g.and_then(|e| e.limit_margin),
+        contact_force: g.map(|e| e.contact_force),
+        limit_clearance: g.and_then(|e| match (e.state, f.limit()) {
+            (State::Free, Some(ml)) => Some(ml - e.theta2),
+            _ => None,
+        }),
+    }
+}
+
+/// A map's axes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapOptions {
+    /// The x parameter and its values.
+    pub x: (Param, GridRange),
+    /// The y parameter and its values.
+    pub y: (Param, GridRange),
+}
+
+/// Every cell of the map, row by row (y outer, x inner), computed in parallel. When one axis is
+/// θ2ML the free equilibria are found once per value of the other.
+pub fn try_map(base: &Design, opts: &MapOptions, progress: &(dyn Fn() + Sync)) -> Result<Vec<Cell>> {
+    let ((px, rx), (py, ry)) = (&opts.x, &opts.y);
+    if px == py {
+        return Err(Error::InvalidOption {
+            option: "--x/--y".into(),
+            value: px.to_string(),
+            reason: "the two axes need different parameters".into(),
+        });
+    }
+    let (xs, ys) = (rx.values(), ry.values());
+    // Outer loop over the parameter that is not θ2ML, so that its free equilibria are shared.
+    let limit_inner = *px == Param::Theta2Ml || *py == Param::Theta2Ml;
+    let (outer_p, outer_v, inner_p, inner_v, x_outer) = if *px == Param::Theta2Ml {
+        (*py, &ys, *px, &xs, false)
+    } else {
+        (*px, &xs, *py, &ys, true)
+    };
+    let blocks: Vec<Vec<(usize, usize, Cell)>> = outer_v
+        .par_iter()
+        .enumerate()
+        .map(|(a, &ov)| {
+            let outer = base.with(outer_p, Value::Number(ov));
+            let shared = match (&outer, limit_inner) {
+                (Ok(d), true) => Some(free_equilibria(d)),
+                _ => None,
+            };
+            let out = inner_v
+                .iter()
+                .enumerate()
+                .map(|(b, &iv)| {
+                    let (i, j, x, y) = if x_outer { (a, b, ov, iv) } else { (b, a, iv, ov) };
+                    let design = outer.as_ref().ok().and_then(|d| d.with(inner_p, Value::Number(iv)).ok());
+                    let c = match design {
+                        None => Cell {
+                            x,
+                            y,
+                            class: CellClass::Invalid,
+                            grasp_y: None,
+                            stiffness: None,
+                            tip_margin: None,
+                            limit_margin: None,
+                            contact_force: None,
+                            limit_clearance: None,
+                        },
+                        Some(d) => {
+                            let mut eqs = match &shared {
+                                Some(free) => with_limit(free, d.limit()),
+                                None => free_equilibria(&d),
+                            };
+                            eqs.extend(limit_equilibria(&d));
+                            cell(&d, x, y, &eqs)
+                        }
+                    };
+                    (i, j, c)
+                })
+                .collect();
+            progress();
+            out
+        })
+        .collect();
+    let mut cells = vec![None; xs.len() * ys.len()];
+    for (i, j, c) in blocks.into_iter().flatten() {
+        cells[j * xs.len() + i] = Some(c);
+    }
+    Ok(cells.into_iter().flatten().collect())
+}
