@@ -266,3 +266,120 @@ pub fn axis_label(p: crate::design::Param) -> String {
     };
     format!("{what} [{}]", p.unit())
 }
+
+/// The stable equilibrium position against the swept parameter (Fig. 10): one colour per
+/// object, solid for the first design series and dashed for the others.
+pub fn sweep_chart(title: &str, over: &str, rows: &[crate::sweep::SweepRow]) -> LineChart {
+    let mut keys: Vec<(String, f64)> = Vec::new();
+    for r in rows {
+        if !keys.iter().any(|(s, o)| *s == r.series && *o == r.robj) {
+            keys.push((r.series.clone(), r.robj));
+        }
+    }
+    let mut series_names: Vec<&str> = Vec::new();
+    let mut objects: Vec<f64> = Vec::new();
+    for (s, o) in &keys {
+        if !series_names.contains(&s.as_str()) {
+            series_names.push(s);
+        }
+        if !objects.contains(o) {
+            objects.push(*o);
+        }
+    }
+    let series = keys
+        .iter()
+        .map(|(s, o)| {
+            let mine: Vec<&crate::sweep::SweepRow> = rows
+                .iter()
+                .filter(|r| r.series == *s && r.robj == *o)
+                .collect();
+            let si = series_names.iter().position(|n| n == s).unwrap_or(0);
+            let label = if s.is_empty() {
+                format!("Robj={o}")
+            } else {
+                format!("Robj={o}, {s}")
+            };
+            Series {
+                label,
+                pieces: pieces(
+                    &mine,
+                    |r| r.grasp_y().is_some(),
+                    |r| (r.over, r.grasp_y().unwrap_or(f64::NAN)),
+                ),
+                dashed_pieces: Vec::new(),
+                stroke: if si == 0 {
+                    Stroke::Solid
+                } else {
+                    Stroke::Dashed
+                },
+                color: objects.iter().position(|x| x == o).unwrap_or(0),
+            }
+        })
+        .collect();
+    LineChart {
+        title: title.to_string(),
+        x_label: over.to_string(),
+        y_label: "Stable equilibrium position Yobj [mm]".to_string(),
+        series,
+        markers: Vec::new(),
+        zero_line: false,
+        marker_note: None,
+    }
+}
+
+/// The design region for a range of objects: the common interval's bounds and the
+/// recommended design.
+pub fn synthesis_chart(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    s: &crate::synthesis::Synthesis,
+) -> LineChart {
+    let most = s.bands.iter().map(|b| b.intervals.len()).max().unwrap_or(0);
+    let mut series = Vec::new();
+    for (end, stroke) in [("upper", Stroke::Solid), ("lower", Stroke::Dashed)] {
+        let mut all = Vec::new();
+        for k in 0..most {
+            let v = |b: &crate::synthesis::Band| {
+                b.intervals
+                    .get(k)
+                    .map(|i| if end == "upper" { i.upper } else { i.lower })
+            };
+            all.extend(pieces(
+                &s.bands,
+                |b| v(b).is_some(),
+                |b| (b.x, v(b).unwrap_or(f64::NAN)),
+            ));
+        }
+        if !all.is_empty() {
+            series.push(Series {
+                label: format!("{end} limit for every object"),
+                pieces: all,
+                dashed_pieces: Vec::new(),
+                stroke,
+                color: 0,
+            });
+        }
+    }
+    let markers = s
+        .recommended
+        .iter()
+        .map(|r| Marker {
+            x: r.x,
+            y: r.y,
+            filled: true,
+            color: 1,
+        })
+        .collect();
+    LineChart {
+        title: title.to_string(),
+        x_label: x_label.to_string(),
+        y_label: y_label.to_string(),
+        series,
+        markers,
+        zero_line: false,
+        marker_note: s
+            .recommended
+            .map(|_| "recommended design (largest margin)".to_string()),
+    }
+}

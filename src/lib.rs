@@ -30,6 +30,8 @@ pub mod range;
 pub mod report;
 pub mod roots;
 pub mod stability;
+pub mod sweep;
+pub mod synthesis;
 pub mod variants;
 
 pub use design::{Design, Param, RawDesign, Value};

@@ -30,6 +30,10 @@ enum Command {
     Limits(cli::limits::LimitsArgs),
     /// A design map over two parameters, each cell classified with its margins.
     Map(cli::map::MapArgs),
+    /// Every equilibrium along one parameter for several objects (Fig. 10).
+    Sweep(cli::sweep::SweepArgs),
+    /// The design region holding a range of objects, and a recommended design (Section IV.A).
+    Design(cli::design::DesignCmdArgs),
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
@@ -40,6 +44,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Draw(args) => cli::draw::run(&args),
         Command::Limits(args) => cli::limits::run(&args),
         Command::Map(args) => cli::map::run(&args),
+        Command::Sweep(args) => cli::sweep::run(&args),
+        Command::Design(args) => cli::design::run(&args),
     }
 }
 

@@ -121,7 +121,11 @@ pub struct MapOptions {
 
 /// Every cell of the map, row by row (y outer, x inner), computed in parallel. When one axis is
 /// θ2ML the free equilibria are found once per value of the other.
-pub fn try_map(base: &Design, opts: &MapOptions, progress: &(dyn Fn() + Sync)) -> Result<Vec<Cell>> {
+pub fn try_map(
+    base: &Design,
+    opts: &MapOptions,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<Cell>> {
     let ((px, rx), (py, ry)) = (&opts.x, &opts.y);
     if px == py {
         return Err(Error::InvalidOption {
@@ -151,8 +155,15 @@ pub fn try_map(base: &Design, opts: &MapOptions, progress: &(dyn Fn() + Sync)) -
                 .iter()
                 .enumerate()
                 .map(|(b, &iv)| {
-                    let (i, j, x, y) = if x_outer { (a, b, ov, iv) } else { (b, a, iv, ov) };
-                    let design = outer.as_ref().ok().and_then(|d| d.with(inner_p, Value::Number(iv)).ok());
+                    let (i, j, x, y) = if x_outer {
+                        (a, b, ov, iv)
+                    } else {
+                        (b, a, iv, ov)
+                    };
+                    let design = outer
+                        .as_ref()
+                        .ok()
+                        .and_then(|d| d.with(inner_p, Value::Number(iv)).ok());
                     let c = match design {
                         None => Cell {
                             x,

@@ -676,7 +676,13 @@ fn draw_class_map<DB: DrawingBackend>(
 ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     root.fill(&WHITE)?;
     let (nx, ny) = (map.xs.len(), map.ys.len());
-    let half = |v: &[f64]| if v.len() > 1 { 0.5 * (v[v.len() - 1] - v[0]) / (v.len() - 1) as f64 } else { 0.5 };
+    let half = |v: &[f64]| {
+        if v.len() > 1 {
+            0.5 * (v[v.len() - 1] - v[0]) / (v.len() - 1) as f64
+        } else {
+            0.5
+        }
+    };
     let (hx, hy) = (half(&map.xs), half(&map.ys));
     let (x0, x1) = (map.xs[0] - hx, map.xs[nx - 1] + hx);
     let (y0, y1) = (map.ys[0] - hy, map.ys[ny - 1] + hy);
@@ -703,7 +709,10 @@ fn draw_class_map<DB: DrawingBackend>(
             let class = map.classes[j.min(ny - 1) * nx + i.min(nx - 1)];
             let color = map.legend.get(class).map_or(BLACK, |l| l.1);
             let (xa, ya) = (x0 + a as f64 * wx, y0 + b as f64 * wy);
-            rects.push(Rectangle::new([(xa, ya), (xa + wx, ya + wy)], color.filled()));
+            rects.push(Rectangle::new(
+                [(xa, ya), (xa + wx, ya + wy)],
+                color.filled(),
+            ));
         }
     }
     ctx.draw_series(rects)?;
@@ -712,7 +721,9 @@ fn draw_class_map<DB: DrawingBackend>(
         if map.classes.contains(&k) {
             ctx.draw_series([Rectangle::new([(x0, y0), (x0, y0)], color.filled())])?
                 .label(label)
-                .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 16, y + 6)], color.filled()));
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 6), (x + 16, y + 6)], color.filled())
+                });
         }
     }
     ctx.configure_series_labels()

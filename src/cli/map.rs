@@ -53,7 +53,11 @@ pub fn run(args: &MapArgs) -> anyhow::Result<()> {
         x: parse_sweep("--x", &args.x, 100)?,
         y: parse_sweep("--y", &args.y, 100)?,
     };
-    let outer = if opts.x.0 == stablegrasp::Param::Theta2Ml { opts.y.1.points } else { opts.x.1.points };
+    let outer = if opts.x.0 == stablegrasp::Param::Theta2Ml {
+        opts.y.1.points
+    } else {
+        opts.x.1.points
+    };
     let bar = progress_bar(outer as u64, "map");
     let cells = try_map(&design, &opts, &|| bar.inc(1))?;
     bar.finish_and_clear();
@@ -66,20 +70,38 @@ pub fn run(args: &MapArgs) -> anyhow::Result<()> {
             xs: opts.x.1.values(),
             ys: opts.y.1.values(),
             classes: cells.iter().map(|c| index(c.class)).collect(),
-            legend: CellClass::ALL.iter().zip(CLASS_COLORS).map(|(c, col)| (c.name().replace('_', " "), col)).collect(),
+            legend: CellClass::ALL
+                .iter()
+                .zip(CLASS_COLORS)
+                .map(|(c, col)| (c.name().replace('_', " "), col))
+                .collect(),
         };
         write_file(path, &class_map_svg(&map)?)?;
     }
     if args.csv {
         let mut w = csv::Writer::from_writer(std::io::stdout());
         w.write_record([
-            opts.x.0.symbol(), opts.y.0.symbol(), "class", "grasp_y", "stiffness", "tip_margin", "limit_margin",
-            "contact_force", "limit_clearance",
+            opts.x.0.symbol(),
+            opts.y.0.symbol(),
+            "class",
+            "grasp_y",
+            "stiffness",
+            "tip_margin",
+            "limit_margin",
+            "contact_force",
+            "limit_clearance",
         ])?;
         for c in &cells {
             w.write_record([
-                c.x.to_string(), c.y.to_string(), c.class.name().to_string(), opt(c.grasp_y), opt(c.stiffness),
-                opt(c.tip_margin), opt(c.limit_margin), opt(c.contact_force), opt(c.limit_clearance),
+                c.x.to_string(),
+                c.y.to_string(),
+                c.class.name().to_string(),
+                opt(c.grasp_y),
+                opt(c.stiffness),
+                opt(c.tip_margin),
+                opt(c.limit_margin),
+                opt(c.contact_force),
+                opt(c.limit_clearance),
             ])?;
         }
         w.flush()?;
@@ -88,9 +110,18 @@ pub fn run(args: &MapArgs) -> anyhow::Result<()> {
         for c in &cells {
             *counts.entry(c.class.name()).or_default() += 1;
         }
-        println!("{} cells over {} × {}", cells.len(), opts.x.0.symbol(), opts.y.0.symbol());
+        println!(
+            "{} cells over {} × {}",
+            cells.len(),
+            opts.x.0.symbol(),
+            opts.y.0.symbol()
+        );
         for class in CellClass::ALL {
-            println!("{:>16}: {}", class.name(), counts.get(class.name()).copied().unwrap_or(0));
+            println!(
+                "{:>16}: {}",
+                class.name(),
+                counts.get(class.name()).copied().unwrap_or(0)
+            );
         }
     }
     Ok(())

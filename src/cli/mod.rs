@@ -1,12 +1,14 @@
 //! The subcommands of the binary, one file each: arguments, then a call into the library, then
 //! output. Errors go back to `main`, which maps them to exit codes.
 
+pub mod design;
 pub mod draw;
 pub mod equilibria;
 pub mod landscape;
 pub mod limits;
 pub mod map;
 pub mod pullout;
+pub mod sweep;
 
 use std::path::PathBuf;
 
