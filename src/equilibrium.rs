@@ -148,6 +148,16 @@ pub fn limit_equilibria(f: &Design) -> Vec<Equilibrium> {
     }
 }
 
+/// The equilibria against a mechanical limit at θ2 = `ml` (rad), whatever the design's own
+/// limit: what [`limit_equilibria`] finds for the design with θ2ML = `ml` (the limit enters
+/// the model only there and in `exceeds_limit`). `ml` must lie in (-π, π).
+pub fn limit_equilibria_at(f: &Design, ml: f64) -> Vec<Equilibrium> {
+    match f.phalanx() {
+        Phalanx::Curved { radius } if ml.abs() < PI => limit_curved(f, radius, ml),
+        _ => Vec::new(),
+    }
+}
+
 /// Free-state equilibria found for one limit, re-classified for another (`None`: no limit).
 pub fn with_limit(free: &[Equilibrium], limit: Option<f64>) -> Vec<Equilibrium> {
     free.iter()

@@ -128,7 +128,15 @@ pub fn landscape_contour(title: &str, l: &Landscape) -> ContourChart {
         xs: o.ys(),
         ys: o.theta1s(),
         values: l.energy.clone(),
-        levels: nice_levels(lo, hi, 20),
+        levels: {
+            // Round levels over the whole range, and finer ones near the bottom where the
+            // basins of the equilibria are.
+            let mut v = nice_levels(lo, hi, 20);
+            v.extend(nice_levels(lo, lo + 0.12 * (hi - lo), 5));
+            v.sort_by(f64::total_cmp);
+            v.dedup_by(|a, b| (*a - *b).abs() < 1e-9 * (1.0 + b.abs()));
+            v
+        },
         shade,
         overlays,
         markers,

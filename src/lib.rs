@@ -28,6 +28,7 @@ pub mod plot;
 pub mod pullout;
 pub mod range;
 pub mod report;
+pub mod reproduce;
 pub mod roots;
 pub mod stability;
 pub mod sweep;

@@ -7,7 +7,9 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::design::{Design, Param, Value};
-use crate::equilibrium::{Equilibrium, free_equilibria, limit_equilibria, with_limit};
+use crate::equilibrium::{
+    Equilibrium, Violation, free_equilibria, limit_equilibria, limit_equilibria_at, with_limit,
+};
 use crate::error::{Error, Result};
 use crate::range::GridRange;
 
@@ -139,8 +141,23 @@ impl RowEval {
         Some(eqs)
     }
 
+    /// Whether the value gives a valid stable grasp. Along θ2ML this needs no new design: a
+    /// free grasp stays one while θ2 <= θ2ML, and the limit equilibria come from the closed form.
     fn feasible(&self, value: f64) -> bool {
-        self.at(value).is_some_and(|e| grasp(&e).is_some())
+        match &self.free {
+            Some(free) if value.abs() < std::f64::consts::PI => {
+                let free_grasp = free.iter().any(|e| {
+                    e.stable()
+                        && e.theta2 <= value
+                        && e.violations.iter().all(|v| *v == Violation::ExceedsLimit)
+                });
+                free_grasp
+                    || limit_equilibria_at(&self.base, value)
+                        .iter()
+                        .any(Equilibrium::is_stable_grasp)
+            }
+            _ => self.at(value).is_some_and(|e| grasp(&e).is_some()),
+        }
     }
 
     /// Refine a bracket [inside, outside] of a feasibility change to `tol`; return the last
@@ -194,8 +211,8 @@ impl RowEval {
     }
 }
 
-fn violation_reason(v: crate::equilibrium::Violation) -> EndReason {
-    use crate::equilibrium::Violation::*;
+fn violation_reason(v: Violation) -> EndReason {
+    use Violation::*;
     match v {
         BeyondTip => EndReason::BeyondTip,
         LeavesLimit => EndReason::LeavesLimit,

@@ -18,6 +18,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Reproduce the paper: every table and figure the model yields, with a report.
+    Reproduce(cli::reproduce::ReproduceArgs),
     /// Every equilibrium of finger and object, with its stability and validity.
     Equilibria(cli::equilibria::EquilibriaArgs),
     /// Pull-out force curve: move the object along Y, the finger relaxing (Figs. 7-9).
@@ -38,6 +40,7 @@ enum Command {
 
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
+        Command::Reproduce(args) => cli::reproduce::run(&args),
         Command::Equilibria(args) => cli::equilibria::run(&args),
         Command::Pullout(args) => cli::pullout::run(&args),
         Command::Landscape(args) => cli::landscape::run(&args),

@@ -43,6 +43,23 @@ impl Hessian {
     /// [`NEUTRAL_TOLERANCE`] of zero makes the equilibrium neutral.
     pub fn from_matrix<const N: usize>(m: SMatrix<f64, N, N>) -> Hessian {
         let matrix = DMatrix::from_column_slice(N, N, m.as_slice());
+        if N == 1 {
+            // One coordinate (against the limit): the eigenvalue is d²V/dY² itself.
+            let h = m[(0, 0)];
+            let stability = if h.is_nan() || h < 0.0 {
+                Stability::Unstable
+            } else if h > 0.0 {
+                Stability::Stable
+            } else {
+                Stability::Neutral
+            };
+            return Hessian {
+                matrix,
+                eigenvalues: vec![h],
+                stiffness: h,
+                stability,
+            };
+        }
         let mut eigenvalues: Vec<f64> = matrix
             .clone()
             .symmetric_eigenvalues()

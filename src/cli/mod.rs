@@ -8,6 +8,7 @@ pub mod landscape;
 pub mod limits;
 pub mod map;
 pub mod pullout;
+pub mod reproduce;
 pub mod sweep;
 
 use std::path::PathBuf;
