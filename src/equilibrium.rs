@@ -361,11 +361,22 @@ pub fn limit_roots(f: &Design, radius: f64, ml: f64) -> Vec<f64> {
     roots
 }
 
-fn limit_curved(f: &Design, radius: f64, ml: f64) -> Vec<Equilibrium> {
+/// A root of the limit equilibrium condition in the physical domain, with what decides its
+/// validity (the cheap part: no derivatives yet).
+struct LimitPoint {
+    theta1: f64,
+    y: f64,
+    contact: ContactPoint,
+    contact_force: f64,
+    margin: f64,
+    violations: Vec<Violation>,
+}
+
+fn limit_points(f: &Design, radius: f64, ml: f64) -> impl Iterator<Item = LimitPoint> + '_ {
     let rd = radius + f.d();
     limit_roots(f, radius, ml)
         .into_iter()
-        .filter_map(|theta1| {
+        .filter_map(move |theta1| {
             let psi = theta1 + ml - FRAC_PI_2;
             if !(psi > 0.0 && psi < PI) {
                 return None;
@@ -375,9 +386,6 @@ fn limit_curved(f: &Design, radius: f64, ml: f64) -> Vec<Equilibrium> {
             if !in_domain(f, theta1, ml, y) {
                 return None;
             }
-            // V(Y) on the root of the contact condition that is this equilibrium's θ1.
-            let branch = nearest_branch(f, ml, y, theta1)?;
-            let (_, _, d2v) = limit_derivatives(f, ml, branch, 0.0, y)?;
             let contact = ContactPoint {
                 psi: Some(psi),
                 along: radius * psi.sin(),
@@ -395,19 +403,53 @@ fn limit_curved(f: &Design, radius: f64, ml: f64) -> Vec<Equilibrium> {
             if !(contact_force > 0.0) {
                 violations.push(Violation::TensileContact);
             }
-            Some(Equilibrium {
-                state: State::Limit,
-                y,
+            Some(LimitPoint {
                 theta1,
-                theta2: ml,
+                y,
                 contact,
                 contact_force,
-                limit_margin: Some(margin),
-                hessian: Hessian::from_matrix(Matrix1::new(d2v)),
+                margin,
                 violations,
             })
         })
+}
+
+/// d²V/dY² (N/mm) against the limit at the point, on the root of the contact condition that is
+/// its θ1.
+fn limit_stiffness(f: &Design, ml: f64, p: &LimitPoint) -> Option<f64> {
+    let branch = nearest_branch(f, ml, p.y, p.theta1)?;
+    let (_, _, d2v) = limit_derivatives(f, ml, branch, 0.0, p.y)?;
+    Some(d2v)
+}
+
+fn limit_curved(f: &Design, radius: f64, ml: f64) -> Vec<Equilibrium> {
+    limit_points(f, radius, ml)
+        .filter_map(|p| {
+            let d2v = limit_stiffness(f, ml, &p)?;
+            Some(Equilibrium {
+                state: State::Limit,
+                y: p.y,
+                theta1: p.theta1,
+                theta2: ml,
+                contact: p.contact,
+                contact_force: p.contact_force,
+                limit_margin: Some(p.margin),
+                hessian: Hessian::from_matrix(Matrix1::new(d2v)),
+                violations: p.violations,
+            })
+        })
         .collect()
+}
+
+/// Whether the design with its limit at θ2 = `ml` has a valid stable equilibrium against it:
+/// [`limit_equilibria_at`] reduced to a yes or no, without building the equilibria.
+pub fn has_limit_grasp(f: &Design, ml: f64) -> bool {
+    match f.phalanx() {
+        Phalanx::Curved { radius } if ml.abs() < PI => limit_points(f, radius, ml).any(|p| {
+            p.violations.is_empty() && limit_stiffness(f, ml, &p).is_some_and(|k| k > 0.0)
+        }),
+        _ => false,
+    }
 }
 
 /// Which root of [`theta1_at_limit`] at (0, y) is θ1.

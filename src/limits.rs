@@ -7,10 +7,12 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::design::{Design, Param, Value};
+use crate::equilibrium::State;
 use crate::equilibrium::{
     Equilibrium, Violation, free_equilibria, limit_equilibria, limit_equilibria_at, with_limit,
 };
 use crate::error::{Error, Result};
+use crate::geometry::tip_angle;
 use crate::range::GridRange;
 
 /// Why a feasible interval ends.
@@ -132,13 +134,23 @@ impl RowEval {
 
     /// The equilibria at one value, `None` for an invalid design.
     fn at(&self, value: f64) -> Option<Vec<Equilibrium>> {
+        self.design_at(value).map(|(_, eqs)| eqs)
+    }
+
+    fn design_at(&self, value: f64) -> Option<(Design, Vec<Equilibrium>)> {
         let f = self.base.with(self.param, Value::Number(value)).ok()?;
         let mut eqs = match &self.free {
             Some(free) => with_limit(free, f.limit()),
             None => free_equilibria(&f),
         };
         eqs.extend(limit_equilibria(&f));
-        Some(eqs)
+        Some((f, eqs))
+    }
+
+    /// [`grasp_margin`] at a value; -∞ for an invalid design.
+    fn margin(&self, value: f64) -> f64 {
+        self.design_at(value)
+            .map_or(f64::NEG_INFINITY, |(f, eqs)| grasp_margin(&f, &eqs))
     }
 
     /// Whether the value gives a valid stable grasp. Along θ2ML this needs no new design: a
@@ -161,17 +173,60 @@ impl RowEval {
     }
 
     /// Refine a bracket [inside, outside] of a feasibility change to `tol`; return the last
-    /// feasible value and the reason the grasp ends beyond it.
-    fn end(&self, mut inside: f64, mut outside: f64, tol: f64) -> (f64, EndReason) {
-        while (outside - inside).abs() > tol {
-            let mid = 0.5 * (inside + outside);
-            if self.feasible(mid) {
-                inside = mid;
+    /// feasible value and the reason the grasp ends beyond it. The grasp margin is continuous
+    /// where the grasp fades (it reaches the tip, Eq. 13 becomes an equality, the stiffness
+    /// vanishes), so the Illinois variant of regula falsi on it converges in a few steps; where
+    /// it jumps (the equilibrium leaves the domain or the design becomes invalid) the step is a
+    /// bisection. Either way the bracket always holds the change of feasibility.
+    fn end(&self, inside: f64, outside: f64, tol: f64) -> (f64, EndReason) {
+        let (mut a, mut b) = (inside, outside);
+        let (mut ga, mut gb) = (self.margin(a), self.margin(b));
+        let mut last = 0i8;
+        let mut width = (b - a).abs();
+        for k in 0..200 {
+            if (b - a).abs() <= tol {
+                break;
+            }
+            let mid = 0.5 * (a + b);
+            let secant = if ga.is_finite() && gb.is_finite() && ga > gb {
+                b - gb * (b - a) / (gb - ga)
             } else {
-                outside = mid;
+                mid
+            };
+            // Every third step must have halved the bracket; otherwise bisect.
+            let stalled = k % 3 == 2 && (b - a).abs() > 0.5 * width;
+            let x = if !stalled && (secant - a) * (secant - b) < 0.0 {
+                secant
+            } else {
+                mid
+            };
+            if k % 3 == 2 {
+                width = (b - a).abs();
+            }
+            let gx = self.margin(x);
+            // On the boundary itself (a zero margin) the equilibrium's own checks decide.
+            let feasible = if gx != 0.0 {
+                gx > 0.0
+            } else {
+                self.feasible(x)
+            };
+            if feasible {
+                a = x;
+                ga = gx;
+                if last == 1 {
+                    gb *= 0.5;
+                }
+                last = 1;
+            } else {
+                b = x;
+                gb = gx;
+                if last == -1 {
+                    ga *= 0.5;
+                }
+                last = -1;
             }
         }
-        (inside, self.reason(inside, outside))
+        (a, self.reason(a, b))
     }
 
     /// Why the grasp at `inside` is gone at `outside` (a hair away).
@@ -209,6 +264,36 @@ impl RowEval {
             }
         }
     }
+}
+
+/// How far a design is from losing its grasp: the largest, over its equilibria, of the
+/// smallest normalized margin of each (to the tip, along the arc or the phalanx; to Eq. 13, per
+/// Fa r1; to tensile contact, per Fa; to the limit, in rad; to instability, the Hessian's
+/// scaled diagonal and the object's stiffness per Fa r1 / L1²). Positive exactly when a valid
+/// stable equilibrium exists (up to the neutral tolerance); continuous while the equilibria
+/// move continuously, including through a fold, where the stiffness goes to zero.
+pub fn grasp_margin(f: &Design, eqs: &[Equilibrium]) -> f64 {
+    let k_scale = f.fa() * f.r1() / (f.l1() * f.l1());
+    eqs.iter()
+        .map(|e| {
+            let tip = match (e.contact.psi, tip_angle(f)) {
+                (Some(psi), Some(t)) => t - psi,
+                _ => (f.l2() - e.contact.along) / f.l2(),
+            };
+            let mut m = tip.min(e.contact_force / f.fa());
+            if let Some(lm) = e.limit_margin {
+                m = m.min(lm / (f.fa() * f.r1()));
+            }
+            if let (State::Free, Some(ml)) = (e.state, f.limit()) {
+                m = m.min(ml - e.theta2);
+            }
+            let h = &e.hessian.matrix;
+            if e.state == State::Free {
+                m = m.min(h[(0, 0)] / (f.fa() * f.r1()));
+            }
+            m.min(e.hessian.stiffness / k_scale)
+        })
+        .fold(f64::NEG_INFINITY, f64::max)
 }
 
 fn violation_reason(v: Violation) -> EndReason {

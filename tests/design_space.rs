@@ -13,7 +13,11 @@ fn stablegrasp() -> Command {
 
 fn json(args: &[&str]) -> Value {
     let out = stablegrasp().args(args).output().unwrap();
-    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     serde_json::from_slice(&out.stdout).unwrap()
 }
 
@@ -28,7 +32,16 @@ fn rejects(args: &[&str], fragments: &[&str]) {
 
 #[test]
 fn limits_json_has_the_documented_shape() {
-    let v = json(&["limits", "--param", "theta2_ml", "--over", "Rph=80:250:5", "--objects", "20,40,55", "--json"]);
+    let v = json(&[
+        "limits",
+        "--param",
+        "theta2_ml",
+        "--over",
+        "Rph=80:250:5",
+        "--objects",
+        "20,40,55",
+        "--json",
+    ]);
     assert_eq!(v["param"], "theta2_ml");
     assert_eq!(v["over"], "Rph");
     let rows = v["rows"].as_array().unwrap();
@@ -44,42 +57,99 @@ fn limits_json_has_the_documented_shape() {
     assert_eq!(i["lower_reason"], "leaves_limit");
     assert_eq!(i["upper_reason"], "beyond_tip");
     // Fig. 12's command.
-    let v = json(&["limits", "--param", "theta2_0", "--over", "K=20:200:4", "--set", "Rph=140", "--set", "theta2_ml=none", "--json"]);
-    let reasons: Vec<&Value> = v["rows"].as_array().unwrap().iter().flat_map(|r| r["intervals"].as_array().unwrap()).map(|i| &i["lower_reason"]).collect();
-    assert!(!reasons.is_empty() && reasons.iter().all(|r| *r == "neutral_stability"), "{reasons:?}");
+    let v = json(&[
+        "limits",
+        "--param",
+        "theta2_0",
+        "--over",
+        "K=20:200:4",
+        "--set",
+        "Rph=140",
+        "--set",
+        "theta2_ml=none",
+        "--json",
+    ]);
+    let reasons: Vec<&Value> = v["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|r| r["intervals"].as_array().unwrap())
+        .map(|i| &i["lower_reason"])
+        .collect();
+    assert!(
+        !reasons.is_empty() && reasons.iter().all(|r| *r == "neutral_stability"),
+        "{reasons:?}"
+    );
 }
 
 #[test]
 fn results_do_not_depend_on_the_thread_count() {
     let f = Design::default();
     let opts = MapOptions {
-        x: (Param::Rph, GridRange { from: 80.0, to: 250.0, points: 23 }),
-        y: (Param::Theta2Ml, GridRange { from: -0.2, to: 1.4, points: 17 }),
+        x: (
+            Param::Rph,
+            GridRange {
+                from: 80.0,
+                to: 250.0,
+                points: 23,
+            },
+        ),
+        y: (
+            Param::Theta2Ml,
+            GridRange {
+                from: -0.2,
+                to: 1.4,
+                points: 17,
+            },
+        ),
     };
     let run = |threads: usize| {
-        rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| try_map(&f, &opts, &|| {}).unwrap())
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| try_map(&f, &opts, &|| {}).unwrap())
     };
     let (a, b) = (run(1), run(2));
     assert_eq!(a, b);
     // The map's classes are the equilibrium solver's at each cell.
     for c in a.iter().step_by(7) {
-        let d = f.with(Param::Rph, stablegrasp::Value::Number(c.x)).unwrap().with(Param::Theta2Ml, stablegrasp::Value::Number(c.y)).unwrap();
+        let d = f
+            .with(Param::Rph, stablegrasp::Value::Number(c.x))
+            .unwrap()
+            .with(Param::Theta2Ml, stablegrasp::Value::Number(c.y))
+            .unwrap();
         let eqs = find_equilibria(&d);
-        assert_eq!(c.class == CellClass::Stable, eqs.iter().any(|e| e.is_stable_grasp()), "{c:?}");
+        assert_eq!(
+            c.class == CellClass::Stable,
+            eqs.iter().any(|e| e.is_stable_grasp()),
+            "{c:?}"
+        );
         if let Some(y) = c.grasp_y {
-            assert!(eqs.iter().any(|e| e.is_stable_grasp() && (e.y - y).abs() < 1e-12));
+            assert!(
+                eqs.iter()
+                    .any(|e| e.is_stable_grasp() && (e.y - y).abs() < 1e-12)
+            );
         }
     }
     let opts = stablegrasp::limits::LimitsOptions {
         param: Param::Theta2Ml,
         scan: stablegrasp::limits::default_scan(Param::Theta2Ml, &f),
         over: Param::Rph,
-        over_range: GridRange { from: 80.0, to: 250.0, points: 9 },
+        over_range: GridRange {
+            from: 80.0,
+            to: 250.0,
+            points: 9,
+        },
         objects: vec![20.0, 55.0],
         tolerance: 1e-6,
     };
     let run = |threads: usize| {
-        rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| stablegrasp::limits::try_limits(&f, &opts, &|| {}).unwrap())
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| stablegrasp::limits::try_limits(&f, &opts, &|| {}).unwrap())
     };
     assert_eq!(run(1), run(2));
 }
@@ -90,22 +160,52 @@ fn map_csv_and_plot() {
     std::fs::create_dir_all(&dir).unwrap();
     let svg = dir.join("map.svg");
     let out = stablegrasp()
-        .args(["map", "--x", "Rph=10:250:25", "--y", "theta2_ml=-0.2:1.4:9", "--csv", "--plot", svg.to_str().unwrap()])
+        .args([
+            "map",
+            "--x",
+            "Rph=10:250:25",
+            "--y",
+            "theta2_ml=-0.2:1.4:9",
+            "--csv",
+            "--plot",
+            svg.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = String::from_utf8(out.stdout).unwrap();
     let mut r = csv::Reader::from_reader(text.as_bytes());
     assert_eq!(
         r.headers().unwrap().iter().collect::<Vec<_>>(),
-        ["Rph", "theta2_ml", "class", "grasp_y", "stiffness", "tip_margin", "limit_margin", "contact_force", "limit_clearance"]
+        [
+            "Rph",
+            "theta2_ml",
+            "class",
+            "grasp_y",
+            "stiffness",
+            "tip_margin",
+            "limit_margin",
+            "contact_force",
+            "limit_clearance"
+        ]
     );
     let rows: Vec<csv::StringRecord> = r.records().map(|x| x.unwrap()).collect();
     assert_eq!(rows.len(), 225);
     // Rph = 10 mm < Robj = 20 mm: invalid cells, reported and passed over.
-    assert!(rows.iter().filter(|x| &x[0] == "10").all(|x| &x[2] == "invalid"));
+    assert!(
+        rows.iter()
+            .filter(|x| &x[0] == "10")
+            .all(|x| &x[2] == "invalid")
+    );
     let classes: std::collections::HashSet<&str> = rows.iter().map(|x| x.get(2).unwrap()).collect();
-    assert!(classes.contains("stable") && classes.contains("unstable_only"), "{classes:?}");
+    assert!(
+        classes.contains("stable") && classes.contains("unstable_only"),
+        "{classes:?}"
+    );
     // A stable cell's margins are positive.
     for x in rows.iter().filter(|x| &x[2] == "stable") {
         let tip: f64 = x[5].parse().unwrap();
@@ -119,7 +219,16 @@ fn map_csv_and_plot() {
 
 #[test]
 fn sweep_reports_fig10() {
-    let v = json(&["sweep", "--over", "Rph=80:200:7", "--set", "theta2_ml=0.78", "--vary", "r1=15.5,10", "--json"]);
+    let v = json(&[
+        "sweep",
+        "--over",
+        "Rph=80:200:7",
+        "--set",
+        "theta2_ml=0.78",
+        "--vary",
+        "r1=15.5,10",
+        "--json",
+    ]);
     assert_eq!(v["over"], "Rph");
     let rows = v["rows"].as_array().unwrap();
     assert_eq!(rows.len(), 2 * 3 * 7);
@@ -144,28 +253,85 @@ fn design_for_a_range_of_objects() {
     // The recommended design holds every object of the range in a stable precision grasp,
     // including ones between the listed radii.
     for robj in [20.0, 27.0, 31.7, 40.0, 48.0, 55.0] {
-        let f = Design::from_sources(None, &[format!("Rph={rph}"), format!("theta2_ml={ml}"), format!("Robj={robj}")]).unwrap();
-        assert!(find_equilibria(&f).iter().any(|e| e.is_stable_grasp()), "Robj={robj} at Rph={rph}, θ2ML={ml}");
+        let f = Design::from_sources(
+            None,
+            &[
+                format!("Rph={rph}"),
+                format!("theta2_ml={ml}"),
+                format!("Robj={robj}"),
+            ],
+        )
+        .unwrap();
+        assert!(
+            find_equilibria(&f).iter().any(|e| e.is_stable_grasp()),
+            "Robj={robj} at Rph={rph}, θ2ML={ml}"
+        );
     }
     // No design holds a 100 mm object with a 5 mm one: said plainly.
-    let out = stablegrasp().args(["design", "--objects", "5,100"]).output().unwrap();
+    let out = stablegrasp()
+        .args(["design", "--objects", "5,100"])
+        .output()
+        .unwrap();
     assert!(out.status.success());
-    assert!(String::from_utf8_lossy(&out.stdout).contains("no design in this region holds every object"));
+    assert!(
+        String::from_utf8_lossy(&out.stdout)
+            .contains("no design in this region holds every object")
+    );
     let v = json(&["design", "--objects", "5,100", "--json"]);
     assert_eq!(v["recommended"], Value::Null);
 }
 
 #[test]
 fn bad_design_space_options_exit_2() {
-    rejects(&["limits", "--param", "foo", "--over", "Rph=80:250:5"], &["--param", "foo"]);
-    rejects(&["limits", "--param", "theta2_ml", "--over", "Xyz=80:250:5"], &["--over", "Xyz"]);
-    rejects(&["limits", "--param", "theta2_ml", "--over", "Rph=250:80:5"], &["--over", "250:80:5"]);
-    rejects(&["limits", "--param", "theta2_ml", "--over", "Rph=80:250:1"], &["N >= 2"]);
-    rejects(&["limits", "--param", "theta2_ml", "--over", "theta2_ml=0:1:5"], &["--param", "differ"]);
-    rejects(&["limits", "--param", "theta2_ml", "--over", "Rph=80:250:5", "--objects=-5"], &["--objects"]);
-    rejects(&["map", "--x", "Rph=80:250:5", "--y", "Rph=80:250:5"], &["different"]);
-    rejects(&["map", "--x", "Rph=80:250", "--y", "bogus=1:2:3"], &["bogus"]);
+    rejects(
+        &["limits", "--param", "foo", "--over", "Rph=80:250:5"],
+        &["--param", "foo"],
+    );
+    rejects(
+        &["limits", "--param", "theta2_ml", "--over", "Xyz=80:250:5"],
+        &["--over", "Xyz"],
+    );
+    rejects(
+        &["limits", "--param", "theta2_ml", "--over", "Rph=250:80:5"],
+        &["--over", "250:80:5"],
+    );
+    rejects(
+        &["limits", "--param", "theta2_ml", "--over", "Rph=80:250:1"],
+        &["N >= 2"],
+    );
+    rejects(
+        &[
+            "limits",
+            "--param",
+            "theta2_ml",
+            "--over",
+            "theta2_ml=0:1:5",
+        ],
+        &["--param", "differ"],
+    );
+    rejects(
+        &[
+            "limits",
+            "--param",
+            "theta2_ml",
+            "--over",
+            "Rph=80:250:5",
+            "--objects=-5",
+        ],
+        &["--objects"],
+    );
+    rejects(
+        &["map", "--x", "Rph=80:250:5", "--y", "Rph=80:250:5"],
+        &["different"],
+    );
+    rejects(
+        &["map", "--x", "Rph=80:250", "--y", "bogus=1:2:3"],
+        &["bogus"],
+    );
     rejects(&["sweep", "--over", "Rph"], &["--over", "NAME=FROM:TO:N"]);
     rejects(&["design", "--objects", "a,b"], &["--objects"]);
-    rejects(&["reproduce", "--out", "/proc/forbidden/dir"], &["/proc/forbidden/dir"]);
+    rejects(
+        &["reproduce", "--out", "/proc/forbidden/dir"],
+        &["/proc/forbidden/dir"],
+    );
 }
