@@ -165,27 +165,13 @@ fn draw_line_chart<DB: DrawingBackend>(
     for s in &chart.series {
         draw_curve(&mut ctx, s)?;
     }
-    for m in &chart.markers {
-        let color = PALETTE[m.color % PALETTE.len()];
-        let style = if m.filled {
-            color.filled()
-        } else {
-            color.stroke_width(2)
-        };
-        ctx.draw_series([Circle::new((m.x, m.y), 5, style)])?;
-    }
-    if let Some(note) = &chart.marker_note {
-        ctx.draw_series([Circle::new((x0, y0), 0, BLACK.filled())])?
-            .label(note)
-            .legend(|(x, y)| Circle::new((x + 12, y), 4, BLACK.filled()));
-    }
-    ctx.configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 15))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()?;
-    Ok(())
+    finish(
+        &mut ctx,
+        &chart.markers,
+        chart.marker_note.as_deref(),
+        (x0, y0),
+        5,
+    )
 }
 
 type Chart2d<'a, DB> = ChartContext<
@@ -227,6 +213,38 @@ fn draw_curve<'a, DB: DrawingBackend + 'a>(
             color.stroke_width(1),
         ))?;
     }
+    Ok(())
+}
+
+/// Draw the markers (filled = stable) of radius `radius` px, the marker note's legend entry
+/// (anchored at the invisible point `corner`) and the legend box.
+fn finish<'a, DB: DrawingBackend + 'a>(
+    ctx: &mut Chart2d<'a, DB>,
+    markers: &[Marker],
+    note: Option<&str>,
+    corner: (f64, f64),
+    radius: i32,
+) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    for m in markers {
+        let color = PALETTE[m.color % PALETTE.len()];
+        let style = if m.filled {
+            color.filled()
+        } else {
+            color.stroke_width(2)
+        };
+        ctx.draw_series([Circle::new((m.x, m.y), radius, style)])?;
+    }
+    if let Some(note) = note {
+        ctx.draw_series([Circle::new(corner, 0, BLACK.filled())])?
+            .label(note)
+            .legend(|(x, y)| Circle::new((x + 12, y), 4, BLACK.filled()));
+    }
+    ctx.configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 15))
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()?;
     Ok(())
 }
 
@@ -475,27 +493,13 @@ fn draw_contour_chart<DB: DrawingBackend>(
     for s in &chart.overlays {
         draw_curve(&mut ctx, s)?;
     }
-    for m in &chart.markers {
-        let color = PALETTE[m.color % PALETTE.len()];
-        let style = if m.filled {
-            color.filled()
-        } else {
-            color.stroke_width(2)
-        };
-        ctx.draw_series([Circle::new((m.x, m.y), 6, style)])?;
-    }
-    if let Some(note) = &chart.marker_note {
-        ctx.draw_series([Circle::new((x0, y0), 0, BLACK.filled())])?
-            .label(note)
-            .legend(|(x, y)| Circle::new((x + 12, y), 4, BLACK.filled()));
-    }
-    ctx.configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 14))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()?;
-    Ok(())
+    finish(
+        &mut ctx,
+        &chart.markers,
+        chart.marker_note.as_deref(),
+        (x0, y0),
+        6,
+    )
 }
 
 /// A point (x, y, z) of a surface chart.

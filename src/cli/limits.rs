@@ -2,7 +2,6 @@
 //! function of another, for several objects (Figs. 11, 12).
 
 use std::fmt::Write as _;
-use std::path::PathBuf;
 
 use clap::Args;
 use stablegrasp::figures::{axis_label, limits_chart};
@@ -11,7 +10,7 @@ use stablegrasp::plot::{line_chart_svg, write_file};
 use stablegrasp::range::{GridRange, parse_list, parse_sweep};
 use stablegrasp::{Design, Param};
 
-use super::{DesignArgs, progress_bar};
+use super::{DesignArgs, OutputArgs, progress_bar};
 
 /// For each value of --over and each object, the intervals of --param with a valid stable
 /// equilibrium, each end refined to --tolerance, with the reason it ends.
@@ -34,15 +33,8 @@ pub struct LimitsArgs {
     /// Precision of each end, in --param's unit.
     #[arg(long, default_value_t = 1e-6)]
     tolerance: f64,
-    /// Print one JSON object.
-    #[arg(long, conflicts_with = "csv")]
-    json: bool,
-    /// Print CSV: one row per interval.
-    #[arg(long)]
-    csv: bool,
-    /// Draw the bounds to this SVG file.
-    #[arg(long, value_name = "FILE.svg")]
-    plot: Option<PathBuf>,
+    #[command(flatten)]
+    output: OutputArgs,
 }
 
 /// Parse the options into the library's.
@@ -98,7 +90,7 @@ pub fn run(args: &LimitsArgs) -> anyhow::Result<()> {
     );
     let rows = try_limits(&design, &opts, &|| bar.inc(1))?;
     bar.finish_and_clear();
-    if let Some(path) = &args.plot {
+    if let Some(path) = &args.output.plot {
         let title = format!(
             "Bounds of {} for a stable precision grasp",
             opts.param.symbol()
@@ -111,9 +103,9 @@ pub fn run(args: &LimitsArgs) -> anyhow::Result<()> {
         );
         write_file(path, &line_chart_svg(&chart)?)?;
     }
-    if args.json {
+    if args.output.json {
         println!("{}", serde_json::to_string_pretty(&to_json(&opts, &rows))?);
-    } else if args.csv {
+    } else if args.output.csv {
         let mut w = csv::Writer::from_writer(std::io::stdout());
         let (p, o) = (opts.param.symbol(), opts.over.symbol());
         w.write_record([

@@ -41,6 +41,20 @@ impl DesignArgs {
     }
 }
 
+/// How a command prints its result: a table by default, JSON or CSV, and optionally a figure.
+#[derive(Args, Debug, Clone)]
+pub struct OutputArgs {
+    /// Print one JSON object instead of a table.
+    #[arg(long, conflicts_with = "csv")]
+    pub json: bool,
+    /// Print CSV instead of a table.
+    #[arg(long)]
+    pub csv: bool,
+    /// Also draw the result to this SVG file.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+}
+
 /// Several designs on one figure: variants of the base design.
 #[derive(Args, Debug, Clone)]
 pub struct VariantArgs {

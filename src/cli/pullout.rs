@@ -1,7 +1,6 @@
 //! `stablegrasp pullout`: the pull-out force curve of Section II.D (Figs. 7-9).
 
 use std::fmt::Write as _;
-use std::path::PathBuf;
 
 use clap::Args;
 use serde::Serialize;
@@ -10,7 +9,7 @@ use stablegrasp::figures::pullout_chart;
 use stablegrasp::plot::{line_chart_svg, write_file};
 use stablegrasp::pullout::{Crossing, Pullout, PulloutOptions, Sample, Snap, try_pullout};
 
-use super::{DesignArgs, VariantArgs};
+use super::{DesignArgs, OutputArgs, VariantArgs};
 
 /// Move the object along Y and let the finger relax at each position; report the force, the
 /// equilibria met and the snaps.
@@ -32,15 +31,8 @@ pub struct PulloutArgs {
     /// Push the object in (from --to down to --from) instead of pulling it out.
     #[arg(long)]
     reverse: bool,
-    /// Print one JSON object.
-    #[arg(long, conflicts_with = "csv")]
-    json: bool,
-    /// Print CSV: one row per sample.
-    #[arg(long)]
-    csv: bool,
-    /// Also draw the force curves to this SVG file.
-    #[arg(long, value_name = "FILE.svg")]
-    plot: Option<PathBuf>,
+    #[command(flatten)]
+    output: OutputArgs,
 }
 
 #[derive(Serialize)]
@@ -83,7 +75,7 @@ pub fn run(args: &PulloutArgs) -> anyhow::Result<()> {
         .iter()
         .map(|v| try_pullout(&v.design, &opts))
         .collect::<stablegrasp::Result<_>>()?;
-    if let Some(path) = &args.plot {
+    if let Some(path) = &args.output.plot {
         let labelled: Vec<(String, &Pullout)> = variants
             .iter()
             .map(|v| v.label.clone())
@@ -96,7 +88,7 @@ pub fn run(args: &PulloutArgs) -> anyhow::Result<()> {
         };
         write_file(path, &line_chart_svg(&pullout_chart(title, &labelled))?)?;
     }
-    if args.json {
+    if args.output.json {
         if let [run] = runs.as_slice() {
             println!("{}", serde_json::to_string_pretty(&run_json(run))?);
         } else {
@@ -114,7 +106,7 @@ pub fn run(args: &PulloutArgs) -> anyhow::Result<()> {
                 serde_json::to_string_pretty(&serde_json::json!({ "series": series }))?
             );
         }
-    } else if args.csv {
+    } else if args.output.csv {
         let mut w = csv::Writer::from_writer(std::io::stdout());
         w.write_record([
             "series", "y", "force", "theta1", "theta2", "psi", "contact", "state",

@@ -1,8 +1,6 @@
 //! `stablegrasp sweep`: every equilibrium along one parameter for several objects and designs
 //! (Fig. 10).
 
-use std::path::PathBuf;
-
 use clap::Args;
 use stablegrasp::figures::{axis_label, sweep_chart};
 use stablegrasp::plot::{line_chart_svg, write_file};
@@ -10,7 +8,7 @@ use stablegrasp::range::{parse_list, parse_sweep};
 use stablegrasp::report::EquilibriumJson;
 use stablegrasp::sweep::{SweepRow, sweep};
 
-use super::{DesignArgs, VariantArgs};
+use super::{DesignArgs, OutputArgs, VariantArgs};
 
 /// Sweep one parameter (e.g. Rph) for each object and design series, reporting every
 /// equilibrium and the stable grasp's position.
@@ -26,15 +24,8 @@ pub struct SweepArgs {
     /// Object radii [mm]: a list 20,40,55 or a range 20:55:8.
     #[arg(long, default_value = "20,40,55")]
     objects: String,
-    /// Print one JSON object.
-    #[arg(long, conflicts_with = "csv")]
-    json: bool,
-    /// Print CSV: one row per design with its stable grasp.
-    #[arg(long)]
-    csv: bool,
-    /// Draw the stable positions to this SVG file.
-    #[arg(long, value_name = "FILE.svg")]
-    plot: Option<PathBuf>,
+    #[command(flatten)]
+    output: OutputArgs,
 }
 
 /// The JSON object of a sweep.
@@ -68,18 +59,18 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     let (over, range) = parse_sweep("--over", &args.over, 50)?;
     let objects = parse_list("--objects", &args.objects, 8)?;
     let rows = sweep(&variants, over, &range, &objects);
-    if let Some(path) = &args.plot {
+    if let Some(path) = &args.output.plot {
         let title = format!("Stable equilibrium position against {}", over.symbol());
         write_file(
             path,
             &line_chart_svg(&sweep_chart(&title, &axis_label(over), &rows))?,
         )?;
     }
-    if args.json {
+    if args.output.json {
         println!("{}", serde_json::to_string_pretty(&to_json(over, &rows))?);
     } else {
         let mut w = csv::WriterBuilder::new()
-            .delimiter(if args.csv { b',' } else { b'\t' })
+            .delimiter(if args.output.csv { b',' } else { b'\t' })
             .from_writer(std::io::stdout());
         w.write_record([
             "series",
