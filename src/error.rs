@@ -127,6 +127,80 @@ pub enum Error {
         /// What the operating system said.
         source: std::io::Error,
     },
+    /// A measured-data or manifest file could not be read.
+    #[error("cannot read data file {}: {source}", path.display())]
+    ReadData {
+        /// The file.
+        path: PathBuf,
+        /// What the operating system said.
+        source: std::io::Error,
+    },
+    /// A CSV file (measured data or manifest) that cannot be parsed as CSV at all.
+    #[error("{}:{line}: malformed CSV: {message}", path.display())]
+    CsvSyntax {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line of the error.
+        line: u64,
+        /// What the CSV reader said.
+        message: String,
+    },
+    /// A column the analysis needs is not in the CSV header.
+    #[error("{}:{line}: no column `{name}` in the header (columns: {found}){hint}", path.display())]
+    CsvMissingColumn {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line of the header.
+        line: u64,
+        /// The column looked for.
+        name: String,
+        /// The header's columns, for the message.
+        found: String,
+        /// How to name another column (e.g. "; choose it with --force-col NAME").
+        hint: String,
+    },
+    /// One cell of a CSV file that cannot be used: not a number, or a row too short to have it.
+    #[error("{}:{line}:{column}: column `{name}`: {reason}", path.display())]
+    CsvCell {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line of the row.
+        line: u64,
+        /// 1-based column (field) number.
+        column: usize,
+        /// The column's header name.
+        name: String,
+        /// What is wrong with it, quoting the cell.
+        reason: String,
+    },
+    /// A data file without any usable sample (empty, header only, or every row skipped).
+    #[error("{}: no data: {reason}", path.display())]
+    EmptyData {
+        /// The file.
+        path: PathBuf,
+        /// Why, e.g. "the file is empty".
+        reason: String,
+    },
+    /// Object positions that go back and forth within one run: a pull-out run moves the stage
+    /// one way (Section II.D), so the positions must be monotonic.
+    #[error(
+        "{}:{line}: run `{run}`: position {position} mm goes back after {previous} mm, but the run moves {direction}: positions within a run must be monotonic",
+        path.display()
+    )]
+    NotMonotonic {
+        /// The file.
+        path: PathBuf,
+        /// The run (its id, or the file name for a file without a run column).
+        run: String,
+        /// 1-based line of the offending sample.
+        line: u64,
+        /// The previous position (mm).
+        previous: f64,
+        /// The offending position (mm).
+        position: f64,
+        /// "forward (increasing Y)" or "backward (decreasing Y)".
+        direction: String,
+    },
 }
 
 /// The library's result type.

@@ -19,6 +19,7 @@ pub mod draw;
 pub mod energy;
 pub mod equilibrium;
 pub mod error;
+pub mod experiment;
 pub mod figures;
 pub mod geometry;
 pub mod landscape;

@@ -26,6 +26,12 @@ enum Command {
     Landscape(cli::landscape::LandscapeArgs),
     /// A to-scale drawing of the finger and the object (the paper's Fig. 2).
     Draw(cli::draw::DrawArgs),
+    /// Measured pull-out data: cross-talk correction (Eq. 17), equilibria, statistics over
+    /// repetitions, comparison with the model (Table III, Figs. 7-9).
+    Analyze(cli::analyze::AnalyzeArgs),
+    /// What the paper's protocol would record for a design (or the whole plan of Table II),
+    /// as CSV for `analyze`.
+    SimulateExperiment(cli::simulate::SimulateArgs),
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
@@ -34,6 +40,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Pullout(args) => cli::pullout::run(&args),
         Command::Landscape(args) => cli::landscape::run(&args),
         Command::Draw(args) => cli::draw::run(&args),
+        Command::Analyze(args) => cli::analyze::run(&args),
+        Command::SimulateExperiment(args) => cli::simulate::run(&args),
     }
 }
 

@@ -1,10 +1,12 @@
 //! The subcommands of the binary, one file each: arguments, then a call into the library, then
 //! output. Errors go back to `main`, which maps them to exit codes.
 
+pub mod analyze;
 pub mod draw;
 pub mod equilibria;
 pub mod landscape;
 pub mod pullout;
+pub mod simulate;
 
 use std::path::PathBuf;
 
