@@ -678,7 +678,7 @@ impl Analysis {
             if compare {
                 let _ = write!(
                     s,
-                    "  {:>10}  {:>9}  {:<16}",
+                    "  {:>10}  {:>9}  {}",
                     "model [mm]", "diff [mm]", "Table III form"
                 );
             }
@@ -707,7 +707,7 @@ impl Analysis {
                             format!("{:.0} (-)", e.y_mean),
                         ),
                     };
-                    let _ = write!(s, "  {m:>10}  {d:>9}  {form:<16}");
+                    let _ = write!(s, "  {m:>10}  {d:>9}  {form}");
                 }
                 let _ = writeln!(s);
             }
