@@ -43,13 +43,30 @@ pub fn running_median(values: &[f64], window: usize) -> Vec<f64> {
             if h == 0 {
                 return values[i];
             }
+            let w = &values[i - h..=i + h];
+            if w.len() <= SMALL {
+                // Insertion sort on the stack: the common short windows, without allocation.
+                let mut a = [0.0; SMALL];
+                for (k, &v) in w.iter().enumerate() {
+                    let mut j = k;
+                    while j > 0 && a[j - 1] > v {
+                        a[j] = a[j - 1];
+                        j -= 1;
+                    }
+                    a[j] = v;
+                }
+                return a[h];
+            }
             buf.clear();
-            buf.extend_from_slice(&values[i - h..=i + h]);
+            buf.extend_from_slice(w);
             let (_, m, _) = buf.select_nth_unstable_by(h, f64::total_cmp);
             *m
         })
         .collect()
 }
+
+/// Windows up to this many samples are sorted on the stack.
+const SMALL: usize = 15;
 
 /// Which side of the band ±`precision` a value lies on: +1 above, -1 below, 0 inside.
 fn side(f: f64, precision: f64) -> i8 {

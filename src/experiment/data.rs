@@ -183,10 +183,14 @@ fn line_count(text: &[u8]) -> u64 {
     }
 }
 
+/// Newlines inside a record's fields (quoted multi-line cells): the lines it spans beyond one.
 fn newlines_in(rec: &csv::ByteRecord) -> u64 {
-    rec.iter()
-        .map(|f| f.iter().filter(|&&b| b == b'\n').count() as u64)
-        .sum()
+    let bytes = rec.as_slice();
+    if bytes.contains(&b'\n') {
+        bytes.iter().filter(|&&b| b == b'\n').count() as u64
+    } else {
+        0
+    }
 }
 
 /// Parse one CSV file's text into runs. `path` names the file in runs and errors.
@@ -205,7 +209,7 @@ pub fn parse_runs(text: &[u8], path: &Path, columns: &Columns) -> Result<Dataset
         line: e.position().map_or(0, |p| p.line()),
         message: e.to_string(),
     };
-    let is_blank = |r: &csv::ByteRecord| r.iter().all(|f| f.iter().all(u8::is_ascii_whitespace));
+    let is_blank = |r: &csv::ByteRecord| r.as_slice().iter().all(u8::is_ascii_whitespace);
     let is_comment = |r: &csv::ByteRecord| {
         r.get(0)
             .is_some_and(|f| f.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'#'))
@@ -261,6 +265,7 @@ pub fn parse_runs(text: &[u8], path: &Path, columns: &Columns) -> Result<Dataset
     let file_name = path.display().to_string();
     let mut runs: Vec<Run> = Vec::new();
     let mut index: HashMap<Vec<u8>, usize> = HashMap::new();
+    let mut last: Option<(Vec<u8>, usize)> = None;
     while reader.read_byte_record(&mut rec).map_err(syntax)? {
         let line = rec.position().map_or(expected, |p| p.line());
         skipped.blank += line.saturating_sub(expected) as usize;
@@ -313,10 +318,13 @@ pub fn parse_runs(text: &[u8], path: &Path, columns: &Columns) -> Result<Dataset
             skipped.missing += 1;
             continue;
         }
-        let key = id.map_or_else(Vec::new, |id| id.trim_ascii().to_vec());
-        let k = match index.get(&key) {
-            Some(&k) => k,
+        let id_bytes: &[u8] = id.map_or(&[], |id| id.trim_ascii());
+        // Rows of a run usually follow each other: look the run up only when the id changes.
+        let cached = last.as_ref().filter(|(bytes, _)| bytes.as_slice() == id_bytes);
+        let k = match cached.map(|c| c.1).or_else(|| index.get(id_bytes).copied()) {
+            Some(k) => k,
             None => {
+                let key = id_bytes.to_vec();
                 let id = id.map(|_| String::from_utf8_lossy(&key).into_owned());
                 let label = match &id {
                     Some(id) => format!("{file_name}#{id}"),
@@ -335,6 +343,9 @@ pub fn parse_runs(text: &[u8], path: &Path, columns: &Columns) -> Result<Dataset
                 runs.len() - 1
             }
         };
+        if cached.is_none() {
+            last = Some((id_bytes.to_vec(), k));
+        }
         let run = &mut runs[k];
         run.y.push(y);
         run.force.push(f);
