@@ -293,7 +293,8 @@ fn prepare(design: &Design, run: &Run, opts: &AnalyzeOptions) -> Result<RunAnaly
         y.reverse();
         force.reverse();
     }
-    // Merge equal neighbouring positions (a stage at rest) into their mean force.
+    // Merge exactly equal neighbouring positions (a stage at rest) into their mean force: the
+    // exact comparison is deliberate (interpolation needs strictly increasing positions).
     let mut my: Vec<f64> = Vec::with_capacity(n);
     let mut mf: Vec<f64> = Vec::with_capacity(n);
     let mut count = 0usize;
@@ -678,8 +679,8 @@ impl Analysis {
             if compare {
                 let _ = write!(
                     s,
-                    "  {:>10}  {:>9}  {}",
-                    "model [mm]", "diff [mm]", "Table III form"
+                    "  {:>10}  {:>9}  Table III form",
+                    "model [mm]", "diff [mm]"
                 );
             }
             let _ = writeln!(s);

@@ -320,7 +320,9 @@ pub fn parse_runs(text: &[u8], path: &Path, columns: &Columns) -> Result<Dataset
         }
         let id_bytes: &[u8] = id.map_or(&[], |id| id.trim_ascii());
         // Rows of a run usually follow each other: look the run up only when the id changes.
-        let cached = last.as_ref().filter(|(bytes, _)| bytes.as_slice() == id_bytes);
+        let cached = last
+            .as_ref()
+            .filter(|(bytes, _)| bytes.as_slice() == id_bytes);
         let k = match cached.map(|c| c.1).or_else(|| index.get(id_bytes).copied()) {
             Some(k) => k,
             None => {
@@ -380,12 +382,14 @@ fn check_monotonic(run: &Run) -> Result<()> {
     let mut direction = 0.0_f64;
     for i in 1..run.y.len() {
         let step = run.y[i] - run.y[i - 1];
+        // Exactly equal positions (a stage at rest) go neither way: deliberate exact check.
         if step == 0.0 {
             continue;
         }
         if direction == 0.0 {
             direction = step.signum();
         } else if step.signum() != direction {
+            // signum is exactly ±1 here: an exact comparison.
             let direction = if direction > 0.0 {
                 "forward (increasing Y)"
             } else {

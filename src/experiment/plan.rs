@@ -507,6 +507,8 @@ pub fn tables(results: &[ExperimentResult]) -> Vec<SeriesTable> {
                 .iter()
                 .filter(|r| r.entry.series == series)
                 .collect();
+            // A setting varies when two experiments give it different values (exact
+            // comparison: the values are read from the same manifest text).
             let varies = |p: Param| {
                 members
                     .iter()

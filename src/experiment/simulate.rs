@@ -186,7 +186,7 @@ pub fn simulate(design: &Design, protocol: &Protocol) -> Result<SimulatedExperim
     // object, as it does without a limit once the contact passes the tip): the record ends.
     let physical = |s: &Sample| s.theta1.is_none_or(|t| t > 0.0 && t < std::f64::consts::PI);
     let ended = samples.iter().position(|s| !physical(s));
-    let domain_end = ended.map(|i| samples[i].y);
+    let domain_end = ended.map(|i| round6(samples[i].y));
     if let Some(i) = ended {
         samples.truncate(i.max(1));
     }
