@@ -36,6 +36,12 @@ enum Command {
     Sweep(cli::sweep::SweepArgs),
     /// The design region holding a range of objects, and a recommended design (Section IV.A).
     Design(cli::design::DesignCmdArgs),
+    /// Measured pull-out data: cross-talk correction (Eq. 17), equilibria, statistics over
+    /// repetitions, comparison with the model (Table III, Figs. 7-9).
+    Analyze(cli::analyze::AnalyzeArgs),
+    /// What the paper's protocol would record for a design (or the whole plan of Table II),
+    /// as CSV for `analyze`.
+    SimulateExperiment(cli::simulate::SimulateArgs),
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
@@ -49,6 +55,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Map(args) => cli::map::run(&args),
         Command::Sweep(args) => cli::sweep::run(&args),
         Command::Design(args) => cli::design::run(&args),
+        Command::Analyze(args) => cli::analyze::run(&args),
+        Command::SimulateExperiment(args) => cli::simulate::run(&args),
     }
 }
 

@@ -192,6 +192,10 @@ struct Probe {
 }
 
 fn probe(f: &Design, y: f64, theta1: f64) -> Option<Probe> {
+    // The physical domain: the proximal phalanx above the palm.
+    if !(theta1 > 0.0 && theta1 < std::f64::consts::PI) {
+        return None;
+    }
     let (v, dv, d2v) = second_derivative(
         |t: Dual2_64| free_energy(f, t, Dual2_64::from(0.0), Dual2_64::from(y)),
         theta1,

@@ -1,6 +1,7 @@
 //! The subcommands of the binary, one file each: arguments, then a call into the library, then
 //! output. Errors go back to `main`, which maps them to exit codes.
 
+pub mod analyze;
 pub mod design;
 pub mod draw;
 pub mod equilibria;
@@ -9,6 +10,7 @@ pub mod limits;
 pub mod map;
 pub mod pullout;
 pub mod reproduce;
+pub mod simulate;
 pub mod sweep;
 
 use std::path::PathBuf;
