@@ -141,11 +141,6 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         protocol.speed,
         protocol.rate
     );
-    if let Some(y) = sim.domain_end {
-        eprintln!(
-            "the record ends at Y = {y} mm, where the model's path leaves its domain (θ1 outside (0, π))"
-        );
-    }
     match sim.window {
         Some(w) => eprintln!(
             "the model's contact is on the distal phalanx for Y in {}..{} mm: analyse with --window {}:{}",

@@ -7,9 +7,8 @@
 //! Positions are Y0 + v t at t = i / rate. Recording starts at the first sample where the
 //! finger touches the object. Beyond the phalanx's tip the model's arc is extended (the real
 //! finger touches with its tip corner there; see [`PathState::BeyondTip`]); after the object
-//! has left the finger the sensor reads zero (plus noise). Where the model's path leaves its
-//! physical domain (θ1 outside (0, π), which happens without a mechanical limit once the
-//! finger closes past the object) the record ends: the model says nothing about what follows.
+//! has left the finger (the pull-out path's `no_contact`, e.g. without a mechanical limit once
+//! the finger closes past the object) the sensor reads zero (plus noise).
 
 use std::io::Write;
 
@@ -21,7 +20,7 @@ use super::analysis::Window;
 use super::crosstalk_reading;
 use crate::design::Design;
 use crate::error::{Error, Result};
-use crate::pullout::{PathState, Pullout, PulloutOptions, Sample, try_pullout};
+use crate::pullout::{PathState, Pullout, PulloutOptions, try_pullout};
 
 /// The protocol of one simulated experiment.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -145,9 +144,6 @@ pub struct SimulatedExperiment {
     /// first contact to the last sample before the contact first leaves the phalanx (its tip).
     /// `None` if the contact is never on the phalanx.
     pub window: Option<Window>,
-    /// Where the record ends early (mm) because the model's path leaves its physical domain
-    /// (θ1 outside (0, π)); `None` when it reaches the end of the stage's travel.
-    pub domain_end: Option<f64>,
 }
 
 /// Run the protocol on a design.
@@ -181,16 +177,7 @@ pub fn simulate(design: &Design, protocol: &Protocol) -> Result<SimulatedExperim
                 protocol.end
             ),
         })?;
-    let mut samples = path.samples.split_off(first);
-    // The path leaves the model's domain (θ1 outside (0, π): the finger has closed past the
-    // object, as it does without a limit once the contact passes the tip): the record ends.
-    let physical = |s: &Sample| s.theta1.is_none_or(|t| t > 0.0 && t < std::f64::consts::PI);
-    let ended = samples.iter().position(|s| !physical(s));
-    let domain_end = ended.map(|i| round6(samples[i].y));
-    if let Some(i) = ended {
-        samples.truncate(i.max(1));
-    }
-    path.samples = samples;
+    path.samples = path.samples.split_off(first);
     let last_y = path.samples.last().map_or(start, |s| s.y);
     path.crossings.retain(|c| c.y <= last_y);
     path.snaps.retain(|s| s.y <= last_y);
@@ -245,7 +232,6 @@ pub fn simulate(design: &Design, protocol: &Protocol) -> Result<SimulatedExperim
         time,
         readings,
         window,
-        domain_end,
     })
 }
 
