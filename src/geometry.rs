@@ -119,6 +119,22 @@ pub fn contact_residual(f: &Design, theta1: f64, theta2: f64, x: f64, y: f64) ->
     }
 }
 
+/// Whether the contact force pushes the object toward the line of symmetry (+x), as a pinch
+/// between two opposing fingers needs. The force on the object acts along the surface normal:
+/// from the contact toward the arc's centre C = J + (Rph + d) n for a curved phalanx, along n
+/// for a straight one. A finger curled so far that it pushes the object away from the other
+/// finger (at equilibrium: the contact normal pointing to -x) does not hold it.
+pub fn pinches(f: &Design, theta1: f64, theta2: f64, x: f64) -> bool {
+    let nx = (theta1 + theta2).sin();
+    match f.phalanx() {
+        Phalanx::Straight => nx > 0.0,
+        Phalanx::Curved { radius } => {
+            let cx = -f.l0() + f.l1() * theta1.cos() + (radius + f.d()) * nx;
+            cx > x
+        }
+    }
+}
+
 /// The largest Ψ on the physical arc: the tip, where Rph sin Ψ = L2 (Eq. 12). An arc whose
 /// radius is smaller than L2 is taken to end at the quarter circle, Ψ = π/2.
 pub fn tip_angle(f: &Design) -> Option<f64> {

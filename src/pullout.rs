@@ -18,7 +18,7 @@ use crate::design::Design;
 use crate::energy::free_energy;
 use crate::error::{Error, Result};
 use crate::geometry::{
-    ContactPoint, beyond_tip, contact_point, theta1_at_limit, theta2_from_contact,
+    ContactPoint, beyond_tip, contact_point, pinches, theta1_at_limit, theta2_from_contact,
 };
 
 /// Where the finger is at one sample of the path.
@@ -74,6 +74,12 @@ pub struct Sample {
     /// V at the relaxed finger (N·mm), `None` without contact.
     #[serde(skip)]
     pub energy: Option<f64>,
+    /// Whether the equilibrium model covers this configuration: the contact pinches the object
+    /// toward the line of symmetry ([`crate::geometry::pinches`]) and the finger rests at a
+    /// stationary point of V (free) or against its limit, not stopped by the edge of the
+    /// domain (the proximal phalanx flat on the palm). Zero crossings count only here.
+    #[serde(skip)]
+    pub modelled: bool,
 }
 
 /// A zero crossing of the force on the phalanx: an equilibrium met along the path.
@@ -366,6 +372,7 @@ fn sample(f: &Design, y: f64, r: Relaxed) -> (Sample, f64) {
                 contact: None,
                 state: PathState::NoContact,
                 energy: None,
+                modelled: false,
             };
             return (s, 0.0);
         }
@@ -405,6 +412,12 @@ fn sample(f: &Design, y: f64, r: Relaxed) -> (Sample, f64) {
             }
         }
     };
+    // A free finger must sit where dV/dθ1 vanishes; one stopped at the edge of the domain
+    // (θ1 = 0: flat on the palm) is held by a constraint the model does not describe.
+    let stationary = match r {
+        Relaxed::Free(t) => probe(f, y, t).is_some_and(|p| p.dv.abs() <= 1e-6 * f.fa() * f.r1()),
+        _ => true,
+    };
     let cp: ContactPoint = contact_point(f, theta1, theta2, 0.0, y);
     let state = if beyond_tip(f, &cp) {
         PathState::BeyondTip
@@ -420,6 +433,7 @@ fn sample(f: &Design, y: f64, r: Relaxed) -> (Sample, f64) {
         contact: Some(cp.along),
         state,
         energy: Some(energy),
+        modelled: pinches(f, theta1, theta2, 0.0) && stationary,
     };
     (s, slope)
 }
@@ -483,12 +497,13 @@ fn find_snaps(samples: &[Sample], slopes: &[f64], step: f64) -> Vec<Snap> {
     snaps
 }
 
-/// Zero crossings of the force between neighbouring samples on the phalanx, not across a snap.
+/// Zero crossings of the force between neighbouring samples on the phalanx in configurations
+/// the equilibrium model covers ([`Sample::modelled`]), not across a snap.
 fn find_crossings(samples: &[Sample], snaps: &[Snap]) -> Vec<Crossing> {
     let mut out = Vec::new();
     for w in samples.windows(2) {
         let (a, b) = (&w[0], &w[1]);
-        if !(a.state.on_phalanx() && b.state.on_phalanx()) {
+        if !(a.state.on_phalanx() && b.state.on_phalanx() && a.modelled && b.modelled) {
             continue;
         }
         if snaps.iter().any(|s| s.y == b.y) {

@@ -335,3 +335,23 @@ fn limit_equilibria_lie_on_the_curve() {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(150))]
+
+    /// The pull-out run on random designs: it never fails, its forces are finite, and every
+    /// crossing it reports is an equilibrium of the solver (within the step) with the same
+    /// stability.
+    #[test]
+    fn pullout_crossings_are_solver_equilibria(f in any_design(), reverse in any::<bool>()) {
+        use stablegrasp::pullout::{PulloutOptions, try_pullout};
+        let opts = PulloutOptions { from: f.robj() + 1.0, to: f.robj() + 250.0, step: 0.25, reverse };
+        let p = try_pullout(&f, &opts).unwrap();
+        prop_assert!(p.samples.iter().all(|s| s.force.is_finite()), "{:?}", p.samples.iter().find(|s| !s.force.is_finite()));
+        let eqs = find_equilibria(&f);
+        for c in &p.crossings {
+            let hit = eqs.iter().any(|e| (e.y - c.y).abs() <= 0.5 && e.stable() == c.stable);
+            prop_assert!(hit, "crossing {c:?} is no equilibrium of {eqs:#?}");
+        }
+    }
+}
