@@ -25,6 +25,13 @@ pub enum Origin {
     },
     /// Set by a program through the library (a sweep, a preset).
     Program,
+    /// A per-finger override such as `--left-set KEY=VALUE`, as typed.
+    Flag {
+        /// The flag, e.g. `--left-set`.
+        flag: String,
+        /// The whole argument.
+        arg: String,
+    },
 }
 
 impl fmt::Display for Origin {
@@ -34,6 +41,7 @@ impl fmt::Display for Origin {
             Origin::File { path, line } => write!(f, "{}:{line}", path.display()),
             Origin::Set { arg } => write!(f, "--set {arg}"),
             Origin::Program => write!(f, "a program-set value"),
+            Origin::Flag { flag, arg } => write!(f, "{flag} {arg}"),
         }
     }
 }

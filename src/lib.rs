@@ -19,6 +19,7 @@ pub mod energy;
 pub mod equilibrium;
 pub mod error;
 pub mod geometry;
+pub mod gripper;
 pub mod report;
 pub mod roots;
 pub mod stability;

@@ -20,11 +20,15 @@ struct Cli {
 enum Command {
     /// Every equilibrium of finger and object, with its stability and validity.
     Equilibria(cli::equilibria::EquilibriaArgs),
+    /// The two-finger gripper: equilibria with the object free in x and y, the Section II.A
+    /// sweep, the pull-out curve.
+    Gripper(cli::gripper::GripperArgs),
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Equilibria(args) => cli::equilibria::run(&args),
+        Command::Gripper(args) => cli::gripper::run(&args),
     }
 }
 

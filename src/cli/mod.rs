@@ -2,6 +2,7 @@
 //! output. Errors go back to `main`, which maps them to exit codes.
 
 pub mod equilibria;
+pub mod gripper;
 
 use std::path::PathBuf;
 

@@ -1,0 +1,578 @@
+//! Output of the gripper analyses: JSON objects whose shapes scripts rely on, CSV, and small
+//! human tables.
+
+use std::fmt::Write as _;
+
+use serde::{Serialize, Serializer};
+
+use super::equilibrium::{FingerAt, GripperEquilibrium};
+use super::pullout::{Loss, LossReason, Pullout, PulloutSample, Relaxed};
+use super::sweep::{Class, Infeasible, SweepResult};
+use super::{Gripper, Side};
+use crate::design::DesignJson;
+use crate::equilibrium::{State, Violation};
+
+/// Both fingers' design parameters, by symbol.
+#[derive(Debug, Clone, Serialize)]
+pub struct GripperDesignJson {
+    /// The left finger.
+    pub left: DesignJson,
+    /// The right finger.
+    pub right: DesignJson,
+}
+
+impl From<&Gripper> for GripperDesignJson {
+    fn from(g: &Gripper) -> Self {
+        GripperDesignJson {
+            left: g.left().into(),
+            right: g.right().into(),
+        }
+    }
+}
+
+/// One finger at a gripper equilibrium, as JSON.
+#[derive(Debug, Clone, Serialize)]
+pub struct FingerJson {
+    /// `free` or `limit`.
+    pub state: State,
+    /// θ1 (rad), the finger's own frame.
+    pub theta1: f64,
+    /// θ2 (rad).
+    pub theta2: f64,
+    /// Ψ (rad), `null` for a straight phalanx.
+    pub psi: Option<f64>,
+    /// Contact position along the distal phalanx from its joint (mm).
+    pub contact: f64,
+    /// Contact force F2 (N).
+    pub contact_force: f64,
+    /// Eq. 13 margin against the limit (N·mm), `null` when free.
+    pub limit_margin: Option<f64>,
+    /// Whether `violations` is empty.
+    pub valid: bool,
+    /// Why this finger does not make a valid precision grasp.
+    pub violations: Vec<Violation>,
+}
+
+impl From<&FingerAt> for FingerJson {
+    fn from(f: &FingerAt) -> Self {
+        FingerJson {
+            state: f.state,
+            theta1: f.theta1,
+            theta2: f.theta2,
+            psi: f.contact.psi,
+            contact: f.contact.along,
+            contact_force: f.contact_force,
+            limit_margin: f.limit_margin,
+            valid: f.violations.is_empty(),
+            violations: f.violations.clone(),
+        }
+    }
+}
+
+/// One gripper equilibrium as JSON: the single-finger shape plus `x` and a block per finger.
+#[derive(Debug, Clone, Serialize)]
+pub struct GripperEquilibriumJson {
+    /// Xobj (mm).
+    pub x: f64,
+    /// Yobj (mm).
+    pub y: f64,
+    /// Angle of the contact forces' common line of action (rad), 0 when horizontal.
+    pub line_angle: f64,
+    /// The common contact force F2 (N).
+    pub contact_force: f64,
+    /// The generalized coordinates, in the Hessian's order.
+    pub coordinates: Vec<&'static str>,
+    /// Whether the Hessian is positive definite.
+    pub stable: bool,
+    /// The Hessian's eigenvalues, ascending (2 to 4).
+    pub eigenvalues: Vec<f64>,
+    /// Whether `violations` is empty (both fingers valid).
+    pub valid: bool,
+    /// Both fingers' violations.
+    pub violations: Vec<Violation>,
+    /// The left finger.
+    pub left: FingerJson,
+    /// The right finger.
+    pub right: FingerJson,
+}
+
+impl From<&GripperEquilibrium> for GripperEquilibriumJson {
+    fn from(e: &GripperEquilibrium) -> Self {
+        GripperEquilibriumJson {
+            x: e.x,
+            y: e.y,
+            line_angle: e.line_angle,
+            contact_force: e.contact_force(),
+            coordinates: e.coordinates(),
+            stable: e.stable(),
+            eigenvalues: e.hessian.eigenvalues.clone(),
+            valid: e.valid(),
+            violations: e.violations(),
+            left: (&e.left).into(),
+            right: (&e.right).into(),
+        }
+    }
+}
+
+/// The `gripper equilibria` command's JSON object.
+#[derive(Debug, Clone, Serialize)]
+pub struct GripperEquilibriaJson {
+    /// Both fingers' parameters.
+    pub design: GripperDesignJson,
+    /// Every equilibrium, by increasing y, then x.
+    pub equilibria: Vec<GripperEquilibriumJson>,
+}
+
+impl GripperEquilibriaJson {
+    /// Build the report.
+    pub fn new(g: &Gripper, equilibria: &[GripperEquilibrium]) -> Self {
+        GripperEquilibriaJson {
+            design: g.into(),
+            equilibria: equilibria.iter().map(Into::into).collect(),
+        }
+    }
+}
+
+fn yes_no(b: bool) -> &'static str {
+    if b { "yes" } else { "no" }
+}
+
+fn design_lines(g: &Gripper) -> String {
+    if g.is_symmetric() {
+        format!("design (both fingers): {}\n", g.left().summary())
+    } else {
+        format!(
+            "left finger:  {}\nright finger: {}\n",
+            g.left().summary(),
+            g.right().summary()
+        )
+    }
+}
+
+/// A human-readable table of a gripper's equilibria.
+pub fn equilibria_table(g: &Gripper, equilibria: &[GripperEquilibrium]) -> String {
+    let mut s = design_lines(g);
+    if equilibria.is_empty() {
+        let _ = writeln!(
+            s,
+            "no equilibrium: the distal phalanges cannot hold this object between them"
+        );
+        return s;
+    }
+    let _ = writeln!(
+        s,
+        "{:>2}  {:>8}  {:>8}  {:<22}  {:<22}  {:>6}  {:<40}  {:<6}  valid",
+        "#",
+        "X [mm]",
+        "Y [mm]",
+        "left: state θ1 θ2",
+        "right: state θ1 θ2",
+        "F2 [N]",
+        "eigenvalues",
+        "stable"
+    );
+    let finger =
+        |f: &FingerAt| format!("{:<5} {:>7.4} {:>7.4}", f.state.name(), f.theta1, f.theta2);
+    for (i, e) in equilibria.iter().enumerate() {
+        let eig = e
+            .hessian
+            .eigenvalues
+            .iter()
+            .map(|v| format!("{v:.3e}"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let valid = if e.valid() {
+            "yes".to_string()
+        } else {
+            let mut parts = Vec::new();
+            for side in Side::BOTH {
+                let f = e.finger(side);
+                if !f.violations.is_empty() {
+                    let v: Vec<_> = f.violations.iter().map(|v| v.name()).collect();
+                    parts.push(format!("{side}: {}", v.join(", ")));
+                }
+            }
+            format!("no ({})", parts.join("; "))
+        };
+        let _ = writeln!(
+            s,
+            "{:>2}  {:>8.2}  {:>8.2}  {:<22}  {:<22}  {:>6.3}  {:<40}  {:<6}  {}",
+            i + 1,
+            e.x,
+            e.y,
+            finger(&e.left),
+            finger(&e.right),
+            e.contact_force(),
+            eig,
+            yes_no(e.stable()),
+            valid
+        );
+    }
+    let grasps: Vec<String> = equilibria
+        .iter()
+        .filter(|e| e.is_stable_grasp())
+        .map(|e| format!("(X, Y) = ({:.1}, {:.1}) mm", e.x, e.y))
+        .collect();
+    if grasps.is_empty() {
+        let _ = writeln!(s, "no stable precision grasp");
+    } else {
+        let _ = writeln!(s, "stable precision grasp at {}", grasps.join(" and "));
+    }
+    s
+}
+
+/// The sweep's counts, as JSON: `infeasible`, then `0`-`4`.
+#[derive(Debug, Clone, Serialize)]
+pub struct CountsJson {
+    /// Designs without a precision-grasp equilibrium.
+    pub infeasible: usize,
+    /// Feasible designs with no negative eigenvalue (stable).
+    #[serde(rename = "0")]
+    pub n0: usize,
+    /// ... with one.
+    #[serde(rename = "1")]
+    pub n1: usize,
+    /// ... with two.
+    #[serde(rename = "2")]
+    pub n2: usize,
+    /// ... with three.
+    #[serde(rename = "3")]
+    pub n3: usize,
+    /// ... with four.
+    #[serde(rename = "4")]
+    pub n4: usize,
+}
+
+/// One design of the sweep, as JSON.
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepDesignJson {
+    /// L0 (mm).
+    #[serde(rename = "L0")]
+    pub l0: f64,
+    /// L1 (mm).
+    #[serde(rename = "L1")]
+    pub l1: f64,
+    /// r2/r1.
+    pub ratio: f64,
+    /// `infeasible`, or the number of negative eigenvalues `0`-`4`.
+    pub class: String,
+    /// Why an infeasible design is infeasible (`unreachable`, `no_balance`, `beyond_tip`,
+    /// `object_in_palm`); `null` for a feasible one.
+    pub reason: Option<Infeasible>,
+    /// The 4×4 Hessian's eigenvalues, ascending; empty for an infeasible design.
+    pub eigenvalues: Vec<f64>,
+}
+
+/// The `gripper sweep` command's JSON object.
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepJson {
+    /// Counts per class.
+    pub counts: CountsJson,
+    /// Every design.
+    pub designs: Vec<SweepDesignJson>,
+}
+
+impl From<&SweepResult> for SweepJson {
+    fn from(r: &SweepResult) -> Self {
+        let c = &r.counts;
+        SweepJson {
+            counts: CountsJson {
+                infeasible: c.infeasible,
+                n0: c.negative[0],
+                n1: c.negative[1],
+                n2: c.negative[2],
+                n3: c.negative[3],
+                n4: c.negative[4],
+            },
+            designs: r
+                .designs
+                .iter()
+                .map(|d| SweepDesignJson {
+                    l0: d.l0,
+                    l1: d.l1,
+                    ratio: d.ratio,
+                    class: d.class.name(),
+                    reason: match d.class {
+                        Class::Infeasible(why) => Some(why),
+                        Class::Negative(_) => None,
+                    },
+                    eigenvalues: d.eigenvalues.map_or(Vec::new(), |e| e.to_vec()),
+                })
+                .collect(),
+        }
+    }
+}
+
+/// The sweep's counts as a table, with the paper's claim checked.
+pub fn sweep_table(r: &SweepResult) -> String {
+    let c = &r.counts;
+    let total = r.designs.len();
+    let pct = |n: usize| 100.0 * n as f64 / total.max(1) as f64;
+    let mut s = String::new();
+    let sp = &r.spec;
+    let _ = writeln!(
+        s,
+        "Section II.A reference gripper (straight phalanges, d = 0, Fa r1 = 1000 N·mm, Robj = 20 mm, L2 = 160 - L1)"
+    );
+    let _ = writeln!(
+        s,
+        "sweep: {} x {} x {} = {total} designs ({}, {}, {})",
+        sp.l0.n, sp.l1.n, sp.ratio.n, sp.l0, sp.l1, sp.ratio
+    );
+    let _ = writeln!(s, "{:<44}  {:>9}  {:>7}", "class", "designs", "share");
+    let _ = writeln!(
+        s,
+        "{:<44}  {:>9}  {:>6.2}%",
+        "infeasible",
+        c.infeasible,
+        pct(c.infeasible)
+    );
+    for (why, n) in Infeasible::ALL.iter().zip(c.reasons) {
+        if n > 0 {
+            let _ = writeln!(
+                s,
+                "{:<44}  {:>9}  {:>6.2}%",
+                format!("  {}: {}", why.name(), why.meaning()),
+                n,
+                pct(n)
+            );
+        }
+    }
+    for (k, &n) in c.negative.iter().enumerate() {
+        let label = match k {
+            0 => "0 negative eigenvalues (stable)".to_string(),
+            1 => "1 negative eigenvalue".to_string(),
+            _ => format!("{k} negative eigenvalues"),
+        };
+        let _ = writeln!(s, "{label:<44}  {n:>9}  {:>6.2}%", pct(n));
+    }
+    let neutral = r.designs.iter().filter(|d| d.zero_eigenvalues > 0).count();
+    if neutral > 0 {
+        let _ = writeln!(
+            s,
+            "({neutral} feasible designs also have a zero eigenvalue: neutral, e.g. in X when L0 = Robj)"
+        );
+    }
+    if c.feasible() == 0 {
+        let _ = writeln!(s, "no feasible design in this range");
+    } else if c.paper_claim_holds() {
+        let _ = writeln!(
+            s,
+            "paper's claim holds: every one of the {} feasible designs has one or two negative eigenvalues (no stable precision grasp)",
+            c.feasible()
+        );
+    } else {
+        let _ = writeln!(
+            s,
+            "paper's claim FAILS: feasible designs with 0, 3 or 4 negative eigenvalues: {}, {}, {}",
+            c.negative[0], c.negative[3], c.negative[4]
+        );
+    }
+    s
+}
+
+/// A finger in a pull-out sample, as JSON.
+#[derive(Debug, Clone, Serialize)]
+pub struct RelaxedJson {
+    /// `free` or `limit`.
+    pub state: State,
+    /// θ1 (rad).
+    pub theta1: f64,
+    /// θ2 (rad).
+    pub theta2: f64,
+}
+
+impl From<&Relaxed> for RelaxedJson {
+    fn from(r: &Relaxed) -> Self {
+        RelaxedJson {
+            state: r.mode.state(),
+            theta1: r.theta1,
+            theta2: r.theta2,
+        }
+    }
+}
+
+/// A pull-out sample, as JSON.
+#[derive(Debug, Clone, Serialize)]
+pub struct PulloutSampleJson {
+    /// Y (mm).
+    pub y: f64,
+    /// X (mm).
+    pub x: f64,
+    /// Fobj,y = ∂V/∂Y (N).
+    pub force_y: f64,
+    /// Relaxed stiffness in X at fixed Y (N/mm).
+    pub stiffness_x: f64,
+    /// Slope of the pull-out force (N/mm).
+    pub stiffness_y: f64,
+    /// The left finger.
+    pub left: RelaxedJson,
+    /// The right finger.
+    pub right: RelaxedJson,
+}
+
+impl From<&PulloutSample> for PulloutSampleJson {
+    fn from(s: &PulloutSample) -> Self {
+        PulloutSampleJson {
+            y: s.y,
+            x: s.x,
+            force_y: s.force_y,
+            stiffness_x: s.stiffness_x,
+            stiffness_y: s.stiffness_y,
+            left: (&s.left).into(),
+            right: (&s.right).into(),
+        }
+    }
+}
+
+fn side_json<S: Serializer>(side: &Option<Side>, s: S) -> Result<S::Ok, S::Error> {
+    match side {
+        Some(side) => s.serialize_str(side.name()),
+        None => s.serialize_str("either"),
+    }
+}
+
+/// Where the object is lost, as JSON.
+#[derive(Debug, Clone, Serialize)]
+pub struct LossJson {
+    /// The Y at which it is lost (mm).
+    pub y: f64,
+    /// X where it was last held (mm).
+    pub x: f64,
+    /// `left`, `right`, or `either` (from a symmetric ridge, or released along y).
+    #[serde(serialize_with = "side_json")]
+    pub side: Option<Side>,
+    /// `sideways` or `released`.
+    pub reason: LossReason,
+}
+
+impl From<&Loss> for LossJson {
+    fn from(l: &Loss) -> Self {
+        LossJson {
+            y: l.y,
+            x: l.x,
+            side: l.side,
+            reason: l.reason,
+        }
+    }
+}
+
+/// The `gripper pullout` command's JSON object.
+#[derive(Debug, Clone, Serialize)]
+pub struct PulloutJson {
+    /// Both fingers' parameters.
+    pub design: GripperDesignJson,
+    /// The samples at which the object is held.
+    pub samples: Vec<PulloutSampleJson>,
+    /// Where it is lost, or `null`.
+    pub lost: Option<LossJson>,
+}
+
+impl PulloutJson {
+    /// Build the report.
+    pub fn new(g: &Gripper, p: &Pullout) -> Self {
+        PulloutJson {
+            design: g.into(),
+            samples: p.samples.iter().map(Into::into).collect(),
+            lost: p.lost.as_ref().map(Into::into),
+        }
+    }
+}
+
+/// The pull-out samples as CSV: `y,x,force_y,stiffness_x,stiffness_y,left_state,left_theta1,
+/// left_theta2,right_state,right_theta1,right_theta2` (mm, N, N/mm, rad).
+pub fn pullout_csv(p: &Pullout) -> String {
+    let mut s = String::from(
+        "y,x,force_y,stiffness_x,stiffness_y,left_state,left_theta1,left_theta2,right_state,right_theta1,right_theta2\n",
+    );
+    for r in &p.samples {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{},{}",
+            r.y,
+            r.x,
+            r.force_y,
+            r.stiffness_x,
+            r.stiffness_y,
+            r.left.mode.state().name(),
+            r.left.theta1,
+            r.left.theta2,
+            r.right.mode.state().name(),
+            r.right.theta1,
+            r.right.theta2
+        );
+    }
+    s
+}
+
+/// A loss as one sentence.
+pub fn loss_sentence(l: &Loss) -> String {
+    match (l.reason, l.side) {
+        (LossReason::Sideways, Some(side)) => format!(
+            "lost sideways to the {side} at Y = {:.2} mm (last held at X = {:.2} mm)",
+            l.y, l.x
+        ),
+        (LossReason::Sideways, None) => format!(
+            "lost sideways (either side, by symmetry) at Y = {:.2} mm (last held at X = {:.2} mm)",
+            l.y, l.x
+        ),
+        (LossReason::Released, _) => format!(
+            "released at Y = {:.2} mm: a finger can no longer hold it (last held at X = {:.2} mm)",
+            l.y, l.x
+        ),
+    }
+}
+
+/// The pull-out curve as a table.
+pub fn pullout_table(g: &Gripper, p: &Pullout) -> String {
+    let mut s = design_lines(g);
+    if p.samples.is_empty() {
+        let _ = writeln!(
+            s,
+            "the object is never held between Y = {} and {} mm",
+            p.spec.from, p.spec.to
+        );
+    } else {
+        let _ = writeln!(
+            s,
+            "{:>8}  {:>8}  {:>9}  {:>10}  {:>10}  {:<20}  {:<20}",
+            "Y [mm]",
+            "X [mm]",
+            "Fy [N]",
+            "kx [N/mm]",
+            "ky [N/mm]",
+            "left: state θ1 θ2",
+            "right: state θ1 θ2"
+        );
+        let finger = |r: &Relaxed| {
+            format!(
+                "{:<5} {:>6.3} {:>6.3}",
+                r.mode.state().name(),
+                r.theta1,
+                r.theta2
+            )
+        };
+        for r in &p.samples {
+            let _ = writeln!(
+                s,
+                "{:>8.2}  {:>8.3}  {:>9.4}  {:>10.4}  {:>10.4}  {:<20}  {:<20}",
+                r.y,
+                r.x,
+                r.force_y,
+                r.stiffness_x,
+                r.stiffness_y,
+                finger(&r.left),
+                finger(&r.right)
+            );
+        }
+    }
+    match &p.lost {
+        Some(l) => {
+            let _ = writeln!(s, "{}", loss_sentence(l));
+        }
+        None => {
+            let _ = writeln!(s, "not lost within the range");
+        }
+    }
+    s
+}
