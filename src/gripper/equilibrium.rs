@@ -22,7 +22,7 @@ use std::f64::consts::PI;
 use num_dual::Dual2_64;
 
 use super::curves::{CurveKind, CurvePoint, Piece, eval, pieces};
-use super::energy::{FingerMode, GripperDerivatives, Modes, gripper_hessian};
+use super::energy::{FingerMode, GripperDerivatives, Modes, gripper_hessian, inertia};
 use super::{Gripper, Side};
 use crate::design::{Design, Phalanx};
 use crate::equilibrium::{State, Violation};
@@ -71,7 +71,9 @@ pub struct GripperEquilibrium {
     pub modes: Modes,
     /// V, its gradient and Hessian in the generalized coordinates of `modes`.
     pub derivatives: GripperDerivatives,
-    /// The Hessian analysed: eigenvalues, definiteness (Eq. 8), the object's stiffness along Y.
+    /// The Hessian analysed: eigenvalues, the object's stiffness along Y (all else relaxed), and
+    /// definiteness (Eq. 8) decided by [`super::energy::inertia`] with lengths in units of the
+    /// finger length.
     pub hessian: Hessian,
 }
 
@@ -127,6 +129,10 @@ impl GripperEquilibrium {
 /// tests check that this resolution misses no equilibrium.
 const PAIR_CELLS: usize = 32;
 
+/// How far inside the ends of an overlap (in the smoothing map's parameter t) the search stays:
+/// equilibria within about 2.5·10⁻¹⁰ of the overlap's width from a fold are not resolved.
+const T_PAD: f64 = 1e-5;
+
 /// Every equilibrium of the gripper in the physical domain (each finger: θ1 in (0, π), θ2 in
 /// (-π, π), the contact ahead of its joint; the object above the palm, Y > Robj), by increasing
 /// Y, then X. Against-the-limit configurations of two straight phalanges with equal Fa r1 form a
@@ -153,9 +159,34 @@ pub fn find_gripper_equilibria(g: &Gripper) -> Vec<GripperEquilibrium> {
             if !(hi > lo) {
                 continue;
             }
-            let residual = |h: f64| pair_residual(fl, fr, a, b, mu, w, h);
-            for root in all_roots(residual, lo, hi, PAIR_CELLS, 1e-13 * scale, 1e-12 * w * w) {
-                let Some(e) = build(g, a, b, mu, root.x) else {
+            // The pair is parametrized by the left piece's own parameter s over the overlap
+            // (uniform resolution even where h grows without bound), through
+            // s = s0 + (s1 - s0) (1 - cos πt) / 2: at an end of the overlap that is a fold of the
+            // right piece, s_R(h) and g have a square-root singularity, which this map makes
+            // smooth in t.
+            let (Some(s0), Some(s1)) = (a.invert(fl, lo), a.invert(fl, hi)) else {
+                continue;
+            };
+            let span = s1 - s0;
+            let s_of = |t: f64| s0 + 0.5 * span * (1.0 - (PI * t).cos());
+            let residual = |t: f64| {
+                let (d1, d2) = (
+                    0.5 * span * PI * (PI * t).sin(),
+                    0.5 * span * PI * PI * (PI * t).cos(),
+                );
+                let [v, g1, g2] = pair_residual(fl, fr, a, b, mu, w, s_of(t));
+                [v, g1 * d1, g2 * d1 * d1 + g1 * d2]
+            };
+            let roots = all_roots(
+                residual,
+                T_PAD,
+                1.0 - T_PAD,
+                PAIR_CELLS,
+                1e-15,
+                1e-12 * w * w,
+            );
+            for root in roots {
+                let Some(e) = build(g, a, b, mu, s_of(root.x)) else {
                     continue;
                 };
                 let duplicate = out.iter().any(|o| {
@@ -182,7 +213,8 @@ fn a_of_h(f: &Design, piece: &Piece, target: f64) -> Option<[f64; 3]> {
     Some([p.a.re, a1 / h1, (a2 * h1 - a1 * h2) / (h1 * h1 * h1)])
 }
 
-/// g(h) = S² + Δ² - W² and its first two derivatives along a pair of pieces (mm², mm, 1).
+/// g = S² + Δ² - W² and its first two derivatives with respect to the left piece's parameter s
+/// (mm², mm²/s, mm²/s²), the right finger at height μ h_left(s).
 fn pair_residual(
     fl: &Design,
     fr: &Design,
@@ -190,31 +222,41 @@ fn pair_residual(
     b: &Piece,
     mu: f64,
     w: f64,
-    h: f64,
+    s: f64,
 ) -> [f64; 3] {
-    let (Some(l), Some(r)) = (a_of_h(fl, a, h), a_of_h(fr, b, mu * h)) else {
+    let Some(l) = eval(fl, a.kind, Dual2_64::from_re(s).derivative()) else {
         return [f64::NAN; 3];
     };
-    let s = [l[0] + r[0], l[1] + mu * r[1], l[2] + mu * mu * r[2]];
-    let d = [(mu - 1.0) * h, mu - 1.0];
+    let (h, h1, h2) = (l.h.re, l.h.v1, l.h.v2);
+    let Some(r) = a_of_h(fr, b, mu * h) else {
+        return [f64::NAN; 3];
+    };
+    // S(s) = a_left(s) + a_right(μ h(s)), Δ(s) = (μ - 1) h(s).
+    let sv = [
+        l.a.re + r[0],
+        l.a.v1 + mu * h1 * r[1],
+        l.a.v2 + mu * h2 * r[1] + mu * mu * h1 * h1 * r[2],
+    ];
+    let d = [(mu - 1.0) * h, (mu - 1.0) * h1, (mu - 1.0) * h2];
     [
-        s[0] * s[0] + d[0] * d[0] - w * w,
-        2.0 * (s[0] * s[1] + d[0] * d[1]),
-        2.0 * (s[1] * s[1] + s[0] * s[2] + d[1] * d[1]),
+        sv[0] * sv[0] + d[0] * d[0] - w * w,
+        2.0 * (sv[0] * sv[1] + d[0] * d[1]),
+        2.0 * (sv[1] * sv[1] + sv[0] * sv[2] + d[1] * d[1] + d[0] * d[2]),
     ]
 }
 
-/// The equilibrium at height h of the pair (a, b), if it lies in the physical domain.
-fn build(g: &Gripper, a: &Piece, b: &Piece, mu: f64, h: f64) -> Option<GripperEquilibrium> {
+/// The equilibrium at parameter `s` of the left piece of the pair (a, b), if it lies in the
+/// physical domain.
+fn build(g: &Gripper, a: &Piece, b: &Piece, mu: f64, s: f64) -> Option<GripperEquilibrium> {
     let (fl, fr) = (g.left(), g.right());
-    let cl = eval(fl, a.kind, a.invert(fl, h)?)?;
-    let cr = eval(fr, b.kind, b.invert(fr, mu * h)?)?;
-    let s = cl.a + cr.a;
+    let cl = eval(fl, a.kind, s)?;
+    let cr = eval(fr, b.kind, b.invert(fr, mu * cl.h)?)?;
+    let sum = cl.a + cr.a;
     let delta = cr.h - cl.h;
-    if !(s > 0.0) {
+    if !(sum > 0.0) {
         return None;
     }
-    let eta = delta.atan2(s);
+    let eta = delta.atan2(sum);
     let (sn, cs) = eta.sin_cos();
     let x = -fl.l0() + cl.a * cs - cl.h * sn;
     let y = cl.a * sn + cl.h * cs;
@@ -250,7 +292,15 @@ fn build(g: &Gripper, a: &Piece, b: &Piece, mu: f64, h: f64) -> Option<GripperEq
         q.push(right.theta1);
     }
     q.extend([x, y]);
-    let (derivatives, hessian) = gripper_hessian(g, &modes, &q)?;
+    let (derivatives, mut hessian) = gripper_hessian(g, &modes, &q)?;
+    // Definiteness with lengths in units of the finger length (see `inertia`): robust where a
+    // diagonal entry vanishes, as ∂²V/∂Y² does for straight phalanges.
+    let length = 0.5 * (fl.l1() + fl.l2() + fr.l1() + fr.l2());
+    hessian.stability = match inertia(&derivatives.hessian, length) {
+        (0, 0, _) => Stability::Stable,
+        (0, _, _) => Stability::Neutral,
+        _ => Stability::Unstable,
+    };
     Some(GripperEquilibrium {
         x,
         y,
