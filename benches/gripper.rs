@@ -1,1 +1,43 @@
-fn main() {}
+//! The Section II.A sweep at 100 x 100 x 100 designs (target: under 1 s), and the gripper's
+//! equilibrium search and pull-out curve on the default design.
+
+use std::time::Duration;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use stablegrasp::Design;
+use stablegrasp::gripper::pullout::{PulloutSpec, pullout};
+use stablegrasp::gripper::sweep::{SweepSpec, run_sweep};
+use stablegrasp::gripper::{Gripper, find_gripper_equilibria};
+
+fn sweep(c: &mut Criterion) {
+    let mut group = c.benchmark_group("gripper sweep");
+    group.sample_size(10);
+    group.measurement_time(Duration::from_secs(20));
+    let spec = SweepSpec::paper(100, 100, 100);
+    group.bench_function("Section II.A, 100 x 100 x 100 designs", |b| {
+        b.iter(|| run_sweep(std::hint::black_box(&spec)))
+    });
+    let spec = SweepSpec::paper(8, 9, 7);
+    group.bench_function("Section II.A, 8 x 9 x 7 designs", |b| {
+        b.iter(|| run_sweep(std::hint::black_box(&spec)))
+    });
+    group.finish();
+}
+
+fn equilibria(c: &mut Criterion) {
+    let g = Gripper::symmetric(Design::default());
+    c.bench_function("find_gripper_equilibria default (Fig. 5 fingers)", |b| {
+        b.iter(|| find_gripper_equilibria(std::hint::black_box(&g)))
+    });
+    let a = Gripper::from_sources(None, &[] as &[&str], &["r1=12"], &["Rph=90"]).unwrap();
+    c.bench_function("find_gripper_equilibria asymmetric (r1, Rph differ)", |b| {
+        b.iter(|| find_gripper_equilibria(std::hint::black_box(&a)))
+    });
+    let spec = PulloutSpec::default_for(&g);
+    c.bench_function("pullout default, 1 mm steps", |b| {
+        b.iter(|| pullout(std::hint::black_box(&g), &spec))
+    });
+}
+
+criterion_group!(benches, sweep, equilibria);
+criterion_main!(benches);

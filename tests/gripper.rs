@@ -635,3 +635,73 @@ fn different_objects_are_rejected() {
     let err = Gripper::from_sources(None, &[] as &[&str], &[], &["Rph=-3"]).unwrap_err();
     assert!(err.to_string().contains("--right-set Rph=-3"), "{err}");
 }
+
+/// The pull-out curve: at every held sample the object and the free fingers are relaxed (zero
+/// gradient in X and θ1), the force is ∂V/∂Y, its zero crossing with positive slope is the stable
+/// grasp the equilibrium search finds, and it is the derivative of the relaxed energy along the
+/// path (the envelope theorem), checked by differences of V between samples.
+#[test]
+fn pullout_relaxes_and_crosses_zero_at_the_grasp() {
+    use stablegrasp::gripper::pullout::{PulloutSpec, pullout};
+    let g = Gripper::symmetric(Design::default());
+    let spec = PulloutSpec::try_new(100.0, 160.0, 241).unwrap();
+    let p = pullout(&g, &spec);
+    assert!(p.samples.len() > 200, "{}", p.samples.len());
+    let mut energies = Vec::new();
+    for s in &p.samples {
+        let modes = Modes {
+            left: s.left.mode,
+            right: s.right.mode,
+        };
+        let mut q: Vec<f64> = [s.left, s.right]
+            .iter()
+            .filter(|r| r.mode == FingerMode::Free)
+            .map(|r| r.theta1)
+            .collect();
+        q.extend([s.x, s.y]);
+        let d = gripper_derivatives_joint(&g, &modes, &q).unwrap();
+        let n = q.len();
+        for i in 0..n - 1 {
+            assert!(
+                d.gradient[i].abs() < 1e-7,
+                "sample {s:?}: ∂V/∂q{i} = {}",
+                d.gradient[i]
+            );
+        }
+        assert!((d.gradient[n - 1] - s.force_y).abs() < 1e-12);
+        assert!(s.stiffness_x > 0.0);
+        energies.push((s.y, d.value, s.force_y, modes));
+    }
+    for w in energies.windows(3) {
+        let (same_l, same_r) = (
+            w[0].3.left.state() == w[2].3.left.state(),
+            w[0].3.right.state() == w[2].3.right.state(),
+        );
+        if same_l && same_r && (w[2].0 - w[0].0 - 0.5).abs() < 1e-9 {
+            let fd = (w[2].1 - w[0].1) / (w[2].0 - w[0].0);
+            // The central difference's error, h² F''/6, estimated from the force's own second
+            // difference.
+            let tol = (w[0].2 - 2.0 * w[1].2 + w[2].2).abs() + 1e-6;
+            assert!(
+                (fd - w[1].2).abs() < tol,
+                "Y = {}: dV/dY {fd} vs {}",
+                w[1].0,
+                w[1].2
+            );
+        }
+    }
+    let grasp = find_gripper_equilibria(&g)
+        .into_iter()
+        .find(|e| e.is_stable_grasp())
+        .unwrap();
+    let crossing = p
+        .samples
+        .windows(2)
+        .find(|w| w[0].force_y < 0.0 && w[1].force_y >= 0.0 && w[0].y > 130.0)
+        .expect("a zero crossing with positive slope");
+    assert!(
+        crossing[0].y <= grasp.y && grasp.y <= crossing[1].y,
+        "{crossing:?} vs {}",
+        grasp.y
+    );
+}

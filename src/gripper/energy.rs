@@ -327,6 +327,28 @@ pub fn free_free_hessian(
     Some((grad, hess))
 }
 
+/// The 4×4 Hessian of V in (θ1L, θ1R, X, Y) for two identical free fingers at the symmetric
+/// configuration θ1L = θ1R = `theta1`, X = 0, Y = `y`, from one finger's exact 3×3 Hessian: the
+/// right finger sees the object at (-X, Y) = (0, Y) as well, so its block is the left's with the
+/// sign of x flipped. The same matrix as [`free_free_hessian`] with both fingers evaluated.
+pub fn symmetric_free_hessian(
+    f: &crate::Design,
+    theta1: f64,
+    y: f64,
+) -> Option<nalgebra::Matrix4<f64>> {
+    let (_, _, hf) = finger_derivatives(f, FingerMode::Free, Some(theta1), 0.0, y)?;
+    let mut h = nalgebra::Matrix4::zeros();
+    for (k, sign) in [(0, 1.0), (1, -1.0)] {
+        let map = [(k, 1.0), (2, sign), (3, 1.0)];
+        for (i, &(gi, si)) in map.iter().enumerate() {
+            for (j, &(gj, sj)) in map.iter().enumerate() {
+                h[(gi, gj)] += si * sj * hf[(i, j)];
+            }
+        }
+    }
+    Some(h)
+}
+
 /// The number of negative, zero and positive eigenvalues (the inertia) of a Hessian whose last
 /// two coordinates are the object's X and Y (mm) and whose others are angles (rad).
 ///
@@ -334,28 +356,16 @@ pub fn free_free_hessian(
 /// of `length` (mm; e.g. the finger's length), which makes every entry of the congruent matrix
 /// H' = S H S, S = diag(1, .., 1, length, length), an energy (N·mm). Its eigenvalues have the
 /// signs of H's (Sylvester's law of inertia), and one within
-/// [`crate::stability::NEUTRAL_TOLERANCE`] · ‖H'‖ of zero counts as zero. (Scaling by the
-/// diagonal, as [`Hessian::from_matrix`] does, fails when a diagonal entry vanishes: the straight
-/// phalanges of Section II.A have ∂²V/∂Y² = 0 exactly.)
+/// [`crate::stability::NEUTRAL_TOLERANCE`] · ‖H'‖ (Frobenius norm) of zero counts as zero.
+/// (Scaling by the diagonal, as [`Hessian::from_matrix`] does, fails when a diagonal entry
+/// vanishes: the straight phalanges of Section II.A have ∂²V/∂Y² = 0 exactly.)
 pub fn inertia(h: &DMatrix<f64>, length: f64) -> (usize, usize, usize) {
     let n = h.nrows();
     let s = |i: usize| if i + 2 >= n { length } else { 1.0 };
     let scaled = DMatrix::from_fn(n, n, |i, j| h[(i, j)] * s(i) * s(j));
-    count_signs(scaled.symmetric_eigenvalues().as_slice())
-}
-
-/// [`inertia`] of a 4×4 Hessian in (θ1L, θ1R, X, Y), without allocation (the sweep's fast path).
-pub fn inertia4(h: &nalgebra::Matrix4<f64>, length: f64) -> (usize, usize, usize) {
-    let s = [1.0, 1.0, length, length];
-    let scaled = nalgebra::Matrix4::from_fn(|i, j| h[(i, j)] * s[i] * s[j]);
-    count_signs(scaled.symmetric_eigenvalues().as_slice())
-}
-
-fn count_signs(eigenvalues: &[f64]) -> (usize, usize, usize) {
-    let size = eigenvalues.iter().fold(0.0_f64, |m, l| m.max(l.abs()));
-    let tol = crate::stability::NEUTRAL_TOLERANCE * size;
+    let tol = crate::stability::NEUTRAL_TOLERANCE * scaled.norm();
     let (mut neg, mut zero, mut pos) = (0, 0, 0);
-    for &l in eigenvalues {
+    for &l in scaled.symmetric_eigenvalues().iter() {
         if l < -tol || l.is_nan() {
             neg += 1;
         } else if l > tol {
@@ -365,4 +375,17 @@ fn count_signs(eigenvalues: &[f64]) -> (usize, usize, usize) {
         }
     }
     (neg, zero, pos)
+}
+
+/// [`inertia`] of a 4×4 Hessian in (θ1L, θ1R, X, Y), without allocation and without computing
+/// eigenvalues (Sturm counts of the tridiagonal form): the sweep's fast path.
+pub fn inertia4(h: &nalgebra::Matrix4<f64>, length: f64) -> (usize, usize, usize) {
+    let s = [1.0, 1.0, length, length];
+    let scaled = nalgebra::Matrix4::from_fn(|i, j| h[(i, j)] * s[i] * s[j]);
+    let tol = crate::stability::NEUTRAL_TOLERANCE * scaled.norm();
+    if !tol.is_finite() {
+        return (4, 0, 0);
+    }
+    let [below, up_to] = super::eigen4::count_below4(&scaled, [-tol, tol]);
+    (below, up_to - below, 4 - up_to)
 }

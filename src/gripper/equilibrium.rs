@@ -7,15 +7,18 @@
 //! the contact force F2 = Fa r1 / h (the moment balance about the proximal joint, Eqs. 3, 14),
 //! hence the right finger's height μ h, μ = (Fa r1)_right / (Fa r1)_left, and each finger's
 //! point on its curve. The object is in equilibrium when the two rotated configurations put it at
-//! the same point, which is one equation in h: with S = a_left + a_right, Δ = h_right - h_left
-//! and W = L0_left + L0_right (the distance between the proximal joints),
+//! the same point, which is one equation along the pair: with S = a_left + a_right,
+//! Δ = h_right - h_left and W = L0_left + L0_right (the distance between the proximal joints),
 //!
-//!     g(h) = S² + Δ² - W² = 0,  S > 0,  and then the line of action is at η = atan2(Δ, S).
+//! ```text
+//! g = S² + Δ² - W² = 0,  S > 0,  and then the line of action is at η = atan2(Δ, S).
+//! ```
 //!
 //! (With equal Fa r1 the line is horizontal, η = 0, and g = 0 says X_left = X_right.) Every root
 //! of g on every pair of h-monotone pieces is found by [`crate::roots::all_roots`] on exact
-//! derivatives of g (implicit differentiation of the inverted pieces). The symmetric equilibria
-//! of identical fingers are the single-finger model's, a = L0.
+//! derivatives of g (implicit differentiation of the inverted right piece), along the left
+//! piece's own parameter. The symmetric equilibria of identical fingers are the single-finger
+//! model's, a = L0.
 
 use std::f64::consts::PI;
 

@@ -52,7 +52,7 @@ impl MapSpec {
     }
 }
 
-const SIZE: (u32, u32) = (900, 640);
+const SIZE: (u32, u32) = (960, 640);
 
 fn class_colour(c: Class) -> RGBColor {
     match c {
@@ -70,7 +70,12 @@ fn class_colour(c: Class) -> RGBColor {
 
 fn class_label(c: Class) -> String {
     match c {
-        Class::Infeasible(why) => format!("infeasible: {}", why.meaning()),
+        Class::Infeasible(Infeasible::Unreachable) => "infeasible: |cos θ1| >= 1".to_string(),
+        Class::Infeasible(Infeasible::NoBalance) => {
+            "infeasible: no balance, r2/r1 >= 1".to_string()
+        }
+        Class::Infeasible(Infeasible::BeyondTip) => "infeasible: contact beyond tip".to_string(),
+        Class::Infeasible(Infeasible::ObjectInPalm) => "infeasible: object in the palm".to_string(),
         Class::Negative(0) => "0 negative eigenvalues (stable)".to_string(),
         Class::Negative(1) => "1 negative eigenvalue".to_string(),
         Class::Negative(n) => format!("{n} negative eigenvalues"),
@@ -128,12 +133,13 @@ fn draw(result: &SweepResult, spec: &MapSpec, out: &mut String) -> std::result::
     {
         let root = SVGBackend::with_string(out, SIZE).into_drawing_area();
         root.fill(&WHITE).map_err(|x| e(&x))?;
-        let (plot, legend) = root.split_horizontally(SIZE.0 - 250);
-        let title = format!(
-            "Section II.A gripper: negative eigenvalues of the 4×4 Hessian, {} = {}",
-            spec.third(),
-            fmt_value(z)
-        );
+        let (plot, legend) = root.split_horizontally(SIZE.0 - 270);
+        let third = match spec.third() {
+            SweepParam::Ratio => format!("r2/r1 = {}", fmt_value(z)),
+            p => format!("{p} = {} mm", fmt_value(z)),
+        };
+        let title =
+            format!("Section II.A gripper: negative eigenvalues of the 4×4 Hessian at {third}");
         let mut chart = ChartBuilder::on(&plot)
             .caption(title, ("sans-serif", 17))
             .margin(12)
@@ -148,6 +154,8 @@ fn draw(result: &SweepResult, spec: &MapSpec, out: &mut String) -> std::result::
             .y_desc(spec.y.label())
             .x_labels(10)
             .y_labels(10)
+            .x_label_formatter(&|v| fmt_value(*v))
+            .y_label_formatter(&|v| fmt_value(*v))
             .label_style(("sans-serif", 13))
             .axis_desc_style(("sans-serif", 14))
             .draw()

@@ -18,6 +18,7 @@
 //! Units: mm, N, rad; energy N·mm.
 
 pub mod curves;
+pub mod eigen4;
 pub mod energy;
 pub mod equilibrium;
 pub mod map;

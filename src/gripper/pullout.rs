@@ -8,7 +8,8 @@
 //! when the contact presses it there (Eq. 13). The path is followed by continuation: from the
 //! previous sample's X and θ1's, the nearest minimum. When the minimum in X disappears (the
 //! relaxed X-stiffness turns negative) the object slides downhill; it is *lost sideways* when it
-//! slides until a finger can no longer touch it. It is *released* when at some Y a finger can no
+//! slides until a finger can no longer touch it, or past a proximal joint (-L0_left < X <
+//! L0_right is required: beyond, it would meet a proximal phalanx, which the model leaves out). It is *released* when at some Y a finger can no
 //! longer hold it at all (pulled out along y, e.g. its contact passing the tip, Eq. 12).
 
 use std::f64::consts::PI;
@@ -306,6 +307,11 @@ struct Held {
 }
 
 fn hold(g: &Gripper, x: f64, y: f64, hints: [Option<f64>; 2]) -> Option<Held> {
+    // Between the proximal joints; beyond, the object has left the fingertips' grasp (it would
+    // meet a proximal phalanx, which the model does not include).
+    if !(x > -g.left().l0() && x < g.right().l0()) {
+        return None;
+    }
     let left = relax(g.left(), x, y, hints[0])?;
     let right = relax(g.right(), -x, y, hints[1])?;
     let modes = Modes {
@@ -395,9 +401,6 @@ fn settle(g: &Gripper, y: f64, start: &Held, tol: f64) -> Settle {
             let Some(next) = hold(g, prev.x + dir * step, y, hints(&prev)) else {
                 return Settle::Lost(side_of(dir), LossReason::Sideways);
             };
-            if (next.x - start.x).abs() > 2.0 * (g.left().l0() + g.right().l0()) {
-                return Settle::Lost(side_of(dir), LossReason::Sideways);
-            }
             if next.fx * dir > 0.0 {
                 // Passed a minimum between prev and next: bisect, then polish with Newton.
                 let (mut a, mut b) = (prev, next);

@@ -18,11 +18,10 @@ use std::f64::consts::FRAC_PI_2;
 use std::fmt;
 use std::io::Write;
 
-use nalgebra::Matrix4;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::energy::{free_free_hessian, inertia4};
+use super::energy::{inertia4, symmetric_free_hessian};
 use crate::design::{Design, Param, RawDesign, Value};
 use crate::error::{Error, Origin, Result};
 
@@ -460,14 +459,14 @@ fn classify_with(raw: &mut RawDesign, l0: f64, l1: f64, ratio: f64) -> SweepDesi
     let Ok(finger) = Design::try_from(&*raw) else {
         return out; // unreachable for parsed ranges: they make valid designs
     };
-    // The symmetric gripper: both fingers have this design.
-    let Some((_, h)) = free_free_hessian(&finger, &finger, [e.theta1, e.theta1, 0.0, e.y]) else {
+    // The symmetric gripper: both fingers have this design, and at X = 0 the right finger sees
+    // the object at the mirrored point (-X, Y) = (0, Y) too, so its block of the Hessian is the
+    // left's with the sign of x flipped (the tests check this against evaluating both).
+    let Some(h) = symmetric_free_hessian(&finger, e.theta1, e.y) else {
         return out;
     };
-    let h = Matrix4::from_column_slice(h.as_slice());
     let (neg, zero, _) = inertia4(&h, FINGER_LENGTH);
-    let mut ev: [f64; 4] = h.symmetric_eigenvalues().into();
-    ev.sort_by(f64::total_cmp);
+    let ev = super::eigen4::symmetric_eigenvalues4(&h);
     out.class = Class::Negative(neg as u8);
     out.zero_eigenvalues = zero as u8;
     out.eigenvalues = Some(ev);
