@@ -37,6 +37,15 @@ pub fn count_below4<const K: usize>(m: &Matrix4<f64>, xs: [f64; K]) -> [usize; K
     })
 }
 
+/// √(a² + b²): plain arithmetic where it cannot overflow (much faster than `hypot`).
+fn norm2(a: f64, b: f64) -> f64 {
+    if a.abs() < 1e150 && b.abs() < 1e150 {
+        (a * a + b * b).sqrt()
+    } else {
+        a.hypot(b)
+    }
+}
+
 /// Householder reduction of a symmetric 4×4 matrix: diagonal d and off-diagonal e (e[i] couples
 /// d[i] and d[i + 1], e[3] = 0) of an orthogonally similar tridiagonal matrix.
 fn tridiagonal(m: &Matrix4<f64>) -> ([f64; N], [f64; N]) {
@@ -113,7 +122,7 @@ fn ql(mut d: [f64; N], mut e: [f64; N]) -> [f64; 4] {
             }
             iterations += 1;
             let mut g = (d[l + 1] - d[l]) / (2.0 * e[l]);
-            let mut r = g.hypot(1.0);
+            let mut r = norm2(g, 1.0);
             g = d[mm] - d[l] + e[l] / (g + r.copysign(g));
             let (mut s, mut c, mut p) = (1.0, 1.0, 0.0);
             let mut deflated = false;
@@ -122,7 +131,7 @@ fn ql(mut d: [f64; N], mut e: [f64; N]) -> [f64; 4] {
                 i -= 1;
                 let f = s * e[i];
                 let b = c * e[i];
-                r = f.hypot(g);
+                r = norm2(f, g);
                 e[i + 1] = r;
                 if r == 0.0 {
                     d[i + 1] -= p;

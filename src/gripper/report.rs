@@ -137,6 +137,16 @@ fn yes_no(b: bool) -> &'static str {
     if b { "yes" } else { "no" }
 }
 
+/// `v` with `decimals` decimals, without a minus sign on a value that rounds to zero.
+fn fixed(v: f64, decimals: usize) -> String {
+    let s = format!("{v:.decimals$}");
+    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
+        s[1..].to_string()
+    } else {
+        s
+    }
+}
+
 fn design_lines(g: &Gripper) -> String {
     if g.is_symmetric() {
         format!("design (both fingers): {}\n", g.left().summary())
@@ -196,9 +206,9 @@ pub fn equilibria_table(g: &Gripper, equilibria: &[GripperEquilibrium]) -> Strin
         };
         let _ = writeln!(
             s,
-            "{:>2}  {:>8.2}  {:>8.2}  {:<22}  {:<22}  {:>6.3}  {:<40}  {:<6}  {}",
+            "{:>2}  {:>8}  {:>8.2}  {:<22}  {:<22}  {:>6.3}  {:<40}  {:<6}  {}",
             i + 1,
-            e.x,
+            fixed(e.x, 2),
             e.y,
             finger(&e.left),
             finger(&e.right),
@@ -211,7 +221,7 @@ pub fn equilibria_table(g: &Gripper, equilibria: &[GripperEquilibrium]) -> Strin
     let grasps: Vec<String> = equilibria
         .iter()
         .filter(|e| e.is_stable_grasp())
-        .map(|e| format!("(X, Y) = ({:.1}, {:.1}) mm", e.x, e.y))
+        .map(|e| format!("(X, Y) = ({}, {:.1}) mm", fixed(e.x, 1), e.y))
         .collect();
     if grasps.is_empty() {
         let _ = writeln!(s, "no stable precision grasp");
@@ -319,10 +329,10 @@ pub fn sweep_table(r: &SweepResult) -> String {
         "sweep: {} x {} x {} = {total} designs ({}, {}, {})",
         sp.l0.n, sp.l1.n, sp.ratio.n, sp.l0, sp.l1, sp.ratio
     );
-    let _ = writeln!(s, "{:<44}  {:>9}  {:>7}", "class", "designs", "share");
+    let _ = writeln!(s, "{:<60}  {:>9}  {:>7}", "class", "designs", "share");
     let _ = writeln!(
         s,
-        "{:<44}  {:>9}  {:>6.2}%",
+        "{:<60}  {:>9}  {:>6.2}%",
         "infeasible",
         c.infeasible,
         pct(c.infeasible)
@@ -331,7 +341,7 @@ pub fn sweep_table(r: &SweepResult) -> String {
         if n > 0 {
             let _ = writeln!(
                 s,
-                "{:<44}  {:>9}  {:>6.2}%",
+                "{:<60}  {:>9}  {:>6.2}%",
                 format!("  {}: {}", why.name(), why.meaning()),
                 n,
                 pct(n)
@@ -344,7 +354,7 @@ pub fn sweep_table(r: &SweepResult) -> String {
             1 => "1 negative eigenvalue".to_string(),
             _ => format!("{k} negative eigenvalues"),
         };
-        let _ = writeln!(s, "{label:<44}  {n:>9}  {:>6.2}%", pct(n));
+        let _ = writeln!(s, "{label:<60}  {n:>9}  {:>6.2}%", pct(n));
     }
     let neutral = r.designs.iter().filter(|d| d.zero_eigenvalues > 0).count();
     if neutral > 0 {
@@ -555,9 +565,9 @@ pub fn pullout_table(g: &Gripper, p: &Pullout) -> String {
         for r in &p.samples {
             let _ = writeln!(
                 s,
-                "{:>8.2}  {:>8.3}  {:>9.4}  {:>10.4}  {:>10.4}  {:<20}  {:<20}",
+                "{:>8.2}  {:>8}  {:>9.4}  {:>10.4}  {:>10.4}  {:<20}  {:<20}",
                 r.y,
-                r.x,
+                fixed(r.x, 3),
                 r.force_y,
                 r.stiffness_x,
                 r.stiffness_y,
