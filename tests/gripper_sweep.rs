@@ -234,3 +234,34 @@ fn ranges_parse_and_reject_bad_input() {
     ];
     assert!(SweepSpec::try_from_ranges(&huge).is_err());
 }
+
+/// What the classes mean: with straight phalanges ∂²V/∂Y² = 0 at the symmetric equilibrium (the
+/// object slides along the vertical distal phalanges), so every feasible design is unstable in
+/// y; the second negative eigenvalue is the sideways mode, present exactly when the proximal
+/// phalanges lean outward (L0 > Robj, θ1 < π/2), and neutral when they are upright (L0 = Robj).
+#[test]
+fn the_second_negative_eigenvalue_is_sideways_and_follows_l0_against_robj() {
+    let r = run_sweep(&SweepSpec::paper(36, 17, 13));
+    let mut seen = [0usize; 3];
+    for d in &r.designs {
+        let Class::Negative(n) = d.class else {
+            continue;
+        };
+        let e = d.equilibrium.unwrap();
+        let f = reference_design(d.l0, d.l1, d.ratio).unwrap();
+        let (_, h) = free_free_hessian(&f, &f, [e.theta1, e.theta1, 0.0, e.y]).unwrap();
+        assert!(
+            h[(3, 3)].abs() <= 1e-12 * h.norm(),
+            "∂²V/∂Y² = {}",
+            h[(3, 3)]
+        );
+        let expected = if d.l0 > 20.0 + 1e-9 { 2 } else { 1 };
+        assert_eq!(n, expected, "{d:?}");
+        seen[usize::from(n)] += 1;
+        if (d.l0 - 20.0).abs() < 1e-9 {
+            seen[0] += 1;
+            assert_eq!(d.zero_eigenvalues, 1);
+        }
+    }
+    assert!(seen.iter().all(|&k| k > 0), "{seen:?}");
+}
