@@ -227,18 +227,13 @@ fn sweep_json_counts_and_designs() {
     let designs = v["designs"].as_array().unwrap();
     assert_eq!(designs.len(), 504);
     for d in designs {
-        assert_eq!(
-            keys(d),
-            ["L0", "L1", "class", "eigenvalues", "ratio", "reason"]
-        );
+        assert_eq!(keys(d), ["L0", "L1", "class", "eigenvalues", "ratio"]);
         let class = d["class"].as_str().unwrap();
         let ev = d["eigenvalues"].as_array().unwrap();
         if class == "infeasible" {
             assert!(ev.is_empty());
-            assert!(d["reason"].is_string());
         } else {
             assert_eq!(ev.len(), 4);
-            assert_eq!(d["reason"], Value::Null);
             let neg = ev.iter().filter(|x| x.as_f64().unwrap() < -1e-6).count();
             assert_eq!(class, neg.to_string(), "{d}");
         }
@@ -298,10 +293,11 @@ fn a_sweep_with_no_feasible_design_is_reported() {
             .as_array()
             .unwrap()
             .iter()
-            .all(|d| d["reason"] == "unreachable")
+            .all(|d| d["class"] == "infeasible" && d["eigenvalues"] == serde_json::json!([]))
     );
     let t = text(&["gripper", "sweep", "--over", "L0=150:160:3"]);
     assert!(t.contains("no feasible design"), "{t}");
+    assert!(t.contains("unreachable"), "{t}");
 }
 
 #[test]

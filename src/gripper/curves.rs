@@ -271,8 +271,9 @@ fn intervals(f: &Design, tilting: bool) -> Vec<(CurveKind, f64, f64)> {
     out
 }
 
-/// Every h-monotone piece of every equilibrium curve of design `f` (see [`intervals`] for
-/// `tilting`).
+/// Every h-monotone piece of every equilibrium curve of design `f`. `tilting` adds the second
+/// root θ1 - π of the free curved balance, needed only when the line of action can tilt (the
+/// fingers' Fa r1 differ).
 pub fn pieces(f: &Design, tilting: bool) -> Vec<Piece> {
     let scale = f.l0() + f.l1() + f.l2();
     let mut out = Vec::new();

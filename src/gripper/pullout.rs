@@ -22,7 +22,6 @@ use super::energy::{FingerMode, GripperDerivatives, Modes, gripper_derivatives};
 use super::{Gripper, Side};
 use crate::design::{Design, Phalanx};
 use crate::energy::free_energy;
-use crate::equilibrium::State;
 use crate::error::{Error, Result};
 use crate::geometry::{beyond_tip, contact_point, theta1_at_limit, theta2_from_contact};
 use crate::roots::all_roots;
@@ -490,9 +489,4 @@ pub fn pullout(g: &Gripper, spec: &PulloutSpec) -> Pullout {
         samples,
         lost,
     }
-}
-
-/// A finger's state in a sample.
-pub fn state_of(r: &Relaxed) -> State {
-    r.mode.state()
 }

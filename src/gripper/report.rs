@@ -7,7 +7,7 @@ use serde::{Serialize, Serializer};
 
 use super::equilibrium::{FingerAt, GripperEquilibrium};
 use super::pullout::{Loss, LossReason, Pullout, PulloutSample, Relaxed};
-use super::sweep::{Class, Infeasible, SweepResult};
+use super::sweep::{Infeasible, SweepResult};
 use super::{Gripper, Side};
 use crate::design::DesignJson;
 use crate::equilibrium::{State, Violation};
@@ -264,11 +264,9 @@ pub struct SweepDesignJson {
     pub l1: f64,
     /// r2/r1.
     pub ratio: f64,
-    /// `infeasible`, or the number of negative eigenvalues `0`-`4`.
+    /// `infeasible`, or the number of negative eigenvalues `0`-`4` (why a design is infeasible
+    /// is in the CSV and the table).
     pub class: String,
-    /// Why an infeasible design is infeasible (`unreachable`, `no_balance`, `beyond_tip`,
-    /// `object_in_palm`); `null` for a feasible one.
-    pub reason: Option<Infeasible>,
     /// The 4×4 Hessian's eigenvalues, ascending; empty for an infeasible design.
     pub eigenvalues: Vec<f64>,
 }
@@ -302,10 +300,6 @@ impl From<&SweepResult> for SweepJson {
                     l1: d.l1,
                     ratio: d.ratio,
                     class: d.class.name(),
-                    reason: match d.class {
-                        Class::Infeasible(why) => Some(why),
-                        Class::Negative(_) => None,
-                    },
                     eigenvalues: d.eigenvalues.map_or(Vec::new(), |e| e.to_vec()),
                 })
                 .collect(),
