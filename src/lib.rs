@@ -6,7 +6,8 @@
 //! A cable-driven two-phalanx finger pinches a cylinder that moves along the line of symmetry.
 //! Equilibria follow from the potential energy V (Eq. 15), their stability from its Hessian
 //! (Eq. 8). Data flows one way: [`design`] → [`geometry`] → [`energy`] → [`equilibrium`]
-//! (with [`roots`] and [`stability`]) → [`report`].
+//! (with [`roots`] and [`stability`]) → [`report`]. [`gripper`] puts two mirrored fingers
+//! around an object free in x and y (the paper's Sections II.A and IV.B).
 //!
 //! Units: mm, N, rad; energy N·mm; stiffness K N·mm/rad.
 

@@ -436,7 +436,8 @@ fn settle(g: &Gripper, y: f64, start: &Held, tol: f64) -> Settle {
 
 /// The pull-out curve of a gripper over `spec` (see the module documentation). Until the object
 /// is first held (a minimum in X found from X = 0 with both fingers touching it), samples are
-/// skipped; after that it is followed until it is lost.
+/// skipped, as are samples with the object in the palm (Y <= Robj); after that it is followed
+/// until it is lost.
 pub fn pullout(g: &Gripper, spec: &PulloutSpec) -> Pullout {
     let tol = 1e-9 * (g.moment(Side::Left) / g.left().l1());
     let mut samples = Vec::new();
@@ -444,6 +445,9 @@ pub fn pullout(g: &Gripper, spec: &PulloutSpec) -> Pullout {
     let mut prev: Option<Held> = None;
     for i in 0..spec.samples {
         let y = spec.y(i);
+        if !(y > g.robj()) {
+            continue; // the object would overlap the palm
+        }
         let outcome = match &prev {
             Some(p) => match hold(g, p.x, y, [Some(p.left.theta1), Some(p.right.theta1)]) {
                 Some(start) => settle(g, y, &start, tol),
