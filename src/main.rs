@@ -42,6 +42,9 @@ enum Command {
     /// What the paper's protocol would record for a design (or the whole plan of Table II),
     /// as CSV for `analyze`.
     SimulateExperiment(cli::simulate::SimulateArgs),
+    /// The two-finger gripper: equilibria with the object free in x and y, the Section II.A
+    /// sweep, the pull-out curve.
+    Gripper(cli::gripper::GripperArgs),
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
@@ -57,6 +60,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Design(args) => cli::design::run(&args),
         Command::Analyze(args) => cli::analyze::run(&args),
         Command::SimulateExperiment(args) => cli::simulate::run(&args),
+        Command::Gripper(args) => cli::gripper::run(&args),
     }
 }
 
