@@ -1,7 +1,7 @@
-//! Drawings of the finger and its object at one configuration (the paper's Fig. 2), to scale in
-//! mm: the palm, both phalanges with their true shapes (the concave arc with its thickness
+//! Drawings of the fingers and their object at one configuration (the paper's Fig. 2), to scale
+//! in mm: the palm, both phalanges with their true shapes (the concave arc with its thickness
 //! offset), the pulleys, the mechanical limit, the object, the contact point and the contact
-//! force.
+//! force. One finger (the modelled left one) or a gripper (the right finger mirrored in x = 0).
 
 use std::f64::consts::PI;
 
@@ -9,7 +9,7 @@ use plotters::prelude::*;
 
 use crate::design::{Design, Phalanx};
 use crate::error::{Error, Result};
-use crate::geometry::{ContactPoint, contact_point, tip_angle};
+use crate::geometry::{contact_point, tip_angle};
 
 /// One configuration of finger and object to draw.
 #[derive(Debug, Clone, PartialEq)]
@@ -24,6 +24,21 @@ pub struct Pose {
     pub contact_force: Option<f64>,
     /// A caption (state, stability).
     pub caption: String,
+}
+
+/// One finger of a scene, in its own frame (the left finger's; the right one is mirrored).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FingerPose<'a> {
+    /// The finger's design.
+    pub design: &'a Design,
+    /// θ1 (rad) in the finger's own frame.
+    pub theta1: f64,
+    /// θ2 (rad).
+    pub theta2: f64,
+    /// Contact force F2 (N), if known.
+    pub contact_force: Option<f64>,
+    /// Whether this is the right finger (drawn mirrored in x = 0).
+    pub mirrored: bool,
 }
 
 /// Points of the distal phalanx's outline in the phalanx frame (along u, along n) from the
@@ -55,14 +70,6 @@ fn distal_outline(f: &Design) -> Vec<(f64, f64)> {
     }
 }
 
-fn to_world(j: (f64, f64), phi: f64, (a, b): (f64, f64)) -> (f64, f64) {
-    // u = (cos φ, sin φ), n = (sin φ, -cos φ).
-    (
-        j.0 + a * phi.cos() + b * phi.sin(),
-        j.1 + a * phi.sin() - b * phi.cos(),
-    )
-}
-
 fn circle_points(c: (f64, f64), r: f64) -> Vec<(f64, f64)> {
     (0..=72)
         .map(|k| {
@@ -72,63 +79,133 @@ fn circle_points(c: (f64, f64), r: f64) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// Draw the finger and object at `pose` as an SVG document.
+/// A finger's drawn geometry in world coordinates.
+struct Shape {
+    p0: (f64, f64),
+    j: (f64, f64),
+    outline: Vec<(f64, f64)>,
+    limit: Option<[(f64, f64); 2]>,
+    contact: (f64, f64),
+    along: f64,
+}
+
+fn shape(p: &FingerPose, object: (f64, f64)) -> Shape {
+    let f = p.design;
+    let sx = if p.mirrored { -1.0 } else { 1.0 };
+    let world = |(x, y): (f64, f64)| (sx * x, y);
+    // Everything in the finger's own (left) frame, mirrored at the end.
+    let own_x = sx * object.0;
+    let j = (-f.l0() + f.l1() * p.theta1.cos(), f.l1() * p.theta1.sin());
+    let phi = p.theta1 + p.theta2;
+    // u = (cos φ, sin φ), n = (sin φ, -cos φ).
+    let frame = |(a, b): (f64, f64)| {
+        (
+            j.0 + a * phi.cos() + b * phi.sin(),
+            j.1 + a * phi.sin() - b * phi.cos(),
+        )
+    };
+    let outline = distal_outline(f)
+        .into_iter()
+        .map(|q| world(frame(q)))
+        .collect();
+    let limit = f.limit().map(|ml| {
+        let a = p.theta1 + ml;
+        [
+            world(j),
+            world((j.0 + 30.0 * a.cos(), j.1 + 30.0 * a.sin())),
+        ]
+    });
+    let cp = contact_point(f, p.theta1, p.theta2, own_x, object.1);
+    let contact = match (f.phalanx(), cp.psi) {
+        (Phalanx::Curved { radius }, Some(psi)) => {
+            frame((radius * psi.sin(), f.d() + radius * (1.0 - psi.cos())))
+        }
+        // The contact lies Robj from the object's centre against n.
+        _ => (
+            own_x - f.robj() * phi.sin(),
+            object.1 + f.robj() * phi.cos(),
+        ),
+    };
+    Shape {
+        p0: world((-f.l0(), 0.0)),
+        j: world(j),
+        outline,
+        limit,
+        contact: world(contact),
+        along: cp.along,
+    }
+}
+
+/// Draw one finger and its object at `pose` as an SVG document.
 pub fn finger_svg(f: &Design, pose: &Pose) -> Result<String> {
+    let finger = FingerPose {
+        design: f,
+        theta1: pose.theta1,
+        theta2: pose.theta2,
+        contact_force: pose.contact_force,
+        mirrored: false,
+    };
+    scene_svg(&pose.caption, &[finger], (0.0, pose.y), f.robj())
+}
+
+/// Draw fingers and an object of radius `robj` centred at `object` (mm) as an SVG document.
+pub fn scene_svg(
+    caption: &str,
+    fingers: &[FingerPose],
+    object: (f64, f64),
+    robj: f64,
+) -> Result<String> {
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (800, 800)).into_drawing_area();
-        draw(&root, f, pose).map_err(|e| Error::Plot {
+        // Twice as wide as high: the scene on the left half, the legend on the right; the pixel
+        // size keeps the millimetres square.
+        let root = SVGBackend::with_string(&mut svg, (1380, 750)).into_drawing_area();
+        let err = |e: DrawingAreaErrorKind<_>| Error::Plot {
             message: e.to_string(),
-        })?;
-        root.present().map_err(|e| Error::Plot {
-            message: e.to_string(),
-        })?;
+        };
+        draw(&root, caption, fingers, object, robj).map_err(err)?;
+        root.present().map_err(err)?;
     }
     Ok(svg)
 }
 
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, plotters::coord::Shift>,
-    f: &Design,
-    pose: &Pose,
+    caption: &str,
+    fingers: &[FingerPose],
+    object: (f64, f64),
+    robj: f64,
 ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     root.fill(&WHITE)?;
-    let p0 = (-f.l0(), 0.0);
-    let j = (
-        p0.0 + f.l1() * pose.theta1.cos(),
-        f.l1() * pose.theta1.sin(),
-    );
-    let phi = pose.theta1 + pose.theta2;
-    let outline: Vec<(f64, f64)> = distal_outline(f)
-        .into_iter()
-        .map(|p| to_world(j, phi, p))
-        .collect();
-    let object = (0.0, pose.y);
+    let shapes: Vec<Shape> = fingers.iter().map(|p| shape(p, object)).collect();
     // A square view that holds everything, in mm.
-    let xs =
-        outline
-            .iter()
-            .map(|p| p.0)
-            .chain([p0.0 - 15.0, object.0 + f.robj() + 10.0, f.l0() * 0.3]);
-    let ys = outline
+    let pts = shapes
         .iter()
-        .map(|p| p.1)
-        .chain([-15.0, object.1 + f.robj() + 10.0]);
-    let (x0, x1) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-        (a.min(v), b.max(v))
-    });
-    let (y0, y1) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-        (a.min(v), b.max(v))
-    });
+        .flat_map(|s| s.outline.iter().copied().chain([s.p0, s.j]));
+    let extra = [
+        (object.0 - robj - 10.0, object.1 - robj - 10.0),
+        (object.0 + robj + 10.0, object.1 + robj + 10.0),
+        (0.0, -15.0),
+    ];
+    let all: Vec<(f64, f64)> = pts.chain(extra).collect();
+    let fold = |f: fn(&(f64, f64)) -> f64| {
+        all.iter()
+            .map(f)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            })
+    };
+    let ((x0, x1), (y0, y1)) = (fold(|p| p.0), fold(|p| p.1));
+    let (x0, x1) = (x0 - 15.0, x1 + 15.0);
     let span = (x1 - x0).max(y1 - y0) + 10.0;
     let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
     let mut ctx = ChartBuilder::on(root)
-        .caption(&pose.caption, ("sans-serif", 18))
+        .caption(caption, ("sans-serif", 18))
         .margin(14)
         .x_label_area_size(40)
         .y_label_area_size(50)
         .build_cartesian_2d(
-            cx - span / 2.0..cx + span / 2.0,
+            cx - span / 2.0..cx + 1.5 * span,
             cy - span / 2.0..cy + span / 2.0,
         )?;
     ctx.configure_mesh()
@@ -138,18 +215,25 @@ fn draw<DB: DrawingBackend>(
         .label_style(("sans-serif", 13))
         .draw()?;
     let dark = RGBColor(50, 50, 50);
-    // Palm and line of symmetry.
+    let grey = RGBColor(190, 190, 190);
+    // Palm (between the proximal joints, or from the one joint to the line of symmetry's other
+    // side) and the line of symmetry.
+    let (px0, px1) = shapes
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), s| {
+            (a.min(s.p0.0), b.max(s.p0.0))
+        });
+    let (px0, px1) = if shapes.len() == 1 {
+        (px0, -px0)
+    } else {
+        (px0, px1)
+    };
     ctx.draw_series([Rectangle::new(
-        [(p0.0 - 12.0, -12.0), (-p0.0, 0.0)],
-        RGBColor(190, 190, 190).filled(),
+        [(px0 - 12.0, -12.0), (px1 + 12.0, 0.0)],
+        grey.filled(),
     )])?
     .label("palm")
-    .legend(|(x, y)| {
-        Rectangle::new(
-            [(x, y - 5), (x + 20, y + 5)],
-            RGBColor(190, 190, 190).filled(),
-        )
-    });
+    .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 20, y + 5)], grey.filled()));
     ctx.draw_series(DashedLineSeries::new(
         [(0.0, cy - span / 2.0), (0.0, cy + span / 2.0)],
         10,
@@ -158,116 +242,122 @@ fn draw<DB: DrawingBackend>(
     ))?
     .label("line of symmetry")
     .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], dark));
-    // Proximal phalanx with its pulley, distal pulley.
-    ctx.draw_series([PathElement::new(
-        [p0, j],
-        RGBColor(0, 90, 181).stroke_width(9),
-    )])?
-    .label("proximal phalanx (L1)")
-    .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], RGBColor(0, 90, 181).stroke_width(6)));
-    ctx.draw_series([PathElement::new(
-        circle_points(p0, f.r1()),
-        dark.stroke_width(2),
-    )])?
-    .label(format!("pulleys r1 = {} mm, r2 = {} mm", f.r1(), f.r2()))
-    .legend(move |(x, y)| Circle::new((x + 10, y), 5, dark.stroke_width(2)));
-    ctx.draw_series([PathElement::new(
-        circle_points(j, f.r2()),
-        dark.stroke_width(2),
-    )])?;
-    // Distal phalanx: body between its back and its (concave) contact surface.
-    let distal = RGBColor(0, 150, 60);
-    let label = match f.phalanx() {
-        Phalanx::Curved { radius } => {
-            format!("distal phalanx (Rph = {radius} mm, d = {} mm)", f.d())
+    let blue = RGBColor(0, 90, 181);
+    let green = RGBColor(0, 150, 60);
+    let red = RGBColor(220, 50, 32);
+    let orange = RGBColor(230, 140, 0);
+    let identical = fingers.windows(2).all(|w| w[0].design == w[1].design);
+    for (k, (p, s)) in fingers.iter().zip(&shapes).enumerate() {
+        let f = p.design;
+        let first = k == 0;
+        let side = match (fingers.len(), p.mirrored) {
+            (1, _) => String::new(),
+            _ if identical => "each finger: ".to_string(),
+            (_, false) => "left ".to_string(),
+            (_, true) => "right ".to_string(),
+        };
+        // Legend entries once per distinct design.
+        let legend = first || !identical;
+        let drawn = ctx.draw_series([PathElement::new([s.p0, s.j], blue.stroke_width(9))])?;
+        if first {
+            drawn.label("proximal phalanx (L1)").legend(move |(x, y)| {
+                PathElement::new([(x, y), (x + 20, y)], blue.stroke_width(6))
+            });
         }
-        Phalanx::Straight => format!("distal phalanx (straight, d = {} mm)", f.d()),
-    };
-    ctx.draw_series([Polygon::new(outline.clone(), distal.mix(0.45).filled())])?
-        .label(label)
-        .legend(move |(x, y)| {
-            Rectangle::new([(x, y - 5), (x + 20, y + 5)], distal.mix(0.45).filled())
-        });
-    ctx.draw_series([PathElement::new(outline, distal.stroke_width(2))])?;
-    // The mechanical limit: the direction the distal phalanx cannot pass.
-    if let Some(ml) = f.limit() {
-        let a = pose.theta1 + ml;
-        let end = (j.0 + 30.0 * a.cos(), j.1 + 30.0 * a.sin());
-        let red = RGBColor(220, 50, 32);
-        ctx.draw_series(DashedLineSeries::new([j, end], 5, 3, red.stroke_width(2)))?
-            .label(format!("mechanical limit θ2ML = {ml:.3} rad"))
-            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], red.stroke_width(2)));
+        let drawn = ctx.draw_series([PathElement::new(
+            circle_points(s.p0, f.r1()),
+            dark.stroke_width(2),
+        )])?;
+        if legend {
+            drawn
+                .label(format!(
+                    "{side}pulleys r1 = {} mm, r2 = {} mm",
+                    f.r1(),
+                    f.r2()
+                ))
+                .legend(move |(x, y)| Circle::new((x + 10, y), 5, dark.stroke_width(2)));
+        }
+        ctx.draw_series([PathElement::new(
+            circle_points(s.j, f.r2()),
+            dark.stroke_width(2),
+        )])?;
+        let label = match f.phalanx() {
+            Phalanx::Curved { radius } => {
+                format!("{side}distal phalanx (Rph = {radius} mm, d = {} mm)", f.d())
+            }
+            Phalanx::Straight => format!("{side}distal phalanx (straight, d = {} mm)", f.d()),
+        };
+        let drawn = ctx.draw_series([Polygon::new(s.outline.clone(), green.mix(0.45).filled())])?;
+        if legend {
+            drawn.label(label).legend(move |(x, y)| {
+                Rectangle::new([(x, y - 5), (x + 20, y + 5)], green.mix(0.45).filled())
+            });
+        }
+        ctx.draw_series([PathElement::new(s.outline.clone(), green.stroke_width(2))])?;
+        if let (Some(seg), Some(ml)) = (s.limit, f.limit()) {
+            let drawn = ctx.draw_series(DashedLineSeries::new(seg, 5, 3, red.stroke_width(2)))?;
+            if legend {
+                drawn
+                    .label(format!("{side}mechanical limit θ2ML = {ml:.3} rad"))
+                    .legend(move |(x, y)| {
+                        PathElement::new([(x, y), (x + 20, y)], red.stroke_width(2))
+                    });
+            }
+        }
+        let drawn = ctx.draw_series([Circle::new(s.contact, 5, orange.filled())])?;
+        if legend {
+            drawn
+                .label(format!("{side}contact, {:.1} mm from the joint", s.along))
+                .legend(move |(x, y)| Circle::new((x + 10, y), 4, orange.filled()));
+        }
+        if let Some(force) = p.contact_force.filter(|v| v.is_finite()) {
+            let c = s.contact;
+            let (dx, dy) = (object.0 - c.0, object.1 - c.1);
+            let len = dx.hypot(dy).max(1e-9);
+            let scale = 10.0 * force / len;
+            let tip = (c.0 + dx * scale, c.1 + dy * scale);
+            let back = (-dx / len, -dy / len);
+            let normal = (-back.1, back.0);
+            let head = vec![
+                tip,
+                (
+                    tip.0 + 4.0 * back.0 + 2.0 * normal.0,
+                    tip.1 + 4.0 * back.1 + 2.0 * normal.1,
+                ),
+                (
+                    tip.0 + 4.0 * back.0 - 2.0 * normal.0,
+                    tip.1 + 4.0 * back.1 - 2.0 * normal.1,
+                ),
+            ];
+            let drawn = ctx.draw_series([PathElement::new([c, tip], orange.stroke_width(3))])?;
+            if legend {
+                drawn
+                    .label(format!("{side}contact force F2 = {force:.2} N (10 mm/N)"))
+                    .legend(move |(x, y)| {
+                        PathElement::new([(x, y), (x + 20, y)], orange.stroke_width(3))
+                    });
+            }
+            ctx.draw_series([Polygon::new(head, orange.filled())])?;
+        }
     }
-    // The object.
     let purple = RGBColor(150, 60, 170);
+    let at = if object.0.abs() > 1e-9 {
+        format!("({:.1}, {:.1}) mm", object.0, object.1)
+    } else {
+        format!("Y = {:.1} mm", object.1)
+    };
     ctx.draw_series([PathElement::new(
-        circle_points(object, f.robj()),
+        circle_points(object, robj),
         purple.stroke_width(2),
     )])?
-    .label(format!(
-        "object (Robj = {} mm) at Y = {:.1} mm",
-        f.robj(),
-        pose.y
-    ))
+    .label(format!("object (Robj = {robj} mm) at {at}"))
     .legend(move |(x, y)| Circle::new((x + 10, y), 5, purple.stroke_width(2)));
     ctx.draw_series([Circle::new(object, 3, purple.filled())])?;
-    // Contact point and force: along the normal from the contact into the object.
-    let cp: ContactPoint = contact_point(f, pose.theta1, pose.theta2, 0.0, pose.y);
-    let c = contact_location(f, pose, &cp, j, phi);
-    let orange = RGBColor(230, 140, 0);
-    ctx.draw_series([Circle::new(c, 5, orange.filled())])?
-        .label(format!("contact, {:.1} mm from the joint", cp.along))
-        .legend(move |(x, y)| Circle::new((x + 10, y), 4, orange.filled()));
-    if let Some(force) = pose.contact_force.filter(|v| v.is_finite()) {
-        let (dx, dy) = (object.0 - c.0, object.1 - c.1);
-        let len = dx.hypot(dy).max(1e-9);
-        let scale = 10.0 * force / len;
-        let tip = (c.0 + dx * scale, c.1 + dy * scale);
-        let back = (-dx / len, -dy / len);
-        let side = (-back.1, back.0);
-        let head = [
-            tip,
-            (
-                tip.0 + 4.0 * back.0 + 2.0 * side.0,
-                tip.1 + 4.0 * back.1 + 2.0 * side.1,
-            ),
-            (
-                tip.0 + 4.0 * back.0 - 2.0 * side.0,
-                tip.1 + 4.0 * back.1 - 2.0 * side.1,
-            ),
-        ];
-        ctx.draw_series([PathElement::new([c, tip], orange.stroke_width(3))])?
-            .label(format!("contact force F2 = {force:.2} N (10 mm/N)"))
-            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], orange.stroke_width(3)));
-        ctx.draw_series([Polygon::new(head.to_vec(), orange.filled())])?;
-    }
     ctx.configure_series_labels()
         .background_style(WHITE.mix(0.9))
         .border_style(dark)
         .label_font(("sans-serif", 13))
-        .position(SeriesLabelPosition::LowerRight)
+        .position(SeriesLabelPosition::UpperRight)
         .draw()?;
     Ok(())
-}
-
-/// The contact point in world coordinates: on the object's circle toward the arc's centre
-/// (curved) or along the phalanx's normal (straight).
-fn contact_location(
-    f: &Design,
-    pose: &Pose,
-    cp: &ContactPoint,
-    j: (f64, f64),
-    phi: f64,
-) -> (f64, f64) {
-    match (f.phalanx(), cp.psi) {
-        (Phalanx::Curved { radius }, Some(psi)) => to_world(
-            j,
-            phi,
-            (radius * psi.sin(), f.d() + radius * (1.0 - psi.cos())),
-        ),
-        _ => {
-            let n = (phi.sin(), -phi.cos());
-            (0.0 - f.robj() * n.0, pose.y - f.robj() * n.1)
-        }
-    }
 }

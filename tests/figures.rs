@@ -282,3 +282,57 @@ fn bad_options_exit_with_code_2() {
         &["/nonexistent/dir/x.svg"],
     );
 }
+
+#[test]
+fn draw_a_gripper_equilibrium() {
+    let dir = out_dir();
+    let svg = dir.join("gripper.svg");
+    run_ok(&["gripper", "draw", "-o", svg.to_str().unwrap()]);
+    let (texts, _, polygons) = svg_texts(&svg);
+    assert!(
+        texts.iter().any(|t| t.starts_with("gripper equilibrium")
+            && t.contains("(stable, valid) at X = 0.0, Y = 140.2 mm")),
+        "{texts:?}"
+    );
+    assert!(
+        texts
+            .iter()
+            .any(|t| t == "each finger: contact force F2 = 1.42 N (10 mm/N)"),
+        "{texts:?}"
+    );
+    // Both distal phalanges and both arrow heads.
+    assert!(polygons >= 4, "{polygons}");
+    // An asymmetric gripper labels each finger.
+    run_ok(&[
+        "gripper",
+        "draw",
+        "--left-set",
+        "Rph=90",
+        "-o",
+        svg.to_str().unwrap(),
+    ]);
+    let (texts, _, _) = svg_texts(&svg);
+    assert!(
+        texts
+            .iter()
+            .any(|t| t.starts_with("left distal phalanx (Rph = 90")),
+        "{texts:?}"
+    );
+    assert!(
+        texts
+            .iter()
+            .any(|t| t.starts_with("right distal phalanx (Rph = 140")),
+        "{texts:?}"
+    );
+    rejects(
+        &[
+            "gripper",
+            "draw",
+            "--equilibrium",
+            "99",
+            "-o",
+            svg.to_str().unwrap(),
+        ],
+        &["--equilibrium", "99"],
+    );
+}

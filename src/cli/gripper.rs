@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::{Args, Subcommand};
 use stablegrasp::Error;
+use stablegrasp::draw::{FingerPose, scene_svg};
 use stablegrasp::gripper::map::{MapSpec, write_class_map};
 use stablegrasp::gripper::pullout::{PulloutSpec, pullout};
 use stablegrasp::gripper::report::{
@@ -15,6 +16,7 @@ use stablegrasp::gripper::report::{
 };
 use stablegrasp::gripper::sweep::{Range, SweepParam, SweepSpec, run_sweep, write_csv};
 use stablegrasp::gripper::{Gripper, find_gripper_equilibria};
+use stablegrasp::plot::write_file;
 
 use super::DesignArgs;
 
@@ -33,6 +35,21 @@ enum GripperCommand {
     Sweep(SweepArgs),
     /// The pull-out curve along y with the object free to slide in x.
     Pullout(PulloutArgs),
+    /// A to-scale drawing of both fingers and the object at an equilibrium.
+    Draw(DrawArgs),
+}
+
+#[derive(Args, Debug)]
+struct DrawArgs {
+    #[command(flatten)]
+    design: GripperDesignArgs,
+    /// Draw the N-th equilibrium of `gripper equilibria` (default: the first stable grasp, else
+    /// the first equilibrium).
+    #[arg(long, value_name = "N")]
+    equilibrium: Option<usize>,
+    /// The SVG file to write.
+    #[arg(long, short, value_name = "FILE.svg")]
+    out: PathBuf,
 }
 
 /// Both fingers' designs: `--design` and `--set` apply to both, `--left-set` and `--right-set`
@@ -123,7 +140,57 @@ pub fn run(args: &GripperArgs) -> anyhow::Result<()> {
         GripperCommand::Equilibria(a) => equilibria(a),
         GripperCommand::Sweep(a) => sweep(a),
         GripperCommand::Pullout(a) => pull(a),
+        GripperCommand::Draw(a) => draw(a),
     }
+}
+
+fn draw(args: &DrawArgs) -> anyhow::Result<()> {
+    let g = args.design.load()?;
+    let eqs = find_gripper_equilibria(&g);
+    let invalid = |value: String, reason: String| Error::InvalidOption {
+        option: "--equilibrium".to_string(),
+        value,
+        reason,
+    };
+    if eqs.is_empty() {
+        return Err(invalid("-".into(), "the gripper has no equilibrium to draw".into()).into());
+    }
+    let index = match args.equilibrium {
+        Some(n) if n >= 1 && n <= eqs.len() => n - 1,
+        Some(n) => {
+            let reason = format!(
+                "must be between 1 and {} (the gripper's equilibria)",
+                eqs.len()
+            );
+            return Err(invalid(n.to_string(), reason).into());
+        }
+        None => eqs.iter().position(|e| e.is_stable_grasp()).unwrap_or(0),
+    };
+    let e = &eqs[index];
+    let finger = |at: &stablegrasp::gripper::equilibrium::FingerAt, design, mirrored| FingerPose {
+        design,
+        theta1: at.theta1,
+        theta2: at.theta2,
+        contact_force: Some(at.contact_force),
+        mirrored,
+    };
+    let fingers = [
+        finger(&e.left, g.left(), false),
+        finger(&e.right, g.right(), true),
+    ];
+    let kind = if e.stable() { "stable" } else { "unstable" };
+    let valid = if e.valid() { "valid" } else { "invalid" };
+    let caption = format!(
+        "gripper equilibrium {} ({kind}, {valid}) at X = {:.1}, Y = {:.1} mm",
+        index + 1,
+        e.x,
+        e.y
+    );
+    write_file(
+        &args.out,
+        &scene_svg(&caption, &fingers, (e.x, e.y), g.robj())?,
+    )?;
+    Ok(())
 }
 
 fn equilibria(args: &EquilibriaArgs) -> anyhow::Result<()> {
