@@ -377,8 +377,8 @@ pub fn inertia(h: &DMatrix<f64>, length: f64) -> (usize, usize, usize) {
     (neg, zero, pos)
 }
 
-/// [`inertia`] of a 4×4 Hessian in (θ1L, θ1R, X, Y), without allocation and without computing
-/// eigenvalues (Sturm counts of the tridiagonal form): the sweep's fast path.
+/// [`inertia`] of a 4×4 Hessian in (θ1L, θ1R, X, Y), without allocation (nalgebra's
+/// fixed-size symmetric eigen-solver): the sweep's fast path.
 pub fn inertia4(h: &nalgebra::Matrix4<f64>, length: f64) -> (usize, usize, usize) {
     let s = [1.0, 1.0, length, length];
     let scaled = nalgebra::Matrix4::from_fn(|i, j| h[(i, j)] * s[i] * s[j]);
@@ -386,6 +386,8 @@ pub fn inertia4(h: &nalgebra::Matrix4<f64>, length: f64) -> (usize, usize, usize
     if !tol.is_finite() {
         return (4, 0, 0);
     }
-    let [below, up_to] = super::eigen4::count_below4(&scaled, [-tol, tol]);
+    let eig = scaled.symmetric_eigenvalues();
+    let below = eig.iter().filter(|l| **l < -tol).count();
+    let up_to = eig.iter().filter(|l| **l <= tol).count();
     (below, up_to - below, 4 - up_to)
 }

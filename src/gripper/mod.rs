@@ -18,7 +18,6 @@
 //! Units: mm, N, rad; energy N·mm.
 
 pub mod curves;
-pub mod eigen4;
 pub mod energy;
 pub mod equilibrium;
 pub mod map;

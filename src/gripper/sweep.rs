@@ -466,7 +466,8 @@ fn classify_with(raw: &mut RawDesign, l0: f64, l1: f64, ratio: f64) -> SweepDesi
         return out;
     };
     let (neg, zero, _) = inertia4(&h, FINGER_LENGTH);
-    let ev = super::eigen4::symmetric_eigenvalues4(&h);
+    let mut ev: [f64; 4] = h.symmetric_eigenvalues().into();
+    ev.sort_by(f64::total_cmp);
     out.class = Class::Negative(neg as u8);
     out.zero_eigenvalues = zero as u8;
     out.eigenvalues = Some(ev);
