@@ -8,7 +8,7 @@ use std::f64::consts::PI;
 use plotters::prelude::*;
 
 use crate::design::{Design, Phalanx};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::geometry::{contact_point, tip_angle};
 
 /// One configuration of finger and object to draw.
@@ -155,18 +155,11 @@ pub fn scene_svg(
     object: (f64, f64),
     robj: f64,
 ) -> Result<String> {
-    let mut svg = String::new();
-    {
-        // Twice as wide as high: the scene on the left half, the legend on the right; the pixel
-        // size keeps the millimetres square.
-        let root = SVGBackend::with_string(&mut svg, (1380, 750)).into_drawing_area();
-        let err = |e: DrawingAreaErrorKind<_>| Error::Plot {
-            message: e.to_string(),
-        };
-        draw(&root, caption, fingers, object, robj).map_err(err)?;
-        root.present().map_err(err)?;
-    }
-    Ok(svg)
+    // Twice as wide as high: the scene on the left half, the legend on the right; the pixel
+    // size keeps the millimetres square.
+    crate::plot::render_svg((1380, 750), |root| {
+        draw(root, caption, fingers, object, robj)
+    })
 }
 
 fn draw<DB: DrawingBackend>(

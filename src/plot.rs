@@ -106,15 +106,28 @@ fn plot_error(e: impl std::fmt::Display) -> Error {
     }
 }
 
-/// Render a line chart to an SVG document.
-pub fn line_chart_svg(chart: &LineChart) -> Result<String> {
+/// Render a drawing of `size` pixels to an SVG document: `draw` paints the drawing area.
+pub fn render_svg<F>(size: (u32, u32), draw: F) -> Result<String>
+where
+    F: for<'a, 'b> FnOnce(
+        &DrawingArea<SVGBackend<'a>, Shift>,
+    ) -> std::result::Result<
+        (),
+        DrawingAreaErrorKind<<SVGBackend<'a> as DrawingBackend>::ErrorType>,
+    >,
+{
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
-        draw_line_chart(&root, chart).map_err(plot_error)?;
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        draw(&root).map_err(plot_error)?;
         root.present().map_err(plot_error)?;
     }
     Ok(svg)
+}
+
+/// Render a line chart to an SVG document.
+pub fn line_chart_svg(chart: &LineChart) -> Result<String> {
+    render_svg(SIZE, |root| draw_line_chart(root, chart))
 }
 
 fn all_points(chart: &LineChart) -> impl Iterator<Item = &(f64, f64)> {
@@ -407,13 +420,9 @@ pub fn contour_chart_svg(chart: &ContourChart) -> Result<String> {
         Some((field, _)) => map.builder().contours(field, &[0.0]).map_err(plot_error)?,
         None => Vec::new(),
     };
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
-        draw_contour_chart(&root, chart, &map, &isolines, &shaded).map_err(plot_error)?;
-        root.present().map_err(plot_error)?;
-    }
-    Ok(svg)
+    render_svg(SIZE, |root| {
+        draw_contour_chart(root, chart, &map, &isolines, &shaded)
+    })
 }
 
 fn draw_contour_chart<DB: DrawingBackend>(
@@ -536,13 +545,7 @@ pub fn surface_chart_svg(chart: &SurfaceChart) -> Result<String> {
             message: "a surface needs a grid of at least 2 × 2 values".to_string(),
         });
     }
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
-        draw_surface(&root, chart).map_err(plot_error)?;
-        root.present().map_err(plot_error)?;
-    }
-    Ok(svg)
+    render_svg(SIZE, |root| draw_surface(root, chart))
 }
 
 fn draw_surface<DB: DrawingBackend>(
@@ -665,13 +668,7 @@ pub fn class_map_svg(map: &ClassMap) -> Result<String> {
             message: "a class map needs one class per grid cell".to_string(),
         });
     }
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
-        draw_class_map(&root, map).map_err(plot_error)?;
-        root.present().map_err(plot_error)?;
-    }
-    Ok(svg)
+    render_svg(SIZE, |root| draw_class_map(root, map))
 }
 
 fn draw_class_map<DB: DrawingBackend>(
