@@ -1,37 +1,11 @@
 //! End-to-end tests of the binary: its JSON parsed back, its errors and exit codes.
 
+mod common;
+use common::{json, rejects, stablegrasp};
+
 use std::io::Write;
 
-use assert_cmd::Command;
 use serde_json::Value;
-
-fn stablegrasp() -> Command {
-    Command::cargo_bin("stablegrasp").expect("binary built")
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = stablegrasp().args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("one JSON object")
-}
-
-/// Run with bad input: exit code 2, and the message names every given fragment.
-fn rejects(args: &[&str], fragments: &[&str]) {
-    let out = stablegrasp().args(args).output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-    assert!(!err.contains("panicked"), "{err}");
-    for f in fragments {
-        assert!(
-            err.contains(f),
-            "{args:?}: message {err:?} does not name {f:?}"
-        );
-    }
-}
 
 #[test]
 fn default_design_json_has_the_documented_shape() {

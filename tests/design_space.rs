@@ -1,34 +1,13 @@
 //! limits, map, sweep and design end to end: JSON shapes, thread-count independence, the
 //! design synthesis of Section IV.A, and bad input.
 
-use assert_cmd::Command;
+mod common;
+use common::{json, rejects, stablegrasp};
+
 use serde_json::Value;
 use stablegrasp::map::{CellClass, MapOptions, try_map};
 use stablegrasp::range::GridRange;
 use stablegrasp::{Design, Param, find_equilibria};
-
-fn stablegrasp() -> Command {
-    Command::cargo_bin("stablegrasp").expect("binary built")
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = stablegrasp().args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
-
-fn rejects(args: &[&str], fragments: &[&str]) {
-    let out = stablegrasp().args(args).output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-    for f in fragments {
-        assert!(err.contains(f), "{args:?}: {err:?} does not name {f:?}");
-    }
-}
 
 #[test]
 fn limits_json_has_the_documented_shape() {

@@ -2,15 +2,13 @@
 //! JSON parsed back, Table III rebuilt from the simulated plan, bad input refused with exit
 //! code 2 and a message naming the file, line and column.
 
+mod common;
+use common::{json, rejects, run_ok, stablegrasp};
+
 use std::path::{Path, PathBuf};
 
-use assert_cmd::Command;
 use serde_json::Value;
 use stablegrasp::{Design, find_equilibria};
-
-fn stablegrasp() -> Command {
-    Command::cargo_bin("stablegrasp").expect("binary built")
-}
 
 fn dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!(
@@ -19,30 +17,6 @@ fn dir(name: &str) -> PathBuf {
     ));
     std::fs::create_dir_all(&d).unwrap();
     d
-}
-
-fn run_ok(args: &[&str]) -> String {
-    let out = stablegrasp().args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
-
-fn json(args: &[&str]) -> Value {
-    serde_json::from_str(&run_ok(args)).expect("one JSON object")
-}
-
-fn rejects(args: &[&str], fragments: &[&str]) {
-    let out = stablegrasp().args(args).output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-    assert!(!err.contains("panicked"), "{err}");
-    for f in fragments {
-        assert!(err.contains(f), "{args:?}: {err:?} does not name {f:?}");
-    }
 }
 
 fn write(path: &Path, text: &str) -> String {

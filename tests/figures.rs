@@ -1,36 +1,15 @@
 //! The pull-out, landscape and draw commands end to end: their JSON and CSV parsed back, their
 //! figures well-formed SVG with the expected series and axis labels, their bad input refused.
 
-use assert_cmd::Command;
-use serde_json::Value;
+mod common;
+use common::{rejects, run_ok};
 
-fn stablegrasp() -> Command {
-    Command::cargo_bin("stablegrasp").expect("binary built")
-}
+use serde_json::Value;
 
 fn out_dir() -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("stablegrasp-figures-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir
-}
-
-fn run_ok(args: &[&str]) -> String {
-    let out = stablegrasp().args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
-
-fn rejects(args: &[&str], fragments: &[&str]) {
-    let out = stablegrasp().args(args).output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-    for f in fragments {
-        assert!(err.contains(f), "{args:?}: {err:?} does not name {f:?}");
-    }
 }
 
 /// Parse an SVG file as XML and return all its text content (labels, legends, ticks).

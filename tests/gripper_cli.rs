@@ -1,46 +1,10 @@
 //! End-to-end tests of `stablegrasp gripper ...`: JSON parsed back, files written, errors and
 //! exit codes.
 
-use assert_cmd::Command;
+mod common;
+use common::{json, rejects, run_ok};
+
 use serde_json::Value;
-
-fn stablegrasp() -> Command {
-    Command::cargo_bin("stablegrasp").expect("binary built")
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = stablegrasp().args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("one JSON object")
-}
-
-fn text(args: &[&str]) -> String {
-    let out = stablegrasp().args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
-
-/// Bad input: exit code 2, no panic, and the message names every fragment.
-fn rejects(args: &[&str], fragments: &[&str]) {
-    let out = stablegrasp().args(args).output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-    assert!(!err.contains("panicked"), "{err}");
-    for f in fragments {
-        assert!(
-            err.contains(f),
-            "{args:?}: message {err:?} does not name {f:?}"
-        );
-    }
-}
 
 fn keys(v: &Value) -> Vec<&str> {
     let mut k: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
@@ -190,7 +154,7 @@ fn per_finger_sets_make_an_asymmetric_gripper() {
     ]);
     assert_eq!(v["design"]["left"]["Rph"], 90.0);
     assert_eq!(v["design"]["right"]["Rph"], 200.0);
-    let t = text(&["gripper", "equilibria", "--left-set", "Rph=90"]);
+    let t = run_ok(&["gripper", "equilibria", "--left-set", "Rph=90"]);
     assert!(
         t.contains("left finger:") && t.contains("right finger:"),
         "{t}"
@@ -247,7 +211,7 @@ fn sweep_json_counts_and_designs() {
 fn sweep_writes_csv_and_svg_map() {
     let dir = tempdir();
     let (csv, svg) = (dir.join("sweep.csv"), dir.join("map.svg"));
-    let t = text(&[
+    let t = run_ok(&[
         "gripper",
         "sweep",
         "--csv",
@@ -295,7 +259,7 @@ fn a_sweep_with_no_feasible_design_is_reported() {
             .iter()
             .all(|d| d["class"] == "infeasible" && d["eigenvalues"] == serde_json::json!([]))
     );
-    let t = text(&["gripper", "sweep", "--over", "L0=150:160:3"]);
+    let t = run_ok(&["gripper", "sweep", "--over", "L0=150:160:3"]);
     assert!(t.contains("no feasible design"), "{t}");
     assert!(t.contains("unreachable"), "{t}");
 }
@@ -431,7 +395,7 @@ fn pullout_json_csv_and_table() {
     assert!(near[0]["stiffness_y"].as_f64().unwrap() > 0.0);
     assert_eq!(v["lost"]["reason"], "released", "{}", v["lost"]);
     assert!(v["lost"]["y"].as_f64().unwrap() > 160.0);
-    let csv = text(&[
+    let csv = run_ok(&[
         "gripper",
         "pullout",
         "--csv",
@@ -448,7 +412,7 @@ fn pullout_json_csv_and_table() {
         "y,x,force_y,stiffness_x,stiffness_y,left_state,left_theta1,left_theta2,right_state,right_theta1,right_theta2"
     );
     assert_eq!(lines.len(), samples.len() + 1);
-    let t = text(&[
+    let t = run_ok(&[
         "gripper",
         "pullout",
         "--from",

@@ -1,0 +1,50 @@
+//! Helpers of the end-to-end tests: run the binary, parse its output, check its refusals.
+
+#![allow(dead_code)] // each test file uses its own subset
+
+use std::path::PathBuf;
+
+use assert_cmd::Command;
+use serde_json::Value;
+
+/// The built binary.
+pub fn stablegrasp() -> Command {
+    Command::cargo_bin("stablegrasp").expect("binary built")
+}
+
+/// Run it; it must succeed. Its standard output.
+pub fn run_ok(args: &[&str]) -> String {
+    let out = stablegrasp().args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// Run it; it must succeed and print exactly one JSON value.
+pub fn json(args: &[&str]) -> Value {
+    serde_json::from_str(&run_ok(args)).expect("one JSON value")
+}
+
+/// Run it with bad input: exit code 2, no panic, and the message names every fragment.
+pub fn rejects(args: &[&str], fragments: &[&str]) {
+    let out = stablegrasp().args(args).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    for f in fragments {
+        assert!(
+            err.contains(f),
+            "{args:?}: message {err:?} does not name {f:?}"
+        );
+    }
+}
+
+/// A fresh folder for one test's files.
+pub fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("stablegrasp-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
