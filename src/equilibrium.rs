@@ -349,8 +349,10 @@ pub fn limit_roots(f: &Design, radius: f64, ml: f64) -> Vec<f64> {
         let mut t = start;
         for _ in 0..3 {
             let (v, s) = h(t);
-            if s != 0.0 {
-                t -= v / s;
+            let step = if s != 0.0 { v / s } else { 0.0 };
+            t -= step;
+            if step.abs() <= 1e-15 * (1.0 + t.abs()) {
+                break;
             }
         }
         roots.push(crate::geometry::wrap(t));

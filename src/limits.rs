@@ -9,7 +9,8 @@ use serde::Serialize;
 use crate::design::{Design, Param, Value};
 use crate::equilibrium::State;
 use crate::equilibrium::{
-    Equilibrium, Violation, free_equilibria, limit_equilibria, limit_equilibria_at, with_limit,
+    Equilibrium, Violation, free_equilibria, has_limit_grasp, limit_equilibria,
+    limit_equilibria_at, with_limit,
 };
 use crate::error::{Error, Result};
 use crate::geometry::tip_angle;
@@ -148,9 +149,19 @@ impl RowEval {
     }
 
     /// [`grasp_margin`] at a value; -∞ for an invalid design.
+    /// Along θ2ML no new design is built: the limit enters only the limit equilibria and the
+    /// free ones' clearance.
     fn margin(&self, value: f64) -> f64 {
-        self.design_at(value)
-            .map_or(f64::NEG_INFINITY, |(f, eqs)| grasp_margin(&f, &eqs))
+        match &self.free {
+            Some(free) if value.abs() < std::f64::consts::PI => {
+                let mut eqs = with_limit(free, Some(value));
+                eqs.extend(limit_equilibria_at(&self.base, value));
+                grasp_margin(&self.base, Some(value), &eqs)
+            }
+            _ => self.design_at(value).map_or(f64::NEG_INFINITY, |(f, eqs)| {
+                grasp_margin(&f, f.limit(), &eqs)
+            }),
+        }
     }
 
     /// Whether the value gives a valid stable grasp. Along θ2ML this needs no new design: a
@@ -163,10 +174,7 @@ impl RowEval {
                         && e.theta2 <= value
                         && e.violations.iter().all(|v| *v == Violation::ExceedsLimit)
                 });
-                free_grasp
-                    || limit_equilibria_at(&self.base, value)
-                        .iter()
-                        .any(Equilibrium::is_stable_grasp)
+                free_grasp || has_limit_grasp(&self.base, value)
             }
             _ => self.at(value).is_some_and(|e| grasp(&e).is_some()),
         }
@@ -272,7 +280,10 @@ impl RowEval {
 /// scaled diagonal and the object's stiffness per Fa r1 / L1²). Positive exactly when a valid
 /// stable equilibrium exists (up to the neutral tolerance); continuous while the equilibria
 /// move continuously, including through a fold, where the stiffness goes to zero.
-pub fn grasp_margin(f: &Design, eqs: &[Equilibrium]) -> f64 {
+///
+/// `limit` is the mechanical limit the equilibria were found for (the design's own, unless a
+/// sweep varies it).
+pub fn grasp_margin(f: &Design, limit: Option<f64>, eqs: &[Equilibrium]) -> f64 {
     let k_scale = f.fa() * f.r1() / (f.l1() * f.l1());
     eqs.iter()
         .map(|e| {
@@ -284,7 +295,7 @@ pub fn grasp_margin(f: &Design, eqs: &[Equilibrium]) -> f64 {
             if let Some(lm) = e.limit_margin {
                 m = m.min(lm / (f.fa() * f.r1()));
             }
-            if let (State::Free, Some(ml)) = (e.state, f.limit()) {
+            if let (State::Free, Some(ml)) = (e.state, limit) {
                 m = m.min(ml - e.theta2);
             }
             let h = &e.hessian.matrix;
