@@ -417,11 +417,17 @@ pub fn read_runs(path: &Path, columns: &Columns) -> Result<Dataset> {
     parse_runs(&text, path, columns)
 }
 
-/// Read several files: all their runs are repetitions of one experiment.
-pub fn read_files<P: AsRef<Path>>(paths: &[P], columns: &Columns) -> Result<Dataset> {
+/// Read several files, in parallel: all their runs are repetitions of one experiment, kept in
+/// the order of the files (the first file's error, in that order, is the one reported).
+pub fn read_files<P: AsRef<Path> + Sync>(paths: &[P], columns: &Columns) -> Result<Dataset> {
+    use rayon::prelude::*;
+    let read: Vec<Result<Dataset>> = paths
+        .par_iter()
+        .map(|p| read_runs(p.as_ref(), columns))
+        .collect();
     let mut all = Dataset::default();
-    for p in paths {
-        let d = read_runs(p.as_ref(), columns)?;
+    for d in read {
+        let d = d?;
         all.runs.extend(d.runs);
         all.skipped.add(&d.skipped);
     }
