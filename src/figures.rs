@@ -255,7 +255,7 @@ pub fn limits_chart(
     }
 }
 
-/// A parameter's axis label with its unit, e.g. "Rph [mm]".
+/// A parameter's axis label with its unit, e.g. `Curvature of the distal phalanx Rph [mm]`.
 pub fn axis_label(p: crate::design::Param) -> String {
     use crate::design::Param::*;
     let what = match p {

@@ -7,7 +7,7 @@
 //! - [`crossings`]: smoothing (running median) and zero crossings with hysteresis.
 //! - [`analysis`]: the whole analysis of one experiment, its statistics and the comparison
 //!   with the model.
-//! - [`simulate`]: the protocol (start at Y = 44 mm, 15.7 mm/s, 20 Hz) on the model's
+//! - [`mod@simulate`]: the protocol (start at Y = 44 mm, 15.7 mm/s, 20 Hz) on the model's
 //!   pull-out path, with Gaussian noise and cross-talk.
 //! - [`plan`]: Table II's 60 + 30 experiments, the manifest that lists them, and Table III
 //!   rebuilt from their analysis.
