@@ -590,3 +590,73 @@ fn the_paper_plan_has_60_plus_30_experiments() {
         }
     }
 }
+
+mod chunked_parsing {
+    use std::path::Path;
+
+    use proptest::prelude::*;
+    use stablegrasp::experiment::Columns;
+    use stablegrasp::experiment::data::parse_runs_in;
+
+    /// A file of interleaved runs with blank lines, comments and missing values, one row per
+    /// entry of `rows`: (kind, run, value).
+    fn text(rows: &[(u8, u8, u16)], bad_at: Option<usize>) -> String {
+        let mut s = String::from("# measured\nrun,y,force\n");
+        let mut y = [0.0f64; 3];
+        for (i, &(kind, run, v)) in rows.iter().enumerate() {
+            let r = (run % 3) as usize;
+            if bad_at == Some(i) {
+                s.push_str(&format!("{r},{},oops\n", y[r]));
+                continue;
+            }
+            match kind % 8 {
+                0 => s.push('\n'),
+                1 => s.push_str("# a comment\n"),
+                2 => s.push_str(&format!("{r},,{}\n", v as f64 / 100.0)),
+                _ => {
+                    y[r] += 0.25 + (v % 7) as f64 / 10.0;
+                    s.push_str(&format!("{r},{},{}\n", y[r], (v as f64 - 30000.0) / 1000.0));
+                }
+            }
+        }
+        s
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(200))]
+
+        /// Parsing in pieces gives the same runs, skipped lines and errors as parsing at once.
+        #[test]
+        fn pieces_change_nothing(
+            rows in prop::collection::vec((any::<u8>(), any::<u8>(), any::<u16>()), 1..400),
+            chunks in 2..9usize,
+            bad in prop::option::of(0..400usize),
+        ) {
+            let t = text(&rows, bad.filter(|b| *b < rows.len()));
+            let path = Path::new("m.csv");
+            let one = parse_runs_in(t.as_bytes(), path, &Columns::default(), 1);
+            let many = parse_runs_in(t.as_bytes(), path, &Columns::default(), chunks);
+            match (one, many) {
+                (Ok(a), Ok(b)) => prop_assert_eq!(a, b),
+                (Err(a), Err(b)) => prop_assert_eq!(a.to_string(), b.to_string()),
+                (a, b) => prop_assert!(false, "{a:?} vs {b:?}"),
+            }
+        }
+    }
+}
+
+#[test]
+fn line_numbers_count_the_blank_lines_the_reader_skips() {
+    use stablegrasp::experiment::data::parse_runs_in;
+    let path = std::path::Path::new("m.csv");
+    let text = "run,y,force\n0,1,2\n\n0,2,3\n# c\n0,3,4\n\n\n0,4,5\n0,5,6\n";
+    for chunks in 1..5 {
+        let d = parse_runs_in(text.as_bytes(), path, &stablegrasp::experiment::Columns::default(), chunks).unwrap();
+        assert_eq!(d.runs[0].lines, [2, 4, 6, 9, 10], "{chunks} pieces");
+        assert_eq!((d.skipped.blank, d.skipped.comment), (3, 1));
+    }
+    // An error after blank lines names its own line.
+    let text = "run,y,force\n0,1,2\n\n\n0,x,3\n";
+    let e = parse_runs_in(text.as_bytes(), path, &stablegrasp::experiment::Columns::default(), 1).unwrap_err();
+    assert!(e.to_string().contains("m.csv:5"), "{e}");
+}

@@ -193,8 +193,25 @@ fn newlines_in(rec: &csv::ByteRecord) -> u64 {
     }
 }
 
-/// Parse one CSV file's text into runs. `path` names the file in runs and errors.
+/// Parse one CSV file's text into runs. `path` names the file in runs and errors. A large
+/// text is parsed in pieces on every core.
 pub fn parse_runs(text: &[u8], path: &Path, columns: &Columns) -> Result<Dataset> {
+    let chunks = if text.len() > 1 << 20 {
+        4 * rayon::current_num_threads()
+    } else {
+        1
+    };
+    parse_runs_in(text, path, columns, chunks)
+}
+
+/// [`parse_runs`] with the rows parsed in `chunks` pieces (1: in one). The result does not
+/// depend on it.
+pub fn parse_runs_in(
+    text: &[u8],
+    path: &Path,
+    columns: &Columns,
+    chunks: usize,
+) -> Result<Dataset> {
     let text = text.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(text);
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(false)
@@ -203,10 +220,11 @@ pub fn parse_runs(text: &[u8], path: &Path, columns: &Columns) -> Result<Dataset
     let mut skipped = Skipped::default();
     // The next line a record would start on if no line were skipped in between.
     let mut expected: u64 = 1;
+    let mut header_lines = Lines::new(text, 1);
     let mut rec = csv::ByteRecord::new();
     let syntax = |e: csv::Error| Error::CsvSyntax {
         path: path.to_path_buf(),
-        line: e.position().map_or(0, |p| p.line()),
+        line: e.position().map_or(0, |p| Lines::of(text, 1, p.byte())),
         message: e.to_string(),
     };
     let is_blank = |r: &csv::ByteRecord| r.as_slice().iter().all(u8::is_ascii_whitespace);
@@ -227,7 +245,9 @@ pub fn parse_runs(text: &[u8], path: &Path, columns: &Columns) -> Result<Dataset
                 reason,
             });
         }
-        let line = rec.position().map_or(expected, |p| p.line());
+        let line = rec
+            .position()
+            .map_or(expected, |p| header_lines.at(p.byte()));
         skipped.blank += line.saturating_sub(expected) as usize;
         expected = line + 1 + newlines_in(&rec);
         if is_blank(&rec) {
@@ -262,12 +282,186 @@ pub fn parse_runs(text: &[u8], path: &Path, columns: &Columns) -> Result<Dataset
         Some(name) => Some(find_column(&header, name).ok_or_else(|| missing(name, "--time-col"))?),
         None => find_column(&header, TIME_COLUMN),
     };
-    let file_name = path.display().to_string();
+    let context = Rows {
+        path,
+        header: &header,
+        y_col,
+        f_col,
+        run_col,
+        t_col,
+        file_name: path.display().to_string(),
+    };
+    // The rows after the header, parsed in pieces split at line ends (in parallel), then joined
+    // in order: a run's samples may start in one piece and go on in the next. A text with
+    // quotes is parsed in one piece (a quoted cell may hold a line end).
+    let body_start = (reader.position().byte() as usize).min(text.len());
+    let body = &text[body_start..];
+    let pieces = split_lines(
+        body,
+        if body.contains(&b'"') {
+            1
+        } else {
+            chunks.max(1)
+        },
+    );
+    let mut first_lines = Vec::with_capacity(pieces.len());
+    let mut line = expected;
+    for r in &pieces {
+        first_lines.push(line);
+        line += body[r.clone()].iter().filter(|&&b| b == b'\n').count() as u64;
+    }
+    let parts: Vec<Result<(Vec<Run>, Skipped)>> = {
+        use rayon::prelude::*;
+        pieces
+            .par_iter()
+            .zip(first_lines.par_iter())
+            .map(|(r, &first)| parse_rows(&body[r.clone()], first, &context))
+            .collect()
+    };
+    let mut runs: Vec<Run> = Vec::new();
+    for part in parts {
+        let (part_runs, part_skipped) = part?;
+        skipped.add(&part_skipped);
+        for run in part_runs {
+            match runs.iter_mut().find(|r| r.id == run.id) {
+                Some(r) => {
+                    r.y.extend(run.y);
+                    r.force.extend(run.force);
+                    if let (Some(a), Some(b)) = (r.time.as_mut(), run.time) {
+                        a.extend(b);
+                    }
+                    r.lines.extend(run.lines);
+                }
+                None => runs.push(run),
+            }
+        }
+    }
+    if runs.is_empty() {
+        let reason = if skipped.total() == 0 {
+            "the header is not followed by any row".to_string()
+        } else {
+            format!(
+                "every row was skipped ({} blank, {} comment, {} with a missing value)",
+                skipped.blank, skipped.comment, skipped.missing
+            )
+        };
+        return Err(Error::EmptyData {
+            path: path.to_path_buf(),
+            reason,
+        });
+    }
+    for run in &runs {
+        check_monotonic(run)?;
+    }
+    Ok(Dataset { runs, skipped })
+}
+
+/// The 1-based line of byte offsets in a text, counted forward from the last one asked for
+/// (the CSV reader's own line numbers leave out the blank lines it skips).
+struct Lines<'a> {
+    text: &'a [u8],
+    byte: usize,
+    line: u64,
+}
+
+impl<'a> Lines<'a> {
+    fn new(text: &'a [u8], first_line: u64) -> Self {
+        Lines {
+            text,
+            byte: 0,
+            line: first_line,
+        }
+    }
+
+    /// The line of the record that the reader places at byte `at` (at or after the last one
+    /// asked for): the reader's position lies before the empty lines it skips, so they are
+    /// stepped over first.
+    fn at(&mut self, at: u64) -> u64 {
+        let mut at = (at as usize).clamp(self.byte, self.text.len());
+        while at < self.text.len() && matches!(self.text[at], b'\n' | b'\r') {
+            at += 1;
+        }
+        self.line += self.text[self.byte..at]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count() as u64;
+        self.byte = at;
+        self.line
+    }
+
+    /// The line of byte `at` anywhere in the text (for an error: counted from the start).
+    fn of(text: &[u8], first_line: u64, at: u64) -> u64 {
+        Lines::new(text, first_line).at(at)
+    }
+}
+
+/// What the rows of one file are read with: its columns and names for messages.
+struct Rows<'a> {
+    path: &'a Path,
+    header: &'a [String],
+    y_col: usize,
+    f_col: usize,
+    run_col: Option<usize>,
+    t_col: Option<usize>,
+    file_name: String,
+}
+
+/// Split `text` into about `n` pieces of whole lines.
+fn split_lines(text: &[u8], n: usize) -> Vec<std::ops::Range<usize>> {
+    let mut out = Vec::with_capacity(n);
+    let mut start = 0;
+    for k in 1..n {
+        let target = (text.len() * k / n).max(start);
+        let Some(nl) = text[target..].iter().position(|&b| b == b'\n') else {
+            break;
+        };
+        let end = target + nl + 1;
+        if end > start {
+            out.push(start..end);
+            start = end;
+        }
+    }
+    out.push(start..text.len());
+    out
+}
+
+/// Parse rows of data, the first of them on line `first_line` of the file: the samples of each
+/// run in order, and the lines skipped (blank, comment, missing value).
+fn parse_rows(text: &[u8], first_line: u64, ctx: &Rows) -> Result<(Vec<Run>, Skipped)> {
+    let Rows {
+        path,
+        header,
+        y_col,
+        f_col,
+        run_col,
+        t_col,
+        ref file_name,
+    } = *ctx;
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .from_reader(text);
+    let mut lines = Lines::new(text, first_line);
+    let mut skipped = Skipped::default();
+    let mut expected = first_line;
+    let mut rec = csv::ByteRecord::new();
+    let syntax = |e: csv::Error| Error::CsvSyntax {
+        path: path.to_path_buf(),
+        line: e
+            .position()
+            .map_or(0, |p| Lines::of(text, first_line, p.byte())),
+        message: e.to_string(),
+    };
+    let is_blank = |r: &csv::ByteRecord| r.as_slice().iter().all(u8::is_ascii_whitespace);
+    let is_comment = |r: &csv::ByteRecord| {
+        r.get(0)
+            .is_some_and(|f| f.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'#'))
+    };
     let mut runs: Vec<Run> = Vec::new();
     let mut index: HashMap<Vec<u8>, usize> = HashMap::new();
     let mut last: Option<(Vec<u8>, usize)> = None;
     while reader.read_byte_record(&mut rec).map_err(syntax)? {
-        let line = rec.position().map_or(expected, |p| p.line());
+        let line = rec.position().map_or(expected, |p| lines.at(p.byte()));
         skipped.blank += line.saturating_sub(expected) as usize;
         expected = line + 1 + newlines_in(&rec);
         if is_blank(&rec) {
@@ -356,25 +550,8 @@ pub fn parse_runs(text: &[u8], path: &Path, columns: &Columns) -> Result<Dataset
         }
         run.lines.push(line);
     }
-    skipped.blank += (line_count(text) + 1).saturating_sub(expected) as usize;
-    if runs.is_empty() {
-        let reason = if skipped.total() == 0 {
-            "the header is not followed by any row".to_string()
-        } else {
-            format!(
-                "every row was skipped ({} blank, {} comment, {} with a missing value)",
-                skipped.blank, skipped.comment, skipped.missing
-            )
-        };
-        return Err(Error::EmptyData {
-            path: path.to_path_buf(),
-            reason,
-        });
-    }
-    for run in &runs {
-        check_monotonic(run)?;
-    }
-    Ok(Dataset { runs, skipped })
+    skipped.blank += (first_line + line_count(text)).saturating_sub(expected) as usize;
+    Ok((runs, skipped))
 }
 
 /// The positions of a run go one way: never decreasing, or never increasing.
