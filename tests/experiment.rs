@@ -651,12 +651,24 @@ fn line_numbers_count_the_blank_lines_the_reader_skips() {
     let path = std::path::Path::new("m.csv");
     let text = "run,y,force\n0,1,2\n\n0,2,3\n# c\n0,3,4\n\n\n0,4,5\n0,5,6\n";
     for chunks in 1..5 {
-        let d = parse_runs_in(text.as_bytes(), path, &stablegrasp::experiment::Columns::default(), chunks).unwrap();
+        let d = parse_runs_in(
+            text.as_bytes(),
+            path,
+            &stablegrasp::experiment::Columns::default(),
+            chunks,
+        )
+        .unwrap();
         assert_eq!(d.runs[0].lines, [2, 4, 6, 9, 10], "{chunks} pieces");
         assert_eq!((d.skipped.blank, d.skipped.comment), (3, 1));
     }
     // An error after blank lines names its own line.
     let text = "run,y,force\n0,1,2\n\n\n0,x,3\n";
-    let e = parse_runs_in(text.as_bytes(), path, &stablegrasp::experiment::Columns::default(), 1).unwrap_err();
+    let e = parse_runs_in(
+        text.as_bytes(),
+        path,
+        &stablegrasp::experiment::Columns::default(),
+        1,
+    )
+    .unwrap_err();
     assert!(e.to_string().contains("m.csv:5"), "{e}");
 }
