@@ -243,6 +243,12 @@ impl RawDesign {
         let origin = Origin::Set {
             arg: arg.to_string(),
         };
+        self.apply_setting(key, text, origin)
+    }
+
+    /// Apply one setting `key` = `text` (a symbol or name, and a value as typed) that came
+    /// from `origin`; errors name the key, the value and the origin.
+    pub fn apply_setting(&mut self, key: &str, text: &str, origin: Origin) -> Result<()> {
         let key = key.trim();
         let param = Param::from_key(key).ok_or_else(|| Error::UnknownKey {
             key: key.to_string(),

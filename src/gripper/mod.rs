@@ -193,18 +193,5 @@ fn apply_side_set(raw: &mut RawDesign, flag: &str, arg: &str) -> Result<()> {
         flag: flag.to_string(),
         arg: arg.to_string(),
     };
-    let key = key.trim();
-    let param = Param::from_key(key).ok_or_else(|| Error::UnknownKey {
-        key: key.to_string(),
-        origin: origin.clone(),
-        known: Param::known_keys(),
-    })?;
-    let value = Value::parse(text).map_err(|reason| Error::BadValue {
-        key: key.to_string(),
-        value: text.to_string(),
-        origin: origin.clone(),
-        reason,
-    })?;
-    raw.set(param, value, origin);
-    Ok(())
+    raw.apply_setting(key, text, origin)
 }
