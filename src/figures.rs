@@ -217,32 +217,16 @@ pub fn limits_chart(
     objects.dedup();
     let mut series = Vec::new();
     for (c, &robj) in objects.iter().enumerate() {
-        let mine: Vec<&crate::limits::Row> = rows.iter().filter(|r| r.robj == robj).collect();
-        let most = mine.iter().map(|r| r.intervals.len()).max().unwrap_or(0);
-        for (end, stroke) in [("upper", Stroke::Solid), ("lower", Stroke::Dashed)] {
-            let mut all = Vec::new();
-            for k in 0..most {
-                let value = |r: &&crate::limits::Row| {
-                    r.intervals
-                        .get(k)
-                        .map(|i| if end == "upper" { i.upper } else { i.lower })
-                };
-                all.extend(pieces(
-                    &mine,
-                    |r| value(r).is_some(),
-                    |r| (r.over, value(r).unwrap_or(f64::NAN)),
-                ));
-            }
-            if !all.is_empty() {
-                series.push(Series {
-                    label: format!("Robj={robj} {end} limit"),
-                    pieces: all,
-                    dashed_pieces: Vec::new(),
-                    stroke,
-                    color: c,
-                });
-            }
-        }
+        let mine: Vec<(f64, &[crate::limits::Interval])> = rows
+            .iter()
+            .filter(|r| r.robj == robj)
+            .map(|r| (r.over, r.intervals.as_slice()))
+            .collect();
+        series.extend(interval_series(
+            &mine,
+            |end| format!("Robj={robj} {end} limit"),
+            c,
+        ));
     }
     LineChart {
         title: title.to_string(),
@@ -253,6 +237,41 @@ pub fn limits_chart(
         zero_line: false,
         marker_note: None,
     }
+}
+
+/// The ends of feasible intervals along an abscissa as two series: the upper ends solid, the
+/// lower ends dashed, each interval index its own pieces (broken where a row has fewer).
+fn interval_series(
+    rows: &[(f64, &[crate::limits::Interval])],
+    label: impl Fn(&str) -> String,
+    color: usize,
+) -> Vec<Series> {
+    let most = rows.iter().map(|r| r.1.len()).max().unwrap_or(0);
+    let mut series = Vec::new();
+    for (end, stroke) in [("upper", Stroke::Solid), ("lower", Stroke::Dashed)] {
+        let mut all = Vec::new();
+        for k in 0..most {
+            let value = |r: &(f64, &[crate::limits::Interval])| {
+                r.1.get(k)
+                    .map(|i| if end == "upper" { i.upper } else { i.lower })
+            };
+            all.extend(pieces(
+                rows,
+                |r| value(r).is_some(),
+                |r| (r.0, value(r).unwrap_or(f64::NAN)),
+            ));
+        }
+        if !all.is_empty() {
+            series.push(Series {
+                label: label(end),
+                pieces: all,
+                dashed_pieces: Vec::new(),
+                stroke,
+                color,
+            });
+        }
+    }
+    series
 }
 
 /// A parameter's axis label with its unit, e.g. `Curvature of the distal phalanx Rph [mm]`.
@@ -343,32 +362,12 @@ pub fn synthesis_chart(
     y_label: &str,
     s: &crate::synthesis::Synthesis,
 ) -> LineChart {
-    let most = s.bands.iter().map(|b| b.intervals.len()).max().unwrap_or(0);
-    let mut series = Vec::new();
-    for (end, stroke) in [("upper", Stroke::Solid), ("lower", Stroke::Dashed)] {
-        let mut all = Vec::new();
-        for k in 0..most {
-            let v = |b: &crate::synthesis::Band| {
-                b.intervals
-                    .get(k)
-                    .map(|i| if end == "upper" { i.upper } else { i.lower })
-            };
-            all.extend(pieces(
-                &s.bands,
-                |b| v(b).is_some(),
-                |b| (b.x, v(b).unwrap_or(f64::NAN)),
-            ));
-        }
-        if !all.is_empty() {
-            series.push(Series {
-                label: format!("{end} limit for every object"),
-                pieces: all,
-                dashed_pieces: Vec::new(),
-                stroke,
-                color: 0,
-            });
-        }
-    }
+    let bands: Vec<(f64, &[crate::limits::Interval])> = s
+        .bands
+        .iter()
+        .map(|b| (b.x, b.intervals.as_slice()))
+        .collect();
+    let series = interval_series(&bands, |end| format!("{end} limit for every object"), 0);
     let markers = s
         .recommended
         .iter()
