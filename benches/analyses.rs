@@ -2,8 +2,8 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use stablegrasp::Design;
-use stablegrasp::landscape::{LandscapeOptions, try_landscape};
-use stablegrasp::pullout::{PulloutOptions, try_pullout};
+use stablegrasp::analyses::landscape::{LandscapeOptions, try_landscape};
+use stablegrasp::analyses::pullout::{PulloutOptions, try_pullout};
 
 fn bench(c: &mut Criterion) {
     let f = Design::default();

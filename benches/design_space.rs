@@ -2,9 +2,9 @@
 //! 1,000 × 1,000 map < 2 s).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use stablegrasp::limits::{LimitsOptions, default_scan, try_limits};
-use stablegrasp::map::{MapOptions, try_map};
-use stablegrasp::range::GridRange;
+use stablegrasp::analyses::limits::{LimitsOptions, default_scan, try_limits};
+use stablegrasp::analyses::map::{MapOptions, try_map};
+use stablegrasp::numerics::range::GridRange;
 use stablegrasp::{Design, Param};
 
 fn bench(c: &mut Criterion) {

@@ -4,7 +4,7 @@
 use std::fmt;
 use std::path::PathBuf;
 
-use crate::design::Param;
+use crate::finger::design::Param;
 
 /// Where a design value came from, so that an error can point back at it.
 #[derive(Debug, Clone, PartialEq, Eq)]

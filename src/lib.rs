@@ -5,9 +5,14 @@
 //!
 //! A cable-driven two-phalanx finger pinches a cylinder that moves along the line of symmetry.
 //! Equilibria follow from the potential energy V (Eq. 15), their stability from its Hessian
-//! (Eq. 8). Data flows one way: [`design`] → [`geometry`] → [`energy`] → [`equilibrium`]
-//! (with [`roots`] and [`stability`]) → [`report`]. [`gripper`] puts two mirrored fingers
-//! around an object free in x and y (the paper's Sections II.A and IV.B).
+//! (Eq. 8). Data flows one way, and the modules follow it:
+//! - [`finger`]: design → geometry → energy → equilibria and their stability;
+//! - [`gripper`]: two mirrored fingers around an object free in x and y (Sections II.A, IV.B);
+//! - [`numerics`]: the complete root search and parameter ranges the model relies on;
+//! - [`analyses`]: pull-out, landscape, limits, maps, sweeps and design synthesis;
+//! - [`experiment`]: measured and simulated pull-out data (Section II.D, Table II);
+//! - [`output`]: JSON, tables, charts and drawings;
+//! - [`reproduce`]: the paper's tables and figures, computed.
 //!
 //! Units: mm, N, rad; energy N·mm; stiffness K N·mm/rad.
 
@@ -15,29 +20,15 @@
 // `!(x < y)` is deliberate throughout: it is true when x is NaN, so a NaN never passes a check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-pub mod design;
-pub mod draw;
-pub mod energy;
-pub mod equilibrium;
+pub mod analyses;
 pub mod error;
 pub mod experiment;
-pub mod figures;
-pub mod geometry;
+pub mod finger;
 pub mod gripper;
-pub mod landscape;
-pub mod limits;
-pub mod map;
-pub mod plot;
-pub mod pullout;
-pub mod range;
-pub mod report;
+pub mod numerics;
+pub mod output;
 pub mod reproduce;
-pub mod roots;
-pub mod stability;
-pub mod sweep;
-pub mod synthesis;
-pub mod variants;
 
-pub use design::{Design, Param, RawDesign, Value};
-pub use equilibrium::{Equilibrium, State, Violation, find_equilibria};
 pub use error::{Error, Origin, Result};
+pub use finger::design::{Design, Param, RawDesign, Value};
+pub use finger::equilibrium::{Equilibrium, State, Violation, find_equilibria};

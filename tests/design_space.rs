@@ -5,8 +5,8 @@ mod common;
 use common::{json, rejects, stablegrasp};
 
 use serde_json::Value;
-use stablegrasp::map::{CellClass, MapOptions, try_map};
-use stablegrasp::range::GridRange;
+use stablegrasp::analyses::map::{CellClass, MapOptions, try_map};
+use stablegrasp::numerics::range::GridRange;
 use stablegrasp::{Design, Param, find_equilibria};
 
 #[test]
@@ -111,9 +111,9 @@ fn results_do_not_depend_on_the_thread_count() {
             );
         }
     }
-    let opts = stablegrasp::limits::LimitsOptions {
+    let opts = stablegrasp::analyses::limits::LimitsOptions {
         param: Param::Theta2Ml,
-        scan: stablegrasp::limits::default_scan(Param::Theta2Ml, &f),
+        scan: stablegrasp::analyses::limits::default_scan(Param::Theta2Ml, &f),
         over: Param::Rph,
         over_range: GridRange {
             from: 80.0,
@@ -128,7 +128,7 @@ fn results_do_not_depend_on_the_thread_count() {
             .num_threads(threads)
             .build()
             .unwrap()
-            .install(|| stablegrasp::limits::try_limits(&f, &opts, &|| {}).unwrap())
+            .install(|| stablegrasp::analyses::limits::try_limits(&f, &opts, &|| {}).unwrap())
     };
     assert_eq!(run(1), run(2));
 }

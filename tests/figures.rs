@@ -177,7 +177,7 @@ fn landscape_contour_surface_and_csv() {
     let f = stablegrasp::Design::default();
     for row in rows {
         let c: Vec<f64> = row.split(',').map(|x| x.parse().unwrap()).collect();
-        let v = stablegrasp::energy::free_energy(&f, c[1], 0.0, c[0]).unwrap();
+        let v = stablegrasp::finger::energy::free_energy(&f, c[1], 0.0, c[0]).unwrap();
         assert!((v - c[2]).abs() < 1e-9);
     }
 }

@@ -7,8 +7,8 @@ use std::f64::consts::PI;
 use nalgebra::DVector;
 use num_dual::{Dual64, first_derivative};
 use proptest::prelude::*;
-use stablegrasp::energy::{free_energy, limit_energy};
-use stablegrasp::geometry::{
+use stablegrasp::finger::energy::{free_energy, limit_energy};
+use stablegrasp::finger::geometry::{
     contact_point, contact_residual, theta1_at_limit, theta2_from_contact,
 };
 use stablegrasp::gripper::energy::{

@@ -1,10 +1,12 @@
 //! Design-space boundaries (Figs. 11, 12) against independent formulas on the equilibrium
 //! curve, the paper's qualitative findings, and the equilibrium solver at the ends.
 
-use stablegrasp::equilibrium::curve_point;
-use stablegrasp::geometry::tip_angle;
-use stablegrasp::limits::{EndReason, LimitsOptions, default_scan, intervals, try_limits};
-use stablegrasp::range::GridRange;
+use stablegrasp::analyses::limits::{
+    EndReason, LimitsOptions, default_scan, intervals, try_limits,
+};
+use stablegrasp::finger::equilibrium::curve_point;
+use stablegrasp::finger::geometry::tip_angle;
+use stablegrasp::numerics::range::GridRange;
 use stablegrasp::{Design, Param, Value, find_equilibria};
 
 fn design(sets: &[String]) -> Design {
@@ -99,7 +101,7 @@ fn fig11_ends_at_rph_140_are_eq13_equality_and_the_tip() {
     }
 }
 
-fn fig11_rows(r1: f64, n: usize) -> Vec<stablegrasp::limits::Row> {
+fn fig11_rows(r1: f64, n: usize) -> Vec<stablegrasp::analyses::limits::Row> {
     let f = design(&[format!("r1={r1}")]);
     let opts = LimitsOptions {
         param: Param::Theta2Ml,
@@ -120,7 +122,7 @@ fn fig11_rows(r1: f64, n: usize) -> Vec<stablegrasp::limits::Row> {
 fn fig11_curves_order_as_the_paper_says() {
     let a = fig11_rows(15.5, 8);
     let b = fig11_rows(10.0, 8);
-    let lower = |rows: &[stablegrasp::limits::Row], robj: f64, i: usize| {
+    let lower = |rows: &[stablegrasp::analyses::limits::Row], robj: f64, i: usize| {
         rows.iter()
             .filter(|r| r.robj == robj)
             .nth(i)
@@ -128,7 +130,7 @@ fn fig11_curves_order_as_the_paper_says() {
             .intervals[0]
             .lower
     };
-    let upper = |rows: &[stablegrasp::limits::Row], robj: f64, i: usize| {
+    let upper = |rows: &[stablegrasp::analyses::limits::Row], robj: f64, i: usize| {
         rows.iter()
             .filter(|r| r.robj == robj)
             .nth(i)

@@ -7,10 +7,12 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use nalgebra::SVector;
 use num_dual::{DualSVec64, gradient};
 use proptest::prelude::*;
-use stablegrasp::design::Phalanx;
-use stablegrasp::energy::{free_derivatives, free_energy, limit_derivatives, limit_energy};
-use stablegrasp::equilibrium::{curve_domain, curve_point, nearest_branch, torque_residual};
-use stablegrasp::geometry::contact_residual;
+use stablegrasp::finger::design::Phalanx;
+use stablegrasp::finger::energy::{free_derivatives, free_energy, limit_derivatives, limit_energy};
+use stablegrasp::finger::equilibrium::{
+    curve_domain, curve_point, nearest_branch, torque_residual,
+};
+use stablegrasp::finger::geometry::contact_residual;
 use stablegrasp::{Design, Equilibrium, State, find_equilibria};
 
 /// A random valid design: Table I's ranges widened, curved or straight, with or without limit
@@ -344,7 +346,7 @@ proptest! {
     /// stability.
     #[test]
     fn pullout_crossings_are_solver_equilibria(f in any_design(), reverse in any::<bool>()) {
-        use stablegrasp::pullout::{PulloutOptions, try_pullout};
+        use stablegrasp::analyses::pullout::{PulloutOptions, try_pullout};
         let opts = PulloutOptions { from: f.robj() + 1.0, to: f.robj() + 250.0, step: 0.25, reverse };
         let p = try_pullout(&f, &opts).unwrap();
         prop_assert!(p.samples.iter().all(|s| s.force.is_finite()), "{:?}", p.samples.iter().find(|s| !s.force.is_finite()));

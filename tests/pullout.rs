@@ -1,7 +1,7 @@
 //! The pull-out experiment (Section II.D): force curves, their equilibria and snaps, checked
 //! against the paper's Figs. 7-9 and against the equilibrium solver.
 
-use stablegrasp::pullout::{PathState, Pullout, PulloutOptions, try_pullout};
+use stablegrasp::analyses::pullout::{PathState, Pullout, PulloutOptions, try_pullout};
 use stablegrasp::{Design, find_equilibria};
 
 fn design(sets: &[String]) -> Design {

@@ -13,7 +13,7 @@ use stablegrasp::experiment::plan::{
     analyze_manifest, manifest_json, read_manifest, tables, tables_text,
 };
 use stablegrasp::experiment::{AnalyzeOptions, Columns, analyze, read_files};
-use stablegrasp::plot::{line_chart_svg, write_file};
+use stablegrasp::output::plot::{line_chart_svg, write_file};
 
 use super::DesignArgs;
 

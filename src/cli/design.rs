@@ -5,11 +5,11 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
-use stablegrasp::figures::{axis_label, synthesis_chart};
-use stablegrasp::limits::default_scan;
-use stablegrasp::plot::{line_chart_svg, write_file};
-use stablegrasp::range::{GridRange, parse_list};
-use stablegrasp::synthesis::{Space, Synthesis, try_synthesis};
+use stablegrasp::analyses::limits::default_scan;
+use stablegrasp::analyses::synthesis::{Space, Synthesis, try_synthesis};
+use stablegrasp::numerics::range::{GridRange, parse_list};
+use stablegrasp::output::figures::{axis_label, synthesis_chart};
+use stablegrasp::output::plot::{line_chart_svg, write_file};
 
 use super::{DesignArgs, progress_bar};
 

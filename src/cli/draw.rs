@@ -4,9 +4,9 @@ use std::path::PathBuf;
 
 use anyhow::bail;
 use clap::Args;
-use stablegrasp::draw::{Pose, finger_svg};
-use stablegrasp::plot::write_file;
-use stablegrasp::pullout::{PathState, relaxed_at};
+use stablegrasp::analyses::pullout::{PathState, relaxed_at};
+use stablegrasp::output::draw::{Pose, finger_svg};
+use stablegrasp::output::plot::write_file;
 use stablegrasp::{Error, find_equilibria};
 
 use super::DesignArgs;

@@ -2,7 +2,7 @@
 
 use clap::Args;
 use stablegrasp::find_equilibria;
-use stablegrasp::report::{EquilibriaJson, equilibria_table};
+use stablegrasp::output::report::{EquilibriaJson, equilibria_table};
 
 use super::DesignArgs;
 

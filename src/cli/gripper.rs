@@ -7,7 +7,6 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::{Args, Subcommand};
 use stablegrasp::Error;
-use stablegrasp::draw::{FingerPose, scene_svg};
 use stablegrasp::gripper::map::{MapSpec, write_class_map};
 use stablegrasp::gripper::pullout::{PulloutSpec, pullout};
 use stablegrasp::gripper::report::{
@@ -16,7 +15,8 @@ use stablegrasp::gripper::report::{
 };
 use stablegrasp::gripper::sweep::{Range, SweepParam, SweepSpec, run_sweep, write_csv};
 use stablegrasp::gripper::{Gripper, find_gripper_equilibria};
-use stablegrasp::plot::write_file;
+use stablegrasp::output::draw::{FingerPose, scene_svg};
+use stablegrasp::output::plot::write_file;
 
 use super::DesignArgs;
 

@@ -3,10 +3,10 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use stablegrasp::figures::{landscape_contour, landscape_surface};
-use stablegrasp::landscape::{Landscape, LandscapeOptions, try_landscape};
-use stablegrasp::plot::{contour_chart_svg, surface_chart_svg, write_file};
-use stablegrasp::range::GridRange;
+use stablegrasp::analyses::landscape::{Landscape, LandscapeOptions, try_landscape};
+use stablegrasp::numerics::range::GridRange;
+use stablegrasp::output::figures::{landscape_contour, landscape_surface};
+use stablegrasp::output::plot::{contour_chart_svg, surface_chart_svg, write_file};
 
 use super::DesignArgs;
 

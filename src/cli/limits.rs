@@ -4,10 +4,10 @@
 use std::fmt::Write as _;
 
 use clap::Args;
-use stablegrasp::figures::{axis_label, limits_chart};
-use stablegrasp::limits::{LimitsOptions, Row, default_scan, try_limits};
-use stablegrasp::plot::{line_chart_svg, write_file};
-use stablegrasp::range::{GridRange, parse_list, parse_sweep};
+use stablegrasp::analyses::limits::{LimitsOptions, Row, default_scan, try_limits};
+use stablegrasp::numerics::range::{GridRange, parse_list, parse_sweep};
+use stablegrasp::output::figures::{axis_label, limits_chart};
+use stablegrasp::output::plot::{line_chart_svg, write_file};
 use stablegrasp::{Design, Param};
 
 use super::{DesignArgs, OutputArgs, progress_bar};

@@ -5,10 +5,10 @@ use std::path::PathBuf;
 
 use clap::Args;
 use plotters::style::RGBColor;
-use stablegrasp::figures::axis_label;
-use stablegrasp::map::{CellClass, MapOptions, try_map};
-use stablegrasp::plot::{ClassMap, class_map_svg, write_file};
-use stablegrasp::range::parse_sweep;
+use stablegrasp::analyses::map::{CellClass, MapOptions, try_map};
+use stablegrasp::numerics::range::parse_sweep;
+use stablegrasp::output::figures::axis_label;
+use stablegrasp::output::plot::{ClassMap, class_map_svg, write_file};
 
 use super::{DesignArgs, progress_bar};
 

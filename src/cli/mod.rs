@@ -17,7 +17,7 @@ pub mod sweep;
 use std::path::PathBuf;
 
 use clap::Args;
-use stablegrasp::variants::Variant;
+use stablegrasp::finger::variants::Variant;
 use stablegrasp::{Design, RawDesign};
 
 /// Where the design comes from: the embedded default (the paper's Fig. 5 finger), then a
@@ -73,7 +73,7 @@ pub struct VariantArgs {
 impl VariantArgs {
     /// The labelled designs.
     pub fn expand(&self, design: &DesignArgs) -> stablegrasp::Result<Vec<Variant>> {
-        stablegrasp::variants::expand(&design.raw()?, &self.series, self.vary.as_deref())
+        stablegrasp::finger::variants::expand(&design.raw()?, &self.series, self.vary.as_deref())
     }
 }
 

@@ -4,10 +4,12 @@ use std::fmt::Write as _;
 
 use clap::Args;
 use serde::Serialize;
-use stablegrasp::design::DesignJson;
-use stablegrasp::figures::pullout_chart;
-use stablegrasp::plot::{line_chart_svg, write_file};
-use stablegrasp::pullout::{Crossing, Pullout, PulloutOptions, Sample, Snap, try_pullout};
+use stablegrasp::analyses::pullout::{
+    Crossing, Pullout, PulloutOptions, Sample, Snap, try_pullout,
+};
+use stablegrasp::finger::design::DesignJson;
+use stablegrasp::output::figures::pullout_chart;
+use stablegrasp::output::plot::{line_chart_svg, write_file};
 
 use super::{DesignArgs, OutputArgs, VariantArgs};
 

@@ -2,11 +2,11 @@
 //! (Fig. 10).
 
 use clap::Args;
-use stablegrasp::figures::{axis_label, sweep_chart};
-use stablegrasp::plot::{line_chart_svg, write_file};
-use stablegrasp::range::{parse_list, parse_sweep};
-use stablegrasp::report::EquilibriumJson;
-use stablegrasp::sweep::{SweepRow, sweep};
+use stablegrasp::analyses::sweep::{SweepRow, sweep};
+use stablegrasp::numerics::range::{parse_list, parse_sweep};
+use stablegrasp::output::figures::{axis_label, sweep_chart};
+use stablegrasp::output::plot::{line_chart_svg, write_file};
+use stablegrasp::output::report::EquilibriumJson;
 
 use super::{DesignArgs, OutputArgs, VariantArgs};
 

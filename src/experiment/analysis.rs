@@ -12,10 +12,10 @@ use serde::Serialize;
 use super::correct_crosstalk;
 use super::crossings::{running_median, zero_crossings};
 use super::data::{Dataset, Run, Skipped};
-use crate::design::Design;
-use crate::equilibrium::{Equilibrium, find_equilibria};
+use crate::analyses::pullout::{Pullout, PulloutOptions, try_pullout};
 use crate::error::{Error, Result};
-use crate::pullout::{Pullout, PulloutOptions, try_pullout};
+use crate::finger::design::Design;
+use crate::finger::equilibrium::{Equilibrium, find_equilibria};
 
 /// Default smoothing: a running median of 5 samples (at 20 Hz and 15.7 mm/s, 3.9 mm).
 pub const DEFAULT_SMOOTH: usize = 5;

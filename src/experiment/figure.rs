@@ -3,8 +3,8 @@
 //! equilibria marked (filled = stable) and the window's ends.
 
 use super::analysis::{Analysis, Direction};
-use crate::plot::{LineChart, Marker, Series, Stroke};
-use crate::pullout::PathState;
+use crate::analyses::pullout::PathState;
+use crate::output::plot::{LineChart, Marker, Series, Stroke};
 
 /// The chart of an analysis.
 pub fn analysis_chart(title: &str, a: &Analysis) -> LineChart {

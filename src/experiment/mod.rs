@@ -27,7 +27,7 @@ pub use analysis::{Analysis, AnalyzeOptions, MeasuredEquilibrium, RunAnalysis, a
 pub use data::{Columns, Dataset, Run, Skipped, read_files, read_runs};
 pub use simulate::{Protocol, SimulatedExperiment, simulate};
 
-use crate::design::Design;
+use crate::finger::design::Design;
 
 /// Fobj,x (N), the contact force across the line of symmetry, from the moment balance of finger
 /// and object about the proximal joint (Eq. 17): Fobj,x = (Fa r1 - Fobj,y L0) / Yobj, with the

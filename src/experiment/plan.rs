@@ -29,8 +29,8 @@ use serde::Serialize;
 use super::analysis::{Analysis, AnalysisJson, AnalyzeOptions, Window, analyze};
 use super::data::{Columns, read_runs};
 use super::simulate::{Protocol, simulate};
-use crate::design::{Design, DesignJson, Param, RawDesign, Value};
 use crate::error::{Error, Origin, Result};
+use crate::finger::design::{Design, DesignJson, Param, RawDesign, Value};
 
 /// The name of the paper's plan for `--plan`.
 pub const PAPER: &str = "paper";

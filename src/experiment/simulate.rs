@@ -18,9 +18,9 @@ use rand_distr::{Distribution, Normal};
 
 use super::analysis::Window;
 use super::crosstalk_reading;
-use crate::design::Design;
+use crate::analyses::pullout::{PathState, Pullout, PulloutOptions, try_pullout};
 use crate::error::{Error, Result};
-use crate::pullout::{PathState, Pullout, PulloutOptions, try_pullout};
+use crate::finger::design::Design;
 
 /// The protocol of one simulated experiment.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -28,16 +28,16 @@
 //! points with a = L0 (the object on x = 0).
 //!
 //! Each curve is cut into pieces on which h is monotone (at the roots of dh/ds, found by the
-//! complete 1-D search of [`crate::roots`] on exact derivatives), so that a piece can be
+//! complete 1-D search of [`crate::numerics::roots`] on exact derivatives), so that a piece can be
 //! inverted: s(h).
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use num_dual::{Dual2_64, Dual3_64, DualNum};
 
-use crate::design::{Design, Phalanx};
-use crate::equilibrium::State;
-use crate::roots::{all_roots, refine};
+use crate::finger::design::{Design, Phalanx};
+use crate::finger::equilibrium::State;
+use crate::numerics::roots::{all_roots, refine};
 
 /// Which of a finger's equilibrium curves, and what its parameter s is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -12,10 +12,10 @@ use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 use num_dual::{Dual2SVec64, DualNum, hessian};
 
 use super::{Gripper, Side};
-use crate::energy::{free_energy, potential};
-use crate::equilibrium::State;
-use crate::geometry::theta1_at_limit;
-use crate::stability::Hessian;
+use crate::finger::energy::{free_energy, potential};
+use crate::finger::equilibrium::State;
+use crate::finger::geometry::theta1_at_limit;
+use crate::finger::stability::Hessian;
 
 /// How one finger enters the energy.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -356,14 +356,14 @@ pub fn symmetric_free_hessian(
 /// of `length` (mm; e.g. the finger's length), which makes every entry of the congruent matrix
 /// H' = S H S, S = diag(1, .., 1, length, length), an energy (N·mm). Its eigenvalues have the
 /// signs of H's (Sylvester's law of inertia), and one within
-/// [`crate::stability::NEUTRAL_TOLERANCE`] · ‖H'‖ (Frobenius norm) of zero counts as zero.
+/// [`crate::finger::stability::NEUTRAL_TOLERANCE`] · ‖H'‖ (Frobenius norm) of zero counts as zero.
 /// (Scaling by the diagonal, as [`Hessian::from_matrix`] does, fails when a diagonal entry
 /// vanishes: the straight phalanges of Section II.A have ∂²V/∂Y² = 0 exactly.)
 pub fn inertia(h: &DMatrix<f64>, length: f64) -> (usize, usize, usize) {
     let n = h.nrows();
     let s = |i: usize| if i + 2 >= n { length } else { 1.0 };
     let scaled = DMatrix::from_fn(n, n, |i, j| h[(i, j)] * s(i) * s(j));
-    let tol = crate::stability::NEUTRAL_TOLERANCE * scaled.norm();
+    let tol = crate::finger::stability::NEUTRAL_TOLERANCE * scaled.norm();
     let (mut neg, mut zero, mut pos) = (0, 0, 0);
     for &l in scaled.symmetric_eigenvalues().iter() {
         if l < -tol || l.is_nan() {
@@ -382,7 +382,7 @@ pub fn inertia(h: &DMatrix<f64>, length: f64) -> (usize, usize, usize) {
 pub fn inertia4(h: &nalgebra::Matrix4<f64>, length: f64) -> (usize, usize, usize) {
     let s = [1.0, 1.0, length, length];
     let scaled = nalgebra::Matrix4::from_fn(|i, j| h[(i, j)] * s[i] * s[j]);
-    let tol = crate::stability::NEUTRAL_TOLERANCE * scaled.norm();
+    let tol = crate::finger::stability::NEUTRAL_TOLERANCE * scaled.norm();
     if !tol.is_finite() {
         return (4, 0, 0);
     }

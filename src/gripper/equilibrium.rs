@@ -15,7 +15,7 @@
 //! ```
 //!
 //! (With equal Fa r1 the line is horizontal, η = 0, and g = 0 says X_left = X_right.) Every root
-//! of g on every pair of h-monotone pieces is found by [`crate::roots::all_roots`] on exact
+//! of g on every pair of h-monotone pieces is found by [`crate::numerics::roots::all_roots`] on exact
 //! derivatives of g (implicit differentiation of the inverted right piece), along the left
 //! piece's own parameter. The symmetric equilibria of identical fingers are the single-finger
 //! model's, a = L0.
@@ -27,11 +27,11 @@ use num_dual::Dual2_64;
 use super::curves::{CurveKind, CurvePoint, Piece, eval, pieces};
 use super::energy::{FingerMode, GripperDerivatives, Modes, gripper_hessian, inertia};
 use super::{Gripper, Side};
-use crate::design::{Design, Phalanx};
-use crate::equilibrium::{State, Violation};
-use crate::geometry::{ContactPoint, beyond_tip, theta1_at_limit};
-use crate::roots::all_roots;
-use crate::stability::{Hessian, Stability};
+use crate::finger::design::{Design, Phalanx};
+use crate::finger::equilibrium::{State, Violation};
+use crate::finger::geometry::{ContactPoint, beyond_tip, theta1_at_limit};
+use crate::finger::stability::{Hessian, Stability};
+use crate::numerics::roots::all_roots;
 
 /// One finger at a gripper equilibrium.
 #[derive(Debug, Clone, PartialEq)]

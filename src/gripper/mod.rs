@@ -30,8 +30,8 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use crate::design::{Design, Param, RawDesign, Value};
 use crate::error::{Error, Origin, Result};
+use crate::finger::design::{Design, Param, RawDesign, Value};
 
 pub use equilibrium::{FingerAt, GripperEquilibrium, find_gripper_equilibria};
 

@@ -20,11 +20,11 @@ use serde::Serialize;
 
 use super::energy::{FingerMode, GripperDerivatives, Modes, gripper_derivatives};
 use super::{Gripper, Side};
-use crate::design::{Design, Phalanx};
-use crate::energy::free_energy;
 use crate::error::{Error, Result};
-use crate::geometry::{beyond_tip, contact_point, theta1_at_limit, theta2_from_contact};
-use crate::roots::all_roots;
+use crate::finger::design::{Design, Phalanx};
+use crate::finger::energy::free_energy;
+use crate::finger::geometry::{beyond_tip, contact_point, theta1_at_limit, theta2_from_contact};
+use crate::numerics::roots::all_roots;
 
 /// The samples of a pull-out: Y from `from` to `to` (mm), `samples` evenly spaced values.
 #[derive(Debug, Clone, Copy, PartialEq)]

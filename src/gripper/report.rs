@@ -9,8 +9,8 @@ use super::equilibrium::{FingerAt, GripperEquilibrium};
 use super::pullout::{Loss, LossReason, Pullout, PulloutSample, Relaxed};
 use super::sweep::{Infeasible, SweepResult};
 use super::{Gripper, Side};
-use crate::design::DesignJson;
-use crate::equilibrium::{State, Violation};
+use crate::finger::design::DesignJson;
+use crate::finger::equilibrium::{State, Violation};
 
 /// Both fingers' design parameters, by symbol.
 #[derive(Debug, Clone, Serialize)]

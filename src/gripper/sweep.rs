@@ -22,8 +22,8 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::energy::{inertia4, symmetric_free_hessian};
-use crate::design::{Design, Param, RawDesign, Value};
 use crate::error::{Error, Origin, Result};
+use crate::finger::design::{Design, Param, RawDesign, Value};
 
 /// The cable tension of the sweep's reference gripper (N).
 pub const FA: f64 = 100.0;

@@ -1,10 +1,12 @@
 //! Figures built from the analyses: which data goes on which axis, with which label. The
-//! drawing itself is in [`crate::plot`].
+//! drawing itself is in [`crate::output::plot`].
 
-use crate::design::Design;
-use crate::landscape::Landscape;
-use crate::plot::{ContourChart, LineChart, Marker, Series, Stroke, SurfaceChart, nice_levels};
-use crate::pullout::Pullout;
+use crate::analyses::landscape::Landscape;
+use crate::analyses::pullout::Pullout;
+use crate::finger::design::Design;
+use crate::output::plot::{
+    ContourChart, LineChart, Marker, Series, Stroke, SurfaceChart, nice_levels,
+};
 
 /// Split samples into runs of consecutive points that satisfy `keep`.
 fn pieces<T>(
@@ -36,7 +38,7 @@ pub fn pullout_chart(title: &str, runs: &[(String, &Pullout)]) -> LineChart {
         let on = pieces(&run.samples, |s| s.state.on_phalanx(), |s| (s.y, s.force));
         let off = pieces(
             &run.samples,
-            |s| s.state == crate::pullout::PathState::BeyondTip,
+            |s| s.state == crate::analyses::pullout::PathState::BeyondTip,
             |s| (s.y, s.force),
         );
         let label = if label.is_empty() {
@@ -177,7 +179,7 @@ pub fn landscape_surface(title: &str, l: &Landscape, f: &Design) -> SurfaceChart
         .path
         .iter()
         .filter(|&&(y, t)| inside(y, t))
-        .filter_map(|&(y, t)| Some((y, t, crate::energy::free_energy(f, t, 0.0, y)?)))
+        .filter_map(|&(y, t)| Some((y, t, crate::finger::energy::free_energy(f, t, 0.0, y)?)))
         .collect();
     let points = l
         .equilibria
@@ -187,7 +189,7 @@ pub fn landscape_surface(title: &str, l: &Landscape, f: &Design) -> SurfaceChart
             (
                 e.y,
                 e.theta1,
-                crate::energy::potential(f, e.theta1, e.theta2),
+                crate::finger::energy::potential(f, e.theta1, e.theta2),
                 e.stable(),
             )
         })
@@ -211,13 +213,13 @@ pub fn limits_chart(
     title: &str,
     param: &str,
     over: &str,
-    rows: &[crate::limits::Row],
+    rows: &[crate::analyses::limits::Row],
 ) -> LineChart {
     let mut objects: Vec<f64> = rows.iter().map(|r| r.robj).collect();
     objects.dedup();
     let mut series = Vec::new();
     for (c, &robj) in objects.iter().enumerate() {
-        let mine: Vec<(f64, &[crate::limits::Interval])> = rows
+        let mine: Vec<(f64, &[crate::analyses::limits::Interval])> = rows
             .iter()
             .filter(|r| r.robj == robj)
             .map(|r| (r.over, r.intervals.as_slice()))
@@ -242,7 +244,7 @@ pub fn limits_chart(
 /// The ends of feasible intervals along an abscissa as two series: the upper ends solid, the
 /// lower ends dashed, each interval index its own pieces (broken where a row has fewer).
 fn interval_series(
-    rows: &[(f64, &[crate::limits::Interval])],
+    rows: &[(f64, &[crate::analyses::limits::Interval])],
     label: impl Fn(&str) -> String,
     color: usize,
 ) -> Vec<Series> {
@@ -251,7 +253,7 @@ fn interval_series(
     for (end, stroke) in [("upper", Stroke::Solid), ("lower", Stroke::Dashed)] {
         let mut all = Vec::new();
         for k in 0..most {
-            let value = |r: &(f64, &[crate::limits::Interval])| {
+            let value = |r: &(f64, &[crate::analyses::limits::Interval])| {
                 r.1.get(k)
                     .map(|i| if end == "upper" { i.upper } else { i.lower })
             };
@@ -275,8 +277,8 @@ fn interval_series(
 }
 
 /// A parameter's axis label with its unit, e.g. `Curvature of the distal phalanx Rph [mm]`.
-pub fn axis_label(p: crate::design::Param) -> String {
-    use crate::design::Param::*;
+pub fn axis_label(p: crate::finger::design::Param) -> String {
+    use crate::finger::design::Param::*;
     let what = match p {
         Rph => "Curvature of the distal phalanx Rph",
         Theta2Ml => "Angle of the mechanical limit θ2ML",
@@ -296,7 +298,11 @@ pub fn axis_label(p: crate::design::Param) -> String {
 
 /// The stable equilibrium position against the swept parameter (Fig. 10): one colour per
 /// object, solid for the first design series and dashed for the others.
-pub fn sweep_chart(title: &str, over: &str, rows: &[crate::sweep::SweepRow]) -> LineChart {
+pub fn sweep_chart(
+    title: &str,
+    over: &str,
+    rows: &[crate::analyses::sweep::SweepRow],
+) -> LineChart {
     let mut keys: Vec<(String, f64)> = Vec::new();
     for r in rows {
         if !keys.iter().any(|(s, o)| *s == r.series && *o == r.robj) {
@@ -316,7 +322,7 @@ pub fn sweep_chart(title: &str, over: &str, rows: &[crate::sweep::SweepRow]) -> 
     let series = keys
         .iter()
         .map(|(s, o)| {
-            let mine: Vec<&crate::sweep::SweepRow> = rows
+            let mine: Vec<&crate::analyses::sweep::SweepRow> = rows
                 .iter()
                 .filter(|r| r.series == *s && r.robj == *o)
                 .collect();
@@ -360,9 +366,9 @@ pub fn synthesis_chart(
     title: &str,
     x_label: &str,
     y_label: &str,
-    s: &crate::synthesis::Synthesis,
+    s: &crate::analyses::synthesis::Synthesis,
 ) -> LineChart {
-    let bands: Vec<(f64, &[crate::limits::Interval])> = s
+    let bands: Vec<(f64, &[crate::analyses::limits::Interval])> = s
         .bands
         .iter()
         .map(|b| (b.x, b.intervals.as_slice()))

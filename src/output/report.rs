@@ -4,8 +4,8 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
-use crate::design::{Design, DesignJson};
-use crate::equilibrium::{Equilibrium, State, Violation};
+use crate::finger::design::{Design, DesignJson};
+use crate::finger::equilibrium::{Equilibrium, State, Violation};
 
 /// One equilibrium as the `equilibria` command prints it in JSON.
 #[derive(Debug, Clone, Serialize)]

@@ -3,10 +3,10 @@
 
 use rayon::prelude::*;
 
-use crate::design::{Param, Value};
-use crate::equilibrium::{Equilibrium, find_equilibria};
-use crate::range::GridRange;
-use crate::variants::Variant;
+use crate::finger::design::{Param, Value};
+use crate::finger::equilibrium::{Equilibrium, find_equilibria};
+use crate::finger::variants::Variant;
+use crate::numerics::range::GridRange;
 
 /// The equilibria of one design of the sweep.
 #[derive(Debug, Clone, PartialEq)]

@@ -1,8 +1,8 @@
 //! Several designs on one figure: `--series "Rph=140,Robj=20"` (repeatable) and
 //! `--vary Robj=20,40,55`, each a labelled variant of the base design.
 
-use crate::design::{Design, RawDesign};
 use crate::error::{Error, Result};
+use crate::finger::design::{Design, RawDesign};
 
 /// A labelled design for one line of a multi-series figure.
 #[derive(Debug, Clone, PartialEq)]

@@ -4,12 +4,12 @@
 
 use rayon::prelude::*;
 
-use crate::design::Design;
-use crate::energy::free_energy;
-use crate::equilibrium::{Equilibrium, find_equilibria};
+use crate::analyses::pullout::{PulloutOptions, limit_bound, presses_limit, try_pullout};
 use crate::error::{Error, Result};
-use crate::geometry::theta2_from_contact;
-use crate::pullout::{PulloutOptions, limit_bound, presses_limit, try_pullout};
+use crate::finger::design::Design;
+use crate::finger::energy::free_energy;
+use crate::finger::equilibrium::{Equilibrium, find_equilibria};
+use crate::finger::geometry::theta2_from_contact;
 
 /// Most grid points a landscape may have.
 pub const MAX_POINTS: f64 = 1e8;

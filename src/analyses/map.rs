@@ -5,10 +5,12 @@
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::design::{Design, Param, Phalanx, Value};
-use crate::equilibrium::{Equilibrium, State, free_equilibria, limit_equilibria, with_limit};
 use crate::error::{Error, Result};
-use crate::range::GridRange;
+use crate::finger::design::{Design, Param, Phalanx, Value};
+use crate::finger::equilibrium::{
+    Equilibrium, State, free_equilibria, limit_equilibria, with_limit,
+};
+use crate::numerics::range::GridRange;
 
 /// What a design offers the object.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]

@@ -14,10 +14,10 @@ use serde::Serialize;
 
 use num_dual::{Dual2_64, Dual64, first_derivative, second_derivative};
 
-use crate::design::Design;
-use crate::energy::free_energy;
 use crate::error::{Error, Result};
-use crate::geometry::{
+use crate::finger::design::Design;
+use crate::finger::energy::free_energy;
+use crate::finger::geometry::{
     ContactPoint, beyond_tip, contact_point, pinches, theta1_at_limit, theta2_from_contact,
 };
 
@@ -75,7 +75,7 @@ pub struct Sample {
     #[serde(skip)]
     pub energy: Option<f64>,
     /// Whether the equilibrium model covers this configuration: the contact pinches the object
-    /// toward the line of symmetry ([`crate::geometry::pinches`]) and the finger rests at a
+    /// toward the line of symmetry ([`crate::finger::geometry::pinches`]) and the finger rests at a
     /// stationary point of V (free) or against its limit, not stopped by the edge of the
     /// domain (the proximal phalanx flat on the palm). Zero crossings count only here.
     #[serde(skip)]
@@ -398,11 +398,11 @@ fn sample(f: &Design, y: f64, r: Relaxed) -> (Sample, f64) {
                 y,
             )
             .map_or(f64::NAN, |(_, d)| d);
-            let v = crate::energy::potential(f, theta1, ml);
+            let v = crate::finger::energy::potential(f, theta1, ml);
             (v, f.fa() * f.r1() * dtheta1, dtheta1)
         }
         _ => {
-            let d = crate::energy::free_derivatives(f, theta1, 0.0, y);
+            let d = crate::finger::energy::free_derivatives(f, theta1, 0.0, y);
             match d {
                 Some(d) => {
                     let slope = -d.hessian[(0, 1)] / d.hessian[(0, 0)];

@@ -14,7 +14,7 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 use num_dual::DualNum;
 
-use crate::design::{Design, Phalanx};
+use crate::finger::design::{Design, Phalanx};
 
 /// The multiple of 2π to subtract from `angle` to bring it into (-π, π].
 fn wrap_shift(angle: f64) -> f64 {
@@ -226,7 +226,7 @@ mod tests {
         let base = Design::default();
         let mut out = vec![base.clone()];
         for rph in ["80", "200", "inf", "1e7"] {
-            let raw = crate::design::RawDesign::from_sources(None, &[format!("Rph={rph}")]);
+            let raw = crate::finger::design::RawDesign::from_sources(None, &[format!("Rph={rph}")]);
             out.push(Design::try_from(&raw.unwrap()).unwrap());
         }
         out

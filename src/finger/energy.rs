@@ -4,8 +4,8 @@
 use nalgebra::{Matrix2, SVector, Vector2};
 use num_dual::{DualNum, hessian, second_derivative};
 
-use crate::design::Design;
-use crate::geometry::{theta1_at_limit, theta2_from_contact};
+use crate::finger::design::Design;
+use crate::finger::geometry::{theta1_at_limit, theta2_from_contact};
 
 /// Eq. 15 (Eq. 7 when K = 0): V = Fa (r1 θ1 + r2 θ2) + ½ K (θ2 - θ20)², in N·mm. Closing the
 /// finger (decreasing θ1, θ2) lowers V: the cable's work.
@@ -81,12 +81,15 @@ mod tests {
 
     #[test]
     fn potential_is_eq15() {
-        let f = Design::default().with(crate::design::Param::K, crate::design::Value::Number(70.0));
+        let f = Design::default().with(
+            crate::finger::design::Param::K,
+            crate::finger::design::Value::Number(70.0),
+        );
         let f = f
             .unwrap()
             .with(
-                crate::design::Param::Theta20,
-                crate::design::Value::Number(0.4),
+                crate::finger::design::Param::Theta20,
+                crate::finger::design::Value::Number(0.4),
             )
             .unwrap();
         let v: f64 = potential(&f, 1.2, 0.3);

@@ -5,10 +5,10 @@
 
 use serde::Serialize;
 
-use crate::design::{Design, Param, Value};
+use crate::analyses::limits::{Interval, LimitsOptions, try_limits};
 use crate::error::Result;
-use crate::limits::{Interval, LimitsOptions, try_limits};
-use crate::range::GridRange;
+use crate::finger::design::{Design, Param, Value};
+use crate::numerics::range::GridRange;
 
 /// Which pair of parameters is designed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -5,19 +5,19 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use crate::design::{Design, RawDesign};
-use crate::equilibrium::{State, Violation, find_equilibria};
+use crate::analyses::landscape::{LandscapeOptions, try_landscape};
+use crate::analyses::limits::{LimitsOptions, default_scan, try_limits};
+use crate::analyses::pullout::{Pullout, PulloutOptions, try_pullout};
+use crate::analyses::sweep::sweep;
 use crate::error::{Error, Result};
-use crate::figures::{
+use crate::finger::design::{Design, RawDesign};
+use crate::finger::equilibrium::{State, Violation, find_equilibria};
+use crate::finger::variants::{Variant, expand};
+use crate::numerics::range::GridRange;
+use crate::output::figures::{
     axis_label, landscape_contour, landscape_surface, limits_chart, pullout_chart, sweep_chart,
 };
-use crate::landscape::{LandscapeOptions, try_landscape};
-use crate::limits::{LimitsOptions, default_scan, try_limits};
-use crate::plot::{contour_chart_svg, line_chart_svg, surface_chart_svg, write_file};
-use crate::pullout::{Pullout, PulloutOptions, try_pullout};
-use crate::range::GridRange;
-use crate::sweep::sweep;
-use crate::variants::{Variant, expand};
+use crate::output::plot::{contour_chart_svg, line_chart_svg, surface_chart_svg, write_file};
 
 /// How finely to compute.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -240,8 +240,8 @@ fn table_iii(out: &mut Out, checks: &mut Vec<Check>) -> Result<String> {
             };
             let quarter = f
                 .with(
-                    crate::design::Param::Theta2Ml,
-                    crate::design::Value::Number(std::f64::consts::FRAC_PI_4),
+                    crate::finger::design::Param::Theta2Ml,
+                    crate::finger::design::Value::Number(std::f64::consts::FRAC_PI_4),
                 )
                 .map(|g| {
                     find_equilibria(&g)
@@ -569,12 +569,17 @@ pub fn try_reproduce(
         points: n_over,
     };
     let v10 = variants(&["theta2_ml=0.78"], &[], Some("r1=15.5,10"))?;
-    let rows10 = sweep(&v10, crate::design::Param::Rph, &rph, &[20.0, 40.0, 55.0]);
+    let rows10 = sweep(
+        &v10,
+        crate::finger::design::Param::Rph,
+        &rph,
+        &[20.0, 40.0, 55.0],
+    );
     out.write(
         "fig10.svg",
         &line_chart_svg(&sweep_chart(
             "Stable equilibrium position against Rph",
-            &axis_label(crate::design::Param::Rph),
+            &axis_label(crate::finger::design::Param::Rph),
             &rows10,
         ))?,
     )?;
@@ -586,18 +591,19 @@ pub fn try_reproduce(
 
     progress("Figs. 11-12: design limits");
     let base = Design::default();
-    let limits = |param, over, range: GridRange, b: &Design| -> Result<Vec<crate::limits::Row>> {
-        let opts = LimitsOptions {
-            param,
-            scan: default_scan(param, b),
-            over,
-            over_range: range,
-            objects: vec![20.0, 40.0, 55.0],
-            tolerance: 1e-6,
+    let limits =
+        |param, over, range: GridRange, b: &Design| -> Result<Vec<crate::analyses::limits::Row>> {
+            let opts = LimitsOptions {
+                param,
+                scan: default_scan(param, b),
+                over,
+                over_range: range,
+                objects: vec![20.0, 40.0, 55.0],
+                tolerance: 1e-6,
+            };
+            try_limits(b, &opts, &|| {})
         };
-        try_limits(b, &opts, &|| {})
-    };
-    use crate::design::Param::{K, Rph, Theta2Ml, Theta20};
+    use crate::finger::design::Param::{K, Rph, Theta2Ml, Theta20};
     let rows11 = limits(Theta2Ml, Rph, rph, &base)?;
     let spring = design(&["theta2_ml=none", "Rph=140"])?;
     let k_range = GridRange {
@@ -655,10 +661,11 @@ pub fn try_reproduce(
         )?;
     }
     let reasons11 = rows11.iter().flat_map(|r| &r.intervals).all(|i| {
-        i.lower_reason == crate::limits::EndReason::LeavesLimit
+        i.lower_reason == crate::analyses::limits::EndReason::LeavesLimit
             && matches!(
                 i.upper_reason,
-                crate::limits::EndReason::BeyondTip | crate::limits::EndReason::RangeEnd
+                crate::analyses::limits::EndReason::BeyondTip
+                    | crate::analyses::limits::EndReason::RangeEnd
             )
     });
     checks.push(finding(
@@ -668,8 +675,8 @@ pub fn try_reproduce(
         reasons11,
     ));
     let reasons12 = rows12.iter().flat_map(|r| &r.intervals).all(|i| {
-        i.lower_reason == crate::limits::EndReason::NeutralStability
-            && i.upper_reason == crate::limits::EndReason::BeyondTip
+        i.lower_reason == crate::analyses::limits::EndReason::NeutralStability
+            && i.upper_reason == crate::analyses::limits::EndReason::BeyondTip
     });
     checks.push(finding(
         "Fig. 12: upper limits at the tip, lower limits neutrally stable",

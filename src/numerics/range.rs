@@ -91,22 +91,23 @@ pub fn parse_sweep(
     option: &str,
     text: &str,
     default_points: usize,
-) -> Result<(crate::design::Param, GridRange)> {
+) -> Result<(crate::finger::design::Param, GridRange)> {
     let (name, range) = text.split_once('=').ok_or_else(|| Error::InvalidOption {
         option: option.to_string(),
         value: text.to_string(),
         reason: "expected NAME=FROM:TO:N, e.g. Rph=80:250:100".to_string(),
     })?;
-    let param =
-        crate::design::Param::from_key(name.trim()).ok_or_else(|| Error::InvalidOption {
+    let param = crate::finger::design::Param::from_key(name.trim()).ok_or_else(|| {
+        Error::InvalidOption {
             option: option.to_string(),
             value: text.to_string(),
             reason: format!(
                 "unknown parameter `{}` (known: {})",
                 name.trim(),
-                crate::design::Param::known_keys()
+                crate::finger::design::Param::known_keys()
             ),
-        })?;
+        }
+    })?;
     Ok((param, GridRange::parse(option, range, default_points)?))
 }
 

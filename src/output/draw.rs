@@ -7,9 +7,9 @@ use std::f64::consts::PI;
 
 use plotters::prelude::*;
 
-use crate::design::{Design, Phalanx};
 use crate::error::Result;
-use crate::geometry::{contact_point, tip_angle};
+use crate::finger::design::{Design, Phalanx};
+use crate::finger::geometry::{contact_point, tip_angle};
 
 /// One configuration of finger and object to draw.
 #[derive(Debug, Clone, PartialEq)]
@@ -157,7 +157,7 @@ pub fn scene_svg(
 ) -> Result<String> {
     // Twice as wide as high: the scene on the left half, the legend on the right; the pixel
     // size keeps the millimetres square.
-    crate::plot::render_svg((1380, 750), |root| {
+    crate::output::plot::render_svg((1380, 750), |root| {
         draw(root, caption, fingers, object, robj)
     })
 }

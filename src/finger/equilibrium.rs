@@ -24,11 +24,11 @@ use nalgebra::Matrix1;
 use num_dual::{Dual2_64, DualNum};
 use serde::Serialize;
 
-use crate::design::{Design, Phalanx};
-use crate::energy::{free_derivatives, limit_derivatives};
-use crate::geometry::{ContactPoint, beyond_tip, theta1_at_limit};
-use crate::roots::all_roots;
-use crate::stability::{Hessian, Stability};
+use crate::finger::design::{Design, Phalanx};
+use crate::finger::energy::{free_derivatives, limit_derivatives};
+use crate::finger::geometry::{ContactPoint, beyond_tip, theta1_at_limit};
+use crate::finger::stability::{Hessian, Stability};
+use crate::numerics::roots::all_roots;
 
 /// Whether the distal phalanx rests against its mechanical limit.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -355,7 +355,7 @@ pub fn limit_roots(f: &Design, radius: f64, ml: f64) -> Vec<f64> {
                 break;
             }
         }
-        roots.push(crate::geometry::wrap(t));
+        roots.push(crate::finger::geometry::wrap(t));
     }
     if delta.abs() < 1e-15 {
         roots.pop(); // a tangency: one root, not two

@@ -6,15 +6,15 @@
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::design::{Design, Param, Value};
-use crate::equilibrium::State;
-use crate::equilibrium::{
+use crate::error::{Error, Result};
+use crate::finger::design::{Design, Param, Value};
+use crate::finger::equilibrium::State;
+use crate::finger::equilibrium::{
     Equilibrium, Violation, free_equilibria, has_limit_grasp, limit_equilibria,
     limit_equilibria_at, with_limit,
 };
-use crate::error::{Error, Result};
-use crate::geometry::tip_angle;
-use crate::range::GridRange;
+use crate::finger::geometry::tip_angle;
+use crate::numerics::range::GridRange;
 
 /// Why a feasible interval ends.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
