@@ -93,6 +93,22 @@ pub enum Error {
         /// What is wrong with it.
         reason: String,
     },
+    /// One design parameter given twice in one file, e.g. by its symbol and by its name.
+    #[error(
+        "{second}: `{second_key}` sets {param} again (already set by `{first_key}` at {first}); keep one"
+    )]
+    DuplicateKey {
+        /// The parameter.
+        param: Param,
+        /// The first key as written.
+        first_key: String,
+        /// Where the first key was written.
+        first: Box<Origin>,
+        /// The second key as written.
+        second_key: String,
+        /// Where the second key was written.
+        second: Box<Origin>,
+    },
     /// A `--set` argument without `=`.
     #[error("--set {arg}: expected KEY=VALUE, e.g. --set Rph=inf")]
     MalformedSet {

@@ -8,6 +8,7 @@ use nalgebra::DVector;
 use num_dual::{Dual64, first_derivative};
 use proptest::prelude::*;
 use stablegrasp::finger::energy::{free_energy, limit_energy};
+use stablegrasp::finger::equilibrium::Facing;
 use stablegrasp::finger::geometry::{
     contact_point, contact_residual, theta1_at_limit, theta2_from_contact,
 };
@@ -105,6 +106,14 @@ fn check_equilibrium(g: &Gripper, e: &GripperEquilibrium) {
     );
 }
 
+/// The single-finger equilibria in the gripper's domain: each finger pushes the object toward
+/// the other (the family facing away, always tensile, is not a gripper equilibrium).
+fn pinching(eqs: Vec<stablegrasp::Equilibrium>) -> Vec<stablegrasp::Equilibrium> {
+    eqs.into_iter()
+        .filter(|e| e.facing == Facing::Pinch)
+        .collect()
+}
+
 #[test]
 fn symmetric_equilibria_reproduce_the_single_finger_model() {
     let mut compared = 0;
@@ -119,7 +128,7 @@ fn symmetric_equilibria_reproduce_the_single_finger_model() {
                 let mut sets = vec![format!("Rph={rph}"), format!("Robj={robj}")];
                 sets.extend(extra.iter().map(|s| s.to_string()));
                 let f = Design::from_sources(None, &sets).unwrap();
-                let single = find_equilibria(&f);
+                let single = pinching(find_equilibria(&f));
                 let g = Gripper::symmetric(f);
                 let eqs = find_gripper_equilibria(&g);
                 let on_axis: Vec<&GripperEquilibrium> =
@@ -201,7 +210,7 @@ proptest! {
     fn random_symmetric_grippers_agree_with_one_finger(mut sets in any_finger(), robj in any_robj()) {
         sets.push(robj);
         let Ok(f) = Design::from_sources(None, &sets) else { return Ok(()) };
-        let single = find_equilibria(&f);
+        let single = pinching(find_equilibria(&f));
         let g = Gripper::symmetric(f);
         let eqs = find_gripper_equilibria(&g);
         let on_axis: Vec<&GripperEquilibrium> = eqs.iter().filter(|e| e.x.abs() < 1e-9).collect();

@@ -134,7 +134,12 @@ fn fig5_limit_adds_a_stable_grasp() {
 
 #[test]
 fn fig6_spring_gives_unstable_then_stable() {
-    let eqs = find_equilibria(&design(&["theta2_ml=none", "K=70", "theta2_0=0.40"]));
+    // The pinching equilibria (compressive contact); the finger also has one folded past the
+    // object, facing away, with a tensile contact (tests/edge_cases.rs).
+    let eqs: Vec<_> = find_equilibria(&design(&["theta2_ml=none", "K=70", "theta2_0=0.40"]))
+        .into_iter()
+        .filter(|e| e.contact_force > 0.0)
+        .collect();
     assert_eq!(eqs.len(), 2, "{eqs:#?}");
     assert!((eqs[0].y - 116.2).abs() <= 0.3 && !eqs[0].stable());
     assert!((eqs[1].y - 153.6).abs() <= 0.3 && eqs[1].stable() && eqs[1].valid());

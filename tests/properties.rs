@@ -164,9 +164,11 @@ fn scan(f: &Design, radius: f64) -> (Vec<f64>, Vec<f64>) {
     for i in 1..n {
         let psi = at(i);
         let cur = sample(psi);
+        // θ2 is wrapped into (-π, π]: across a fold (a jump of θ2 by 2π) the residual jumps too.
         if let (Some((r0, t0, ok0)), Some((r1, t1, ok1))) = (prev, cur)
             && ok0
             && ok1
+            && (t1 - t0).abs() < PI
         {
             if r0 * r1 < 0.0 {
                 free.push(psi);

@@ -36,6 +36,8 @@ pub enum EndReason {
     InvalidDesign,
     /// The interval reaches the end of the scanned range.
     RangeEnd,
+    /// The grasp's Hessian or contact force cannot be computed: the model degenerates.
+    Undetermined,
 }
 
 impl EndReason {
@@ -50,6 +52,7 @@ impl EndReason {
             EndReason::NoEquilibrium => "no_equilibrium",
             EndReason::InvalidDesign => "invalid_design",
             EndReason::RangeEnd => "range_end",
+            EndReason::Undetermined => "undetermined",
         }
     }
 }
@@ -314,6 +317,7 @@ fn violation_reason(v: Violation) -> EndReason {
         LeavesLimit => EndReason::LeavesLimit,
         TensileContact => EndReason::TensileContact,
         ExceedsLimit => EndReason::ExceedsLimit,
+        Undetermined => EndReason::Undetermined,
     }
 }
 

@@ -282,7 +282,11 @@ impl RawDesign {
                 message: e.message().to_string(),
             }
         })?;
-        for (key, value) in table {
+        // Keys in file order, so that a duplicate is reported at its second occurrence.
+        let mut keys: Vec<_> = table.into_iter().collect();
+        keys.sort_by_key(|(key, _)| key.span().start);
+        let mut seen: BTreeMap<Param, (String, Origin)> = BTreeMap::new();
+        for (key, value) in keys {
             let origin = Origin::File {
                 path: path.to_path_buf(),
                 line: line_of(key.span().start),
@@ -293,6 +297,16 @@ impl RawDesign {
                 origin: origin.clone(),
                 known: Param::known_keys(),
             })?;
+            if let Some((first_key, first)) = seen.get(&param) {
+                return Err(Error::DuplicateKey {
+                    param,
+                    first_key: first_key.clone(),
+                    first: Box::new(first.clone()),
+                    second_key: key,
+                    second: Box::new(origin),
+                });
+            }
+            seen.insert(param, (key.clone(), origin.clone()));
             let bad = |value: String, reason: String| Error::BadValue {
                 key: key.clone(),
                 value,
@@ -336,6 +350,13 @@ impl RawDesign {
         Ok(raw)
     }
 }
+
+/// The smallest accepted gap Rph - Robj, relative to Rph. Below it the object fits the arc: the
+/// contact is a surface, not the model's point, and the free-state Hessian, whose stiff
+/// direction grows as 1 / (Rph - Robj), can no longer be told neutral from unstable (on the
+/// finger of issue 14, Rph 37 mm, the verdict held down to gaps of 1e-7 mm, 4e-4 of this bound,
+/// and was lost at 1e-8 mm; tests/edge_cases.rs checks it converges down to the bound).
+pub const CONFORMAL_GAP: f64 = 1e-6;
 
 /// The shape of the distal phalanx's contact surface.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -436,6 +457,17 @@ impl TryFrom<&RawDesign> for Design {
                 let rph_origin = &raw.get(Param::Rph).origin;
                 let reason = format!(
                     "must be smaller than Rph = {rph} (from {rph_origin}): the object rests inside the concave phalanx"
+                );
+                return Err(invalid(Param::Robj, &reason));
+            }
+            if rph - robj < CONFORMAL_GAP * rph {
+                let rph_origin = &raw.get(Param::Rph).origin;
+                let reason = format!(
+                    "is within {CONFORMAL_GAP:e} Rph of Rph = {rph} (from {rph_origin}): the object \
+                     fits the arc, touching it along a surface rather than at a point, where the \
+                     contact model degenerates (its stiffness grows without bound and the \
+                     stability verdict loses its precision); use Robj <= {}",
+                    rph * (1.0 - CONFORMAL_GAP)
                 );
                 return Err(invalid(Param::Robj, &reason));
             }

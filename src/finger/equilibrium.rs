@@ -14,9 +14,16 @@
 //! A = L1 + (Rph + d) sin θ2ML and B = (Rph + d) cos θ2ML. A straight phalanx is vertical at
 //! equilibrium (φ = π/2, Eq. 5); it has no isolated equilibrium against the limit.
 //!
-//! The physical domain: θ1 in (0, π), θ2 in (-π, π), Ψ in (0, π) or p > 0 (the contact ahead of
-//! the joint), and Y > Robj (the object above the palm). Every equilibrium in it is reported,
-//! valid or not; [`Violation`] says why an invalid one is not a precision grasp.
+//! The horizontal contact normal can point either way ([`Facing`]): toward the line of symmetry,
+//! the arc's centre beyond the object (the paper's case, a pinch), or away from it, the arc's
+//! centre between the finger and the object (the finger curled past the object, pulling it
+//! away from the other finger: always a tensile contact). Both families are searched.
+//!
+//! The physical domain: θ1 in (0, π), θ2 wrapped into (-π, π], Ψ in (0, π) or p > 0 (the contact
+//! ahead of the joint), and Y > Robj (the object above the palm). Every equilibrium in it is
+//! reported, valid or not; [`Violation`] says why an invalid one is not a precision grasp. An
+//! equilibrium whose Hessian or contact force cannot be computed is reported too, with the
+//! violation `undetermined` and no stability verdict.
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -26,7 +33,7 @@ use serde::Serialize;
 
 use crate::finger::design::{Design, Phalanx};
 use crate::finger::energy::{free_derivatives, limit_derivatives};
-use crate::finger::geometry::{ContactPoint, beyond_tip, theta1_at_limit};
+use crate::finger::geometry::{ContactPoint, beyond_tip, theta1_at_limit, wrap};
 use crate::finger::stability::{Hessian, Stability};
 use crate::numerics::roots::all_roots;
 
@@ -63,6 +70,9 @@ pub enum Violation {
     TensileContact,
     /// A free-state equilibrium with θ2 > θ2ML, which the limit makes unreachable.
     ExceedsLimit,
+    /// The Hessian or the contact force could not be computed (NaN or infinite): the model
+    /// degenerates here, and the equilibrium earns no verdict.
+    Undetermined,
 }
 
 impl Violation {
@@ -73,6 +83,7 @@ impl Violation {
             Violation::LeavesLimit => "leaves_limit",
             Violation::TensileContact => "tensile_contact",
             Violation::ExceedsLimit => "exceeds_limit",
+            Violation::Undetermined => "undetermined",
         }
     }
 }
@@ -82,6 +93,8 @@ impl Violation {
 pub struct Equilibrium {
     /// Free or against the limit.
     pub state: State,
+    /// Which way the contact normal points: a pinch toward the line of symmetry, or away.
+    pub facing: Facing,
     /// Object position Yobj (mm).
     pub y: f64,
     /// Proximal phalanx angle θ1 (rad).
@@ -118,6 +131,39 @@ impl Equilibrium {
     }
 }
 
+/// Which way the horizontal contact normal points at an equilibrium: the direction of the force
+/// the left finger exerts on the object.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Facing {
+    /// Toward the line of symmetry (+x): the arc's centre lies beyond the object and the finger
+    /// pinches it against the other finger (Ψ = α, the paper's equilibria).
+    Pinch,
+    /// Away from the line of symmetry (-x): the arc's centre lies between the finger and the
+    /// object (Ψ = α ± π); the contact is tensile wherever the proximal torque balances.
+    Away,
+}
+
+impl Facing {
+    /// Both families.
+    pub const ALL: [Facing; 2] = [Facing::Pinch, Facing::Away];
+
+    /// +1 for a pinch, -1 away: the sign of the contact normal's x component.
+    pub fn sign(self) -> f64 {
+        match self {
+            Facing::Pinch => 1.0,
+            Facing::Away => -1.0,
+        }
+    }
+
+    /// α - Ψ (rad): 0 for a pinch, π away.
+    fn offset(self) -> f64 {
+        match self {
+            Facing::Pinch => 0.0,
+            Facing::Away => PI,
+        }
+    }
+}
+
 /// Sampling cells of the equilibrium curve for the complete root search. The dense-scan tests
 /// check that this resolution misses no equilibrium on random designs.
 const CURVE_CELLS: usize = 48;
@@ -133,10 +179,13 @@ pub fn find_equilibria(f: &Design) -> Vec<Equilibrium> {
 /// The free-state equilibria alone (unsorted). They do not depend on θ2ML except through the
 /// `exceeds_limit` violation, which [`with_limit`] re-evaluates for another limit.
 pub fn free_equilibria(f: &Design) -> Vec<Equilibrium> {
-    match f.phalanx() {
-        Phalanx::Curved { radius } => free_curved(f, radius),
-        Phalanx::Straight => free_straight(f).into_iter().collect(),
-    }
+    Facing::ALL
+        .into_iter()
+        .flat_map(|facing| match f.phalanx() {
+            Phalanx::Curved { radius } => free_curved(f, radius, facing),
+            Phalanx::Straight => free_straight(f, facing).into_iter().collect(),
+        })
+        .collect()
 }
 
 /// The equilibria against the mechanical limit alone (none without a limit, none for a
@@ -181,25 +230,41 @@ pub struct CurvePoint<D> {
     pub theta2: D,
     /// Yobj (mm).
     pub y: D,
-    /// (Rph + d) sin Ψ (mm): the lever arm of the contact force about the distal joint.
+    /// The contact's height above the distal joint, ±(Rph + d) sin Ψ (mm), positive for a
+    /// pinch: the signed lever arm of the horizontal contact force about the distal joint.
     pub arm: D,
 }
 
-/// The point of the equilibrium curve at Ψ, `None` where cos θ1 leaves (-1, 1).
+/// The point of the pinch family's equilibrium curve at Ψ (see [`curve_point_facing`]).
 pub fn curve_point<D: DualNum<Primitive = f64>>(
     f: &Design,
     radius: f64,
     psi: D,
 ) -> Option<CurvePoint<D>> {
+    curve_point_facing(f, radius, Facing::Pinch, psi)
+}
+
+/// The point of the equilibrium curve of one [`Facing`] at Ψ, `None` where cos θ1 leaves
+/// (-1, 1). With σ = ±1 the sign of the facing, the arc's centre at x = σ (Rph - Robj) gives
+/// L1 cos θ1 = L0 - σ (Robj + d) + 2 σ (Rph + d) sin²(Ψ/2), and θ2 = Ψ - (α - Ψ) + π/2 - θ1
+/// wrapped into (-π, π], Y = L1 sin θ1 + σ (Rph + d) sin Ψ.
+pub fn curve_point_facing<D: DualNum<Primitive = f64>>(
+    f: &Design,
+    radius: f64,
+    facing: Facing,
+    psi: D,
+) -> Option<CurvePoint<D>> {
+    let sigma = facing.sign();
     let half = (psi.clone() * 0.5).sin();
-    let cos_t1 =
-        (half.clone() * half * (2.0 * (radius + f.d())) + (f.l0() - f.robj() - f.d())) / f.l1();
+    let cos_t1 = (half.clone() * half * (2.0 * sigma * (radius + f.d()))
+        + (f.l0() - sigma * (f.robj() + f.d())))
+        / f.l1();
     if !(cos_t1.re().abs() < 1.0) {
         return None;
     }
     let theta1 = cos_t1.acos();
-    let theta2 = psi.clone() - theta1.clone() + FRAC_PI_2;
-    let arm = psi.sin() * (radius + f.d());
+    let theta2 = wrap(psi.clone() - theta1.clone() + (FRAC_PI_2 - facing.offset()));
+    let arm = psi.sin() * (sigma * (radius + f.d()));
     let y = theta1.sin() * f.l1() + arm.clone();
     Some(CurvePoint {
         theta1,
@@ -217,12 +282,25 @@ pub fn torque_residual<D: DualNum<Primitive = f64>>(f: &Design, p: &CurvePoint<D
     (tau2 * lever) / (f.fa() * f.r1()) - p.arm.clone()
 }
 
-/// The range of Ψ over which the equilibrium curve exists (θ1 in (0, π), Ψ in (0, π)).
+/// The range of Ψ over which the pinch family's equilibrium curve exists (θ1 in (0, π),
+/// Ψ in (0, π)); see [`curve_domain_facing`].
 pub fn curve_domain(f: &Design, radius: f64) -> Option<(f64, f64)> {
-    // 1 - cos Ψ = v must give cos θ1 = (e + (Rph + d) v) / L1 in (-1, 1), e = L0 - Robj - d.
-    let e = f.l0() - f.robj() - f.d();
-    let v_lo = ((-f.l1() - e) / (radius + f.d())).max(0.0);
-    let v_hi = ((f.l1() - e) / (radius + f.d())).min(2.0);
+    curve_domain_facing(f, radius, Facing::Pinch)
+}
+
+/// The range of Ψ over which the equilibrium curve of one [`Facing`] exists (θ1 in (0, π),
+/// Ψ in (0, π)).
+pub fn curve_domain_facing(f: &Design, radius: f64, facing: Facing) -> Option<(f64, f64)> {
+    // 1 - cos Ψ = v must give cos θ1 = (e + σ (Rph + d) v) / L1 in (-1, 1),
+    // e = L0 - σ (Robj + d).
+    let sigma = facing.sign();
+    let e = f.l0() - sigma * (f.robj() + f.d());
+    let (a, b) = (
+        sigma * (-f.l1() - e) / (radius + f.d()),
+        sigma * (f.l1() - e) / (radius + f.d()),
+    );
+    let v_lo = a.min(b).max(0.0);
+    let v_hi = a.max(b).min(2.0);
     if !(v_lo < v_hi) {
         return None;
     }
@@ -235,71 +313,122 @@ fn in_domain(f: &Design, theta1: f64, theta2: f64, y: f64) -> bool {
     theta1 > 0.0 && theta1 < PI && theta2 > -PI && theta2 < PI && y > f.robj()
 }
 
-fn free_curved(f: &Design, radius: f64) -> Vec<Equilibrium> {
-    let Some((lo, hi)) = curve_domain(f, radius) else {
+fn free_curved(f: &Design, radius: f64, facing: Facing) -> Vec<Equilibrium> {
+    let Some((lo, hi)) = curve_domain_facing(f, radius, facing) else {
         return Vec::new();
     };
     // Stay a hair inside the open interval, where the curve's derivatives are finite.
     let pad = 1e-10 * (hi - lo);
     let (lo, hi) = (lo + pad, hi - pad);
-    let residual = |psi: f64| -> [f64; 3] {
-        let x = Dual2_64::from_re(psi).derivative();
-        match curve_point(f, radius, x) {
-            Some(p) => {
-                let r = torque_residual(f, &p);
-                [r.re, r.v1, r.v2]
-            }
+    let scale = f.l1() + f.l2();
+    // θ2 is wrapped into (-π, π], so where the unwrapped angle θ2u crosses ±π (the distal
+    // phalanx folded flat back onto the proximal one) the spring torque jumps. Each piece between
+    // such folds is searched on its own, with one wrap for the whole piece (θ2 = θ2u - shift),
+    // so that the residual is continuous on it and a jump never passes for a root; a root whose
+    // θ2 then lies outside (-π, π) belongs to no piece's domain and is dropped by `in_domain`.
+    let offset = FRAC_PI_2 - facing.offset();
+    let point = |psi: Dual2_64, shift: f64| {
+        curve_point_facing(f, radius, facing, psi).map(|mut p| {
+            p.theta2 = psi + offset - shift - p.theta1;
+            p
+        })
+    };
+    let fold = if facing == Facing::Pinch { PI } else { -PI };
+    let folded = |psi: f64| -> [f64; 3] {
+        match point(Dual2_64::from_re(psi).derivative(), fold) {
+            Some(p) => [p.theta2.re, p.theta2.v1, p.theta2.v2],
             None => [f64::NAN; 3],
         }
     };
-    let scale = f.l1() + f.l2();
-    all_roots(residual, lo, hi, CURVE_CELLS, 1e-14, 1e-12 * scale)
-        .into_iter()
-        .filter_map(|root| {
-            let p = curve_point(f, radius, root.x)?;
+    let mut ends = vec![lo];
+    ends.extend(
+        all_roots(folded, lo, hi, CURVE_CELLS, 1e-14, 1e-12)
+            .into_iter()
+            .map(|r| r.x),
+    );
+    ends.push(hi);
+    ends.windows(2)
+        .flat_map(|w| {
+            let mid = 0.5 * (w[0] + w[1]);
+            let unwrapped = point(Dual2_64::from_re(mid), 0.0).map_or(0.0, |p| p.theta2.re);
+            let shift = unwrapped - wrap(unwrapped);
+            let residual = move |psi: f64| -> [f64; 3] {
+                match point(Dual2_64::from_re(psi).derivative(), shift) {
+                    Some(p) => {
+                        let r = torque_residual(f, &p);
+                        [r.re, r.v1, r.v2]
+                    }
+                    None => [f64::NAN; 3],
+                }
+            };
+            all_roots(residual, w[0], w[1], CURVE_CELLS, 1e-14, 1e-12 * scale)
+                .into_iter()
+                .map(move |root| (root, shift))
+        })
+        .filter_map(|(root, shift)| {
+            let p = curve_point_facing(f, radius, facing, root.x)?;
+            let theta2 = root.x + offset - shift - p.theta1;
             let cp = ContactPoint {
                 psi: Some(root.x),
                 along: radius * root.x.sin(),
             };
-            classify_free(f, p.theta1, p.theta2, p.y, cp, p.arm)
+            classify_free(
+                f,
+                facing,
+                p.theta1,
+                theta2,
+                p.y,
+                cp,
+                (radius + f.d()) * root.x.sin(),
+            )
         })
         .collect()
 }
 
-fn free_straight(f: &Design) -> Option<Equilibrium> {
-    // Eq. 5 generalized: the phalanx vertical, x-contact fixes θ1, the torque balance fixes p.
-    let cos_t1 = (f.l0() - f.d() - f.robj()) / f.l1();
+fn free_straight(f: &Design, facing: Facing) -> Option<Equilibrium> {
+    // Eq. 5 generalized: the phalanx vertical (φ = σ π/2: pointing up for a pinch, down when
+    // facing away), the x-contact fixes θ1, the torque balance
+    // τ2 (σ p + L1 sin θ1) = Fa r1 σ p fixes p.
+    let sigma = facing.sign();
+    let cos_t1 = (f.l0() - sigma * (f.d() + f.robj())) / f.l1();
     if !(cos_t1.abs() < 1.0) {
         return None;
     }
     let theta1 = cos_t1.acos();
-    let theta2 = FRAC_PI_2 - theta1;
+    let theta2 = wrap(sigma * FRAC_PI_2 - theta1);
     let tau2 = f.distal_torque(theta2);
-    let p = tau2 * f.l1() * theta1.sin() / (f.fa() * f.r1() - tau2);
+    let p = sigma * tau2 * f.l1() * theta1.sin() / (f.fa() * f.r1() - tau2);
     if !(p > 0.0 && p.is_finite()) {
         return None;
     }
-    let y = f.l1() * theta1.sin() + p;
+    let y = f.l1() * theta1.sin() + sigma * p;
     let cp = ContactPoint {
         psi: None,
         along: p,
     };
-    classify_free(f, theta1, theta2, y, cp, p)
+    classify_free(f, facing, theta1, theta2, y, cp, p)
 }
 
+#[allow(clippy::too_many_arguments)]
 fn classify_free(
     f: &Design,
+    facing: Facing,
     theta1: f64,
     theta2: f64,
     y: f64,
     contact: ContactPoint,
-    arm: f64,
+    moment_arm: f64,
 ) -> Option<Equilibrium> {
     if !in_domain(f, theta1, theta2, y) {
         return None;
     }
-    let d = free_derivatives(f, theta1, 0.0, y)?;
-    let contact_force = f.distal_torque(theta2) / arm; // Eq. 16
+    // Eq. 16: the contact force's moment about the distal joint, F2 (Rph + d) sin Ψ (or F2 p),
+    // balances the distal torque, whichever way the normal faces.
+    let contact_force = f.distal_torque(theta2) / moment_arm;
+    let hessian = match free_derivatives(f, theta1, 0.0, y) {
+        Some(d) => Hessian::from_matrix(d.hessian),
+        None => Hessian::undetermined(nalgebra::DMatrix::from_element(2, 2, f64::NAN)),
+    };
     let mut violations = Vec::new();
     if beyond_tip(f, &contact) {
         violations.push(Violation::BeyondTip);
@@ -310,38 +439,43 @@ fn classify_free(
     if f.limit().is_some_and(|ml| theta2 > ml) {
         violations.push(Violation::ExceedsLimit);
     }
+    if !hessian.determined() || !contact_force.is_finite() {
+        violations.push(Violation::Undetermined);
+    }
     Some(Equilibrium {
         state: State::Free,
+        facing,
         y,
         theta1,
         theta2,
         contact,
         contact_force,
         limit_margin: None,
-        hessian: Hessian::from_matrix(d.hessian),
+        hessian,
         violations,
     })
 }
 
-/// The roots θ1 of A cos θ1 + B sin θ1 = Rph - Robj + L0 (the x-projection of Eq. 6 with
-/// θ2 = θ2ML and Ψ = α), polished by Newton steps on the cancellation-free form
-/// L1 cos θ1 - 2 (Rph + d) sin²(Ψ/2) = L0 - Robj - d.
-pub fn limit_roots(f: &Design, radius: f64, ml: f64) -> Vec<f64> {
+/// The roots θ1 of A cos θ1 + B sin θ1 = L0 + σ (Rph - Robj) (the x-projection of Eq. 6 with
+/// θ2 = θ2ML and a horizontal normal, σ the [`Facing`]'s sign), polished by Newton steps on the
+/// cancellation-free form L1 cos θ1 - 2 σ (Rph + d) sin²(Ψ/2) = L0 - σ (Robj + d).
+pub fn limit_roots(f: &Design, radius: f64, ml: f64, facing: Facing) -> Vec<f64> {
+    let sigma = facing.sign();
     let rd = radius + f.d();
     let (a, b) = (f.l1() + rd * ml.sin(), rd * ml.cos());
     let m = a.hypot(b);
-    let ratio = (radius - f.robj() + f.l0()) / m;
+    let ratio = (f.l0() + sigma * (radius - f.robj())) / m;
     if !(ratio.abs() <= 1.0) {
         return Vec::new();
     }
     let gamma = b.atan2(a);
     let delta = ratio.acos();
-    let e = f.l0() - f.robj() - f.d();
+    let e = f.l0() - sigma * (f.robj() + f.d());
     let h = |t: f64| {
-        let half = 0.5 * (t + ml - FRAC_PI_2);
+        let half = 0.5 * (t + ml - FRAC_PI_2 + facing.offset());
         let s = half.sin();
-        let value = f.l1() * t.cos() - 2.0 * rd * s * s - e;
-        let slope = -f.l1() * t.sin() - 2.0 * rd * s * half.cos();
+        let value = f.l1() * t.cos() - 2.0 * sigma * rd * s * s - e;
+        let slope = -f.l1() * t.sin() - 2.0 * sigma * rd * s * half.cos();
         (value, slope)
     };
     let mut roots = Vec::with_capacity(2);
@@ -366,6 +500,7 @@ pub fn limit_roots(f: &Design, radius: f64, ml: f64) -> Vec<f64> {
 /// A root of the limit equilibrium condition in the physical domain, with what decides its
 /// validity (the cheap part: no derivatives yet).
 struct LimitPoint {
+    facing: Facing,
     theta1: f64,
     y: f64,
     contact: ContactPoint,
@@ -376,15 +511,21 @@ struct LimitPoint {
 
 fn limit_points(f: &Design, radius: f64, ml: f64) -> impl Iterator<Item = LimitPoint> + '_ {
     let rd = radius + f.d();
-    limit_roots(f, radius, ml)
+    Facing::ALL
         .into_iter()
-        .filter_map(move |theta1| {
-            let psi = theta1 + ml - FRAC_PI_2;
+        .flat_map(move |facing| {
+            limit_roots(f, radius, ml, facing)
+                .into_iter()
+                .map(move |theta1| (facing, theta1))
+        })
+        .filter_map(move |(facing, theta1)| {
+            // Ψ = α + (α - Ψ)... with α = θ1 + θ2ML - π/2 and α - Ψ = 0 or π, wrapped.
+            let psi = wrap(theta1 + ml - FRAC_PI_2 + facing.offset());
             if !(psi > 0.0 && psi < PI) {
                 return None;
             }
             let arm = rd * psi.sin();
-            let y = f.l1() * theta1.sin() + arm;
+            let y = f.l1() * theta1.sin() + facing.sign() * arm;
             if !in_domain(f, theta1, ml, y) {
                 return None;
             }
@@ -392,8 +533,9 @@ fn limit_points(f: &Design, radius: f64, ml: f64) -> impl Iterator<Item = LimitP
                 psi: Some(psi),
                 along: radius * psi.sin(),
             };
-            // Eq. 14: F2 from the moment balance about the proximal joint; cos(Ψ - θ2) = sin θ1.
-            let contact_force = f.r1() * f.fa() / (arm + f.l1() * theta1.sin());
+            // Eq. 14: F2 from the moment balance about the proximal joint (the horizontal force
+            // at height Y); compressive for a pinch, tensile when the normal faces away.
+            let contact_force = facing.sign() * f.r1() * f.fa() / y;
             let margin = contact_force * arm - f.distal_torque(ml); // Eq. 13
             let mut violations = Vec::new();
             if beyond_tip(f, &contact) {
@@ -406,6 +548,7 @@ fn limit_points(f: &Design, radius: f64, ml: f64) -> impl Iterator<Item = LimitP
                 violations.push(Violation::TensileContact);
             }
             Some(LimitPoint {
+                facing,
                 theta1,
                 y,
                 contact,
@@ -426,19 +569,24 @@ fn limit_stiffness(f: &Design, ml: f64, p: &LimitPoint) -> Option<f64> {
 
 fn limit_curved(f: &Design, radius: f64, ml: f64) -> Vec<Equilibrium> {
     limit_points(f, radius, ml)
-        .filter_map(|p| {
-            let d2v = limit_stiffness(f, ml, &p)?;
-            Some(Equilibrium {
+        .map(|mut p| {
+            let d2v = limit_stiffness(f, ml, &p).unwrap_or(f64::NAN);
+            let hessian = Hessian::from_matrix(Matrix1::new(d2v));
+            if !hessian.determined() || !p.contact_force.is_finite() {
+                p.violations.push(Violation::Undetermined);
+            }
+            Equilibrium {
                 state: State::Limit,
+                facing: p.facing,
                 y: p.y,
                 theta1: p.theta1,
                 theta2: ml,
                 contact: p.contact,
                 contact_force: p.contact_force,
                 limit_margin: Some(p.margin),
-                hessian: Hessian::from_matrix(Matrix1::new(d2v)),
+                hessian,
                 violations: p.violations,
-            })
+            }
         })
         .collect()
 }

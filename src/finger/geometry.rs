@@ -51,20 +51,35 @@ pub fn theta2_from_contact<D: DualNum<Primitive = f64>>(
     let dx = c1 * f.l1() - f.l0() - x;
     let dy = s1 * f.l1() - y;
     let rho2 = dx.clone() * dx.clone() + dy.clone() * dy.clone();
-    let c = match f.phalanx() {
-        Phalanx::Straight => D::from(-(f.d() + f.robj())),
+    let rho = rho2.clone().sqrt();
+    // ρ + c, the margin of contact (negative: the object cannot touch), factored so that it
+    // keeps its precision where it is small: near the edge of contact, and everywhere when the
+    // object nearly fits the arc (Rph - Robj small), where ρ² - c² would cancel.
+    let (c, rho_plus_c) = match f.phalanx() {
+        Phalanx::Straight => {
+            let c = -(f.d() + f.robj());
+            (D::from(c), rho.clone() + c)
+        }
         Phalanx::Curved { radius } => {
             // (Rph - Robj)² - (Rph + d)² = -(Robj + d)(2 Rph + d - Robj), written so that a very
             // large Rph does not cancel catastrophically.
             let k = (f.robj() + f.d()) * (2.0 * radius + f.d() - f.robj());
-            -(rho2.clone() + k) / (2.0 * (radius + f.d()))
+            let c = -(rho2 + k) / (2.0 * (radius + f.d()));
+            // ρ + c = (g² - (ρ - Rph - d)²) / (2 (Rph + d)) with g = Rph - Robj.
+            let g = radius - f.robj();
+            let q = rho.clone() - (radius + f.d());
+            let margin = (-q.clone() + g) * (q + g) / (2.0 * (radius + f.d()));
+            (c, margin)
         }
     };
-    let ratio = c / rho2.sqrt();
-    if !(ratio.re().abs() <= 1.0) {
+    if !(rho_plus_c.re() >= 0.0) {
         return None;
     }
-    let phi = dy.atan2(dx) + PI - ratio.asin();
+    // sin(φ - β) = c/ρ on the physical branch φ - β = π - asin(c/ρ), whose cosine is
+    // -sqrt(ρ² - c²)/ρ; ρ² - c² = (ρ + c)(ρ - c).
+    let rho_minus_c = rho * 2.0 - rho_plus_c.clone();
+    let cos_part = -(rho_plus_c * rho_minus_c).sqrt();
+    let phi = dy.atan2(dx) + c.atan2(cos_part);
     Some(wrap(phi - theta1))
 }
 
@@ -182,11 +197,24 @@ pub fn theta1_at_limit<D: DualNum<Primitive = f64>>(
             let w2_minus_ro2 = f.l1() * f.l1()
                 + 2.0 * f.l1() * (radius + f.d()) * sin2
                 + (f.d() + f.robj()) * (2.0 * radius + f.d() - f.robj());
-            let cos_arg = (s2 + w2_minus_ro2) / (s * (2.0 * m));
+            let cos_arg = (s2 + w2_minus_ro2) / (s.clone() * (2.0 * m));
             if !(cos_arg.re().abs() <= 1.0) {
                 return [None, None];
             }
-            let delta = cos_arg.acos();
+            // Near cos δ = 1 (the circles nearly tangent, as everywhere when the object nearly
+            // fits the arc) acos loses half the digits: use 1 - cos δ = (g - s + m)(g + s - m)
+            // / (2 m s), g = Rph - Robj, and δ = 2 asin(sqrt((1 - cos δ)/2)).
+            let delta = if cos_arg.re() > 0.5 {
+                let g = radius - f.robj();
+                let one_minus = (-s.clone() + (g + m)) * (s.clone() + (g - m)) / (s * (2.0 * m));
+                if one_minus.re() > 0.0 {
+                    (one_minus * 0.5).sqrt().asin() * 2.0
+                } else {
+                    D::from(0.0)
+                }
+            } else {
+                cos_arg.acos()
+            };
             let base = nu + gamma;
             [
                 Some(wrap(base.clone() + delta.clone())),

@@ -13,6 +13,9 @@ pub enum Stability {
     /// The smallest eigenvalue vanishes (within the tolerance) and none is negative: the
     /// stable and unstable equilibria merge here.
     Neutral,
+    /// The Hessian could not be computed (an entry is NaN or infinite, as where the model
+    /// degenerates): no verdict, and never stable.
+    Undetermined,
 }
 
 /// Size below which an eigenvalue of the diagonally scaled Hessian counts as zero.
@@ -41,12 +44,18 @@ impl Hessian {
     /// S⁻¹ H S⁻¹ with S = diag(√|H_ii|), whose eigenvalues are dimensionless and have the same
     /// signs as H's (Sylvester's law of inertia); an eigenvalue of it within
     /// [`NEUTRAL_TOLERANCE`] of zero makes the equilibrium neutral.
+    ///
+    /// A matrix with a NaN or infinite entry is [`Stability::Undetermined`], with NaN
+    /// eigenvalues and stiffness: a Hessian that cannot be computed earns no verdict.
     pub fn from_matrix<const N: usize>(m: SMatrix<f64, N, N>) -> Hessian {
         let matrix = DMatrix::from_column_slice(N, N, m.as_slice());
+        if !matrix.iter().all(|h| h.is_finite()) {
+            return Hessian::undetermined(matrix);
+        }
         if N == 1 {
             // One coordinate (against the limit): the eigenvalue is d²V/dY² itself.
             let h = m[(0, 0)];
-            let stability = if h.is_nan() || h < 0.0 {
+            let stability = if h < 0.0 {
                 Stability::Unstable
             } else if h > 0.0 {
                 Stability::Stable
@@ -74,14 +83,16 @@ impl Hessian {
             })
             .collect();
         let scaled = DMatrix::from_fn(N, N, |i, j| matrix[(i, j)] / (s[i] * s[j]));
-        let smallest = scaled
-            .symmetric_eigenvalues()
-            .iter()
-            .copied()
-            .fold(f64::INFINITY, f64::min);
+        let scaled_eigenvalues = scaled.symmetric_eigenvalues();
+        if !scaled_eigenvalues.iter().all(|l| l.is_finite())
+            || !eigenvalues.iter().all(|l| l.is_finite())
+        {
+            return Hessian::undetermined(matrix);
+        }
+        let smallest = scaled_eigenvalues.min();
         let stability = if smallest > NEUTRAL_TOLERANCE {
             Stability::Stable
-        } else if smallest < -NEUTRAL_TOLERANCE || smallest.is_nan() {
+        } else if smallest < -NEUTRAL_TOLERANCE {
             Stability::Unstable
         } else {
             Stability::Neutral
@@ -96,6 +107,23 @@ impl Hessian {
             stiffness,
             stability,
         }
+    }
+
+    /// The Hessian of an equilibrium whose second derivatives could not be computed (NaN where
+    /// a matrix entry is unknown): [`Stability::Undetermined`], NaN eigenvalues and stiffness.
+    pub fn undetermined(matrix: DMatrix<f64>) -> Hessian {
+        let n = matrix.nrows();
+        Hessian {
+            matrix,
+            eigenvalues: vec![f64::NAN; n],
+            stiffness: f64::NAN,
+            stability: Stability::Undetermined,
+        }
+    }
+
+    /// Whether the Hessian earned a verdict (no NaN or infinite entry).
+    pub fn determined(&self) -> bool {
+        self.stability != Stability::Undetermined
     }
 }
 
@@ -124,5 +152,21 @@ mod tests {
         let h = Hessian::from_matrix(Matrix1::new(-0.2));
         assert_eq!(h.stability, Stability::Unstable);
         assert_relative_eq!(h.stiffness, -0.2);
+    }
+
+    #[test]
+    fn a_nan_or_infinite_entry_earns_no_verdict() {
+        // A fold with f64::min would skip the NaN and call this stable.
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let h = Hessian::from_matrix(Matrix2::new(2.0, bad, bad, 2.0));
+            assert_eq!(h.stability, Stability::Undetermined);
+            assert!(h.eigenvalues.iter().all(|l| l.is_nan()));
+            assert!(h.stiffness.is_nan());
+            let h = Hessian::from_matrix(Matrix2::new(bad, 0.0, 0.0, 1.0));
+            assert_eq!(h.stability, Stability::Undetermined);
+            let h = Hessian::from_matrix(Matrix1::new(bad));
+            assert_eq!(h.stability, Stability::Undetermined);
+            assert!(!h.determined());
+        }
     }
 }

@@ -96,6 +96,7 @@ impl GripperEquilibrium {
             Violation::LeavesLimit,
             Violation::TensileContact,
             Violation::ExceedsLimit,
+            Violation::Undetermined,
         ];
         all.into_iter()
             .filter(|v| self.left.violations.contains(v) || self.right.violations.contains(v))
@@ -316,11 +317,13 @@ fn build(g: &Gripper, a: &Piece, b: &Piece, mu: f64, s: f64) -> Option<GripperEq
     // Definiteness with lengths in units of the finger length (see `inertia`): robust where a
     // diagonal entry vanishes, as ∂²V/∂Y² does for straight phalanges.
     let length = 0.5 * (fl.l1() + fl.l2() + fr.l1() + fr.l2());
-    hessian.stability = match inertia(&derivatives.hessian, length) {
-        (0, 0, _) => Stability::Stable,
-        (0, _, _) => Stability::Neutral,
-        _ => Stability::Unstable,
-    };
+    if hessian.determined() {
+        hessian.stability = match inertia(&derivatives.hessian, length) {
+            (0, 0, _) => Stability::Stable,
+            (0, _, _) => Stability::Neutral,
+            _ => Stability::Unstable,
+        };
+    }
     Some(GripperEquilibrium {
         x,
         y,

@@ -11,7 +11,7 @@ use crate::analyses::pullout::{Pullout, PulloutOptions, try_pullout};
 use crate::analyses::sweep::sweep;
 use crate::error::{Error, Result};
 use crate::finger::design::{Design, RawDesign};
-use crate::finger::equilibrium::{State, Violation, find_equilibria};
+use crate::finger::equilibrium::{Facing, State, Violation, find_equilibria};
 use crate::finger::variants::{Variant, expand};
 use crate::numerics::range::GridRange;
 use crate::output::figures::{
@@ -427,9 +427,12 @@ pub fn try_reproduce(
         axes((110.0, 160.0), (0.95, 1.45)),
         false,
     )?;
+    // The paper's equilibria pinch the object (the finger folded past it, facing away, has
+    // tensile ones too, outside the figures).
     let ys = |f: &Design| {
         find_equilibria(f)
             .into_iter()
+            .filter(|e| e.facing == Facing::Pinch)
             .map(|e| (e.y, e.stable()))
             .collect::<Vec<_>>()
     };
