@@ -214,9 +214,10 @@ proptest! {
         let g = Gripper::symmetric(f);
         let eqs = find_gripper_equilibria(&g);
         let on_axis: Vec<&GripperEquilibrium> = eqs.iter().filter(|e| e.x.abs() < 1e-9).collect();
-        // Every single-finger equilibrium is a symmetric gripper equilibrium, to 1e-9 in Y.
+        // Every single-finger equilibrium is a symmetric gripper equilibrium, to 1e-9 in Y relative to
+        // its size (a nearly balanced straight finger can put it 20 m out).
         for s in &single {
-            let hit = on_axis.iter().any(|e| e.left.state == s.state && (e.y - s.y).abs() < 1e-9);
+            let hit = on_axis.iter().any(|e| e.left.state == s.state && (e.y - s.y).abs() < 1e-9 * (1.0 + s.y.abs()));
             prop_assert!(hit, "{sets:?}: single-finger {s:#?} not among {on_axis:#?}");
         }
         prop_assert_eq!(on_axis.len(), single.len(), "{:?}", sets);

@@ -160,7 +160,8 @@ fn curved_point<D: DualNum<Primitive = f64>>(
     theta2: D,
 ) -> CurvePoint<D> {
     let rd = radius + f.d();
-    let psi = theta1.clone() + theta2.clone() - FRAC_PI_2;
+    // Wrapped into (-π, π], so that a finger folded past θ2 = π is judged on its contact angle.
+    let psi = crate::finger::geometry::wrap(theta1.clone() + theta2.clone() - FRAC_PI_2);
     let half = (psi.clone() * 0.5).sin();
     let (s1, c1) = theta1.clone().sin_cos();
     let arm = psi.clone().sin() * rd;
