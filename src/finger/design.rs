@@ -40,6 +40,9 @@ pub enum Param {
     Fa,
     /// Robj: radius of the cylindrical object (mm).
     Robj,
+    /// r2/r1: the pulley ratio (dimensionless), the paper's design variable of Table III. Not
+    /// stored: setting it keeps r2 and sets r1 = r2 / ratio.
+    Ratio,
 }
 
 impl Param {
@@ -59,6 +62,10 @@ impl Param {
         Param::Robj,
     ];
 
+    /// Parameters derived from the stored ones: accepted by `--set`, design files and scans, but
+    /// not printed in a design's JSON (which lists [`Param::ALL`]).
+    pub const DERIVED: [Param; 1] = [Param::Ratio];
+
     /// The paper's symbol, as accepted by `--set` and printed in JSON.
     pub fn symbol(self) -> &'static str {
         match self {
@@ -74,6 +81,7 @@ impl Param {
             Param::Theta20 => "theta2_0",
             Param::Fa => "Fa",
             Param::Robj => "Robj",
+            Param::Ratio => "ratio",
         }
     }
 
@@ -92,6 +100,7 @@ impl Param {
             Param::Theta20 => "spring_rest_angle",
             Param::Fa => "cable_tension",
             Param::Robj => "object_radius",
+            Param::Ratio => "pulley_ratio",
         }
     }
 
@@ -101,6 +110,7 @@ impl Param {
             Param::Theta2Ml | Param::Theta20 => "rad",
             Param::K => "N·mm/rad",
             Param::Fa => "N",
+            Param::Ratio => "-",
             _ => "mm",
         }
     }
@@ -109,6 +119,7 @@ impl Param {
     pub fn from_key(key: &str) -> Option<Param> {
         Param::ALL
             .into_iter()
+            .chain(Param::DERIVED)
             .find(|p| p.symbol() == key || p.name() == key)
     }
 
@@ -116,6 +127,7 @@ impl Param {
     pub fn known_keys() -> String {
         Param::ALL
             .iter()
+            .chain(&Param::DERIVED)
             .map(|p| format!("{} ({})", p.symbol(), p.name()))
             .collect::<Vec<_>>()
             .join(", ")
@@ -229,10 +241,16 @@ impl RawDesign {
         self.values.insert(param, RawValue { value, origin });
     }
 
-    /// The raw value of one parameter.
+    /// The raw value of one stored parameter (for the derived r2/r1, see [`RawDesign::ratio`]).
     pub fn get(&self, param: Param) -> &RawValue {
-        // Every parameter is present: the default fills all of them and nothing removes one.
+        // Every stored parameter is present: the default fills all of them and nothing removes
+        // one.
         &self.values[&param]
+    }
+
+    /// The pulley ratio r2/r1 if one was set (it then fixes r1 = r2 / ratio).
+    pub fn ratio(&self) -> Option<&RawValue> {
+        self.values.get(&Param::Ratio)
     }
 
     /// Apply one `--set KEY=VALUE` argument.
@@ -441,8 +459,23 @@ impl TryFrom<&RawDesign> for Design {
         let l0 = positive(Param::L0, false)?;
         let l1 = positive(Param::L1, false)?;
         let l2 = positive(Param::L2, false)?;
-        let r1 = positive(Param::R1, false)?;
         let r2 = positive(Param::R2, false)?;
+        let r1 = match raw.ratio() {
+            None => positive(Param::R1, false)?,
+            Some(ratio) => {
+                let r1_origin = &raw.get(Param::R1).origin;
+                if *r1_origin != Origin::Default {
+                    let reason = format!(
+                        "and r1 (from {r1_origin}) both set r1 (ratio keeps r2 and sets r1 = r2 / ratio): give one of them"
+                    );
+                    return Err(invalid(Param::Ratio, &reason));
+                }
+                match ratio.value {
+                    Value::Number(x) if x > 0.0 && x.is_finite() => r2 / x,
+                    _ => return Err(invalid(Param::Ratio, "must be a positive finite number")),
+                }
+            }
+        };
         let d = number(Param::D, false)?;
         if d < 0.0 {
             return Err(invalid(Param::D, "must not be negative"));
@@ -598,6 +631,7 @@ impl Design {
             Param::Theta20 => Value::Number(self.theta2_0),
             Param::Fa => Value::Number(self.fa),
             Param::Robj => Value::Number(self.robj),
+            Param::Ratio => Value::Number(self.r2 / self.r1),
         }
     }
 

@@ -611,3 +611,122 @@ pub fn nearest_branch(f: &Design, ml: f64, y: f64, theta1: f64) -> Option<usize>
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(i, _)| i)
 }
+
+/// Why a design does not hold its object in a stable precision grasp.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reason {
+    /// No equilibrium at all: the object cannot touch the distal phalanx on the line of
+    /// symmetry (or only where the finger is never in balance).
+    NoContact,
+    /// Every equilibrium is unstable (the paper's finger without limit or spring, Fig. 4).
+    Unstable,
+    /// The finger has a mechanical limit but no equilibrium against it, and none of the free
+    /// ones is stable (a straight phalanx, Table III's ∞ rows).
+    NoLimitEquilibrium,
+    /// The stable equilibrium is not a valid precision grasp, for this reason.
+    Violation(Violation),
+    /// The design itself is invalid (e.g. an object larger than the arc), so it has no
+    /// equilibria; used where one of several designs is refused.
+    InvalidDesign,
+}
+
+impl Reason {
+    /// The name used in JSON and CSV: `no_contact`, `unstable`, `no_limit_equilibrium`, a
+    /// violation's name (`beyond_tip`, `leaves_limit`, ...), or `invalid_design`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Reason::NoContact => "no_contact",
+            Reason::Unstable => "unstable",
+            Reason::NoLimitEquilibrium => "no_limit_equilibrium",
+            Reason::Violation(v) => v.name(),
+            Reason::InvalidDesign => "invalid_design",
+        }
+    }
+
+    /// A sentence for people.
+    pub fn explain(self) -> &'static str {
+        match self {
+            Reason::NoContact => "the object cannot rest against the distal phalanx",
+            Reason::Unstable => "every equilibrium is unstable",
+            Reason::NoLimitEquilibrium => {
+                "no equilibrium against the mechanical limit, and every free one is unstable"
+            }
+            Reason::Violation(Violation::BeyondTip) => {
+                "the stable equilibrium's contact lies beyond the tip of the distal phalanx (Eq. 12)"
+            }
+            Reason::Violation(Violation::LeavesLimit) => {
+                "at the stable equilibrium the phalanx would flex off its limit (Eq. 13)"
+            }
+            Reason::Violation(Violation::TensileContact) => {
+                "the stable equilibrium needs a pulling (tensile) contact"
+            }
+            Reason::Violation(Violation::ExceedsLimit) => {
+                "the stable equilibrium needs θ2 beyond the mechanical limit"
+            }
+            Reason::Violation(Violation::Undetermined) => {
+                "the equilibrium's stability cannot be computed (the model degenerates)"
+            }
+            Reason::InvalidDesign => "the design is invalid",
+        }
+    }
+}
+
+impl Serialize for Reason {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
+/// Whether the design holds its object in a stable precision grasp: where, or why not.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Verdict {
+    /// A valid, stable precision grasp exists.
+    pub stable_grasp: bool,
+    /// Where the object settles (mm): the first stable grasp by Y; `None` without one.
+    pub y: Option<f64>,
+    /// Why there is no stable grasp; `None` when there is one.
+    pub reason: Option<Reason>,
+}
+
+impl Verdict {
+    /// The verdict on a design's equilibria (as [`find_equilibria`] lists them). Without a
+    /// stable grasp the reason is, in order: the first violation of the first stable but invalid
+    /// equilibrium; no equilibrium against an existing limit; no equilibrium at all; every
+    /// equilibrium unstable.
+    pub fn of(f: &Design, equilibria: &[Equilibrium]) -> Verdict {
+        if let Some(e) = equilibria.iter().find(|e| e.is_stable_grasp()) {
+            return Verdict {
+                stable_grasp: true,
+                y: Some(e.y),
+                reason: None,
+            };
+        }
+        let reason = if let Some(v) = equilibria
+            .iter()
+            .find(|e| e.stable())
+            .and_then(|e| e.violations.first())
+        {
+            Reason::Violation(*v)
+        } else if equilibria.is_empty() {
+            Reason::NoContact
+        } else if f.limit().is_some() && !equilibria.iter().any(|e| e.state == State::Limit) {
+            Reason::NoLimitEquilibrium
+        } else {
+            Reason::Unstable
+        };
+        Verdict {
+            stable_grasp: false,
+            y: None,
+            reason: Some(reason),
+        }
+    }
+
+    /// The verdict for a design that could not be built.
+    pub fn invalid_design() -> Verdict {
+        Verdict {
+            stable_grasp: false,
+            y: None,
+            reason: Some(Reason::InvalidDesign),
+        }
+    }
+}

@@ -292,6 +292,7 @@ pub fn axis_label(p: crate::finger::design::Param) -> String {
         D => "Distal thickness d",
         Fa => "Cable tension Fa",
         Robj => "Object radius Robj",
+        Ratio => "Pulley ratio r2/r1",
     };
     format!("{what} [{}]", p.unit())
 }

@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use serde::Serialize;
 
 use crate::finger::design::{Design, DesignJson};
-use crate::finger::equilibrium::{Equilibrium, State, Violation};
+use crate::finger::equilibrium::{Equilibrium, Reason, State, Verdict, Violation};
 
 /// One equilibrium as the `equilibria` command prints it in JSON.
 #[derive(Debug, Clone, Serialize)]
@@ -59,6 +59,8 @@ pub struct EquilibriaJson {
     pub design: DesignJson,
     /// Every equilibrium, by increasing y.
     pub equilibria: Vec<EquilibriumJson>,
+    /// Whether there is a stable precision grasp: where, or why not.
+    pub verdict: Verdict,
 }
 
 impl EquilibriaJson {
@@ -67,6 +69,7 @@ impl EquilibriaJson {
         EquilibriaJson {
             design: design.into(),
             equilibria: equilibria.iter().map(EquilibriumJson::from).collect(),
+            verdict: Verdict::of(design, equilibria),
         }
     }
 }
@@ -137,7 +140,15 @@ pub fn equilibria_table(design: &Design, equilibria: &[Equilibrium]) -> String {
         .map(|e| format!("Y = {:.1} mm", e.y))
         .collect();
     if grasps.is_empty() {
-        let _ = writeln!(s, "no stable precision grasp");
+        let reason = Verdict::of(design, equilibria)
+            .reason
+            .unwrap_or(Reason::Unstable);
+        let _ = writeln!(
+            s,
+            "no stable precision grasp ({}: {})",
+            reason.name(),
+            reason.explain()
+        );
     } else {
         let _ = writeln!(s, "stable precision grasp at {}", grasps.join(" and "));
     }
