@@ -11,7 +11,15 @@ use serde_json::Value;
 fn default_design_json_has_the_documented_shape() {
     let v = json(&["equilibria", "--json"]);
     let obj = v.as_object().unwrap();
-    assert_eq!(obj.keys().collect::<Vec<_>>(), ["design", "equilibria"]);
+    assert_eq!(
+        obj.keys().collect::<Vec<_>>(),
+        ["design", "equilibria", "verdict"]
+    );
+    // Fig. 5: the stable grasp against the limit at 140.2 mm (the paper's value).
+    let verdict = &obj["verdict"];
+    assert_eq!(verdict["stable_grasp"], true);
+    assert!((verdict["y"].as_f64().unwrap() - 140.2).abs() < 0.3);
+    assert!(verdict["reason"].is_null());
     let design = obj["design"].as_object().unwrap();
     for key in [
         "L0",
