@@ -314,3 +314,52 @@ fn bad_design_space_options_exit_2() {
         &["/proc/forbidden/dir"],
     );
 }
+
+#[test]
+fn a_recommendation_on_the_edge_of_the_scan_is_flagged_and_widening_moves_it() {
+    use stablegrasp::analyses::limits::{EndReason, default_scan};
+    use stablegrasp::analyses::synthesis::{Space, try_synthesis};
+    let f = Design::from_sources(None, &[] as &[&str]).unwrap();
+    let scan = default_scan(Param::Theta20, &f);
+    let run = |to: f64| {
+        let x = GridRange {
+            from: 20.0,
+            to,
+            points: 10,
+        };
+        try_synthesis(&f, Space::Spring, &x, &scan, &[20.0, 40.0], &|| {}).unwrap()
+    };
+    // Scanning K up to 100: the widest margin is at the last K scanned, and the result says so.
+    let narrow = run(100.0);
+    let r = narrow
+        .recommended
+        .expect("a spring design holds both objects");
+    assert_eq!(r.x, 100.0);
+    assert!(
+        narrow
+            .warnings
+            .iter()
+            .any(|w| w.contains("edge of the scanned range")),
+        "{:?}",
+        narrow.warnings
+    );
+    // The warning was warranted: a wider scan finds a better design beyond 100.
+    let wide = run(300.0);
+    let w = wide.recommended.unwrap();
+    assert!(
+        w.x > 100.0 && w.margin.unwrap() > r.margin.unwrap(),
+        "{w:?} vs {r:?}"
+    );
+    // A range end is never reported as a limit with a margin.
+    for s in [&narrow, &wide] {
+        let r = s.recommended.unwrap();
+        let open = r.interval.lower_reason == EndReason::RangeEnd
+            || r.interval.upper_reason == EndReason::RangeEnd;
+        assert_eq!(
+            open,
+            s.warnings
+                .iter()
+                .any(|w| w.contains("end of the scanned range"))
+        );
+    }
+}

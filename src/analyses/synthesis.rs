@@ -1,11 +1,16 @@
-//! Design synthesis (Section IV.A): the region of (Rph, θ2ML) — or of (K, θ20) for a spring —
-//! in which every object of a range has a stable precision grasp: above the lower limit of the
-//! smallest object and below the upper limit of the largest, i.e. the intersection of every
-//! object's feasible interval, and the design with the largest margin to every limit.
+//! Design synthesis (Section IV.A): the region of (Rph, θ2ML) — or of (K, θ20) for a spring, or
+//! of any pair of parameters — in which every object of a range has a stable precision grasp:
+//! above the lower limit of the smallest object and below the upper limit of the largest, i.e.
+//! the intersection of every object's feasible interval, and the design with the largest margin
+//! to every limit.
+//!
+//! An interval's end that is only the end of the scanned range (`range_end`) is not a limit:
+//! it does not count as margin, and a recommendation bounded by one, or at the edge of the
+//! scanned abscissa, comes with a warning to widen the scan.
 
 use serde::Serialize;
 
-use crate::analyses::limits::{Interval, LimitsOptions, try_limits};
+use crate::analyses::limits::{EndReason, Interval, LimitsOptions, try_limits};
 use crate::error::Result;
 use crate::finger::design::{Design, Param, Value};
 use crate::numerics::range::GridRange;
@@ -17,6 +22,13 @@ pub enum Space {
     Limit,
     /// Spring stiffness K and rest angle θ20, without a mechanical limit (Fig. 12).
     Spring,
+    /// Any pair: the abscissa `x` over a grid, the feasible intervals of the ordinate `y`.
+    Pair {
+        /// The abscissa.
+        x: Param,
+        /// The ordinate.
+        y: Param,
+    },
 }
 
 impl Space {
@@ -25,6 +37,7 @@ impl Space {
         match self {
             Space::Limit => (Param::Rph, Param::Theta2Ml),
             Space::Spring => (Param::K, Param::Theta20),
+            Space::Pair { x, y } => (x, y),
         }
     }
 }
@@ -38,15 +51,30 @@ pub struct Band {
     pub intervals: Vec<Interval>,
 }
 
-/// The recommended design: the middle of the widest common interval.
+/// The recommended design: the middle of the common interval with the largest margin.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Recommendation {
     /// The abscissa.
     pub x: f64,
-    /// The ordinate, midway between the binding limits.
+    /// The ordinate, midway between the interval's ends.
     pub y: f64,
-    /// Distance to the nearest limit along the ordinate (rad).
-    pub margin: f64,
+    /// Distance along the ordinate from `y` to the nearest end that is a real limit (the
+    /// ordinate's unit); `None` where both ends are only the scan's ends (no limit was found).
+    pub margin: Option<f64>,
+    /// The common interval of the ordinate it sits in, with what bounds each end
+    /// (`range_end` where only the scan does).
+    pub interval: Interval,
+}
+
+impl Recommendation {
+    /// Whether the recommendation's interval, or its abscissa, touches the edge of the scan:
+    /// the real optimum may lie beyond it.
+    pub fn at_scan_edge(&self, x: &GridRange) -> bool {
+        self.interval.lower_reason == EndReason::RangeEnd
+            || self.interval.upper_reason == EndReason::RangeEnd
+            || self.x.to_bits() == x.from.to_bits()
+            || self.x.to_bits() == x.to.to_bits()
+    }
 }
 
 /// The feasible region and the recommendation.
@@ -56,6 +84,21 @@ pub struct Synthesis {
     pub bands: Vec<Band>,
     /// `None` when no design of the scanned region holds every object.
     pub recommended: Option<Recommendation>,
+    /// Sentences about the recommendation's trust: where it sits on the edge of the scan.
+    pub warnings: Vec<String>,
+}
+
+/// The margin of an interval from its middle: the distance to the nearest end that is a real
+/// limit; `None` where both ends are only the scan's (the whole scanned width holds).
+fn margin(i: &Interval) -> Option<f64> {
+    let real = |r: EndReason| r != EndReason::RangeEnd;
+    (real(i.lower_reason) || real(i.upper_reason)).then_some(0.5 * (i.upper - i.lower))
+}
+
+/// How to rank intervals for the recommendation: an interval bounded by no real limit ranks
+/// above every other, then by margin.
+fn rank(i: &Interval) -> f64 {
+    margin(i).unwrap_or(f64::INFINITY)
 }
 
 /// Intersect two sorted lists of intervals; each end keeps the reason of the binding one.
@@ -99,7 +142,7 @@ pub fn try_synthesis(
     let (px, py) = space.params();
     let base = match space {
         Space::Spring => base.with(Param::Theta2Ml, Value::None)?,
-        Space::Limit => base.clone(),
+        Space::Limit | Space::Pair { .. } => base.clone(),
     };
     let opts = LimitsOptions {
         param: py,
@@ -130,11 +173,36 @@ pub fn try_synthesis(
     let recommended = bands
         .iter()
         .flat_map(|b| b.intervals.iter().map(move |i| (b.x, i)))
-        .max_by(|a, b| (a.1.upper - a.1.lower).total_cmp(&(b.1.upper - b.1.lower)))
+        .max_by(|a, b| rank(a.1).total_cmp(&rank(b.1)))
         .map(|(x, i)| Recommendation {
             x,
             y: 0.5 * (i.lower + i.upper),
-            margin: 0.5 * (i.upper - i.lower),
+            margin: margin(i),
+            interval: *i,
         });
-    Ok(Synthesis { bands, recommended })
+    let mut warnings = Vec::new();
+    if let Some(r) = &recommended {
+        let i = &r.interval;
+        for (end, reason, at) in [
+            ("lower", i.lower_reason, i.lower),
+            ("upper", i.upper_reason, i.upper),
+        ] {
+            if reason == EndReason::RangeEnd {
+                warnings.push(format!(
+                    "the {end} end of the recommended {py} interval ({at}) is only the end of the scanned range, not a limit: widen it with --range"
+                ));
+            }
+        }
+        if r.x.to_bits() == x.from.to_bits() || r.x.to_bits() == x.to.to_bits() {
+            warnings.push(format!(
+                "the recommended {px} = {} is at the edge of the scanned range {}..{}: the best design may lie beyond it; widen --x",
+                r.x, x.from, x.to
+            ));
+        }
+    }
+    Ok(Synthesis {
+        bands,
+        recommended,
+        warnings,
+    })
 }

@@ -65,6 +65,7 @@ pub fn run(args: &DesignCmdArgs) -> anyhow::Result<()> {
             to: 200.0,
             points: 37,
         },
+        (None, Space::Pair { x, .. }) => default_scan(x, &design),
     };
     let objects = parse_list("--objects", &args.objects, 8)?;
     let bar = progress_bar((x.points * objects.len()) as u64, "design region");
@@ -97,6 +98,7 @@ pub fn run(args: &DesignCmdArgs) -> anyhow::Result<()> {
             "objects": objects,
             "region": s.bands,
             "recommended": s.recommended,
+            "warnings": s.warnings,
         });
         println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
@@ -145,11 +147,18 @@ fn table(px: &str, py: &str, objects: &[f64], s: &Synthesis) -> String {
     }
     match s.recommended {
         Some(r) => {
+            let margin = match r.margin {
+                Some(m) => format!("margin {m:.4} to the nearest limit"),
+                None => "no limit within the scanned range".to_string(),
+            };
             let _ = writeln!(
                 out,
-                "recommended: {px} = {:.3}, {py} = {:.4} (margin {:.4} to the nearest limit)",
-                r.x, r.y, r.margin
+                "recommended: {px} = {:.3}, {py} = {:.4} ({margin})",
+                r.x, r.y
             );
+            for w in &s.warnings {
+                let _ = writeln!(out, "warning: {w}");
+            }
         }
         None => {
             let _ = writeln!(
