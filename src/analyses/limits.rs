@@ -8,11 +8,11 @@ use serde::Serialize;
 
 use crate::error::{Error, Result};
 use crate::finger::design::{Design, Param, Value};
-use crate::finger::equilibrium::State;
 use crate::finger::equilibrium::{
     Equilibrium, Violation, free_equilibria, has_limit_grasp, limit_equilibria,
     limit_equilibria_at, with_limit,
 };
+use crate::finger::equilibrium::{Reason, State, Verdict};
 use crate::finger::geometry::tip_angle;
 use crate::numerics::range::GridRange;
 
@@ -79,6 +79,31 @@ pub struct Row {
     pub over: f64,
     /// The intervals of `param`, ascending; empty when no value gives a grasp.
     pub intervals: Vec<Interval>,
+    /// Why no value of the scan gives a grasp: the distinct reasons met at the scanned values,
+    /// most frequent first (`invalid_design` where the row's design itself is refused). Empty
+    /// when there is an interval.
+    pub reasons: Vec<Reason>,
+}
+
+/// The distinct reasons why the scanned values of `param` give no grasp, most frequent first.
+fn no_grasp_reasons(base: &Design, param: Param, scan: &GridRange) -> Vec<Reason> {
+    let ev = RowEval::new(base.clone(), param);
+    let mut counts: Vec<(Reason, usize)> = Vec::new();
+    for x in scan.values() {
+        let reason = match ev.design_at(x) {
+            Some((f, mut eqs)) => {
+                eqs.sort_by(|a, b| a.y.total_cmp(&b.y));
+                Verdict::of(&f, &eqs).reason.unwrap_or(Reason::Unstable)
+            }
+            None => Reason::InvalidDesign,
+        };
+        match counts.iter_mut().find(|(r, _)| *r == reason) {
+            Some((_, n)) => *n += 1,
+            None => counts.push((reason, 1)),
+        }
+    }
+    counts.sort_by(|a, b| b.1.cmp(&a.1));
+    counts.into_iter().map(|(r, _)| r).collect()
 }
 
 /// What to compute.
@@ -412,15 +437,24 @@ pub fn try_limits(
             let design = base
                 .with(Param::Robj, Value::Number(robj))
                 .and_then(|d| d.with(opts.over, Value::Number(over)));
-            let intervals = match design {
-                Ok(d) => intervals(&d, opts.param, &opts.scan, opts.tolerance),
-                Err(_) => Vec::new(),
+            let (intervals, reasons) = match design {
+                Ok(d) => {
+                    let iv = intervals(&d, opts.param, &opts.scan, opts.tolerance);
+                    let reasons = if iv.is_empty() {
+                        no_grasp_reasons(&d, opts.param, &opts.scan)
+                    } else {
+                        Vec::new()
+                    };
+                    (iv, reasons)
+                }
+                Err(_) => (Vec::new(), vec![Reason::InvalidDesign]),
             };
             progress();
             Row {
                 robj,
                 over,
                 intervals,
+                reasons,
             }
         })
         .collect())
