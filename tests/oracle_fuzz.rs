@@ -105,14 +105,7 @@ fn report(t: &Tally) -> String {
     s += &show("unverified", &t.unverified);
     s += &show("missed", &t.missed);
     s += &show("spurious", &t.spurious);
-    for k in [
-        Known::NanStable,
-        Known::Theta2Wrap,
-        Known::FarCentre,
-        Known::Dropped,
-        Known::Imprecise,
-        Known::StraightNeutral,
-    ] {
+    for k in Known::ALL {
         let v: Vec<String> = t
             .known
             .iter()
@@ -136,6 +129,23 @@ fn fuzz_solver_against_the_oracle() {
             && t.unverified.is_empty()
             && t.missed.is_empty()
             && t.spurious.is_empty(),
+        "{text}"
+    );
+}
+
+/// The same fuzz with nothing tallied apart: issue 14's defects (a)-(d) and the oracle's
+/// findings (see `oracle_defects.rs`) must be gone too.
+#[test]
+#[ignore = "issue 14: defects (a)-(d) and the oracle's findings, fixed on main"]
+fn fuzz_with_no_known_defect_left() {
+    let t = run(designs_to_run(), 14);
+    let text = report(&t);
+    assert!(
+        t.panics.is_empty()
+            && t.unverified.is_empty()
+            && t.missed.is_empty()
+            && t.spurious.is_empty()
+            && t.known.is_empty(),
         "{text}"
     );
 }

@@ -12,7 +12,8 @@ use super::{OEq, OState, Params, wrap};
 /// Issue 14's known defects, which the lead is fixing in `src/`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Known {
-    /// (a) a non-finite Hessian called stable (Robj within ~3e-7 mm of Rph).
+    /// (a) a non-finite Hessian called stable, or without the `undetermined` violation (Robj
+    /// within ~3e-7 mm of Rph).
     NanStable,
     /// (b) an equilibrium whose θ2 >= π is dropped instead of wrapped into (-π, π].
     Theta2Wrap,
@@ -28,6 +29,24 @@ pub enum Known {
     /// so det H = -(∂²V/∂θ1∂Y)² < 0 (a saddle), but the solver's definiteness test scales
     /// that row by 1 and calls a small off-diagonal term "neutral".
     StraightNeutral,
+    /// Issue 14 item 1, a finding of this oracle: with Robj within ~1e-6 of Rph (conditioning
+    /// (Rph + L1) / (Rph - Robj) > 5e5) the solver's verdict is wrong, e.g. a limit
+    /// equilibrium whose d²V/dY² = Fa r1 / ((Rph - Robj) Y) > 0 called unstable, or an
+    /// equilibrium whose gradient the oracle cannot confirm to that conditioning.
+    DegenerateVerdict,
+}
+
+impl Known {
+    /// Every kind, in report order.
+    pub const ALL: [Known; 7] = [
+        Known::NanStable,
+        Known::Theta2Wrap,
+        Known::FarCentre,
+        Known::Dropped,
+        Known::Imprecise,
+        Known::StraightNeutral,
+        Known::DegenerateVerdict,
+    ];
 }
 
 /// What one design's comparison found.
@@ -101,7 +120,13 @@ pub fn substitute(
                 format!("Y = {}: {:?} called stable", e.y, e.hessian.eigenvalues),
             ));
         } else if !e.violations.iter().any(|v| v.name() == "undetermined") {
-            return fail("non-finite Hessian without the `undetermined` violation".into());
+            known.push((
+                Known::NanStable,
+                format!(
+                    "Y = {}: {:?} without the `undetermined` violation",
+                    e.y, e.hessian.eigenvalues
+                ),
+            ));
         }
     }
     let o = match e.state {
@@ -139,6 +164,12 @@ pub fn substitute(
                     Some((t, y))
                         if (t - e.theta1).abs() <= tol
                             && (y - e.y).abs() <= tol * (p.l1 + e.y.abs()) => {}
+                    other if p.conditioning() > 1e-10 => {
+                        known.push((
+                            Known::DegenerateVerdict,
+                            format!("Y = {}: ∇V = {g:?} (terms {s:?}) not confirmed, oracle's Newton {other:?}", e.y),
+                        ));
+                    }
                     other => {
                         return fail(format!(
                             "∇V = {g:?} (terms of size {s:?}); oracle's Newton gives {other:?}, tolerance {tol:e}"
@@ -228,6 +259,18 @@ pub fn substitute(
     // Stability and the Hessian itself.
     if !non_finite_hessian(e) {
         match o.stable {
+            Some(s) if s != e.stable() && p.conditioning() > 1e-10 => {
+                known.push((
+                    Known::DegenerateVerdict,
+                    format!(
+                        "Y = {}: stable = {}, oracle {s} (solver {:?}, oracle {:?})",
+                        e.y,
+                        e.stable(),
+                        e.hessian.eigenvalues,
+                        o.hessian
+                    ),
+                ));
+            }
             Some(s) if s != e.stable() => {
                 return fail(format!(
                     "stable = {}, oracle {s} (solver {:?} {:?}, oracle {:?})",
@@ -250,7 +293,7 @@ pub fn substitute(
                 _ => (0..2)
                     .all(|i| (0..2).all(|j| (m[j * 2 + i] - o.hessian[2 * i + j]).abs() <= tol)),
             };
-            if !matches && p.conditioning() > 1e-12 && o.stable.is_none_or(|s| s == e.stable()) {
+            if !matches && p.conditioning() > 1e-12 {
                 known.push((
                     Known::Imprecise,
                     format!(
@@ -313,8 +356,20 @@ fn known_miss(p: &Params, o: &OEq) -> Option<Known> {
 /// Compare the solver's and the oracle's equilibria of one design.
 pub fn compare(f: &Design, solver: &[Equilibrium]) -> Outcome {
     let p = Params::of(f);
+    compare_with(f, solver, &p.equilibria(), |_| true)
+}
+
+/// Compare the solver's equilibria with a list the oracle found (by any of its methods) in a
+/// region: the solver's equilibria outside `in_region` are substituted but not required in
+/// the list.
+pub fn compare_with(
+    f: &Design,
+    solver: &[Equilibrium],
+    oracle: &[OEq],
+    in_region: impl Fn(&Equilibrium) -> bool,
+) -> Outcome {
+    let p = Params::of(f);
     let mut out = Outcome::default();
-    let oracle = p.equilibria();
     for e in solver {
         match substitute(&p, e, &mut out.known, &mut out.undecided) {
             Ok(_) => out.compared += 1,
@@ -323,7 +378,7 @@ pub fn compare(f: &Design, solver: &[Equilibrium]) -> Outcome {
     }
     let mut used = vec![false; solver.len()];
     let mut unmatched: Vec<&OEq> = Vec::new();
-    for o in &oracle {
+    for o in oracle {
         match (0..solver.len()).find(|&i| !used[i] && same(&p, o, &solver[i], false)) {
             Some(i) => used[i] = true,
             None => unmatched.push(o),
@@ -355,7 +410,7 @@ pub fn compare(f: &Design, solver: &[Equilibrium]) -> Outcome {
         }
     }
     for (i, e) in solver.iter().enumerate() {
-        if used[i] {
+        if used[i] || !in_region(e) {
             continue;
         }
         // At the domain's edge the two may disagree on which side a root lies.

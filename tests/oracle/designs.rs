@@ -55,8 +55,8 @@ pub fn random<R: RngExt>(rng: &mut R) -> Sets {
         };
         let v = rng.random::<f64>();
         let robj = if v < 0.15 {
-            // Close to Rph: a gap from 1e-6 to 1e-1 of Rph.
-            rph * (1.0 - 10f64.powf(uniform(rng, -6.0, -1.0)))
+            // Close to Rph: a gap from 1e-9 to 1e-1 of Rph (issue 14's reproducer has 8e-9).
+            rph * (1.0 - 10f64.powf(uniform(rng, -9.0, -1.0)))
         } else {
             uniform(rng, 0.02, 0.95) * rph.min(120.0)
         };
@@ -73,6 +73,59 @@ pub fn random<R: RngExt>(rng: &mut R) -> Sets {
         (uniform(rng, 0.0, 300.0), uniform(rng, -1.5, 1.5))
     };
     let fa = uniform(rng, 1.0, 50.0);
+    let num = |x: f64| {
+        if x.is_infinite() {
+            "inf".to_string()
+        } else {
+            format!("{x:?}")
+        }
+    };
+    vec![
+        format!("L0={}", num(l0)),
+        format!("L1={}", num(l1)),
+        format!("L2={}", num(l2)),
+        format!("r1={}", num(r1)),
+        format!("r2={}", num(r2)),
+        format!("d={}", num(d)),
+        format!("Rph={}", num(rph)),
+        format!("theta2_ml={}", ml.map_or("none".to_string(), num)),
+        format!("K={}", num(k)),
+        format!("theta2_0={}", num(t20)),
+        format!("Fa={}", num(fa)),
+        format!("Robj={}", num(robj)),
+    ]
+}
+
+/// A random design near the paper's (Table I, Figs. 4-6, Table III): L0 = 40, L1 = 80,
+/// L2 = 85, Fa = 12.8, r2 = 4.7 and d = 8.5 varied by ±30 %, Rph 60-300 or straight, Robj
+/// 10-60, r2/r1 0.15-0.9, a limit in 0-1.3 or none, a spring or none.
+pub fn paperlike<R: RngExt>(rng: &mut R) -> Sets {
+    let mut vary = |x: f64| x * uniform(rng, 0.7, 1.3);
+    let (l0, l1, l2, fa, r2, d) = (
+        vary(40.0),
+        vary(80.0),
+        vary(85.0),
+        vary(12.8),
+        vary(4.7),
+        vary(8.5),
+    );
+    let r1 = r2 / uniform(rng, 0.15, 0.9);
+    let rph = if rng.random::<f64>() < 0.15 {
+        f64::INFINITY
+    } else {
+        uniform(rng, 60.0, 300.0)
+    };
+    let robj = uniform(rng, 10.0, 60.0_f64.min(0.9 * rph));
+    let ml = if rng.random::<f64>() < 0.2 {
+        None
+    } else {
+        Some(uniform(rng, 0.0, 1.3))
+    };
+    let (k, t20) = if rng.random::<f64>() < 0.6 {
+        (0.0, 0.0)
+    } else {
+        (uniform(rng, 0.0, 150.0), uniform(rng, -0.6, 0.6))
+    };
     let num = |x: f64| {
         if x.is_infinite() {
             "inf".to_string()

@@ -453,23 +453,45 @@ impl Params {
     /// Newton's method on ∇V = 0 in the free state from (θ1, Y), with the finite-difference
     /// Hessian; the converged point, or `None` if it leaves the contact or does not converge.
     pub fn newton_free(&self, t1: f64, y: f64) -> Option<(f64, f64)> {
+        // Damped: each step is clipped to 0.05 rad and 0.05 L1 and halved until the gradient,
+        // measured against the size of its terms, shrinks.
+        let size = |t: f64, yy: f64| -> Option<f64> {
+            let (g, s) = self.free_gradient_with_scale(t, yy)?;
+            Some((g[0] / s[0]).hypot(g[1] / s[1]))
+        };
         let (mut t, mut yy) = (t1, y);
-        for _ in 0..40 {
+        let mut r = size(t, yy)?;
+        for _ in 0..60 {
             let g = self.free_gradient(t, yy)?;
             let (m, _) = self.free_hessian(t, yy)?;
             let det = m[0] * m[3] - m[1] * m[2];
             if !(det.abs() > 0.0) {
                 return None;
             }
-            let dt = (m[3] * g[0] - m[1] * g[1]) / det;
-            let dy = (m[0] * g[1] - m[2] * g[0]) / det;
-            t -= dt;
-            yy -= dy;
-            if !(t.is_finite() && yy.is_finite()) {
-                return None;
-            }
+            let mut dt = (m[3] * g[0] - m[1] * g[1]) / det;
+            let mut dy = (m[0] * g[1] - m[2] * g[0]) / det;
+            let clip = (0.05 / dt.abs()).min(0.05 * self.l1 / dy.abs()).min(1.0);
+            dt *= clip;
+            dy *= clip;
             if dt.abs() <= 1e-15 * (1.0 + t.abs()) && dy.abs() <= 1e-15 * (self.l1 + yy.abs()) {
                 return Some((t, yy));
+            }
+            let mut moved = false;
+            for _ in 0..40 {
+                if let Some(rn) = size(t - dt, yy - dy)
+                    && rn < r
+                {
+                    t -= dt;
+                    yy -= dy;
+                    r = rn;
+                    moved = true;
+                    break;
+                }
+                dt *= 0.5;
+                dy *= 0.5;
+            }
+            if !moved {
+                break;
             }
         }
         // Round-off can keep the last steps from shrinking below 1e-15; accept a point whose
@@ -749,6 +771,123 @@ impl Params {
             .collect()
     }
 
+    /// Which family a configuration with a horizontal contact normal belongs to: +1 when the
+    /// arc's centre lies at +x from the object (a straight phalanx: φ = π/2), -1 otherwise.
+    pub fn family_of(&self, t1: f64, phi: f64, y: f64) -> i8 {
+        let side = match self.rph {
+            Some(_) => self.w_vec(t1, phi, y)[0],
+            None => phi.sin(),
+        };
+        if side >= 0.0 { 1 } else { -1 }
+    }
+
+    /// Every free-state equilibrium found by a dense 2-D scan of ∇V over (θ1, Y) in
+    /// (0, π) × (Robj, `y_max`): the cells where ∂V/∂θ1 changes sign among the corners, each
+    /// refined by damped Newton from its centre (or corners); duplicates merged.
+    pub fn scan_free_2d(&self, n_t: usize, n_y: usize, y_max: f64) -> Vec<OEq> {
+        let t_at = |i: usize| PI * i as f64 / n_t as f64;
+        let y_at = |j: usize| self.robj + (y_max - self.robj) * j as f64 / n_y as f64;
+        let grid: Vec<Vec<Option<[f64; 2]>>> = (0..=n_t)
+            .map(|i| {
+                (0..=n_y)
+                    .map(|j| self.free_gradient(t_at(i), y_at(j)))
+                    .collect()
+            })
+            .collect();
+        let mut out: Vec<OEq> = Vec::new();
+        for i in 0..n_t {
+            for j in 0..n_y {
+                let corners = [
+                    grid[i][j],
+                    grid[i + 1][j],
+                    grid[i][j + 1],
+                    grid[i + 1][j + 1],
+                ];
+                let Some(c) = corners.into_iter().collect::<Option<Vec<[f64; 2]>>>() else {
+                    continue;
+                };
+                let changes =
+                    |k: usize| c.iter().any(|g| g[k] > 0.0) && c.iter().any(|g| g[k] <= 0.0);
+                // Every cell the curve ∂V/∂θ1 = 0 passes through is a candidate, not only
+                // those where ∂V/∂Y changes sign too: ∂V/∂Y = 0 can be a pair of curves
+                // closer together than the grid (a straight phalanx has ∂²V/∂Y² = 0 there).
+                if !changes(0) {
+                    continue;
+                }
+                let _ = changes(1);
+                // Newton from the cell's centre, else from its corners; it must land in the
+                // scanned region (a straight phalanx has ∇V → 0 as p → ∞).
+                let (tc, yc) = (0.5 * (t_at(i) + t_at(i + 1)), 0.5 * (y_at(j) + y_at(j + 1)));
+                let starts = [
+                    (tc, yc),
+                    (t_at(i), y_at(j)),
+                    (t_at(i + 1), y_at(j)),
+                    (t_at(i), y_at(j + 1)),
+                    (t_at(i + 1), y_at(j + 1)),
+                ];
+                let Some((t, y)) = starts.into_iter().find_map(|(t0, y0)| {
+                    self.newton_free(t0, y0)
+                        .filter(|&(_, y)| y > self.robj && y < y_max)
+                }) else {
+                    continue;
+                };
+                let dup = out
+                    .iter()
+                    .any(|o| (o.theta1 - t).abs() < 1e-7 && (o.y - y).abs() < 1e-7 * self.l1);
+                if !dup && let Some(o) = self.classify_free(t, y, 0) {
+                    out.push(o);
+                }
+            }
+        }
+        out
+    }
+
+    /// Every equilibrium against the limit θ2 = `ml` found by a dense scan along Y in
+    /// (Robj, `y_max`): on each root of the contact condition, the sign changes of g_Y (where
+    /// dV/dY = Fa r1 θ1'(Y) = -Fa r1 g_Y / (g_θ1 + g_φ) vanishes), bisected.
+    pub fn scan_limit_y(&self, ml: f64, n: usize, y_max: f64) -> Vec<OEq> {
+        let y_at = |k: usize| self.robj + (y_max - self.robj) * k as f64 / n as f64;
+        let gy = |branch: usize, y: f64| -> Option<(f64, f64)> {
+            let t = self.limit_theta1s(ml, y)[branch]?;
+            Some((self.partials(t, t + ml, y).y, t))
+        };
+        let mut out: Vec<OEq> = Vec::new();
+        for branch in 0..2 {
+            let mut prev = gy(branch, y_at(0));
+            for k in 1..=n {
+                let cur = gy(branch, y_at(k));
+                if let (Some((a, ta)), Some((b, tb))) = (prev, cur)
+                    && (a > 0.0) != (b > 0.0)
+                    && (ta - tb).abs() < 0.1
+                {
+                    let (mut lo, mut hi, mut fl) = (y_at(k - 1), y_at(k), a);
+                    for _ in 0..200 {
+                        let m = 0.5 * (lo + hi);
+                        if !(m > lo && m < hi) {
+                            break;
+                        }
+                        match gy(branch, m) {
+                            Some((fm, _)) if (fm > 0.0) == (fl > 0.0) => {
+                                lo = m;
+                                fl = fm;
+                            }
+                            Some(_) => hi = m,
+                            None => break,
+                        }
+                    }
+                    let y = 0.5 * (lo + hi);
+                    if let Some((_, t)) = gy(branch, y)
+                        && let Some(o) = self.classify_limit(ml, t, y, 0)
+                    {
+                        out.push(o);
+                    }
+                }
+                prev = cur;
+            }
+        }
+        out
+    }
+
     /// The free-state equilibrium at (θ1, Y) with its stability, forces and violations, or
     /// `None` outside the documented domain.
     pub fn classify_free(&self, t1: f64, y: f64, family: i8) -> Option<OEq> {
@@ -759,6 +898,11 @@ impl Params {
             return None;
         }
         let p = self.partials(t1, phi, y);
+        let family = if family != 0 {
+            family
+        } else {
+            self.family_of(t1, phi, y)
+        };
         let tau = self.tau2(t2);
         // KKT: ∂V/∂θ2 = F2 ∂gap/∂θ2 with gap = -σ g, so F2 = τ2 / (-σ g_φ) (Eq. 16).
         let contact_force = tau / (-self.sigma() * p.phi);
@@ -833,6 +977,11 @@ impl Params {
         // On family s the arc's centre is exactly W = (s (Rph - Robj), 0) from O; a point
         // given from outside (family 0) has its W computed.
         let w = (family != 0).then(|| [f64::from(family) * self.gap(), 0.0]);
+        let family = if family != 0 {
+            family
+        } else {
+            self.family_of(t1, phi, y)
+        };
         let contact = self.contact_with(t1, phi, y, w);
         let (inside, at_edge) = self.in_domain(t1, ml, y, &contact);
         if !inside {
