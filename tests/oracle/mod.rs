@@ -573,12 +573,18 @@ impl Params {
         Some(self.energy(t, ml))
     }
 
-    /// d²V/dY² against the limit by central second differences of V(Y) with Richardson.
-    pub fn limit_stiffness_fd(&self, ml: f64, t1: f64, y: f64) -> Option<f64> {
+    /// d²V/dY² against the limit by central second differences of V(Y) with Richardson, and
+    /// the estimate of its error (the Richardson correction).
+    pub fn limit_stiffness_fd(&self, ml: f64, t1: f64, y: f64) -> Option<(f64, f64)> {
         let v = |yy: f64| self.limit_energy_near(ml, t1, yy);
         let d2 = |h: f64| -> Option<f64> { Some((v(y + h)? - 2.0 * v(y)? + v(y - h)?) / (h * h)) };
-        let h = 1e-2 * self.l1.min(self.l2);
-        Some((4.0 * d2(0.5 * h)? - d2(h)?) / 3.0)
+        let h = 1e-3 * self.l1.min(self.l2);
+        let (coarse, fine) = (d2(h)?, d2(0.5 * h)?);
+        let r = (4.0 * fine - coarse) / 3.0;
+        Some((
+            r,
+            (r - fine).abs() + 1e3 * f64::EPSILON * v(y)?.abs() / (h * h),
+        ))
     }
 
     /// The angle Ψ at which the arc ends (GENERAL.md: where Rph sin Ψ = L2, π/2 when Rph <= L2).
@@ -691,6 +697,14 @@ impl Params {
             .filter_map(|t| {
                 let t1 = at(t);
                 let (_, y) = self.family_point(s, t1)?;
+                // Near the family's ends Ψ ~ √(θ1 - a), so one ulp of θ1 moves the torque
+                // balance far: polish the root by Newton in (θ1, Y) when it stays close.
+                let (t1, y) = match self.newton_free(t1, y) {
+                    Some((tn, yn)) if (tn - t1).abs() < 1e-6 && (yn - y).abs() < 1e-6 * self.l1 => {
+                        (tn, yn)
+                    }
+                    _ => (t1, y),
+                };
                 self.classify_free(t1, y, s)
             })
             .collect()
