@@ -1,19 +1,17 @@
-//! Property tests on random valid designs: every reported equilibrium is one (zero gradient,
-//! contact condition, Hessian equal to finite differences), none is missed (dense scans), and
-//! the limiting cases agree (Rph → ∞, the K = 0 closed form).
+//! Property tests on random valid designs, judged by the independent oracle of
+//! `tests/oracle/` (its own geometry, energy and derivatives, written from MODEL.md): every
+//! reported equilibrium is one (substitution), none is missed and none is spurious (the
+//! oracle's own search), and the limiting cases agree (Rph → ∞, the K = 0 closed form).
+
+mod oracle;
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use nalgebra::SVector;
-use num_dual::{DualSVec64, gradient};
 use proptest::prelude::*;
-use stablegrasp::finger::design::Phalanx;
-use stablegrasp::finger::energy::{free_derivatives, free_energy, limit_derivatives, limit_energy};
-use stablegrasp::finger::equilibrium::{
-    curve_domain, curve_point, nearest_branch, torque_residual,
-};
-use stablegrasp::finger::geometry::contact_residual;
 use stablegrasp::{Design, Equilibrium, State, find_equilibria};
+
+use oracle::check::{Known, compare, substitute};
+use oracle::{OState, Params};
 
 /// A random valid design: Table I's ranges widened, curved or straight, with or without limit
 /// and spring.
@@ -51,137 +49,6 @@ fn any_design() -> impl Strategy<Value = Design> {
         )
 }
 
-fn check_equilibrium(f: &Design, e: &Equilibrium) -> Result<(), TestCaseError> {
-    let scale = f.fa() * f.r1();
-    prop_assert!(contact_residual(f, e.theta1, e.theta2, 0.0, e.y).abs() < 1e-8 * (1.0 + e.y));
-    match e.state {
-        State::Free => {
-            let d = free_derivatives(f, e.theta1, 0.0, e.y).expect("contact at equilibrium");
-            // ∂V/∂θ1 is made of terms of size Fa r1, ∂V/∂Y of terms of size Fa r1 / L1; beyond
-            // that, the gradient can only be as small as the rounding of the coordinates
-            // allows (a few ulps times the Hessian's rows).
-            let ulps = |i: usize| {
-                4.0 * f64::EPSILON
-                    * (d.hessian[(i, 0)].abs() * e.theta1.abs() + d.hessian[(i, 1)].abs() * e.y)
-            };
-            prop_assert!(
-                d.gradient[0].abs() <= 1e-9 * scale + ulps(0),
-                "{:?}",
-                d.gradient
-            );
-            prop_assert!(
-                d.gradient[1].abs() <= 1e-9 * scale / f.l1() + ulps(1),
-                "{:?}",
-                d.gradient
-            );
-            prop_assert!((d.hessian[(0, 1)] - d.hessian[(1, 0)]).abs() <= 1e-12 * d.hessian.norm());
-            // The gradient against central differences of V, the Hessian against central
-            // differences of the exact gradient, each within the difference quotient's own error
-            // (estimated from halving the step: near the edge of contact V curves sharply).
-            let grad = |t: f64, y: f64| {
-                let (_, g) = gradient(
-                    |q: SVector<DualSVec64<2>, 2>| {
-                        free_energy(f, q[0], DualSVec64::from(0.0), q[1])
-                    },
-                    &SVector::from([t, y]),
-                )?;
-                Some(g)
-            };
-            let (t, y) = (e.theta1, e.y);
-            let v = |t: f64, y: f64| free_energy(f, t, 0.0, y);
-            let dv = |i: usize, h: f64| -> Option<f64> {
-                let (ht, hy) = if i == 0 { (h, 0.0) } else { (0.0, h * f.l1()) };
-                Some((v(t + ht, y + hy)? - v(t - ht, y - hy)?) / (2.0 * (ht + hy)))
-            };
-            let dg = |i: usize, j: usize, h: f64| -> Option<f64> {
-                let (ht, hy) = if j == 0 { (h, 0.0) } else { (0.0, h * f.l1()) };
-                Some((grad(t + ht, y + hy)?[i] - grad(t - ht, y - hy)?[i]) / (2.0 * (ht + hy)))
-            };
-            let size = d.hessian.norm();
-            for i in 0..2 {
-                if let (Some(a), Some(b)) = (dv(i, 2e-6), dv(i, 1e-6)) {
-                    let tol =
-                        4.0 * (a - b).abs() + 1e-8 * scale + 1e-9 * v(t, y).unwrap().abs() / 1e-6;
-                    prop_assert!(
-                        (d.gradient[i] - b).abs() <= tol,
-                        "∇V {:?} vs FD {b}",
-                        d.gradient
-                    );
-                }
-                for j in 0..2 {
-                    if let (Some(a), Some(b)) = (dg(i, j, 2e-6), dg(i, j, 1e-6)) {
-                        // Round-off of the gradient's terms (size Fa r1, or Fa r1 / L1 along Y)
-                        // over the step (1e-6 rad, or 1e-6 L1 mm).
-                        let term = if i == 0 { scale } else { scale / f.l1() };
-                        let step = if j == 0 { 1e-6 } else { 1e-6 * f.l1() };
-                        let tol =
-                            4.0 * (a - b).abs() + 1e-7 * size + 100.0 * f64::EPSILON * term / step;
-                        prop_assert!(
-                            (d.hessian[(i, j)] - b).abs() <= tol,
-                            "H[{i}{j}] = {} vs FD {b} (step-halving gap {})",
-                            d.hessian[(i, j)],
-                            (a - b).abs()
-                        );
-                    }
-                }
-            }
-        }
-        State::Limit => {
-            let ml = f.limit().expect("limit state needs a limit");
-            let branch = nearest_branch(f, ml, e.y, e.theta1).expect("branch");
-            let (_, dv, d2v) = limit_derivatives(f, ml, branch, 0.0, e.y).expect("limit energy");
-            prop_assert!(dv.abs() <= 1e-9 * scale / f.l1(), "dV/dY = {dv}");
-            let v = |y: f64| limit_energy(f, ml, branch, 0.0, y);
-            let h = 1e-3;
-            if let (Some(a), Some(b), Some(c)) = (v(e.y - h), v(e.y), v(e.y + h)) {
-                let fd = (a - 2.0 * b + c) / (h * h);
-                prop_assert!(
-                    (fd - d2v).abs() <= 1e-4 * d2v.abs() + 1e-6,
-                    "AD {d2v} vs FD {fd}"
-                );
-            }
-            prop_assert!((e.hessian.eigenvalues[0] - d2v).abs() <= 1e-12 * d2v.abs());
-        }
-    }
-    Ok(())
-}
-
-/// Dense scan of the equilibrium curve: sign changes of the torque balance (free state) and of
-/// θ2 - θ2ML (limit state) on 20,000 cells, each in the physical domain.
-fn scan(f: &Design, radius: f64) -> (Vec<f64>, Vec<f64>) {
-    let (mut free, mut limit) = (Vec::new(), Vec::new());
-    let Some((lo, hi)) = curve_domain(f, radius) else {
-        return (free, limit);
-    };
-    let n = 20_000;
-    let at = |i: usize| lo + (hi - lo) * (i as f64 + 0.5) / n as f64;
-    let sample = |psi: f64| {
-        let p = curve_point(f, radius, psi)?;
-        let physical = p.y > f.robj() && p.theta2.abs() < PI;
-        Some((torque_residual(f, &p), p.theta2, physical))
-    };
-    let mut prev = sample(at(0));
-    for i in 1..n {
-        let psi = at(i);
-        let cur = sample(psi);
-        if let (Some((r0, t0, ok0)), Some((r1, t1, ok1))) = (prev, cur)
-            && ok0
-            && ok1
-        {
-            if r0 * r1 < 0.0 {
-                free.push(psi);
-            }
-            if let Some(ml) = f.limit()
-                && (t0 - ml) * (t1 - ml) < 0.0
-            {
-                limit.push(psi);
-            }
-        }
-        prev = cur;
-    }
-    (free, limit)
-}
-
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(400))]
 
@@ -191,27 +58,27 @@ proptest! {
         for w in eqs.windows(2) {
             prop_assert!(w[0].y <= w[1].y);
         }
+        let p = Params::of(&f);
+        let (mut known, mut undecided) = (Vec::new(), 0);
         for e in &eqs {
-            check_equilibrium(&f, e)?;
+            // The oracle's gradient vanishes, its contact force, margin, violations, Hessian
+            // and stability agree.
+            let o = substitute(&p, e, &mut known, &mut undecided);
+            prop_assert!(o.is_ok(), "{}", o.unwrap_err());
             prop_assert_eq!(e.valid(), e.violations.is_empty());
         }
+        prop_assert!(known.is_empty(), "{known:?}");
     }
 
     #[test]
-    fn a_dense_scan_finds_no_equilibrium_the_solver_missed(f in any_design()) {
-        let Phalanx::Curved { radius } = f.phalanx() else { return Ok(()) };
-        let eqs = find_equilibria(&f);
-        let (free, limit) = scan(&f, radius);
-        let Some((lo, hi)) = curve_domain(&f, radius) else { return Ok(()) };
-        let cell = (hi - lo) / 20_000.0;
-        for (found, state) in [(free, State::Free), (limit, State::Limit)] {
-            for psi in found {
-                let hit = eqs.iter().any(|e| {
-                    e.state == state && (e.contact.psi.unwrap() - psi).abs() <= 2.0 * cell
-                });
-                prop_assert!(hit, "{state:?} equilibrium near Ψ = {psi} missed: {eqs:#?}");
-            }
-        }
+    fn the_oracle_finds_no_equilibrium_the_solver_missed(f in any_design()) {
+        let o = compare(&f, &find_equilibria(&f));
+        prop_assert!(o.clean(), "{o:#?}");
+        // Issue 14's (b) and (c) are reported apart (tests/oracle_defects.rs); nothing else.
+        prop_assert!(
+            o.known.iter().all(|(k, _)| matches!(k, Known::Theta2Wrap | Known::FarCentre)),
+            "{o:#?}"
+        );
     }
 
     #[test]
@@ -317,22 +184,32 @@ fn free_equilibria_match_the_k0_quadratic() {
     );
 }
 
-/// The limit equilibria of the closed form coincide with the points of the equilibrium curve
-/// where θ2 = θ2ML, found by bisection on a fine grid.
+/// The limit equilibria of the closed form coincide with those of the oracle's dense scan of
+/// dV/dY along Y (sign changes on 20,000 cells, bisected).
 #[test]
 fn limit_equilibria_lie_on_the_curve() {
     for rph in [80.0, 140.0, 250.0] {
         for ml in [-0.2, 0.3, 0.78, 1.2] {
             let f = Design::from_sources(None, &[format!("Rph={rph}"), format!("theta2_ml={ml}")])
                 .unwrap();
-            let (_, limit) = scan(&f, rph);
+            let p = Params::of(&f);
+            let top = p.l1 + 2.0 * rph + p.d;
+            let mut scanned: Vec<_> = p
+                .scan_limit_y(ml, 20_000, top)
+                .into_iter()
+                .filter(|o| o.family == 1)
+                .collect();
+            scanned.sort_by(|a, b| a.y.total_cmp(&b.y));
             let eqs = find_equilibria(&f);
-            let mut got: Vec<&Equilibrium> =
-                eqs.iter().filter(|e| e.state == State::Limit).collect();
-            got.sort_by(|a, b| a.contact.psi.unwrap().total_cmp(&b.contact.psi.unwrap()));
-            assert_eq!(got.len(), limit.len(), "Rph={rph} θ2ML={ml}");
-            for (e, psi) in got.iter().zip(limit) {
-                assert!((e.contact.psi.unwrap() - psi).abs() < 1e-3);
+            let got: Vec<&Equilibrium> = eqs.iter().filter(|e| e.state == State::Limit).collect();
+            assert_eq!(
+                got.len(),
+                scanned.len(),
+                "Rph={rph} θ2ML={ml}: {got:#?} vs {scanned:?}"
+            );
+            for (e, o) in got.iter().zip(&scanned) {
+                assert_eq!(o.state, OState::Limit);
+                assert!((e.y - o.y).abs() < 1e-8 * o.y && (e.theta1 - o.theta1).abs() < 1e-9);
             }
         }
     }

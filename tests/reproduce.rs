@@ -1,7 +1,33 @@
 //! `stablegrasp reproduce` at reduced resolution: every file it names exists and parses, and
-//! every comparison with the paper agrees.
+//! every comparison with the paper agrees; Table III's computed column is the independent
+//! oracle's (`tests/oracle/`) own computation and within 0.5 mm of the paper's.
+
+mod oracle;
 
 use assert_cmd::Command;
+use stablegrasp::Design;
+
+use oracle::Params;
+
+/// The oracle's stable precision grasp of a Table III cell (θ2ML = 0.78 rad), if any.
+fn table_iii_oracle(rph: &str, ratio: &str, robj: &str) -> Option<f64> {
+    let r1 = if ratio == "0.30" { "15.5" } else { "10.0" };
+    let sets = [
+        format!("Rph={rph}"),
+        format!("r1={r1}"),
+        format!("Robj={robj}"),
+        "theta2_ml=0.78".to_string(),
+    ];
+    let p = Params::of(&Design::from_sources(None, &sets).unwrap());
+    let grasps: Vec<f64> = p
+        .equilibria()
+        .into_iter()
+        .filter(|e| e.stable == Some(true) && e.violations.is_empty())
+        .map(|e| e.y)
+        .collect();
+    assert!(grasps.len() <= 1, "{grasps:?}");
+    grasps.first().copied()
+}
 
 #[test]
 fn quick_reproduction_writes_every_file_it_names() {
@@ -41,9 +67,35 @@ fn quick_reproduction_writes_every_file_it_names() {
     }
     // The reproduction agrees with the paper everywhere it compares.
     assert!(!report.contains("| **no** |"), "{report}");
-    assert!(
-        report.contains("Table III, Rph 140, r2/r1 0.30, Robj 20 | 140.2 | 139.86"),
-        "{report}"
-    );
+    // Table III, cell by cell: what the report computed is what the oracle computes, and
+    // within 0.5 mm of the paper (the model sits 0.15-0.40 mm below it at θ2ML = 0.78).
+    let mut cells = 0;
+    for line in report.lines() {
+        let Some(rest) = line.strip_prefix("| Table III, Rph ") else {
+            continue;
+        };
+        let cols: Vec<&str> = rest.split('|').map(str::trim).collect();
+        let key: Vec<&str> = cols[0].split(", ").collect();
+        let (rph, ratio, robj) = (
+            key[0],
+            key[1].trim_start_matches("r2/r1 "),
+            key[2].trim_start_matches("Robj "),
+        );
+        let (paper, computed) = (cols[1], cols[2]);
+        match table_iii_oracle(rph, ratio, robj) {
+            None => assert_eq!((paper, computed), ("-", "-"), "{line}"),
+            Some(y) => {
+                let got: f64 = computed.parse().unwrap_or_else(|_| panic!("{line}"));
+                let want: f64 = paper.parse().unwrap_or_else(|_| panic!("{line}"));
+                assert!(
+                    (got - y).abs() <= 0.006,
+                    "{line}: the oracle computes {y:.3}"
+                );
+                assert!((got - want).abs() <= 0.5, "{line}");
+            }
+        }
+        cells += 1;
+    }
+    assert_eq!(cells, 30, "{report}");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -286,7 +286,7 @@ impl Params {
                     .find(|&phi| ahead(phi))
             }
             Some(r) => {
-                let (rd, delta) = (r + self.d, r - self.robj);
+                let delta = r - self.robj;
                 // ρ² + δ² - (Rph + d)² with (Rph + d)² - δ² = (d + Robj)(2 Rph + d - Robj).
                 let lift = (self.d + self.robj) * (2.0 * r + self.d - self.robj);
                 let cos_g = (rho * rho - lift) / (2.0 * rho * delta);
