@@ -2,9 +2,50 @@
 //! figures well-formed SVG with the expected series and axis labels, their bad input refused.
 
 mod common;
+mod oracle;
 use common::{rejects, run_ok};
 
 use serde_json::Value;
+
+use oracle::{OEq, OState, Params};
+
+/// The oracle's stable precision grasp of the default design (Fig. 5): Y = 140.19 mm against
+/// the limit, F2 = Fa r1 / Y (Eq. 14).
+fn fig5_grasp() -> OEq {
+    let p = Params::of(&stablegrasp::Design::default());
+    let mut g: Vec<OEq> = p
+        .equilibria()
+        .into_iter()
+        .filter(|e| e.stable == Some(true) && e.violations.is_empty())
+        .collect();
+    assert_eq!(g.len(), 1);
+    let g = g.remove(0);
+    assert_eq!(g.state, OState::Limit);
+    assert!((g.y - 140.2).abs() < 0.05, "the paper's Fig. 5: {}", g.y);
+    g
+}
+
+/// The number that follows `prefix` in `text`, up to the next space.
+fn number_after(text: &str, prefix: &str) -> f64 {
+    let rest = &text[text
+        .find(prefix)
+        .unwrap_or_else(|| panic!("{prefix:?} not in {text:?}"))
+        + prefix.len()..];
+    rest.split(' ')
+        .next()
+        .unwrap()
+        .trim_end_matches(',')
+        .parse()
+        .unwrap_or_else(|_| panic!("{text:?}"))
+}
+
+/// The label of `texts` that starts with `prefix`.
+fn label<'a>(texts: &'a [String], prefix: &str) -> &'a str {
+    texts
+        .iter()
+        .find(|t| t.starts_with(prefix))
+        .unwrap_or_else(|| panic!("{prefix:?} missing from {texts:?}"))
+}
 
 fn out_dir() -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("stablegrasp-figures-{}", std::process::id()));
@@ -134,10 +175,9 @@ fn landscape_contour_surface_and_csv() {
         "--surface",
         surface.to_str().unwrap(),
     ]);
-    assert!(
-        summary.contains("equilibrium (limit, stable) at Y = 140.19 mm"),
-        "{summary}"
-    );
+    // The stable grasp it reports is the oracle's (printed to 0.01 mm).
+    let y = number_after(&summary, "equilibrium (limit, stable) at Y = ");
+    assert!((y - fig5_grasp().y).abs() <= 0.006, "{summary}");
     let (texts, polylines, polygons) = svg_texts(&plot);
     for label in [
         "Object position Yobj [mm]",
@@ -150,13 +190,25 @@ fn landscape_contour_surface_and_csv() {
             "{label} missing from {texts:?}"
         );
     }
-    // Labelled levels: numbers between the energy's extremes of Fig. 5 (about 290 to 321 N·mm).
+    // Labelled levels: numbers between the extremes of the oracle's V over the same grid.
+    let p = Params::of(&stablegrasp::Design::default());
+    let grid: Vec<f64> = (0..61)
+        .flat_map(|i| {
+            (0..41).map(move |j| (105.0 + 45.0 * i as f64 / 60.0, 1.2 + 0.4 * j as f64 / 40.0))
+        })
+        .filter_map(|(y, t1)| p.free_energy(t1, y))
+        .collect();
+    let (lo, hi) = grid
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
     let levels: Vec<f64> = texts
         .iter()
         .filter_map(|t| t.parse::<f64>().ok())
-        .filter(|v| *v > 280.0 && *v < 330.0)
+        .filter(|v| *v >= lo && *v <= hi)
         .collect();
-    assert!(levels.len() >= 8, "{levels:?}");
+    assert!(levels.len() >= 8, "{levels:?} in [{lo}, {hi}]");
     assert!(polylines >= 10 && polygons >= 1, "{polylines} {polygons}");
     let (texts, _, polygons) = svg_texts(&surface);
     assert!(texts.iter().any(|t| t == "V [N·mm]"));
@@ -173,12 +225,18 @@ fn landscape_contour_surface_and_csv() {
     assert_eq!(rows.next().unwrap(), "y,theta1,energy,beyond_limit");
     let rows: Vec<&str> = rows.collect();
     assert_eq!(rows.len(), 55);
-    // The grid's energy is the model's V.
-    let f = stablegrasp::Design::default();
+    // The grid's energy is the oracle's V, and beyond_limit its θ2 - θ2ML (θ2ML = π/4).
+    let p = Params::of(&stablegrasp::Design::default());
     for row in rows {
         let c: Vec<f64> = row.split(',').map(|x| x.parse().unwrap()).collect();
-        let v = stablegrasp::finger::energy::free_energy(&f, c[1], 0.0, c[0]).unwrap();
-        assert!((v - c[2]).abs() < 1e-9);
+        let v = p.free_energy(c[1], c[0]).unwrap();
+        assert!((v - c[2]).abs() < 1e-9 * v.abs(), "{row}: oracle V = {v}");
+        let (t2, _) = p.free_config(c[1], c[0]).unwrap();
+        let over = t2 - std::f64::consts::FRAC_PI_4;
+        assert!(
+            (c[3] - over).abs() < 1e-9,
+            "{row}: oracle θ2 - θ2ML = {over}"
+        );
     }
 }
 
@@ -188,17 +246,24 @@ fn draw_an_equilibrium_and_a_relaxed_finger() {
     let svg = dir.join("finger.svg");
     run_ok(&["draw", "-o", svg.to_str().unwrap()]);
     let (texts, _, polygons) = svg_texts(&svg);
-    for label in [
-        "object (Robj = 20 mm) at Y = 140.2 mm",
-        "contact force F2 = 1.42 N (10 mm/N)",
-        "x [mm]",
-        "y [mm]",
-    ] {
+    for label in ["x [mm]", "y [mm]"] {
         assert!(
             texts.iter().any(|t| t == label),
             "{label} missing from {texts:?}"
         );
     }
+    // The object and the contact force of the oracle's stable grasp (Y to 0.1 mm, F2 to
+    // 0.01 N).
+    let g = fig5_grasp();
+    let y = number_after(label(&texts, "object (Robj = 20 mm) at Y = "), "Y = ");
+    assert!((y - g.y).abs() <= 0.051, "{y} vs {}", g.y);
+    let f2 = number_after(label(&texts, "contact force F2 = "), "F2 = ");
+    assert!(
+        (f2 - g.contact_force).abs() <= 0.0051,
+        "{f2} vs {}",
+        g.contact_force
+    );
+    assert!(label(&texts, "contact force F2 = ").ends_with("N (10 mm/N)"));
     assert!(
         texts
             .iter()
@@ -268,16 +333,20 @@ fn draw_a_gripper_equilibrium() {
     let svg = dir.join("gripper.svg");
     run_ok(&["gripper", "draw", "-o", svg.to_str().unwrap()]);
     let (texts, _, polygons) = svg_texts(&svg);
+    // The symmetric gripper's grasp is the single finger's (the oracle's), on the axis.
+    let g = fig5_grasp();
+    let title = label(&texts, "gripper equilibrium");
+    assert!(title.contains("(stable, valid) at X = "), "{title}");
+    assert!(number_after(title, "X = ").abs() <= 0.05, "{title}");
     assert!(
-        texts.iter().any(|t| t.starts_with("gripper equilibrium")
-            && t.contains("(stable, valid) at X = 0.0, Y = 140.2 mm")),
-        "{texts:?}"
+        (number_after(title, "Y = ") - g.y).abs() <= 0.051,
+        "{title}"
     );
+    let f2 = number_after(label(&texts, "each finger: contact force F2 = "), "F2 = ");
     assert!(
-        texts
-            .iter()
-            .any(|t| t == "each finger: contact force F2 = 1.42 N (10 mm/N)"),
-        "{texts:?}"
+        (f2 - g.contact_force).abs() <= 0.0051,
+        "{f2} vs {}",
+        g.contact_force
     );
     // Both distal phalanges and both arrow heads.
     assert!(polygons >= 4, "{polygons}");

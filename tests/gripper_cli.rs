@@ -2,9 +2,12 @@
 //! exit codes.
 
 mod common;
+mod oracle;
 use common::{json, rejects, run_ok};
 
 use serde_json::Value;
+
+use oracle::Params;
 
 fn keys(v: &Value) -> Vec<&str> {
     let mut k: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
@@ -32,7 +35,7 @@ fn equilibria_json_has_the_documented_shape() {
     assert_eq!(v["design"]["left"], v["design"]["right"]);
     assert_eq!(v["design"]["left"].as_object().unwrap().len(), 12);
     let eqs = v["equilibria"].as_array().unwrap();
-    assert_eq!(eqs.len(), 4);
+    assert!(!eqs.is_empty());
     for e in eqs {
         assert_eq!(
             keys(e),
@@ -86,12 +89,45 @@ fn equilibria_json_has_the_documented_shape() {
             e["violations"].as_array().unwrap().is_empty()
         );
     }
-    // Fig. 5's grasp, now with the object free in x: stable, on the line of symmetry.
-    let grasp = &eqs[3];
-    assert_eq!(grasp["left"]["state"], "limit");
-    assert_eq!(grasp["stable"], true);
-    assert!(grasp["x"].as_f64().unwrap().abs() < 1e-9);
-    assert!((grasp["y"].as_f64().unwrap() - 140.19).abs() < 0.01);
+    // On the line of symmetry the two mirrored fingers are one finger: the equilibria with
+    // x = 0 are exactly the single finger's, as the independent oracle finds them (Fig. 5: the
+    // saddle at 112.6 mm and the grasp against the limit at 140.2 mm), stable in y where the
+    // single finger is. The others come in mirror pairs (x, -x).
+    let x = |e: &Value| e["x"].as_f64().unwrap();
+    let y = |e: &Value| e["y"].as_f64().unwrap();
+    let on_axis: Vec<&Value> = eqs.iter().filter(|e| x(e).abs() < 1e-9).collect();
+    let single: Vec<_> = Params::of(&stablegrasp::Design::default())
+        .equilibria()
+        .into_iter()
+        .filter(|o| o.family == 1)
+        .collect();
+    assert_eq!(on_axis.len(), single.len(), "{on_axis:?} vs {single:?}");
+    for (e, o) in on_axis.iter().zip(&single) {
+        assert!((y(e) - o.y).abs() <= 1e-8 * o.y, "{e} vs {o:?}");
+        let state = if o.state == oracle::OState::Limit {
+            "limit"
+        } else {
+            "free"
+        };
+        assert_eq!(e["left"]["state"], state);
+        if o.stable == Some(false) {
+            assert_eq!(e["stable"], false, "{e}");
+        }
+    }
+    let grasp = on_axis
+        .iter()
+        .find(|e| e["stable"] == true)
+        .expect("Fig. 5's grasp");
+    assert!(
+        (y(grasp) - 140.2).abs() < 0.05,
+        "the paper's 140.2 mm: {grasp}"
+    );
+    for e in eqs.iter().filter(|e| x(e).abs() >= 1e-9) {
+        let twin = eqs.iter().any(|t| {
+            (x(t) + x(e)).abs() < 1e-9 * (1.0 + x(e).abs()) && (y(t) - y(e)).abs() < 1e-9 * y(e)
+        });
+        assert!(twin, "no mirror image of {e}");
+    }
 }
 
 #[test]
@@ -359,12 +395,8 @@ fn pullout_json_csv_and_table() {
     ]);
     assert_eq!(keys(&v), ["design", "lost", "samples"]);
     let samples = v["samples"].as_array().unwrap();
-    // Held from the first sample until the contact passes the fingertips (Eq. 12) near 166 mm.
-    assert!(
-        samples.len() > 50 && samples.len() < 56,
-        "{}",
-        samples.len()
-    );
+    // Held from the first sample until the contact passes the fingertips (Eq. 12, below).
+    assert!(samples.len() < 56, "{}", samples.len());
     assert_eq!(samples[0]["y"], 60.0);
     for s in samples {
         assert_eq!(
@@ -393,8 +425,34 @@ fn pullout_json_csv_and_table() {
     assert_eq!(near[0]["left"]["state"], "limit");
     assert!(near[0]["force_y"].as_f64().unwrap().abs() < 0.02);
     assert!(near[0]["stiffness_y"].as_f64().unwrap() > 0.0);
+    // Released where the contact passes the fingertips (Eq. 12): against the limit, the
+    // oracle puts the contact at the tip, Rph sin Ψ = L2, at Y_tip between the last sample
+    // held and the first one lost.
     assert_eq!(v["lost"]["reason"], "released", "{}", v["lost"]);
-    assert!(v["lost"]["y"].as_f64().unwrap() > 160.0);
+    let p = Params::of(&stablegrasp::Design::default());
+    let ml = p.ml.unwrap();
+    let tip = (p.l2 / p.rph.unwrap()).asin();
+    let psi_at = |yy: f64| -> f64 {
+        let t1 = p
+            .limit_theta1s(ml, yy)
+            .into_iter()
+            .flatten()
+            .min_by(|a, b| (a - 1.25).abs().total_cmp(&(b - 1.25).abs()))
+            .unwrap();
+        p.contact(t1, t1 + ml, yy).psi.unwrap()
+    };
+    let (mut lo, mut hi) = (140.0, 200.0);
+    assert!(psi_at(lo) < tip && psi_at(hi) > tip);
+    for _ in 0..60 {
+        let m = 0.5 * (lo + hi);
+        if psi_at(m) < tip { lo = m } else { hi = m }
+    }
+    let last = samples.last().unwrap()["y"].as_f64().unwrap();
+    let lost = v["lost"]["y"].as_f64().unwrap();
+    assert!(
+        last < lo && lo <= lost,
+        "held to {last}, lost at {lost}, tip at {lo}"
+    );
     let csv = run_ok(&[
         "gripper",
         "pullout",
