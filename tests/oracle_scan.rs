@@ -30,6 +30,7 @@ struct ScanTally {
     spurious: Vec<String>,
     unverified: Vec<String>,
     fast_missed: Vec<String>,
+    scan_missed: Vec<String>,
     known: Vec<(Known, String)>,
 }
 
@@ -42,6 +43,7 @@ fn run(n: usize, seed: u64) -> ScanTally {
         spurious: vec![],
         unverified: vec![],
         fast_missed: vec![],
+        scan_missed: vec![],
         known: vec![],
     };
     while t.designs < n {
@@ -79,6 +81,21 @@ fn run(n: usize, seed: u64) -> ScanTally {
             });
             if !hit && !o.at_edge {
                 t.fast_missed.push(format!("{o:?}\n    {cmd}"));
+            }
+        }
+        // And the other way: every well-conditioned equilibrium of the fast search inside
+        // the region is one the scan finds (the search reports no spurious root).
+        for q in fast
+            .iter()
+            .filter(|q| q.y < top && q.stable.is_some() && !q.at_edge)
+        {
+            let hit = scanned.iter().any(|o| {
+                o.state == q.state
+                    && (q.theta1 - o.theta1).abs() < 1e-6
+                    && (q.y - o.y).abs() < 1e-6 * (p.l1 + p.l2)
+            });
+            if !hit {
+                t.scan_missed.push(format!("{q:?}\n    {cmd}"));
             }
         }
         let solver = find_equilibria(&f);
@@ -145,7 +162,8 @@ fn a_dense_scan_finds_what_the_solver_finds_and_nothing_else() {
         t.missed.is_empty()
             && t.spurious.is_empty()
             && t.unverified.is_empty()
-            && t.fast_missed.is_empty(),
+            && t.fast_missed.is_empty()
+            && t.scan_missed.is_empty(),
         "{text}"
     );
 }
