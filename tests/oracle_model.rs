@@ -23,7 +23,7 @@ fn sample(n: usize, seed: u64) -> Vec<Params> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut out = Vec::new();
     while out.len() < n {
-        let sets = if out.len() % 2 == 0 {
+        let sets = if out.len().is_multiple_of(2) {
             designs::paperlike(&mut rng)
         } else {
             designs::random(&mut rng)

@@ -48,7 +48,7 @@ fn run(n: usize, seed: u64) -> ScanTally {
     };
     while t.designs < n {
         // Half the paper's neighbourhood (where most equilibria lie), half the fuzz's ranges.
-        let sets = if t.designs % 2 == 0 {
+        let sets = if t.designs.is_multiple_of(2) {
             designs::paperlike(&mut rng)
         } else {
             designs::random(&mut rng)

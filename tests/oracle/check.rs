@@ -387,12 +387,11 @@ pub fn compare_with(
     // A pair about to merge (double root) is ill-conditioned in position: match loosely
     // what the oracle cannot decide the stability of.
     unmatched.retain(|o| {
-        if o.stable.is_none() || o.at_edge {
-            if let Some(i) = (0..solver.len()).find(|&i| !used[i] && same(&p, o, &solver[i], true))
-            {
-                used[i] = true;
-                return false;
-            }
+        if (o.stable.is_none() || o.at_edge)
+            && let Some(i) = (0..solver.len()).find(|&i| !used[i] && same(&p, o, &solver[i], true))
+        {
+            used[i] = true;
+            return false;
         }
         true
     });

@@ -19,7 +19,10 @@
 //!
 //! Angles: θ2 is wrapped into (-π, π], the documented domain, and the spring acts on that θ2.
 
-#![allow(dead_code)] // each test file uses its own subset
+#![allow(dead_code)]
+// each test file uses its own subset
+// `!(x < y)` is deliberate, as in the crate: it is true when x is NaN, so a NaN never passes.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -1098,8 +1101,8 @@ pub fn scan_roots_at(f: impl Fn(f64) -> Option<(f64, f64)>, ts: &[f64]) -> Vec<f
             if !(m > a && m < b) {
                 break;
             }
+            // Signs only, a zero counting as negative: the bracket always holds a change.
             match f(m) {
-                Some((fm, _)) if fm == 0.0 => return m,
                 Some((fm, _)) if (fm > 0.0) == (fa > 0.0) => {
                     a = m;
                     fa = fm;
@@ -1111,13 +1114,10 @@ pub fn scan_roots_at(f: impl Fn(f64) -> Option<(f64, f64)>, ts: &[f64]) -> Vec<f
         0.5 * (a + b)
     };
     for i in 0..n {
-        if let (Some((a, _)), Some((b, _))) = (vals[i], vals[i + 1]) {
-            if a == 0.0 {
-                accept(ts[i], &mut roots);
-            } else if (a > 0.0) != (b > 0.0) && b != 0.0 {
-                let t = bisect(ts[i], ts[i + 1], a);
-                accept(t, &mut roots);
-            }
+        if let (Some((a, _)), Some((b, _))) = (vals[i], vals[i + 1])
+            && (a > 0.0) != (b > 0.0)
+        {
+            accept(bisect(ts[i], ts[i + 1], a), &mut roots);
         }
     }
     // Hidden pairs: |f| with a local minimum at sample i and no sign change around it.
@@ -1161,10 +1161,8 @@ pub fn scan_roots_at(f: impl Fn(f64) -> Option<(f64, f64)>, ts: &[f64]) -> Vec<f
             // The sign changes at xm: one root on each side.
             let left = bisect(ts[i - 1], xm, b);
             accept(left, &mut roots);
-            if let Some((v, _)) = f(xm).filter(|(v, _)| *v != 0.0) {
-                let _ = v;
-                let right = bisect(xm, ts[i + 1], f(xm).unwrap().0);
-                accept(right, &mut roots);
+            if let Some((v, _)) = f(xm) {
+                accept(bisect(xm, ts[i + 1], v), &mut roots);
             }
         } else {
             // A touching (double) root or no root: accept the minimum only if it is zero to
