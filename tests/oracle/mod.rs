@@ -32,27 +32,40 @@ use stablegrasp::finger::design::Phalanx;
 /// The parameters of one finger design (mm, N, rad, N·mm/rad).
 #[derive(Debug, Clone, Copy)]
 pub struct Params {
+    /// L0: the proximal joint is at (-L0, 0) (mm).
     pub l0: f64,
+    /// L1: proximal phalanx length (mm).
     pub l1: f64,
+    /// L2: distal phalanx length, the extent of its contact surface (mm).
     pub l2: f64,
+    /// r1: proximal pulley radius (mm).
     pub r1: f64,
+    /// r2: distal pulley radius (mm).
     pub r2: f64,
+    /// d: material thickness of the distal phalanx (mm).
     pub d: f64,
     /// Rph; `None` for a straight phalanx.
     pub rph: Option<f64>,
     /// θ2ML; `None` without a limit.
     pub ml: Option<f64>,
+    /// K: distal torsion spring stiffness (N·mm/rad).
     pub k: f64,
+    /// θ20: the spring's rest angle (rad).
     pub t20: f64,
+    /// Fa: cable tension (N).
     pub fa: f64,
+    /// Robj: object radius (mm).
     pub robj: f64,
 }
 
 /// ∂g/∂θ1 (at fixed φ), ∂g/∂φ and ∂g/∂Y of the contact condition.
 #[derive(Debug, Clone, Copy)]
 pub struct Partials {
+    /// ∂g/∂θ1 at fixed φ and Y (mm/rad).
     pub t1: f64,
+    /// ∂g/∂φ (mm/rad).
     pub phi: f64,
+    /// ∂g/∂Y (dimensionless).
     pub y: f64,
 }
 
@@ -68,22 +81,30 @@ pub struct Contact {
 /// Free or against the limit.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum OState {
+    /// θ2 free; coordinates (θ1, Y).
     Free,
+    /// θ2 = θ2ML; coordinate Y.
     Limit,
 }
 
 /// One equilibrium found by the oracle.
 #[derive(Debug, Clone)]
 pub struct OEq {
+    /// Free or against the limit.
     pub state: OState,
+    /// θ1 (rad).
     pub theta1: f64,
     /// θ2 wrapped into (-π, π].
     pub theta2: f64,
+    /// Yobj (mm).
     pub y: f64,
+    /// Where the object touches the phalanx.
     pub contact: Contact,
     /// +1: contact normal pointing at the arc's centre on +x (the paper's Ψ = α); -1 the other.
     pub family: i8,
+    /// F2 (N), positive when compressive (Eq. 16 free, Eq. 14 against the limit).
     pub contact_force: f64,
+    /// Eq. 13's margin F2 (Rph + d) sin Ψ - (r2 Fa + K (θ2ML - θ20)) (N·mm), limit state only.
     pub limit_margin: Option<f64>,
     /// Hessian of V in (θ1, Y) (free, row-major 2×2) or d²V/dY² (limit).
     pub hessian: Vec<f64>,
