@@ -15,9 +15,27 @@ fn design(sets: &str) -> Design {
 }
 
 /// The solver and the oracle agree on the design: nothing unverified, missed or spurious, and
-/// none of the known defects either.
+/// none of the known defects either. A design with Robj within 1e-6 of Rph may instead be
+/// refused, with a message naming Robj (issue 14: "solved robustly or refused").
 fn agrees(sets: &str) {
-    let f = design(sets);
+    let args: Vec<String> = sets.split_whitespace().map(String::from).collect();
+    let f = match Design::from_sources(None, &args) {
+        Ok(f) => f,
+        Err(e) => {
+            let raw = stablegrasp::RawDesign::from_sources(None, &args).unwrap();
+            let value = |p: stablegrasp::Param| match raw.get(p).value {
+                stablegrasp::Value::Number(x) => x,
+                stablegrasp::Value::None => f64::NAN,
+            };
+            let (rph, robj) = (
+                value(stablegrasp::Param::Rph),
+                value(stablegrasp::Param::Robj),
+            );
+            assert!(rph - robj <= 1e-6 * rph, "{sets} refused: {e}");
+            assert!(e.to_string().contains("Robj"), "{e}");
+            return;
+        }
+    };
     let o = compare(&f, &find_equilibria(&f));
     assert!(
         o.clean() && o.known.is_empty(),

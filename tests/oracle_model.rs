@@ -230,50 +230,45 @@ fn the_oracle_reproduces_figs_4_to_6() {
     );
 }
 
-/// Table III: the stable precision grasps against the limit θ2ML = 0.78 rad, within 0.3 mm of
-/// the paper's calculated positions (MODEL.md: d = 8.5 mm puts them there), and none where the
-/// paper prints "-", for the reasons MODEL.md gives.
-#[test]
-fn the_oracle_reproduces_table_iii() {
-    let table: [(&str, &str, [Option<f64>; 3]); 10] = [
-        ("80", "15.5", [Some(119.4), Some(133.6), Some(141.5)]),
-        ("90", "15.5", [Some(123.1), Some(138.4), Some(147.0)]),
-        ("140", "15.5", [Some(140.2), Some(160.2), None]),
-        ("200", "15.5", [Some(158.3), None, None]),
-        ("inf", "15.5", [None, None, None]),
-        ("80", "10.0", [None, None, None]),
-        ("90", "10.0", [None, None, None]),
-        ("140", "10.0", [None, Some(160.2), None]),
-        ("200", "10.0", [Some(158.3), None, None]),
-        ("inf", "10.0", [None, None, None]),
-    ];
-    for (rph, r1, row) in table {
+/// Table III's cells: the paper's calculated stable grasp position, or `None` for "-".
+const TABLE_III: [(&str, &str, [Option<f64>; 3]); 10] = [
+    ("80", "15.5", [Some(119.4), Some(133.6), Some(141.5)]),
+    ("90", "15.5", [Some(123.1), Some(138.4), Some(147.0)]),
+    ("140", "15.5", [Some(140.2), Some(160.2), None]),
+    ("200", "15.5", [Some(158.3), None, None]),
+    ("inf", "15.5", [None, None, None]),
+    ("80", "10.0", [None, None, None]),
+    ("90", "10.0", [None, None, None]),
+    ("140", "10.0", [None, Some(160.2), None]),
+    ("200", "10.0", [Some(158.3), None, None]),
+    ("inf", "10.0", [None, None, None]),
+];
+
+/// The oracle's Table III at the limit `ml`: one stable precision grasp against the limit
+/// within `tol` of each printed value, and none where the paper prints "-", for the reasons
+/// MODEL.md gives (a curved limit equilibrium exists and fails Eq. 12 or 13; a straight
+/// phalanx has none against the limit).
+fn check_table_iii(ml: f64, tol: f64) {
+    let ml = format!("theta2_ml={ml}");
+    for (rph, r1, row) in TABLE_III {
         for (robj, want) in ["20", "40", "55"].into_iter().zip(row) {
             let (a, b, c) = (
                 format!("Rph={rph}"),
                 format!("r1={r1}"),
                 format!("Robj={robj}"),
             );
-            let p = params(&[&a, &b, &c, "theta2_ml=0.78"]);
+            let p = params(&[&a, &b, &c, &ml]);
             let eqs = p.equilibria();
             let got = stable_valid(&eqs);
+            let at = format!("{a} {b} {c} {ml}");
             match want {
                 Some(y) => {
-                    assert_eq!(got.len(), 1, "{a} {b} {c}: {eqs:?}");
+                    assert_eq!(got.len(), 1, "{at}: {eqs:?}");
                     assert_eq!(got[0].state, OState::Limit);
-                    // MODEL.md says 0.3 mm; the model sits 0.15 to 0.40 mm below every cell
-                    // (158.3 comes out 157.90), so 0.5 mm, the precision the paper prints
-                    // its figures' positions to.
-                    assert!(
-                        (got[0].y - y).abs() <= 0.5,
-                        "{a} {b} {c}: {} vs {y}",
-                        got[0].y
-                    );
+                    assert!((got[0].y - y).abs() <= tol, "{at}: {} vs {y}", got[0].y);
                 }
                 None => {
-                    assert!(got.is_empty(), "{a} {b} {c}: {got:?}");
-                    // The reason: a curved limit equilibrium exists and fails Eq. 12 or 13;
-                    // a straight phalanx has none against the limit.
+                    assert!(got.is_empty(), "{at}: {got:?}");
                     let lim: Vec<&OEq> = eqs
                         .iter()
                         .filter(|e| e.state == OState::Limit && e.family == 1)
@@ -283,13 +278,28 @@ fn the_oracle_reproduces_table_iii() {
                     } else {
                         assert!(
                             !lim.is_empty() && lim.iter().all(|e| !e.violations.is_empty()),
-                            "{a} {b} {c}: {lim:?}"
+                            "{at}: {lim:?}"
                         );
                     }
                 }
             }
         }
     }
+}
+
+/// Table III at MODEL.md's θ2ML = 0.78 rad: MODEL.md says within 0.3 mm, but the model sits
+/// 0.15 to 0.40 mm below every cell (158.3 comes out 157.90), so 0.5 mm.
+#[test]
+fn the_oracle_reproduces_table_iii() {
+    check_table_iii(0.78, 0.5);
+}
+
+/// At θ2ML = π/4 (Figs. 4-6's limit) the model gives Table III's calculated positions to the
+/// 0.1 mm they are printed to, every cell, dashes included: the table was evidently
+/// calculated with π/4, not 0.78 rad.
+#[test]
+fn table_iii_was_calculated_with_the_limit_at_pi_over_4() {
+    check_table_iii(std::f64::consts::FRAC_PI_4, 0.05);
 }
 
 /// Section II.A and Eq. 5: a straight phalanx's free equilibrium has ∂²V/∂Y² = 0 (the phalanx
