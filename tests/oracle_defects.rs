@@ -113,6 +113,15 @@ fn b_theta2_beyond_pi_is_wrapped_not_dropped() {
          theta2_ml=-0.30465442148245914 K=0.0 theta2_0=0.0 Fa=6.499076827632234 \
          Robj=37.04240814233142",
     );
+    // With a spring the wrap must come before the torque balance: the spring acts on θ2 in
+    // (-π, π], the documented domain. A stable equilibrium at Y = 71.36 mm, θ2 = -2.198 rad
+    // (K = 185 N·mm/rad), which the unwrapped θ2 = 4.085 rad would put elsewhere.
+    agrees(
+        "L0=34.822409921451445 L1=130.9957741885581 L2=157.00105445498664 \
+         r1=28.099040240230245 r2=16.212377564045852 d=0.0 Rph=66.53081712348568 \
+         theta2_ml=1.4594039267291725 K=185.18295501853663 theta2_0=-0.36770548516300394 \
+         Fa=26.23073732440143 Robj=52.51099125472481",
+    );
 }
 
 #[test]
