@@ -101,9 +101,24 @@ fn pullout_json_has_the_documented_shape() {
     for s in ["free", "limit", "beyond_tip"] {
         assert!(states.contains(&s), "{s}");
     }
+    // The force's zero crossings are the oracle's equilibria (the saddle at 112.6 mm and the
+    // grasp against the limit, 140.2 mm in the paper), within the 0.5 mm sampling step, with
+    // the same stability.
     let crossings = v["crossings"].as_array().unwrap();
-    assert_eq!(crossings.len(), 2);
-    assert_eq!(crossings[1]["stable"], true);
+    let design = stablegrasp::Design::from_sources(None, &["theta2_ml=0.78"]).unwrap();
+    let oracle: Vec<OEq> = Params::of(&design)
+        .equilibria()
+        .into_iter()
+        .filter(|e| e.family == 1)
+        .collect();
+    assert_eq!(crossings.len(), oracle.len(), "{crossings:?} vs {oracle:?}");
+    for (c, o) in crossings.iter().zip(&oracle) {
+        assert!(
+            (c["y"].as_f64().unwrap() - o.y).abs() <= 0.5,
+            "{c} vs {o:?}"
+        );
+        assert_eq!(c["stable"].as_bool(), o.stable, "{c} vs {o:?}");
+    }
     assert!((crossings[1]["y"].as_f64().unwrap() - 140.2).abs() < 0.5);
     let snap = &v["snaps"][0];
     assert!(snap["theta1_before"].as_f64().unwrap() > snap["theta1_after"].as_f64().unwrap());
