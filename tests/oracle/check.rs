@@ -309,15 +309,19 @@ pub fn substitute(
             }
         }
         if e.hessian.stability == Stability::Neutral && o.stable.is_some() {
-            if p.rph.is_none() && o.stable == Some(false) {
-                known.push((
-                    Known::StraightNeutral,
-                    format!(
-                        "Y = {}: solver Hessian {:?} neutral",
-                        e.y,
-                        e.hessian.matrix.as_slice()
-                    ),
-                ));
+            // A straight phalanx is not stable either way; "neutral" is wrong only where the
+            // saddle is certain: det H = -(∂²V/∂θ1∂Y)² with that term well above its error.
+            if p.rph.is_none() {
+                if o.hessian[1].abs() > 100.0 * o.hessian_err {
+                    known.push((
+                        Known::StraightNeutral,
+                        format!(
+                            "Y = {}: solver Hessian {:?} neutral",
+                            e.y,
+                            e.hessian.matrix.as_slice()
+                        ),
+                    ));
+                }
             } else {
                 return fail(format!("neutral, oracle stable = {:?}", o.stable));
             }

@@ -963,6 +963,14 @@ impl Params {
                 } else {
                     None
                 };
+                // A straight phalanx has ∂²V/∂Y² = 0 at its free equilibria (the phalanx is
+                // vertical whatever p, Eq. 5): never positive definite, even where ∂²V/∂θ1∂Y is
+                // too small to tell a saddle from a neutral point.
+                let stable = if self.rph.is_none() {
+                    stable.or(Some(false))
+                } else {
+                    stable
+                };
                 let err = e.iter().fold(0.0, |a: f64, b| a.max(*b));
                 (stable, m.to_vec(), err)
             }
