@@ -4,7 +4,7 @@
 
 mod oracle;
 
-use oracle::check::{Known, compare};
+use oracle::check::compare;
 use oracle::{OState, Params};
 use stablegrasp::{Design, State, find_equilibria};
 
@@ -251,5 +251,4 @@ fn a_straight_phalanx_saddle_is_not_neutral() {
         eqs[0].hessian.stability,
         stablegrasp::finger::stability::Stability::Unstable
     );
-    let _ = Known::ALL;
 }

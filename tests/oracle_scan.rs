@@ -11,7 +11,7 @@ use rand::rngs::ChaCha8Rng;
 use stablegrasp::{Equilibrium, State, find_equilibria};
 
 use oracle::check::{Known, compare_with};
-use oracle::{OState, Params, designs};
+use oracle::{Params, designs};
 
 /// The scanned region's upper end in Y: the object's centre is at most |J - C| + |C - O| =
 /// (Rph + d) + (Rph - Robj) from the distal joint, which is at most L1 above the palm; a
@@ -123,7 +123,6 @@ fn run(n: usize, seed: u64) -> ScanTally {
                 .into_iter()
                 .map(|(k, w)| (k, format!("{w}\n    {cmd}"))),
         );
-        let _ = OState::Free;
     }
     t
 }

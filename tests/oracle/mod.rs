@@ -844,15 +844,12 @@ impl Params {
                 let Some(c) = corners.into_iter().collect::<Option<Vec<[f64; 2]>>>() else {
                     continue;
                 };
-                let changes =
-                    |k: usize| c.iter().any(|g| g[k] > 0.0) && c.iter().any(|g| g[k] <= 0.0);
                 // Every cell the curve ∂V/∂θ1 = 0 passes through is a candidate, not only
                 // those where ∂V/∂Y changes sign too: ∂V/∂Y = 0 can be a pair of curves
                 // closer together than the grid (a straight phalanx has ∂²V/∂Y² = 0 there).
-                if !changes(0) {
+                if !(c.iter().any(|g| g[0] > 0.0) && c.iter().any(|g| g[0] <= 0.0)) {
                     continue;
                 }
-                let _ = changes(1);
                 // Newton from the cell's centre, else from its corners; it must land in the
                 // scanned region (a straight phalanx has ∇V → 0 as p → ∞).
                 let (tc, yc) = (0.5 * (t_at(i) + t_at(i + 1)), 0.5 * (y_at(j) + y_at(j + 1)));
