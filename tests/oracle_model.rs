@@ -327,3 +327,30 @@ fn a_straight_phalanx_is_never_stable_in_the_free_state() {
         }
     }
 }
+
+/// The far family (the arc's centre at x = -(Rph - Robj), Ψ = α - π; issue 14's (c)) holds no
+/// precision grasp: against the limit d²V/dY² = -Fa r1 / ((Rph - Robj) Y) < 0 there in closed
+/// form, and every free equilibrium of it the oracle finds is unstable or invalid (in the
+/// fuzz's 10^5 designs: 7,749, none stable, none valid).
+#[test]
+fn the_far_family_holds_no_grasp() {
+    let mut far = 0;
+    for p in sample(3000, 5) {
+        for e in p.equilibria().iter().filter(|e| e.family < 0) {
+            assert!(
+                !(e.stable == Some(true) && e.violations.is_empty()),
+                "{p:?}: {e:?}"
+            );
+            if e.state == OState::Limit {
+                let k = -p.fa * p.r1 / ((p.rph.unwrap() - p.robj) * e.y);
+                assert!(
+                    (e.hessian[0] - k).abs() <= 1e-8 * k.abs(),
+                    "{} vs {k}",
+                    e.hessian[0]
+                );
+            }
+            far += 1;
+        }
+    }
+    assert!(far > 100, "{far}");
+}
