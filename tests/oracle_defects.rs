@@ -51,9 +51,21 @@ const ISSUE_14_NAN: &str = "L0=26.47241912964672 L1=30.55422649473649 L2=74.8958
     Robj=37.4479468376067";
 
 #[test]
-#[ignore = "issue 14: (a) a NaN Hessian is called stable, fixed on main"]
 fn a_nan_hessian_is_never_stable() {
-    let f = design(ISSUE_14_NAN);
+    // The design is refused now (the object fits the arc); the NaN rule itself is unit-tested
+    // in `stability`. Were it accepted, no non-finite Hessian may pass for stable.
+    let sets: Vec<String> = ISSUE_14_NAN.split_whitespace().map(String::from).collect();
+    let f = match Design::from_sources(None, &sets) {
+        Ok(f) => f,
+        Err(e) => {
+            let msg = e.to_string();
+            assert!(
+                msg.contains("Robj") && msg.contains("fits the arc"),
+                "{msg}"
+            );
+            return;
+        }
+    };
     for e in find_equilibria(&f) {
         let finite = e.hessian.matrix.iter().all(|x| x.is_finite());
         if !finite {
@@ -71,7 +83,6 @@ fn a_nan_hessian_is_never_stable() {
 /// Y = 54.6 mm and the stable grasp against the limit at 64.4 mm, as the oracle finds (the
 /// limit's d²V/dY² is Fa r1 / ((Rph - Robj) Y) > 0 in closed form).
 #[test]
-#[ignore = "issue 14: (a) the near-degenerate design is neither solved robustly nor refused, fixed on main"]
 fn a_robj_next_to_rph_gives_the_wider_gap_answer() {
     let sets: Vec<String> = ISSUE_14_NAN.split_whitespace().map(String::from).collect();
     let Ok(f) = Design::from_sources(None, &sets) else {
@@ -104,7 +115,6 @@ fn a_robj_next_to_rph_gives_the_wider_gap_answer() {
 }
 
 #[test]
-#[ignore = "issue 14: (b) equilibria with θ2 >= π are dropped, fixed on main"]
 fn b_theta2_beyond_pi_is_wrapped_not_dropped() {
     // The oracle's free equilibrium at Y = 92.54 mm, θ2 = -2.854 rad (3.429 rad unwrapped).
     agrees(
@@ -125,7 +135,6 @@ fn b_theta2_beyond_pi_is_wrapped_not_dropped() {
 }
 
 #[test]
-#[ignore = "issue 14: (c) equilibria with the arc's centre on the far side are not reported, fixed on main"]
 fn c_every_equilibrium_of_the_far_family_is_reported() {
     // A limit equilibrium at Y = 92.97 mm and free ones with C = O - (Rph - Robj) x.
     agrees(
@@ -144,7 +153,6 @@ fn c_every_equilibrium_of_the_far_family_is_reported() {
 }
 
 #[test]
-#[ignore = "issue 14: (d) an equilibrium whose Hessian cannot be computed is dropped, fixed on main"]
 fn d_no_equilibrium_is_dropped() {
     // Robj 5.4e-7 mm below Rph: a stable limit equilibrium at Y = 263.88 mm is dropped.
     agrees(
@@ -192,7 +200,6 @@ fn the_limit_stiffness_matches_its_closed_form_on_ordinary_designs() {
 }
 
 #[test]
-#[ignore = "issue 14 item 1 (oracle finding): the solver's Hessian loses digits as Robj -> Rph, fixed on main"]
 fn near_degenerate_limit_stiffness_keeps_its_digits() {
     // Robj 3.5e-4 mm below Rph: the solver's d²V/dY² is 2.5e-5 off its closed form.
     let f = design(
@@ -215,7 +222,6 @@ fn near_degenerate_limit_stiffness_keeps_its_digits() {
 }
 
 #[test]
-#[ignore = "issue 14 item 1 (oracle finding): a stable limit grasp called unstable when Robj is within 1e-6 of Rph, fixed on main"]
 fn near_degenerate_limit_grasp_is_stable() {
     // Robj 4.6e-7 mm below Rph: d²V/dY² = Fa r1 / ((Rph - Robj) Y) = 5.0e6 N/mm at
     // Y = 194.97 mm; the solver prints -6.1e5 and "unstable".
@@ -223,7 +229,9 @@ fn near_degenerate_limit_grasp_is_stable() {
         r1=17.115660307971066 r2=2.817179912416716 d=19.17534074348151 Rph=168.14654799065383 \
         theta2_ml=0.4491864742757734 K=131.01878984806265 theta2_0=-0.22572194880716623 \
         Fa=26.4817073745169 Robj=168.14654752959873";
-    let f = design(sets);
+    let Ok(f) = Design::from_sources(None, &sets.split_whitespace().collect::<Vec<_>>()) else {
+        return agrees(sets); // refused: `agrees` checks the message names Robj
+    };
     for e in find_equilibria(&f)
         .iter()
         .filter(|e| e.state == State::Limit)
@@ -235,7 +243,6 @@ fn near_degenerate_limit_grasp_is_stable() {
 }
 
 #[test]
-#[ignore = "issue 14 item 1 (oracle finding): a straight phalanx's saddle is called neutral, fixed on main"]
 fn a_straight_phalanx_saddle_is_not_neutral() {
     // ∂²V/∂Y² = 0 at a straight phalanx's free equilibrium, so det H = -(∂²V/∂θ1∂Y)² < 0.
     let sets = "L0=67.39289598894428 L1=106.16632333660274 L2=188.32813983550275 \

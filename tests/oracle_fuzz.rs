@@ -117,29 +117,14 @@ fn report(t: &Tally) -> String {
     s
 }
 
-/// The fuzz with issue 14's known defects (a)-(d) tallied apart: everything else must be 0.
+/// The fuzz: nothing panics, is unverified, missed or spurious, and none of issue 14's defects
+/// (a)-(d) nor the oracle's findings (see `oracle_defects.rs`, tallied under "known") is left.
 #[test]
 fn fuzz_solver_against_the_oracle() {
     let start = std::time::Instant::now();
     let t = run(designs_to_run(), 14);
     let text = report(&t);
     eprintln!("{text}in {:.1} s", start.elapsed().as_secs_f64());
-    assert!(
-        t.panics.is_empty()
-            && t.unverified.is_empty()
-            && t.missed.is_empty()
-            && t.spurious.is_empty(),
-        "{text}"
-    );
-}
-
-/// The same fuzz with nothing tallied apart: issue 14's defects (a)-(d) and the oracle's
-/// findings (see `oracle_defects.rs`) must be gone too.
-#[test]
-#[ignore = "issue 14: defects (a)-(d) and the oracle's findings, fixed on main"]
-fn fuzz_with_no_known_defect_left() {
-    let t = run(designs_to_run(), 14);
-    let text = report(&t);
     assert!(
         t.panics.is_empty()
             && t.unverified.is_empty()

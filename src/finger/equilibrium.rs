@@ -164,6 +164,12 @@ impl Facing {
     }
 }
 
+/// Free-state equilibria whose contact lies within this angle (rad) of the distal joint (Ψ, or
+/// atan(p / (d + Robj)) for a straight phalanx) are `undetermined`: there the contact's two
+/// mirror-image branches meet and the (θ1, Y) Hessian loses its digits as 1/Ψ² (a relative
+/// error of 1e-8 at this bound; 3e-6 was measured at Ψ = 4e-6).
+pub const JOINT_ANGLE: f64 = 1e-4;
+
 /// Sampling cells of the equilibrium curve for the complete root search. The dense-scan tests
 /// check that this resolution misses no equilibrium on random designs.
 const CURVE_CELLS: usize = 48;
@@ -439,6 +445,17 @@ fn classify_free(
     if f.limit().is_some_and(|ml| theta2 > ml) {
         violations.push(Violation::ExceedsLimit);
     }
+    // At the joint the two mirror-image branches of the contact (±Ψ) meet, and θ2(θ1, Y) has a
+    // square-root singularity: the Hessian in (θ1, Y) loses its digits as 1/Ψ², so within
+    // JOINT_ANGLE of the joint it earns no verdict.
+    let angle = contact
+        .psi
+        .unwrap_or_else(|| (contact.along / (f.d() + f.robj())).atan());
+    let hessian = if angle < JOINT_ANGLE && hessian.determined() {
+        Hessian::undetermined(hessian.matrix)
+    } else {
+        hessian
+    };
     if !hessian.determined() || !contact_force.is_finite() {
         violations.push(Violation::Undetermined);
     }

@@ -76,12 +76,19 @@ impl Hessian {
             .copied()
             .collect();
         eigenvalues.sort_by(f64::total_cmp);
-        let s: Vec<f64> = (0..N)
-            .map(|i| {
-                let d = matrix[(i, i)].abs().sqrt();
-                if d > 0.0 { d } else { 1.0 }
-            })
-            .collect();
+        let mut s: Vec<f64> = (0..N).map(|i| matrix[(i, i)].abs().sqrt()).collect();
+        // A vanishing diagonal entry (∂²V/∂Y² of a straight phalanx) is scaled by its row, so
+        // that its off-diagonal entries count at full size: with them the matrix is indefinite
+        // whatever the units (a 2×2 minor [[a, b], [b, 0]] has determinant -b² < 0).
+        for i in 0..N {
+            if !(s[i] > 0.0) {
+                let row = (0..N)
+                    .filter(|&j| j != i && s[j] > 0.0)
+                    .map(|j| matrix[(i, j)].abs() / s[j])
+                    .fold(0.0, f64::max);
+                s[i] = if row > 0.0 { row } else { 1.0 };
+            }
+        }
         let scaled = DMatrix::from_fn(N, N, |i, j| matrix[(i, j)] / (s[i] * s[j]));
         let scaled_eigenvalues = scaled.symmetric_eigenvalues();
         if !scaled_eigenvalues.iter().all(|l| l.is_finite())
@@ -152,6 +159,17 @@ mod tests {
         let h = Hessian::from_matrix(Matrix1::new(-0.2));
         assert_eq!(h.stability, Stability::Unstable);
         assert_relative_eq!(h.stiffness, -0.2);
+    }
+
+    #[test]
+    fn a_zero_diagonal_with_coupling_is_a_saddle_in_any_units() {
+        // [[a, b], [b, 0]] has determinant -b² < 0: a saddle, however small b is next to a.
+        for b in [1.0, 1e-3, 1e-6] {
+            let h = Hessian::from_matrix(Matrix2::new(1e3, b, b, 0.0));
+            assert_eq!(h.stability, Stability::Unstable, "b = {b}");
+        }
+        let h = Hessian::from_matrix(Matrix2::new(1e3, 0.0, 0.0, 0.0));
+        assert_eq!(h.stability, Stability::Neutral);
     }
 
     #[test]

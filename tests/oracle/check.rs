@@ -155,7 +155,25 @@ pub fn substitute(
                 });
                 g[i].abs() <= 1e-9 * s[i] + ulps
             });
-            if !small {
+            // Within `JOINT_ANGLE` of the joint the (θ1, Y) chart is singular (the ±Ψ branches
+            // meet): the solver must then refuse a verdict, and the contact condition checked
+            // above locates the equilibrium.
+            let at_joint = p
+                .free_config(e.theta1, e.y)
+                .and_then(|_| p.classify_free(e.theta1, e.y, 0))
+                .map(|o| {
+                    o.contact
+                        .psi
+                        .unwrap_or_else(|| (o.contact.along / (p.d + p.robj)).atan())
+                })
+                .is_some_and(|a| a < 2.0 * stablegrasp::finger::equilibrium::JOINT_ANGLE);
+            if !small && at_joint {
+                if e.stable() || !e.violations.iter().any(|v| v.name() == "undetermined") {
+                    return fail(format!(
+                        "contact at the joint (∇V = {g:?}) without the `undetermined` violation"
+                    ));
+                }
+            } else if !small {
                 // Backward error instead: the oracle's own Newton from the solver's point must
                 // land within what the design's conditioning allows (ill-conditioned when the
                 // object nearly fills the arc).
