@@ -2,7 +2,7 @@
 //! every equilibrium of the documented domain is reported.
 
 use stablegrasp::finger::energy::{free_derivatives, limit_derivatives};
-use stablegrasp::finger::equilibrium::{Facing, nearest_branch};
+use stablegrasp::finger::equilibrium::{Facing, JOINT_ANGLE, nearest_branch};
 use stablegrasp::{Design, State, Violation, find_equilibria};
 
 fn design(sets: &[&str]) -> Design {
@@ -185,7 +185,16 @@ fn folded_and_away_facing_equilibria_are_reported_with_wrapped_angles() {
                 assert!(e.violations.contains(&Violation::TensileContact), "{e:#?}");
                 assert!(!e.is_stable_grasp());
             }
-            // Away from the degenerate designs the Design refuses, every Hessian is computed.
+            // Away from the degenerate designs the Design refuses, every Hessian is computed,
+            // but where the contact sits at the joint (the (θ1, Y) chart is singular there).
+            let angle = e
+                .contact
+                .psi
+                .unwrap_or_else(|| (e.contact.along / (f.d() + f.robj())).atan());
+            if angle < JOINT_ANGLE {
+                assert!(!e.hessian.determined() && !e.stable(), "{f:?} {e:?}");
+                continue;
+            }
             assert!(e.hessian.determined(), "{f:?} {e:?}");
             assert!(gradient(&f, &e) < 1e-7, "{f:?} {e:?}: {}", gradient(&f, &e));
         }

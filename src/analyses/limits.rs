@@ -102,7 +102,7 @@ fn no_grasp_reasons(base: &Design, param: Param, scan: &GridRange) -> Vec<Reason
             None => counts.push((reason, 1)),
         }
     }
-    counts.sort_by(|a, b| b.1.cmp(&a.1));
+    counts.sort_by_key(|c| std::cmp::Reverse(c.1));
     counts.into_iter().map(|(r, _)| r).collect()
 }
 
