@@ -12,6 +12,7 @@
 //! - [`analyses`]: pull-out, landscape, limits, maps, sweeps and design synthesis;
 //! - [`experiment`]: measured and simulated pull-out data (Section II.D, Table II);
 //! - [`output`]: JSON, tables, charts and drawings;
+//! - [`paper`]: the paper's published numbers, with their table or figure;
 //! - [`reproduce`]: the paper's tables and figures, computed.
 //!
 //! Units: mm, N, rad; energy N·mm; stiffness K N·mm/rad.
@@ -27,6 +28,7 @@ pub mod finger;
 pub mod gripper;
 pub mod numerics;
 pub mod output;
+pub mod paper;
 pub mod reproduce;
 
 pub use error::{Error, Origin, Result};

@@ -1,17 +1,18 @@
 //! The paper's printed numbers, reproduced from the model (MODEL.md, "Reproduction targets").
 
+use stablegrasp::paper;
 use stablegrasp::{Design, Equilibrium, State, Violation, find_equilibria};
 
 fn design(sets: &[&str]) -> Design {
     Design::from_sources(None, sets).expect("valid design")
 }
 
-fn sets(rph: &str, r1: f64, robj: f64) -> Vec<String> {
+fn sets(rph: f64, r1: f64, robj: f64) -> Vec<String> {
     vec![
         format!("Rph={rph}"),
         format!("r1={r1}"),
         format!("Robj={robj}"),
-        "theta2_ml=0.78".to_string(),
+        format!("theta2_ml={}", paper::THETA2_ML_EXPERIMENTS),
     ]
 }
 
@@ -30,35 +31,31 @@ enum Dash {
     Straight,
 }
 
-#[derive(Debug, Clone, Copy)]
-enum Cell {
-    Value(f64),
-    Dash(Dash),
-}
-
-/// Table III, calculated values (the numbers in brackets), r1 = 15.5 mm for r2/r1 = 0.30 and
-/// r1 = 10.0 mm for 0.47.
-const TABLE_III: [(&str, f64, [Cell; 3]); 10] = {
-    use Cell::{Dash as D, Value as V};
+/// Why each "-" of Table III holds (MODEL.md), in the table's order: rows Rph 80, 90, 140, 200,
+/// ∞ at r2/r1 = 0.30, then at 0.47; columns Robj 20, 40, 55. `None` where the paper prints a
+/// calculated value.
+const DASHES: [[Option<Dash>; 3]; 10] = {
     use Dash::*;
     [
-        ("80", 15.5, [V(119.4), V(133.6), V(141.5)]),
-        ("90", 15.5, [V(123.1), V(138.4), V(147.0)]),
-        ("140", 15.5, [V(140.2), V(160.2), D(BeyondTip)]),
-        ("200", 15.5, [V(158.3), D(BeyondTip), D(BeyondTip)]),
-        ("inf", 15.5, [D(Straight), D(Straight), D(Straight)]),
-        ("80", 10.0, [D(LeavesLimit), D(LeavesLimit), D(LeavesLimit)]),
-        ("90", 10.0, [D(LeavesLimit), D(LeavesLimit), D(LeavesLimit)]),
-        ("140", 10.0, [D(LeavesLimit), V(160.2), D(BeyondTip)]),
-        ("200", 10.0, [V(158.3), D(BeyondTip), D(BeyondTip)]),
-        ("inf", 10.0, [D(Straight), D(Straight), D(Straight)]),
+        [None, None, None],
+        [None, None, None],
+        [None, None, Some(BeyondTip)],
+        [None, Some(BeyondTip), Some(BeyondTip)],
+        [Some(Straight), Some(Straight), Some(Straight)],
+        [Some(LeavesLimit), Some(LeavesLimit), Some(LeavesLimit)],
+        [Some(LeavesLimit), Some(LeavesLimit), Some(LeavesLimit)],
+        [Some(LeavesLimit), None, Some(BeyondTip)],
+        [None, Some(BeyondTip), Some(BeyondTip)],
+        [Some(Straight), Some(Straight), Some(Straight)],
     ]
 };
 
 #[test]
 fn table_iii_all_thirty_cells() {
-    for (rph, r1, cells) in TABLE_III {
-        for (robj, cell) in [20.0, 40.0, 55.0].into_iter().zip(cells) {
+    for (row, dashes) in paper::TABLE_III.iter().zip(DASHES) {
+        let (rph, r1) = (row.rph, row.r1);
+        for (cell, dash) in row.cells.iter().zip(dashes) {
+            let robj = cell.robj;
             let f = design(
                 &sets(rph, r1, robj)
                     .iter()
@@ -69,8 +66,8 @@ fn table_iii_all_thirty_cells() {
             let grasps = stable_grasps(&eqs);
             let limit: Vec<_> = eqs.iter().filter(|e| e.state == State::Limit).collect();
             let at = format!("Rph={rph} r1={r1} Robj={robj}: {eqs:#?}");
-            match cell {
-                Cell::Value(y) => {
+            match (cell.calculated, dash) {
+                (Some(y), None) => {
                     assert_eq!(grasps.len(), 1, "{at}");
                     assert_eq!(grasps[0].state, State::Limit, "{at}");
                     assert!(
@@ -79,7 +76,7 @@ fn table_iii_all_thirty_cells() {
                         grasps[0].y
                     );
                 }
-                Cell::Dash(why) => {
+                (None, Some(why)) => {
                     assert!(grasps.is_empty(), "{at}");
                     match why {
                         Dash::Straight => assert!(limit.is_empty(), "{at}"),
@@ -99,6 +96,9 @@ fn table_iii_all_thirty_cells() {
                         }
                     }
                 }
+                (calculated, dash) => panic!(
+                    "the paper's cell {calculated:?} and its reason {dash:?} disagree at Rph={rph} r1={r1} Robj={robj}"
+                ),
             }
         }
     }
@@ -108,7 +108,11 @@ fn table_iii_all_thirty_cells() {
 fn fig4_curved_only_has_one_unstable_equilibrium() {
     let eqs = find_equilibria(&design(&["theta2_ml=none"]));
     assert_eq!(eqs.len(), 1, "{eqs:#?}");
-    assert!((eqs[0].y - 112.6).abs() <= 0.3, "{}", eqs[0].y);
+    assert!(
+        (eqs[0].y - paper::FIG4.unstable_y).abs() <= 0.3,
+        "{}",
+        eqs[0].y
+    );
     assert!(!eqs[0].stable());
     // A saddle: one negative and one positive eigenvalue.
     let ev = &eqs[0].hessian.eigenvalues;
@@ -120,10 +124,10 @@ fn fig5_limit_adds_a_stable_grasp() {
     let eqs = find_equilibria(&Design::default());
     assert_eq!(eqs.len(), 2, "{eqs:#?}");
     assert_eq!(eqs[0].state, State::Free);
-    assert!((eqs[0].y - 112.6).abs() <= 0.3);
+    assert!((eqs[0].y - paper::FIG5.unstable_y).abs() <= 0.3);
     assert!(!eqs[0].stable());
     assert_eq!(eqs[1].state, State::Limit);
-    assert!((eqs[1].y - 140.2).abs() <= 0.3);
+    assert!((eqs[1].y - paper::FIG5.stable_y.unwrap()).abs() <= 0.3);
     assert!(eqs[1].stable() && eqs[1].valid());
     assert!(
         (eqs[1].theta1 - 1.24).abs() < 0.01,
@@ -134,19 +138,24 @@ fn fig5_limit_adds_a_stable_grasp() {
 
 #[test]
 fn fig6_spring_gives_unstable_then_stable() {
-    let eqs = find_equilibria(&design(&["theta2_ml=none", "K=70", "theta2_0=0.40"]));
+    let k = format!("K={}", paper::FIG6_K);
+    let t = format!("theta2_0={}", paper::FIG6_THETA20);
+    let eqs = find_equilibria(&design(&["theta2_ml=none", &k, &t]));
     assert_eq!(eqs.len(), 2, "{eqs:#?}");
-    assert!((eqs[0].y - 116.2).abs() <= 0.3 && !eqs[0].stable());
-    assert!((eqs[1].y - 153.6).abs() <= 0.3 && eqs[1].stable() && eqs[1].valid());
+    assert!((eqs[0].y - paper::FIG6.unstable_y).abs() <= 0.3 && !eqs[0].stable());
+    let stable = paper::FIG6.stable_y.unwrap();
+    assert!((eqs[1].y - stable).abs() <= 0.3 && eqs[1].stable() && eqs[1].valid());
     assert!(eqs.iter().all(|e| e.state == State::Free));
 }
 
 #[test]
 fn fig9_spring_of_the_experiments_gives_no_stable_grasp() {
     // K = 55, θ20 = -0.52 (MODEL.md: only the negative sign reproduces the paper's finding).
-    for rph in ["80", "90", "140", "200", "inf"] {
+    let k = format!("K={}", paper::K_EXPERIMENTS);
+    let t = format!("theta2_0={}", paper::THETA20_EXPERIMENTS);
+    for rph in paper::FIG9_RPH {
         let s = format!("Rph={rph}");
-        let f = design(&[&s, "theta2_ml=none", "K=55", "theta2_0=-0.52"]);
+        let f = design(&[&s, "theta2_ml=none", &k, &t]);
         let eqs = find_equilibria(&f);
         assert!(stable_grasps(&eqs).is_empty(), "Rph={rph}: {eqs:#?}");
     }
@@ -172,4 +181,41 @@ fn eq5_straight_phalanx_in_closed_form() {
     assert!((eqs[0].theta1 - theta1).abs() < 1e-12);
     assert!((eqs[0].contact.along - p2).abs() < 1e-9);
     assert!((eqs[0].y - (70.0 * theta1.sin() + p2)).abs() < 1e-9);
+}
+
+#[test]
+fn the_default_design_is_table_i_and_the_figures_limit() {
+    let f = Design::default();
+    for (what, value, paper) in [
+        ("L0", f.l0(), paper::L0),
+        ("L1", f.l1(), paper::L1),
+        ("L2", f.l2(), paper::L2),
+        ("Fa", f.fa(), paper::FA),
+        ("r2", f.r2(), paper::R2),
+        ("Robj", f.robj(), paper::OBJECTS[0]),
+        ("theta2_ml", f.limit().unwrap(), paper::THETA2_ML_FIGURES),
+        ("r1", f.r1(), paper::R1_EXPERIMENTS[0]),
+    ] {
+        assert!((value - paper).abs() < 1e-12, "{what}: {value} vs {paper}");
+    }
+    // The ratio the paper prints for each r1 of Table II.
+    for (r1, printed) in paper::R1_EXPERIMENTS.iter().zip([0.30, 0.47]) {
+        assert!((paper::R2 / r1 - printed).abs() < 0.005, "{r1}");
+    }
+}
+
+#[test]
+fn the_gripper_sweep_uses_section_ii_a_ranges() {
+    use stablegrasp::gripper::sweep::SweepParam;
+    for (p, range) in [
+        (SweepParam::L0, paper::SECTION_II_A_L0),
+        (SweepParam::L1, paper::SECTION_II_A_L1),
+        (SweepParam::Ratio, paper::SECTION_II_A_RATIO),
+    ] {
+        let (lo, hi) = p.paper_range();
+        assert!(
+            (lo - range.0).abs() < 1e-12 && (hi - range.1).abs() < 1e-12,
+            "{p}"
+        );
+    }
 }

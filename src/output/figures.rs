@@ -8,6 +8,65 @@ use crate::output::plot::{
     ContourChart, LineChart, Marker, Series, Stroke, SurfaceChart, nice_levels,
 };
 
+/// The parameters a figure's title names, each as (name, value with unit): Rph, θ2ML (or "no
+/// limit"), the spring K and θ20 when K > 0, r2/r1 and Robj.
+fn named_parameters(f: &Design) -> Vec<(&'static str, String)> {
+    use crate::finger::design::Phalanx;
+    let mut v = vec![(
+        "Rph",
+        match f.phalanx() {
+            Phalanx::Curved { radius } => format!("Rph {} mm", short(radius)),
+            Phalanx::Straight => "Rph ∞ (straight)".to_string(),
+        },
+    )];
+    v.push((
+        "θ2ML",
+        match f.limit() {
+            Some(ml) => format!("θ2ML {ml:.3} rad"),
+            None => "no limit".to_string(),
+        },
+    ));
+    if f.k() > 0.0 {
+        v.push(("K", format!("K {} N·mm/rad", short(f.k()))));
+        v.push(("θ20", format!("θ20 {:.2} rad", f.theta2_0())));
+    }
+    v.push(("r2/r1", format!("r2/r1 {:.2}", f.r2() / f.r1())));
+    v.push(("Robj", format!("Robj {} mm", short(f.robj()))));
+    v
+}
+
+/// A number without trailing zeros (at most 3 decimals).
+fn short(v: f64) -> String {
+    let s = format!("{v:.3}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// What the designs of a figure share, e.g. "Rph 140 mm, θ2ML 0.785 rad, r2/r1 0.30, Robj 20
+/// mm": the parameters that differ between the designs are left out (the legend names them).
+pub fn design_caption(designs: &[&Design]) -> String {
+    let Some(first) = designs.first() else {
+        return String::new();
+    };
+    let all: Vec<Vec<(&str, String)>> = designs.iter().map(|d| named_parameters(d)).collect();
+    named_parameters(first)
+        .into_iter()
+        .filter(|p| all.iter().all(|d| d.contains(p)))
+        .map(|p| p.1)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// A figure's title: `what` on the first line, the designs' shared parameters
+/// ([`design_caption`]) on the second (the charts draw a title's lines one under the other).
+pub fn figure_title(what: &str, designs: &[&Design]) -> String {
+    let caption = design_caption(designs);
+    if caption.is_empty() {
+        what.to_string()
+    } else {
+        format!("{what}\n{caption}")
+    }
+}
+
 /// Split samples into runs of consecutive points that satisfy `keep`.
 fn pieces<T>(
     items: &[T],
