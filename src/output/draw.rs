@@ -155,15 +155,74 @@ pub fn scene_svg(
     object: (f64, f64),
     robj: f64,
 ) -> Result<String> {
-    // Twice as wide as high: the scene on the left half, the legend on the right; the pixel
-    // size keeps the millimetres square.
-    crate::output::plot::render_svg((1380, 750), |root| {
-        draw(root, caption, fingers, object, robj)
+    let view = View::new(fingers, object, robj);
+    crate::output::plot::render_svg(view.canvas, |root| {
+        draw(root, &view, caption, fingers, object, robj)
     })
+}
+
+/// Pixels of the drawing outside the plotting area: margins, axis labels and the caption.
+const MARGIN: f64 = 14.0;
+const X_LABELS: f64 = 40.0;
+const Y_LABELS: f64 = 50.0;
+const CAPTION: f64 = 30.0;
+/// Height of the plotting area (px) and the width kept right of the scene for the legend (px).
+const PLOT_HEIGHT: f64 = 640.0;
+const LEGEND_WIDTH: f64 = 450.0;
+
+/// What a drawing shows: the scene's extent in mm (the fingers, the palm and the object with a
+/// 10 mm margin) and the canvas that holds it at equal scales in x and y, with room for the
+/// legend on the right.
+struct View {
+    x: (f64, f64),
+    y: (f64, f64),
+    canvas: (u32, u32),
+}
+
+impl View {
+    fn new(fingers: &[FingerPose], object: (f64, f64), robj: f64) -> View {
+        let shapes: Vec<Shape> = fingers.iter().map(|p| shape(p, object)).collect();
+        let pts = shapes
+            .iter()
+            .flat_map(|s| s.outline.iter().copied().chain([s.p0, s.j]));
+        let pulleys = fingers.iter().zip(&shapes).flat_map(|(p, s)| {
+            let r = p.design.r1();
+            [(s.p0.0 - r, s.p0.1 - r), (s.p0.0 + r, s.p0.1 + r)]
+        });
+        let extra = [
+            (object.0 - robj, object.1 - robj),
+            (object.0 + robj, object.1 + robj),
+            (0.0, -12.0),
+        ];
+        let (x, y) = extent(pts.chain(pulleys).chain(extra), 10.0);
+        let scale = PLOT_HEIGHT / (y.1 - y.0);
+        let x = (x.0, x.1 + LEGEND_WIDTH / scale);
+        let width = (x.1 - x.0) * scale + Y_LABELS + 2.0 * MARGIN;
+        let height = PLOT_HEIGHT + X_LABELS + CAPTION + 2.0 * MARGIN;
+        View {
+            x,
+            y,
+            canvas: (width.ceil() as u32, height.ceil() as u32),
+        }
+    }
+}
+
+/// The smallest box holding `points`, grown by `margin` on every side.
+fn extent(points: impl Iterator<Item = (f64, f64)>, margin: f64) -> ((f64, f64), (f64, f64)) {
+    let (mut x, mut y) = (
+        (f64::INFINITY, f64::NEG_INFINITY),
+        (f64::INFINITY, f64::NEG_INFINITY),
+    );
+    for p in points {
+        x = (x.0.min(p.0), x.1.max(p.0));
+        y = (y.0.min(p.1), y.1.max(p.1));
+    }
+    ((x.0 - margin, x.1 + margin), (y.0 - margin, y.1 + margin))
 }
 
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, plotters::coord::Shift>,
+    view: &View,
     caption: &str,
     fingers: &[FingerPose],
     object: (f64, f64),
@@ -171,36 +230,14 @@ fn draw<DB: DrawingBackend>(
 ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     root.fill(&WHITE)?;
     let shapes: Vec<Shape> = fingers.iter().map(|p| shape(p, object)).collect();
-    // A square view that holds everything, in mm.
-    let pts = shapes
-        .iter()
-        .flat_map(|s| s.outline.iter().copied().chain([s.p0, s.j]));
-    let extra = [
-        (object.0 - robj - 10.0, object.1 - robj - 10.0),
-        (object.0 + robj + 10.0, object.1 + robj + 10.0),
-        (0.0, -15.0),
-    ];
-    let all: Vec<(f64, f64)> = pts.chain(extra).collect();
-    let fold = |f: fn(&(f64, f64)) -> f64| {
-        all.iter()
-            .map(f)
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-                (a.min(v), b.max(v))
-            })
-    };
-    let ((x0, x1), (y0, y1)) = (fold(|p| p.0), fold(|p| p.1));
-    let (x0, x1) = (x0 - 15.0, x1 + 15.0);
-    let span = (x1 - x0).max(y1 - y0) + 10.0;
-    let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+    let (cy, half) = (0.5 * (view.y.0 + view.y.1), 0.5 * (view.y.1 - view.y.0));
+    let span = 2.0 * half;
     let mut ctx = ChartBuilder::on(root)
         .caption(caption, ("sans-serif", 18))
-        .margin(14)
-        .x_label_area_size(40)
-        .y_label_area_size(50)
-        .build_cartesian_2d(
-            cx - span / 2.0..cx + 1.5 * span,
-            cy - span / 2.0..cy + span / 2.0,
-        )?;
+        .margin(MARGIN as u32)
+        .x_label_area_size(X_LABELS as u32)
+        .y_label_area_size(Y_LABELS as u32)
+        .build_cartesian_2d(view.x.0..view.x.1, view.y.0..view.y.1)?;
     ctx.configure_mesh()
         .x_desc("x [mm]")
         .y_desc("y [mm]")

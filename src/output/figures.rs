@@ -1,37 +1,37 @@
 //! Figures built from the analyses: which data goes on which axis, with which label. The
 //! drawing itself is in [`crate::output::plot`].
 
-use crate::analyses::landscape::Landscape;
+use crate::analyses::landscape::{Landscape, LandscapeOptions};
 use crate::analyses::pullout::Pullout;
-use crate::finger::design::Design;
+use crate::finger::design::{Design, Param};
 use crate::output::plot::{
     ContourChart, LineChart, Marker, Series, Stroke, SurfaceChart, nice_levels,
 };
 
 /// The parameters a figure's title names, each as (name, value with unit): Rph, θ2ML (or "no
 /// limit"), the spring K and θ20 when K > 0, r2/r1 and Robj.
-fn named_parameters(f: &Design) -> Vec<(&'static str, String)> {
+fn named_parameters(f: &Design) -> Vec<(Param, String)> {
     use crate::finger::design::Phalanx;
     let mut v = vec![(
-        "Rph",
+        Param::Rph,
         match f.phalanx() {
             Phalanx::Curved { radius } => format!("Rph {} mm", short(radius)),
             Phalanx::Straight => "Rph ∞ (straight)".to_string(),
         },
     )];
     v.push((
-        "θ2ML",
+        Param::Theta2Ml,
         match f.limit() {
             Some(ml) => format!("θ2ML {ml:.3} rad"),
             None => "no limit".to_string(),
         },
     ));
     if f.k() > 0.0 {
-        v.push(("K", format!("K {} N·mm/rad", short(f.k()))));
-        v.push(("θ20", format!("θ20 {:.2} rad", f.theta2_0())));
+        v.push((Param::K, format!("K {} N·mm/rad", short(f.k()))));
+        v.push((Param::Theta20, format!("θ20 {:.2} rad", f.theta2_0())));
     }
-    v.push(("r2/r1", format!("r2/r1 {:.2}", f.r2() / f.r1())));
-    v.push(("Robj", format!("Robj {} mm", short(f.robj()))));
+    v.push((Param::R1, format!("r2/r1 {:.2}", f.r2() / f.r1())));
+    v.push((Param::Robj, format!("Robj {} mm", short(f.robj()))));
     v
 }
 
@@ -42,24 +42,26 @@ fn short(v: f64) -> String {
 }
 
 /// What the designs of a figure share, e.g. "Rph 140 mm, θ2ML 0.785 rad, r2/r1 0.30, Robj 20
-/// mm": the parameters that differ between the designs are left out (the legend names them).
-pub fn design_caption(designs: &[&Design]) -> String {
+/// mm": the parameters that differ between the designs, and those in `varied` (an axis or the
+/// objects of the figure), are left out (the axes and the legend name them). r2/r1 stands for
+/// [`Param::R1`].
+pub fn design_caption(designs: &[&Design], varied: &[Param]) -> String {
     let Some(first) = designs.first() else {
         return String::new();
     };
-    let all: Vec<Vec<(&str, String)>> = designs.iter().map(|d| named_parameters(d)).collect();
+    let all: Vec<Vec<(Param, String)>> = designs.iter().map(|d| named_parameters(d)).collect();
     named_parameters(first)
         .into_iter()
-        .filter(|p| all.iter().all(|d| d.contains(p)))
+        .filter(|p| !varied.contains(&p.0) && all.iter().all(|d| d.contains(p)))
         .map(|p| p.1)
         .collect::<Vec<_>>()
         .join(", ")
 }
 
-/// A figure's title: `what` on the first line, the designs' shared parameters
+/// A figure's title: `what` on the first line, the designs' shared parameters except `varied`
 /// ([`design_caption`]) on the second (the charts draw a title's lines one under the other).
-pub fn figure_title(what: &str, designs: &[&Design]) -> String {
-    let caption = design_caption(designs);
+pub fn figure_title(what: &str, designs: &[&Design], varied: &[Param]) -> String {
+    let caption = design_caption(designs, varied);
     if caption.is_empty() {
         what.to_string()
     } else {
@@ -129,6 +131,41 @@ pub fn pullout_chart(title: &str, runs: &[(String, &Pullout)]) -> LineChart {
         marker_note: Some(
             "equilibrium: filled = stable, open = unstable; dashed = beyond the tip".to_string(),
         ),
+    }
+}
+
+/// Landscape axes fitted to a design (for `landscape` when the user gives none): Yobj and θ1
+/// spanning every equilibrium (Eqs. 9-11, 13) with a margin (at least 7.5 mm and 0.1 rad below,
+/// 0.2 rad above where the energy rises towards the open finger), rounded outwards to 5 mm and
+/// 0.05 rad, with `points` points along each axis. Without any equilibrium: Fig. 5's axes.
+pub fn landscape_axes(f: &Design, points: usize) -> LandscapeOptions {
+    let eqs = crate::finger::equilibrium::find_equilibria(f);
+    let fallback = LandscapeOptions {
+        y_points: points,
+        theta1_points: points,
+        ..LandscapeOptions::default()
+    };
+    if eqs.is_empty() {
+        return fallback;
+    }
+    let span = |v: &mut dyn Iterator<Item = f64>| {
+        v.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x), b.max(x))
+        })
+    };
+    let (y0, y1) = span(&mut eqs.iter().map(|e| e.y));
+    let (t0, t1) = span(&mut eqs.iter().map(|e| e.theta1));
+    let pad_y = (0.25 * (y1 - y0)).max(7.5);
+    let (pad_lo, pad_hi) = ((0.3 * (t1 - t0)).max(0.1), (0.6 * (t1 - t0)).max(0.2));
+    let down = |v: f64, step: f64| (v / step).floor() * step;
+    let up = |v: f64, step: f64| (v / step).ceil() * step;
+    LandscapeOptions {
+        y_from: down(y0 - pad_y, 5.0),
+        y_to: up(y1 + pad_y, 5.0),
+        y_points: points,
+        theta1_from: down(t0 - pad_lo, 0.05).max(0.0),
+        theta1_to: up(t1 + pad_hi, 0.05).min(std::f64::consts::PI),
+        theta1_points: points,
     }
 }
 
@@ -336,7 +373,7 @@ fn interval_series(
 }
 
 /// A parameter's axis label with its unit, e.g. `Curvature of the distal phalanx Rph [mm]`.
-pub fn axis_label(p: crate::finger::design::Param) -> String {
+pub fn axis_label(p: Param) -> String {
     use crate::finger::design::Param::*;
     let what = match p {
         Rph => "Curvature of the distal phalanx Rph",
@@ -402,7 +439,7 @@ pub fn sweep_chart(
                 stroke: if si == 0 {
                     Stroke::Solid
                 } else {
-                    Stroke::Dashed
+                    Stroke::DashedRings
                 },
                 color: objects.iter().position(|x| x == o).unwrap_or(0),
             }

@@ -10,6 +10,9 @@ use plotters::prelude::*;
 
 use crate::error::{Error, Result};
 
+mod layer;
+use layer::{Dash, Entry, Frame, Layer, Swatch};
+
 /// Figure size in pixels (about a column of a paper at 100 dpi, doubled).
 pub const SIZE: (u32, u32) = (900, 600);
 
@@ -32,6 +35,9 @@ pub enum Stroke {
     Solid,
     /// A dashed line (the model's curve beside measurements, or a part outside the model).
     Dashed,
+    /// A dashed line with a ring at every sample: stays visible where it coincides with a solid
+    /// series (Fig. 10's r2/r1 = 0.47 beside 0.30).
+    DashedRings,
 }
 
 /// One labelled curve: one or more polyline pieces (breaks where the curve is undefined).
@@ -125,9 +131,233 @@ where
     Ok(svg)
 }
 
+/// Font sizes of a title's first line and of its further lines (px).
+const TITLE_FONT: f64 = 22.0;
+const SUBTITLE_FONT: f64 = 15.0;
+
+/// What the frame of a 2-D chart shows.
+struct Axes<'a> {
+    title: &'a str,
+    x_label: &'a str,
+    y_label: &'a str,
+    x: (f64, f64),
+    y: (f64, f64),
+    grid: bool,
+}
+
+/// Height (px) of the band at the top that holds the title's lines.
+fn title_height(title: &str) -> u32 {
+    let lines = title.lines().count().max(1) as u32;
+    44 + 20 * (lines - 1)
+}
+
+/// Draw the frame with plotters on a canvas of `size` px whose top `chart_height` px hold the
+/// chart (the rest is left for a legend below it); return the SVG and the plotting area.
+fn render_frame(size: (u32, u32), chart_height: u32, axes: &Axes) -> Result<(String, Frame)> {
+    let mut frame = None;
+    let svg = render_svg(size, |root| {
+        root.fill(&WHITE)?;
+        let (chart, _) = root.split_vertically(chart_height);
+        let (_, area) = chart.split_vertically(title_height(axes.title));
+        let (x0, x1) = axes.x;
+        let (y0, y1) = axes.y;
+        let mut ctx = ChartBuilder::on(&area)
+            .margin(16)
+            .margin_top(4)
+            .x_label_area_size(50)
+            .y_label_area_size(70)
+            .build_cartesian_2d(x0..x1, y0..y1)?;
+        let mut mesh = ctx.configure_mesh();
+        if axes.grid {
+            mesh.light_line_style(RGBColor(238, 238, 238))
+                .bold_line_style(RGBColor(215, 215, 215));
+        } else {
+            mesh.disable_mesh();
+        }
+        mesh.x_desc(axes.x_label)
+            .y_desc(axes.y_label)
+            .axis_desc_style(("sans-serif", 18))
+            .label_style(("sans-serif", 15))
+            .draw()?;
+        let (left, bottom) = ctx.backend_coord(&(x0, y0));
+        let (right, top) = ctx.backend_coord(&(x1, y1));
+        frame = Some(Frame {
+            left: f64::from(left),
+            right: f64::from(right),
+            top: f64::from(top),
+            bottom: f64::from(bottom),
+            x: axes.x,
+            y: axes.y,
+        });
+        Ok(())
+    })?;
+    let frame = frame.ok_or_else(|| plot_error("the chart's frame was not drawn"))?;
+    Ok((svg, frame))
+}
+
+/// A chart: plotters' frame, then the title, the data layer clipped to the plotting area and
+/// the legend in the emptiest corner (or below the chart when every corner covers data).
+fn compose(axes: &Axes, entries: &[Entry], data: impl Fn(&Frame) -> Layer) -> Result<String> {
+    let (svg, frame) = render_frame(SIZE, SIZE.1, axes)?;
+    let mut layer = data(&frame);
+    layer.occupied.retain(|p| frame.contains(*p));
+    let size = layer::legend_size(entries);
+    let (svg, width, legend_at) = if entries.is_empty() {
+        (svg, SIZE.0, None)
+    } else if let Some(at) = layer::emptiest_corner(&frame, size, &layer.occupied) {
+        (svg, SIZE.0, Some(at))
+    } else {
+        let extra = size.1.ceil() as u32 + 12;
+        let (svg, _) = render_frame((SIZE.0, SIZE.1 + extra), SIZE.1, axes)?;
+        let x = (frame.left + 0.5 * (frame.right - frame.left - size.0)).max(8.0);
+        (svg, SIZE.0, Some((x, f64::from(SIZE.1) + 2.0)))
+    };
+    let mut top = Layer::default();
+    for (k, line) in axes.title.lines().enumerate() {
+        let (font, y) = if k == 0 {
+            (TITLE_FONT, 20.0)
+        } else {
+            (SUBTITLE_FONT, 24.0 + 20.0 * k as f64)
+        };
+        top.text((0.5 * f64::from(width), y), line, font, BLACK, "middle");
+    }
+    let mut out = match svg.rfind("</svg>") {
+        Some(end) => svg[..end].to_string(),
+        None => svg,
+    };
+    out.push_str(&top.svg);
+    let _ = std::fmt::Write::write_fmt(
+        &mut out,
+        format_args!(
+            "<defs><clipPath id=\"plot-area\"><rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\"/></clipPath></defs>\n<g class=\"data\" clip-path=\"url(#plot-area)\">\n{}</g>\n",
+            frame.left,
+            frame.top,
+            frame.right - frame.left,
+            frame.bottom - frame.top,
+            layer.svg
+        ),
+    );
+    if let Some(at) = legend_at {
+        let mut legend = Layer::default();
+        layer::draw_legend(&mut legend, entries, at);
+        out.push_str(&legend.svg);
+    }
+    out.push_str("</svg>\n");
+    Ok(out)
+}
+
 /// Render a line chart to an SVG document.
 pub fn line_chart_svg(chart: &LineChart) -> Result<String> {
-    render_svg(SIZE, |root| draw_line_chart(root, chart))
+    let (x, y) = line_ranges(chart);
+    let axes = Axes {
+        title: &chart.title,
+        x_label: &chart.x_label,
+        y_label: &chart.y_label,
+        x,
+        y,
+        grid: true,
+    };
+    let mut entries: Vec<Entry> = chart
+        .series
+        .iter()
+        .filter(|s| !s.pieces.is_empty())
+        .map(series_entry)
+        .collect();
+    if let Some(note) = &chart.marker_note {
+        entries.push(Entry {
+            label: note.clone(),
+            swatch: Swatch::Markers(BLACK),
+        });
+    }
+    compose(&axes, &entries, |frame| {
+        let mut layer = Layer::default();
+        if chart.zero_line {
+            let line = [frame.px((x.0, 0.0)), frame.px((x.1, 0.0))];
+            layer.polyline_px(&line, BLACK, 1.0, Dash::Solid, false);
+        }
+        for s in &chart.series {
+            draw_series(&mut layer, frame, s);
+        }
+        draw_markers(&mut layer, frame, &chart.markers, 5.0);
+        layer
+    })
+}
+
+/// The ranges a line chart shows: the abscissae of every piece, the ordinates of the solid
+/// pieces and markers only (dashed pieces are outside the model and must not set the scale;
+/// they are clipped), with y = 0 when the zero line is drawn.
+fn line_ranges(chart: &LineChart) -> ((f64, f64), (f64, f64)) {
+    let solid = || chart.series.iter().flat_map(|s| s.pieces.iter()).flatten();
+    let any_solid = solid().next().is_some();
+    let x = padded_range(
+        all_points(chart)
+            .map(|p| p.0)
+            .chain(chart.markers.iter().map(|m| m.x)),
+    );
+    let ys: Vec<f64> = if any_solid {
+        solid().map(|p| p.1).collect()
+    } else {
+        all_points(chart).map(|p| p.1).collect()
+    };
+    let ys = ys.into_iter().chain(chart.markers.iter().map(|m| m.y));
+    let y = if chart.zero_line {
+        padded_range(ys.chain([0.0]))
+    } else {
+        padded_range(ys)
+    };
+    (x, y)
+}
+
+fn series_entry(s: &Series) -> Entry {
+    Entry {
+        label: s.label.clone(),
+        swatch: Swatch::Line {
+            color: PALETTE[s.color % PALETTE.len()],
+            width: 2.0,
+            dash: if s.stroke == Stroke::Solid {
+                Dash::Solid
+            } else {
+                Dash::Dashed
+            },
+            ring: s.stroke == Stroke::DashedRings,
+        },
+    }
+}
+
+/// Draw one series: its pieces 2 px wide, solid or dashed (a piece of one point as a dot, so a
+/// series defined at isolated points stays visible; with rings at every sample for
+/// [`Stroke::DashedRings`]), then its extra dashed pieces thin.
+fn draw_series(layer: &mut Layer, frame: &Frame, s: &Series) {
+    let color = PALETTE[s.color % PALETTE.len()];
+    let dash = if s.stroke == Stroke::Solid {
+        Dash::Solid
+    } else {
+        Dash::Dashed
+    };
+    for piece in &s.pieces {
+        let px: Vec<(f64, f64)> = piece.iter().map(|p| frame.px(*p)).collect();
+        if px.len() == 1 {
+            layer.circle_px(px[0], 3.0, color, true);
+        }
+        layer.polyline_px(&px, color, 2.0, dash, true);
+        if s.stroke == Stroke::DashedRings {
+            for p in &px {
+                layer.circle_px(*p, 3.5, color, false);
+            }
+        }
+    }
+    for piece in &s.dashed_pieces {
+        let px: Vec<(f64, f64)> = piece.iter().map(|p| frame.px(*p)).collect();
+        layer.polyline_px(&px, color, 1.2, Dash::Fine, true);
+    }
+}
+
+/// Draw markers of radius `radius` px: filled = stable, open = unstable.
+fn draw_markers(layer: &mut Layer, frame: &Frame, markers: &[Marker], radius: f64) {
+    for m in markers {
+        let color = PALETTE[m.color % PALETTE.len()];
+        layer.circle_px(frame.px((m.x, m.y)), radius, color, m.filled);
+    }
 }
 
 fn all_points(chart: &LineChart) -> impl Iterator<Item = &(f64, f64)> {
@@ -136,129 +366,6 @@ fn all_points(chart: &LineChart) -> impl Iterator<Item = &(f64, f64)> {
         .iter()
         .flat_map(|s| s.pieces.iter().chain(&s.dashed_pieces))
         .flatten()
-}
-
-fn draw_line_chart<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    chart: &LineChart,
-) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    root.fill(&WHITE)?;
-    let (x0, x1) = padded_range(
-        all_points(chart)
-            .map(|p| p.0)
-            .chain(chart.markers.iter().map(|m| m.x)),
-    );
-    let ys = all_points(chart)
-        .map(|p| p.1)
-        .chain(chart.markers.iter().map(|m| m.y));
-    let (y0, y1) = if chart.zero_line {
-        padded_range(ys.chain([0.0]))
-    } else {
-        padded_range(ys)
-    };
-    let mut ctx = ChartBuilder::on(root)
-        .caption(&chart.title, ("sans-serif", 24))
-        .margin(16)
-        .x_label_area_size(50)
-        .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1, y0..y1)?;
-    ctx.configure_mesh()
-        .x_desc(&chart.x_label)
-        .y_desc(&chart.y_label)
-        .axis_desc_style(("sans-serif", 18))
-        .label_style(("sans-serif", 15))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()?;
-    if chart.zero_line {
-        ctx.draw_series(LineSeries::new(
-            [(x0, 0.0), (x1, 0.0)],
-            BLACK.stroke_width(1),
-        ))?;
-    }
-    for s in &chart.series {
-        draw_curve(&mut ctx, s)?;
-    }
-    finish(
-        &mut ctx,
-        &chart.markers,
-        chart.marker_note.as_deref(),
-        (x0, y0),
-        5,
-    )
-}
-
-type Chart2d<'a, DB> = ChartContext<
-    'a,
-    DB,
-    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
->;
-
-/// Draw one series: its pieces solid or dashed (2 px) with one legend entry, then its extra
-/// dashed pieces thin and without legend.
-fn draw_curve<'a, DB: DrawingBackend + 'a>(
-    ctx: &mut Chart2d<'a, DB>,
-    s: &Series,
-) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    let color = PALETTE[s.color % PALETTE.len()];
-    let style = color.stroke_width(2);
-    let mut first = true;
-    for piece in &s.pieces {
-        let points = piece.iter().copied();
-        let drawn = match s.stroke {
-            Stroke::Solid => ctx.draw_series(LineSeries::new(points, style))?,
-            Stroke::Dashed => ctx.draw_series(DashedLineSeries::new(points, 8, 5, style))?,
-        };
-        if first {
-            let gap = if s.stroke == Stroke::Dashed { 6 } else { 0 };
-            drawn.label(&s.label).legend(move |(x, y)| {
-                EmptyElement::at((x, y))
-                    + PathElement::new([(0, 0), (9, 0)], style)
-                    + PathElement::new([(9 + gap, 0), (24, 0)], style)
-            });
-            first = false;
-        }
-    }
-    for piece in &s.dashed_pieces {
-        ctx.draw_series(DashedLineSeries::new(
-            piece.iter().copied(),
-            4,
-            4,
-            color.stroke_width(1),
-        ))?;
-    }
-    Ok(())
-}
-
-/// Draw the markers (filled = stable) of radius `radius` px, the marker note's legend entry
-/// (anchored at the invisible point `corner`) and the legend box.
-fn finish<'a, DB: DrawingBackend + 'a>(
-    ctx: &mut Chart2d<'a, DB>,
-    markers: &[Marker],
-    note: Option<&str>,
-    corner: (f64, f64),
-    radius: i32,
-) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    for m in markers {
-        let color = PALETTE[m.color % PALETTE.len()];
-        let style = if m.filled {
-            color.filled()
-        } else {
-            color.stroke_width(2)
-        };
-        ctx.draw_series([Circle::new((m.x, m.y), radius, style)])?;
-    }
-    if let Some(note) = note {
-        ctx.draw_series([Circle::new(corner, 0, BLACK.filled())])?
-            .label(note)
-            .legend(|(x, y)| Circle::new((x + 12, y), 4, BLACK.filled()));
-    }
-    ctx.configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 15))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()?;
-    Ok(())
 }
 
 /// Write an SVG document to a file.
@@ -403,12 +510,17 @@ fn level_label(level: f64, levels: &[f64]) -> String {
 
 /// Render a contour chart to an SVG document.
 pub fn contour_chart_svg(chart: &ContourChart) -> Result<String> {
-    if chart.xs.len() < 2
-        || chart.ys.len() < 2
-        || chart.values.len() != chart.xs.len() * chart.ys.len()
-    {
+    let (nx, ny) = (chart.xs.len(), chart.ys.len());
+    if nx < 2 || ny < 2 || chart.values.len() != nx * ny {
         return Err(Error::Plot {
             message: "a contour plot needs a grid of at least 2 × 2 values".to_string(),
+        });
+    }
+    if let Some((field, _)) = &chart.shade
+        && field.len() != nx * ny
+    {
+        return Err(Error::Plot {
+            message: "the shaded field needs one value per grid point".to_string(),
         });
     }
     let map = GridMap::new(&chart.xs, &chart.ys);
@@ -416,99 +528,117 @@ pub fn contour_chart_svg(chart: &ContourChart) -> Result<String> {
         .builder()
         .lines(&chart.values, &chart.levels)
         .map_err(plot_error)?;
-    let shaded = match &chart.shade {
-        Some((field, _)) => map.builder().contours(field, &[0.0]).map_err(plot_error)?,
-        None => Vec::new(),
+    let axes = Axes {
+        title: &chart.title,
+        x_label: &chart.x_label,
+        y_label: &chart.y_label,
+        x: (chart.xs[0], chart.xs[nx - 1]),
+        y: (chart.ys[0], chart.ys[ny - 1]),
+        grid: false,
     };
-    render_svg(SIZE, |root| {
-        draw_contour_chart(root, chart, &map, &isolines, &shaded)
+    let grey = RGBColor(200, 200, 200);
+    let line_color = RGBColor(60, 60, 140);
+    let mut entries = Vec::new();
+    let shaded = chart
+        .shade
+        .as_ref()
+        .filter(|(field, _)| field.iter().any(|v| *v >= 0.0));
+    if let Some((_, label)) = shaded {
+        entries.push(Entry {
+            label: label.clone(),
+            swatch: Swatch::Patch(grey),
+        });
+    }
+    if !isolines.is_empty() {
+        entries.push(Entry {
+            label: "V [N·mm] isolines".to_string(),
+            swatch: Swatch::Line {
+                color: line_color,
+                width: 1.0,
+                dash: Dash::Solid,
+                ring: false,
+            },
+        });
+    }
+    entries.extend(
+        chart
+            .overlays
+            .iter()
+            .filter(|s| !s.pieces.is_empty())
+            .map(series_entry),
+    );
+    if let Some(note) = &chart.marker_note {
+        entries.push(Entry {
+            label: note.clone(),
+            swatch: Swatch::Markers(BLACK),
+        });
+    }
+    compose(&axes, &entries, |frame| {
+        let mut layer = Layer::default();
+        if let Some((field, _)) = shaded {
+            layer.region(&shaded_cells(frame, &chart.xs, &chart.ys, field), grey, 0.6);
+        }
+        let mut labels = Vec::new();
+        for line in &isolines {
+            let mut longest: Vec<(f64, f64)> = Vec::new();
+            for ls in line.geometry() {
+                for piece in drawable_pieces(&map, &chart.values, &ls.0) {
+                    let px: Vec<(f64, f64)> = piece.iter().map(|p| frame.px(*p)).collect();
+                    layer.polyline_px(&px, line_color, 1.0, Dash::Solid, true);
+                    if px.len() > longest.len() {
+                        longest = px;
+                    }
+                }
+            }
+            if let Some(&at) = longest.get(longest.len() / 2) {
+                labels.push((at, level_label(line.threshold(), &chart.levels)));
+            }
+        }
+        for (at, text) in labels {
+            layer.text(at, &text, 12.0, line_color, "middle");
+        }
+        for s in &chart.overlays {
+            draw_series(&mut layer, frame, s);
+        }
+        draw_markers(&mut layer, frame, &chart.markers, 6.0);
+        layer
     })
 }
 
-fn draw_contour_chart<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    chart: &ContourChart,
-    map: &GridMap,
-    isolines: &[contour::Line],
-    shaded: &[contour::Contour],
-) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    root.fill(&WHITE)?;
-    let (x0, x1) = (chart.xs[0], chart.xs[chart.xs.len() - 1]);
-    let (y0, y1) = (chart.ys[0], chart.ys[chart.ys.len() - 1]);
-    let mut ctx = ChartBuilder::on(root)
-        .caption(&chart.title, ("sans-serif", 24))
-        .margin(16)
-        .x_label_area_size(50)
-        .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1, y0..y1)?;
-    ctx.configure_mesh()
-        .disable_mesh()
-        .x_desc(&chart.x_label)
-        .y_desc(&chart.y_label)
-        .axis_desc_style(("sans-serif", 18))
-        .label_style(("sans-serif", 15))
-        .draw()?;
-    if let Some((_, label)) = &chart.shade {
-        let grey = RGBColor(200, 200, 200);
-        let mut first = true;
-        for c in shaded {
-            for poly in c.geometry() {
-                let pts: Vec<(f64, f64)> = poly
-                    .exterior()
-                    .points()
-                    .map(|p| (p.x().clamp(x0, x1), p.y().clamp(y0, y1)))
-                    .collect();
-                let drawn = ctx.draw_series([Polygon::new(pts, grey.mix(0.6).filled())])?;
-                if first {
-                    drawn.label(label).legend(move |(x, y)| {
-                        Rectangle::new([(x, y - 5), (x + 24, y + 5)], grey.filled())
-                    });
-                    first = false;
-                }
+/// The grid cells whose field value is >= 0 as one SVG path (px): each grid point shades the
+/// cell around it (half a spacing to each side), runs of neighbouring points in a row merged.
+/// Works on any grid, however coarse, and wherever the region touches the border.
+fn shaded_cells(frame: &Frame, xs: &[f64], ys: &[f64], field: &[f64]) -> String {
+    let nx = xs.len();
+    let edge = |v: &[f64], i: usize, side: f64| -> f64 {
+        let n = v.len();
+        let step = (v[n - 1] - v[0]) / (n - 1) as f64;
+        (v[i] + side * 0.5 * step).clamp(v[0], v[n - 1])
+    };
+    let mut d = String::new();
+    for (j, _) in ys.iter().enumerate() {
+        let mut i = 0;
+        while i < nx {
+            if !(field[j * nx + i] >= 0.0) {
+                i += 1;
+                continue;
             }
-        }
-    }
-    let line_color = RGBColor(60, 60, 140);
-    for (k, line) in isolines.iter().enumerate() {
-        let mut longest: Vec<(f64, f64)> = Vec::new();
-        for ls in line.geometry() {
-            let ring: Vec<contour::Pt> = ls.0.clone();
-            for piece in drawable_pieces(map, &chart.values, &ring) {
-                ctx.draw_series(LineSeries::new(
-                    piece.iter().copied(),
-                    line_color.stroke_width(1),
-                ))?;
-                if piece.len() > longest.len() {
-                    longest = piece;
-                }
+            let start = i;
+            while i + 1 < nx && field[j * nx + i + 1] >= 0.0 {
+                i += 1;
             }
-        }
-        if let Some(&(x, y)) = longest.get(longest.len() / 2) {
-            let text = level_label(line.threshold(), &chart.levels);
-            ctx.draw_series([Text::new(
-                text,
-                (x, y),
-                ("sans-serif", 12).into_font().color(&line_color),
-            )])?;
-        }
-        if k == 0 {
-            ctx.draw_series([PathElement::new(Vec::<(f64, f64)>::new(), line_color)])?
-                .label("V [N·mm] isolines")
-                .legend(move |(x, y)| {
-                    PathElement::new([(x, y), (x + 24, y)], line_color.stroke_width(1))
-                });
+            let (a, b) = (
+                frame.px((edge(xs, start, -1.0), edge(ys, j, -1.0))),
+                frame.px((edge(xs, i, 1.0), edge(ys, j, 1.0))),
+            );
+            let _ = std::fmt::Write::write_fmt(
+                &mut d,
+                format_args!("M{:.2} {:.2}H{:.2}V{:.2}H{:.2}Z", a.0, a.1, b.0, b.1, a.0),
+            );
+            i += 1;
         }
     }
-    for s in &chart.overlays {
-        draw_curve(&mut ctx, s)?;
-    }
-    finish(
-        &mut ctx,
-        &chart.markers,
-        chart.marker_note.as_deref(),
-        (x0, y0),
-        6,
-    )
+    d
 }
 
 /// A point (x, y, z) of a surface chart.
@@ -548,34 +678,84 @@ pub fn surface_chart_svg(chart: &SurfaceChart) -> Result<String> {
     render_svg(SIZE, |root| draw_surface(root, chart))
 }
 
+/// The colour of height fraction `t` (0 = lowest, blue; 1 = highest, red).
+fn height_colour(t: f64) -> HSLColor {
+    HSLColor(0.66 - 0.66 * t.clamp(0.0, 1.0), 0.7, 0.55)
+}
+
+/// The surface's vertical range: from the lowest value to the 95th percentile of the finite
+/// values, so the steep rise at the edge of contact (a few cells) does not squash the rest
+/// or stand out as spikes; heights above it are drawn flat at its top.
+fn surface_range(values: &[f64]) -> (f64, f64) {
+    let mut v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
+    if v.is_empty() {
+        return (0.0, 1.0);
+    }
+    v.sort_by(f64::total_cmp);
+    let cap = v[((v.len() - 1) as f64 * 0.95).round() as usize];
+    padded_range([v[0], cap].into_iter())
+}
+
 fn draw_surface<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     chart: &SurfaceChart,
 ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     root.fill(&WHITE)?;
     let (nx, ny) = (chart.xs.len(), chart.ys.len());
-    let (z0, z1) = padded_range(chart.values.iter().copied());
+    let (z0, z1) = surface_range(&chart.values);
     let (x0, x1) = (chart.xs[0], chart.xs[nx - 1]);
     let (y0, y1) = (chart.ys[0], chart.ys[ny - 1]);
-    let mut ctx = ChartBuilder::on(root)
-        .caption(&chart.title, ("sans-serif", 24))
+    let (top, body) = root.split_vertically(title_height(&chart.title));
+    for (k, line) in chart.title.lines().enumerate() {
+        let (font, y) = if k == 0 {
+            (22, 8)
+        } else {
+            (15, 14 + 20 * k as i32)
+        };
+        let style = ("sans-serif", font).into_font().color(&BLACK).pos(
+            plotters::style::text_anchor::Pos::new(
+                plotters::style::text_anchor::HPos::Center,
+                plotters::style::text_anchor::VPos::Top,
+            ),
+        );
+        top.draw(&Text::new(line.to_string(), (SIZE.0 as i32 / 2, y), style))?;
+    }
+    let (plot, bar) = body.split_horizontally(SIZE.0 - 120);
+    let mut ctx = ChartBuilder::on(&plot)
         .margin(20)
         .build_cartesian_3d(x0..x1, z0..z1, y0..y1)?;
     ctx.with_projection(|mut p| {
         p.yaw = 0.6;
         p.pitch = 0.35;
-        p.scale = 0.85;
+        p.scale = 0.8;
         p.into_matrix()
     });
+    // The x and θ1 axes meet at the near corner: the x axis leaves its last label out there so
+    // the two do not collide.
+    let fmt_x = |v: &f64| {
+        if *v > x1 - 1e-6 * (x1 - x0) {
+            String::new()
+        } else {
+            format!("{v:.1}")
+        }
+    };
+    let fmt = |v: &f64| format!("{v:.1}");
+    let fmt2 = |v: &f64| format!("{v:.2}");
     ctx.configure_axes()
         .light_grid_style(RGBColor(225, 225, 225))
         .label_style(("sans-serif", 13))
-        .max_light_lines(3)
+        .max_light_lines(2)
+        .x_labels(6)
+        .y_labels(5)
+        .z_labels(5)
+        .x_formatter(&fmt_x)
+        .y_formatter(&fmt)
+        .z_formatter(&fmt2)
         .draw()?;
     let value = |i: usize, j: usize| chart.values[j * nx + i];
     // Quads of the grid, coloured by height, drawn from the far corner (first x, first y) to the
     // near one so that nearer quads cover farther ones; quads touching an undefined value are
-    // left out.
+    // left out, heights above the vertical range are drawn flat at its top.
     let mut order: Vec<(usize, usize)> = (0..ny - 1)
         .flat_map(|j| (0..nx - 1).map(move |i| (i, j)))
         .collect();
@@ -585,24 +765,24 @@ fn draw_surface<DB: DrawingBackend>(
     });
     let mut quads = Vec::new();
     for (i, j) in order {
-        {
-            let c = [(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)];
-            if c.iter().all(|&(a, b)| value(a, b).is_finite()) {
-                let mean = c.iter().map(|&(a, b)| value(a, b)).sum::<f64>() / 4.0;
-                let t = ((mean - z0) / (z1 - z0)).clamp(0.0, 1.0);
-                let color = HSLColor(0.66 - 0.66 * t, 0.7, 0.55);
-                let pts: Vec<(f64, f64, f64)> = c
-                    .iter()
-                    .map(|&(a, b)| (chart.xs[a], value(a, b), chart.ys[b]))
-                    .collect();
-                quads.push(Polygon::new(pts, color.mix(0.9).filled()));
-            }
+        let c = [(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)];
+        if c.iter().all(|&(a, b)| value(a, b).is_finite()) {
+            let height = |(a, b): (usize, usize)| value(a, b).min(z1);
+            let mean = c.iter().map(|&q| height(q)).sum::<f64>() / 4.0;
+            let color = height_colour((mean - z0) / (z1 - z0));
+            let pts: Vec<(f64, f64, f64)> = c
+                .iter()
+                .map(|&(a, b)| (chart.xs[a], height((a, b)), chart.ys[b]))
+                .collect();
+            quads.push(Polygon::new(pts, color.mix(0.9).filled()));
         }
     }
     ctx.draw_series(quads)?;
     if let Some((path, label)) = &chart.path {
         ctx.draw_series(LineSeries::new(
-            path.iter().map(|&(x, y, z)| (x, z, y)),
+            path.iter()
+                .filter(|p| p.2 <= z1)
+                .map(|&(x, y, z)| (x, z, y)),
             BLACK.stroke_width(2),
         ))?
         .label(label)
@@ -616,27 +796,69 @@ fn draw_surface<DB: DrawingBackend>(
         };
         ctx.draw_series([Circle::new((x, z, y), 6, style)])?;
     }
-    // Axis names, written beside the axes' ends.
+    // Axis names, written beyond the tick labels at the axes' ends.
     let font = ("sans-serif", 16).into_font();
     let (xm, ym) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
     ctx.draw_series([
         Text::new(
             chart.x_label.clone(),
-            (xm, z0, y1 + 0.12 * (y1 - y0)),
+            (xm, z0, y1 + 0.42 * (y1 - y0)),
             font.clone(),
         ),
         Text::new(
             chart.y_label.clone(),
-            (x1 + 0.08 * (x1 - x0), z0, ym),
+            (x1 + 0.22 * (x1 - x0), z0, ym),
             font.clone(),
         ),
-        Text::new(chart.z_label.clone(), (x0, z1 + 0.05 * (z1 - z0), y0), font),
+        Text::new(chart.z_label.clone(), (x0, z1 + 0.08 * (z1 - z0), y0), font),
     ])?;
     ctx.configure_series_labels()
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font(("sans-serif", 14))
+        .position(SeriesLabelPosition::UpperRight)
         .draw()?;
+    colour_bar(&bar, (z0, z1), &chart.z_label)
+}
+
+/// A vertical colour bar of the heights `z` with five labelled ticks and the quantity's name.
+fn colour_bar<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    (z0, z1): (f64, f64),
+    label: &str,
+) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let (w, h) = area.dim_in_pixel();
+    let (top, bottom) = (60, h as i32 - 80);
+    let (left, right) = (14, 36);
+    let steps = 100;
+    for k in 0..steps {
+        let t = k as f64 / steps as f64;
+        let y_hi = bottom - ((k + 1) * (bottom - top)) / steps;
+        let y_lo = bottom - (k * (bottom - top)) / steps;
+        area.draw(&Rectangle::new(
+            [(left, y_hi), (right, y_lo)],
+            height_colour(t + 0.5 / steps as f64).filled(),
+        ))?;
+    }
+    area.draw(&Rectangle::new(
+        [(left, top), (right, bottom)],
+        BLACK.stroke_width(1),
+    ))?;
+    for z in nice_levels(z0, z1, 5) {
+        let y = bottom - (((z - z0) / (z1 - z0)) * f64::from(bottom - top)).round() as i32;
+        area.draw(&PathElement::new([(right, y), (right + 5, y)], BLACK))?;
+        area.draw(&Text::new(
+            format!("{z}"),
+            (right + 8, y - 7),
+            ("sans-serif", 13).into_font(),
+        ))?;
+    }
+    area.draw(&Text::new(
+        label.to_string(),
+        (left - 4, top - 28),
+        ("sans-serif", 14).into_font(),
+    ))?;
+    let _ = w;
     Ok(())
 }
 
@@ -668,15 +890,6 @@ pub fn class_map_svg(map: &ClassMap) -> Result<String> {
             message: "a class map needs one class per grid cell".to_string(),
         });
     }
-    render_svg(SIZE, |root| draw_class_map(root, map))
-}
-
-fn draw_class_map<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    map: &ClassMap,
-) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    root.fill(&WHITE)?;
-    let (nx, ny) = (map.xs.len(), map.ys.len());
     let half = |v: &[f64]| {
         if v.len() > 1 {
             0.5 * (v[v.len() - 1] - v[0]) / (v.len() - 1) as f64
@@ -685,53 +898,55 @@ fn draw_class_map<DB: DrawingBackend>(
         }
     };
     let (hx, hy) = (half(&map.xs), half(&map.ys));
-    let (x0, x1) = (map.xs[0] - hx, map.xs[nx - 1] + hx);
-    let (y0, y1) = (map.ys[0] - hy, map.ys[ny - 1] + hy);
-    let mut ctx = ChartBuilder::on(root)
-        .caption(&map.title, ("sans-serif", 24))
-        .margin(16)
-        .x_label_area_size(50)
-        .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1, y0..y1)?;
-    ctx.configure_mesh()
-        .disable_mesh()
-        .x_desc(&map.x_label)
-        .y_desc(&map.y_label)
-        .axis_desc_style(("sans-serif", 18))
-        .label_style(("sans-serif", 15))
-        .draw()?;
-    let (bx, by) = (nx.min(200), ny.min(200));
-    let (wx, wy) = ((x1 - x0) / bx as f64, (y1 - y0) / by as f64);
-    let mut rects = Vec::with_capacity(bx * by);
-    for b in 0..by {
-        for a in 0..bx {
-            let i = ((a as f64 + 0.5) * nx as f64 / bx as f64) as usize;
-            let j = ((b as f64 + 0.5) * ny as f64 / by as f64) as usize;
-            let class = map.classes[j.min(ny - 1) * nx + i.min(nx - 1)];
-            let color = map.legend.get(class).map_or(BLACK, |l| l.1);
-            let (xa, ya) = (x0 + a as f64 * wx, y0 + b as f64 * wy);
-            rects.push(Rectangle::new(
-                [(xa, ya), (xa + wx, ya + wy)],
-                color.filled(),
-            ));
+    let axes = Axes {
+        title: &map.title,
+        x_label: &map.x_label,
+        y_label: &map.y_label,
+        x: (map.xs[0] - hx, map.xs[nx - 1] + hx),
+        y: (map.ys[0] - hy, map.ys[ny - 1] + hy),
+        grid: false,
+    };
+    let entries: Vec<Entry> = map
+        .legend
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| map.classes.contains(k))
+        .map(|(_, (label, color))| Entry {
+            label: label.clone(),
+            swatch: Swatch::Patch(*color),
+        })
+        .collect();
+    compose(&axes, &entries, |frame| {
+        let mut layer = Layer::default();
+        let (bx, by) = (nx.min(200), ny.min(200));
+        let (x0, y0) = (axes.x.0, axes.y.0);
+        let (wx, wy) = ((axes.x.1 - x0) / bx as f64, (axes.y.1 - y0) / by as f64);
+        for (k, (_, color)) in map.legend.iter().enumerate() {
+            let mut d = String::new();
+            for b in 0..by {
+                let j = (((b as f64 + 0.5) * ny as f64 / by as f64) as usize).min(ny - 1);
+                for a in 0..bx {
+                    let i = (((a as f64 + 0.5) * nx as f64 / bx as f64) as usize).min(nx - 1);
+                    if map.classes[j * nx + i] == k {
+                        let (xa, ya) = (x0 + a as f64 * wx, y0 + b as f64 * wy);
+                        let (p, q) = (frame.px((xa, ya)), frame.px((xa + wx, ya + wy)));
+                        let _ = std::fmt::Write::write_fmt(
+                            &mut d,
+                            format_args!(
+                                "M{:.2} {:.2}H{:.2}V{:.2}H{:.2}Z",
+                                p.0, p.1, q.0, q.1, p.0
+                            ),
+                        );
+                        layer
+                            .occupied
+                            .push(frame.px((xa + 0.5 * wx, ya + 0.5 * wy)));
+                    }
+                }
+            }
+            if !d.is_empty() {
+                layer.region(&d, *color, 1.0);
+            }
         }
-    }
-    ctx.draw_series(rects)?;
-    for (k, (label, color)) in map.legend.iter().enumerate() {
-        let color = *color;
-        if map.classes.contains(&k) {
-            ctx.draw_series([Rectangle::new([(x0, y0), (x0, y0)], color.filled())])?
-                .label(label)
-                .legend(move |(x, y)| {
-                    Rectangle::new([(x, y - 6), (x + 16, y + 6)], color.filled())
-                });
-        }
-    }
-    ctx.configure_series_labels()
-        .background_style(WHITE)
-        .border_style(BLACK)
-        .label_font(("sans-serif", 15))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()?;
-    Ok(())
+        layer
+    })
 }

@@ -34,7 +34,11 @@ pub(super) fn fig10(out: &mut Out, grids: Grids) -> Result<()> {
     out.write(
         "fig10.svg",
         &line_chart_svg(&sweep_chart(
-            &figure_title("Stable equilibrium position against Rph", &designs),
+            &figure_title(
+                "Stable equilibrium position against Rph",
+                &designs,
+                &[Param::Rph, Param::Robj],
+            ),
             &axis_label(Param::Rph),
             &rows,
         ))?,
@@ -67,7 +71,7 @@ fn limits_figure(
     rows: &[Row],
     (param, over): (Param, Param),
 ) -> Result<()> {
-    let title = figure_title(what, &[base]);
+    let title = figure_title(what, &[base], &[param, over, Param::Robj]);
     out.write(
         &format!("{name}.svg"),
         &line_chart_svg(&limits_chart(

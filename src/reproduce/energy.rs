@@ -49,7 +49,7 @@ fn landscape_figure(
         theta1_points: points,
     };
     let l = try_landscape(f, &opts, &|_| {})?;
-    let title = figure_title("Potential energy V(Yobj, θ1)", &[f]);
+    let title = figure_title("Potential energy V(Yobj, θ1)", &[f], &[]);
     out.write(
         &format!("{name}.svg"),
         &contour_chart_svg(&landscape_contour(&title, &l))?,
@@ -151,7 +151,7 @@ fn pullout_figure(
         .zip(&runs)
         .collect();
     let designs: Vec<&Design> = variants.iter().map(|v| &v.design).collect();
-    let title = figure_title(what, &designs);
+    let title = figure_title(what, &designs, &[]);
     out.write(
         &format!("{name}.svg"),
         &line_chart_svg(&pullout_chart(&title, &labelled))?,
