@@ -275,7 +275,7 @@ fn the_excluded_region_is_shaded_on_a_coarse_grid_and_the_legend_stays_clear() {
             .descendants()
             .find(|n| n.attribute("class") == Some("region"))
             .unwrap_or_else(|| panic!("{points} points: no shaded region"));
-        assert!(region.attribute("d").unwrap().contains('Z'));
+        assert!(region.attribute("points").is_some());
         assert_legend_clear(&svg);
     }
 }

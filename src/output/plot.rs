@@ -576,7 +576,7 @@ pub fn contour_chart_svg(chart: &ContourChart) -> Result<String> {
     compose(&axes, &entries, |frame| {
         let mut layer = Layer::default();
         if let Some((field, _)) = shaded {
-            layer.region(&shaded_cells(frame, &chart.xs, &chart.ys, field), grey, 0.6);
+            layer.boxes(&shaded_cells(frame, &chart.xs, &chart.ys, field), grey, 0.6);
         }
         let mut labels = Vec::new();
         for line in &isolines {
@@ -605,17 +605,17 @@ pub fn contour_chart_svg(chart: &ContourChart) -> Result<String> {
     })
 }
 
-/// The grid cells whose field value is >= 0 as one SVG path (px): each grid point shades the
-/// cell around it (half a spacing to each side), runs of neighbouring points in a row merged.
-/// Works on any grid, however coarse, and wherever the region touches the border.
-fn shaded_cells(frame: &Frame, xs: &[f64], ys: &[f64], field: &[f64]) -> String {
+/// The grid cells whose field value is >= 0 as boxes in px: each grid point shades the cell
+/// around it (half a spacing to each side), runs of neighbouring points in a row merged. Works
+/// on any grid, however coarse, and wherever the region touches the border.
+fn shaded_cells(frame: &Frame, xs: &[f64], ys: &[f64], field: &[f64]) -> Vec<layer::PxBox> {
     let nx = xs.len();
     let edge = |v: &[f64], i: usize, side: f64| -> f64 {
         let n = v.len();
         let step = (v[n - 1] - v[0]) / (n - 1) as f64;
         (v[i] + side * 0.5 * step).clamp(v[0], v[n - 1])
     };
-    let mut d = String::new();
+    let mut boxes = Vec::new();
     for (j, _) in ys.iter().enumerate() {
         let mut i = 0;
         while i < nx {
@@ -627,18 +627,14 @@ fn shaded_cells(frame: &Frame, xs: &[f64], ys: &[f64], field: &[f64]) -> String 
             while i + 1 < nx && field[j * nx + i + 1] >= 0.0 {
                 i += 1;
             }
-            let (a, b) = (
-                frame.px((edge(xs, start, -1.0), edge(ys, j, -1.0))),
-                frame.px((edge(xs, i, 1.0), edge(ys, j, 1.0))),
-            );
-            let _ = std::fmt::Write::write_fmt(
-                &mut d,
-                format_args!("M{:.2} {:.2}H{:.2}V{:.2}H{:.2}Z", a.0, a.1, b.0, b.1, a.0),
-            );
+            boxes.push((
+                frame.px((edge(xs, start, -1.0), edge(ys, j, 1.0))),
+                frame.px((edge(xs, i, 1.0), edge(ys, j, -1.0))),
+            ));
             i += 1;
         }
     }
-    d
+    boxes
 }
 
 /// A point (x, y, z) of a surface chart.

@@ -2,10 +2,10 @@
 //! folder as SVG and CSV, with `report.md` putting the paper's published numbers
 //! ([`crate::paper`]) beside the computed ones.
 //!
-//! One file per section of the paper: [`table3`] (Table III), [`energy`] (the landscapes of
-//! Figs. 4-6 and the pull-out forces of Figs. 7-9), [`design_space`] (Figs. 10-12),
-//! [`gripper`] (Sections II.A and IV.B) and [`report`] (report.md). Every file goes through
-//! one writer, [`Out::write`].
+//! One file per section of the paper: `table3` (Table III), `energy` (the landscapes of
+//! Figs. 4-6 and the pull-out forces of Figs. 7-9), `design_space` (Figs. 10-12),
+//! `gripper` (Sections II.A and IV.B) and `report` (report.md). Every file goes through
+//! one writer, `Out::write`, so it can be swapped for an all-or-nothing one.
 
 mod design_space;
 mod energy;

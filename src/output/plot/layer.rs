@@ -40,6 +40,9 @@ impl Frame {
     }
 }
 
+/// A box in px: its top-left and bottom-right corners.
+pub(crate) type PxBox = ((f64, f64), (f64, f64));
+
 /// `rgb(r,g,b)` of a colour.
 pub(crate) fn rgb(c: RGBColor) -> String {
     format!("rgb({},{},{})", c.0, c.1, c.2)
@@ -155,6 +158,19 @@ impl Layer {
             r#"<path class="region" fill="{}" fill-opacity="{opacity}" stroke="none" d="{d}"/>"#,
             rgb(color)
         );
+    }
+
+    /// Filled boxes ((left, top), (right, bottom) in px) as polygons, not recorded as occupied
+    /// (a background region).
+    pub(crate) fn boxes(&mut self, boxes: &[PxBox], color: RGBColor, opacity: f64) {
+        for &(a, b) in boxes {
+            let _ = writeln!(
+                self.svg,
+                r#"<polygon class="region" fill="{}" fill-opacity="{opacity}" stroke="none" points="{}"/>"#,
+                rgb(color),
+                points_attr(&[a, (b.0, a.1), b, (a.0, b.1)])
+            );
+        }
     }
 
     /// Text at a px position (`anchor`: start, middle or end).
