@@ -174,8 +174,11 @@ fn render_frame(size: (u32, u32), chart_height: u32, axes: &Axes) -> Result<(Str
         } else {
             mesh.disable_mesh();
         }
+        let (fx, fy) = (tick_format(axes.x), tick_format(axes.y));
         mesh.x_desc(axes.x_label)
             .y_desc(axes.y_label)
+            .x_label_formatter(&fx)
+            .y_label_formatter(&fy)
             .axis_desc_style(("sans-serif", 18))
             .label_style(("sans-serif", 15))
             .draw()?;
@@ -193,6 +196,29 @@ fn render_frame(size: (u32, u32), chart_height: u32, axes: &Axes) -> Result<(Str
     })?;
     let frame = frame.ok_or_else(|| plot_error("the chart's frame was not drawn"))?;
     Ok((svg, frame))
+}
+
+/// Tick labels for an axis spanning `range`: as many decimals as a tenth of the span needs,
+/// and no "-0".
+fn tick_format(range: (f64, f64)) -> impl Fn(&f64) -> String {
+    let tenth = (range.1 - range.0).abs() / 10.0;
+    let decimals = if tenth > 0.0 && tenth.is_finite() {
+        (-tenth.log10()).ceil().max(0.0) as usize
+    } else {
+        1
+    };
+    move |v: &f64| {
+        let text = format!("{v:.decimals$}");
+        if text
+            .trim_start_matches('-')
+            .chars()
+            .all(|c| c == '0' || c == '.')
+        {
+            text.trim_start_matches('-').to_string()
+        } else {
+            text
+        }
+    }
 }
 
 /// A chart: plotters' frame, then the title, the data layer clipped to the plotting area and
@@ -590,7 +616,7 @@ pub fn contour_chart_svg(chart: &ContourChart) -> Result<String> {
                     }
                 }
             }
-            if let Some(&at) = longest.get(longest.len() / 2) {
+            if let Some(at) = label_position(frame, &longest) {
                 labels.push((at, level_label(line.threshold(), &chart.levels)));
             }
         }
@@ -603,6 +629,25 @@ pub fn contour_chart_svg(chart: &ContourChart) -> Result<String> {
         draw_markers(&mut layer, frame, &chart.markers, 6.0);
         layer
     })
+}
+
+/// Where to write an isoline's level: the point of its longest piece nearest the piece's
+/// middle that is at least 18 px inside the plotting area (none when the piece keeps to the
+/// border).
+fn label_position(frame: &Frame, piece: &[(f64, f64)]) -> Option<(f64, f64)> {
+    let clear = |p: &(f64, f64)| {
+        p.0 > frame.left + 18.0
+            && p.0 < frame.right - 18.0
+            && p.1 > frame.top + 12.0
+            && p.1 < frame.bottom - 12.0
+    };
+    let mid = piece.len() / 2;
+    piece
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| clear(p))
+        .min_by_key(|(k, _)| k.abs_diff(mid))
+        .map(|(_, p)| *p)
 }
 
 /// The grid cells whose field value is >= 0 as boxes in px: each grid point shades the cell

@@ -173,7 +173,8 @@ impl Layer {
         }
     }
 
-    /// Text at a px position (`anchor`: start, middle or end).
+    /// Text at a px position (`anchor`: start, middle or end), with a white halo so it stays
+    /// readable over lines.
     pub(crate) fn text(
         &mut self,
         at: (f64, f64),
@@ -184,7 +185,7 @@ impl Layer {
     ) {
         let _ = writeln!(
             self.svg,
-            r#"<text x="{:.2}" y="{:.2}" font-family="sans-serif" font-size="{size}" fill="{}" text-anchor="{anchor}" dominant-baseline="middle">{}</text>"#,
+            r#"<text x="{:.2}" y="{:.2}" font-family="sans-serif" font-size="{size}" fill="{}" text-anchor="{anchor}" dominant-baseline="middle" stroke="white" stroke-width="3" stroke-linejoin="round" paint-order="stroke">{}</text>"#,
             at.0,
             at.1,
             rgb(color),
