@@ -366,3 +366,51 @@ fn a_drawing_is_cropped_to_the_finger() {
         "a view {view:?} much wider than the finger and its legend"
     );
 }
+
+#[test]
+fn a_scan_end_is_not_drawn_as_a_limit() {
+    use stablegrasp::analyses::limits::{EndReason, Interval, Row};
+    use stablegrasp::output::figures::limits_chart;
+    // Hand-made rows: at Rph 80 and 90 the upper end is only the scan's end (1.5 rad), at 100
+    // and 110 it is the tip.
+    let row = |over: f64, upper: f64, reason: EndReason| Row {
+        robj: 20.0,
+        over,
+        intervals: vec![Interval {
+            lower: 0.5,
+            lower_reason: EndReason::LeavesLimit,
+            upper,
+            upper_reason: reason,
+        }],
+    };
+    let rows = [
+        row(80.0, 1.5, EndReason::RangeEnd),
+        row(90.0, 1.5, EndReason::RangeEnd),
+        row(100.0, 1.4, EndReason::BeyondTip),
+        row(110.0, 1.3, EndReason::BeyondTip),
+    ];
+    let chart = limits_chart("t", "θ2ML", "Rph", &rows);
+    let upper = chart
+        .series
+        .iter()
+        .find(|s| s.label == "Robj=20 upper limit")
+        .unwrap();
+    let ys: Vec<f64> = upper.pieces.iter().flatten().map(|p| p.1).collect();
+    assert_eq!(ys.len(), 2, "{ys:?}");
+    assert!(ys.iter().all(|y| *y < 1.45), "{ys:?}");
+    let ends = chart
+        .series
+        .iter()
+        .find(|s| s.label.starts_with("end of the scanned range"))
+        .expect("the scan's end named in the legend");
+    let xs: Vec<f64> = ends.pieces.iter().flatten().map(|p| p.0).collect();
+    assert!(xs.len() == 2 && (xs[0] - 80.0).abs() < 1e-12 && (xs[1] - 90.0).abs() < 1e-12);
+    let lower = chart
+        .series
+        .iter()
+        .find(|s| s.label == "Robj=20 lower limit")
+        .unwrap();
+    assert_eq!(lower.pieces.iter().flatten().count(), 4);
+    let svg = line_chart_svg(&chart).unwrap();
+    assert!(svg.contains("end of the scanned range (not a limit)"));
+}

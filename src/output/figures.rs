@@ -2,6 +2,7 @@
 //! drawing itself is in [`crate::output::plot`].
 
 use crate::analyses::landscape::{Landscape, LandscapeOptions};
+use crate::analyses::limits::{EndReason, Interval};
 use crate::analyses::pullout::Pullout;
 use crate::finger::design::{Design, Param};
 use crate::output::plot::{
@@ -67,6 +68,11 @@ pub fn figure_title(what: &str, designs: &[&Design], varied: &[Param]) -> String
     } else {
         format!("{what}\n{caption}")
     }
+}
+
+/// Whether two object radii (mm) are the same object.
+fn same(a: f64, b: f64) -> bool {
+    (a - b).abs() < 1e-9
 }
 
 /// Split samples into runs of consecutive points that satisfy `keep`.
@@ -304,7 +310,8 @@ pub fn landscape_surface(title: &str, l: &Landscape, f: &Design) -> SurfaceChart
 }
 
 /// The bounds of a parameter against another for each object (Figs. 11, 12): the upper end of
-/// each interval solid, the lower end dashed, one colour per object.
+/// each interval solid, the lower end dashed, one colour per object; where an interval only
+/// reaches the end of the scanned range, that end is drawn grey and named as such.
 pub fn limits_chart(
     title: &str,
     param: &str,
@@ -312,20 +319,20 @@ pub fn limits_chart(
     rows: &[crate::analyses::limits::Row],
 ) -> LineChart {
     let mut objects: Vec<f64> = rows.iter().map(|r| r.robj).collect();
-    objects.dedup();
+    objects.dedup_by(|a, b| same(*a, *b));
     let mut series = Vec::new();
+    let mut scan_ends = Vec::new();
     for (c, &robj) in objects.iter().enumerate() {
-        let mine: Vec<(f64, &[crate::analyses::limits::Interval])> = rows
+        let mine: Vec<(f64, &[Interval])> = rows
             .iter()
-            .filter(|r| r.robj == robj)
+            .filter(|r| same(r.robj, robj))
             .map(|r| (r.over, r.intervals.as_slice()))
             .collect();
-        series.extend(interval_series(
-            &mine,
-            |end| format!("Robj={robj} {end} limit"),
-            c,
-        ));
+        let (limits, ends) = interval_series(&mine, |end| format!("Robj={robj} {end} limit"), c);
+        series.extend(limits);
+        scan_ends.extend(ends);
     }
+    series.extend(scan_end_series(scan_ends));
     LineChart {
         title: title.to_string(),
         x_label: over.to_string(),
@@ -338,25 +345,40 @@ pub fn limits_chart(
 }
 
 /// The ends of feasible intervals along an abscissa as two series: the upper ends solid, the
-/// lower ends dashed, each interval index its own pieces (broken where a row has fewer).
+/// lower ends dashed, each interval index its own pieces (broken where a row has fewer). An end
+/// that is only the end of the scanned range ([`EndReason::RangeEnd`]) is not a limit: it is
+/// left out of these series and returned apart, as pieces of its own.
+#[allow(clippy::type_complexity)]
 fn interval_series(
-    rows: &[(f64, &[crate::analyses::limits::Interval])],
+    rows: &[(f64, &[Interval])],
     label: impl Fn(&str) -> String,
     color: usize,
-) -> Vec<Series> {
+) -> (Vec<Series>, Vec<Vec<(f64, f64)>>) {
     let most = rows.iter().map(|r| r.1.len()).max().unwrap_or(0);
     let mut series = Vec::new();
+    let mut scan_ends = Vec::new();
     for (end, stroke) in [("upper", Stroke::Solid), ("lower", Stroke::Dashed)] {
         let mut all = Vec::new();
         for k in 0..most {
-            let value = |r: &(f64, &[crate::analyses::limits::Interval])| {
-                r.1.get(k)
-                    .map(|i| if end == "upper" { i.upper } else { i.lower })
+            let value = |r: &(f64, &[Interval])| {
+                r.1.get(k).map(|i| {
+                    if end == "upper" {
+                        (i.upper, i.upper_reason)
+                    } else {
+                        (i.lower, i.lower_reason)
+                    }
+                })
             };
+            let point = |r: &(f64, &[Interval])| (r.0, value(r).map_or(f64::NAN, |v| v.0));
             all.extend(pieces(
                 rows,
-                |r| value(r).is_some(),
-                |r| (r.0, value(r).unwrap_or(f64::NAN)),
+                |r| value(r).is_some_and(|v| v.1 != EndReason::RangeEnd),
+                point,
+            ));
+            scan_ends.extend(pieces(
+                rows,
+                |r| value(r).is_some_and(|v| v.1 == EndReason::RangeEnd),
+                point,
             ));
         }
         if !all.is_empty() {
@@ -369,7 +391,18 @@ fn interval_series(
             });
         }
     }
-    series
+    (series, scan_ends)
+}
+
+/// The grey series of the ends of the scanned range (not limits), if any.
+fn scan_end_series(scan_ends: Vec<Vec<(f64, f64)>>) -> Option<Series> {
+    (!scan_ends.is_empty()).then(|| Series {
+        label: "end of the scanned range (not a limit)".to_string(),
+        pieces: scan_ends,
+        dashed_pieces: Vec::new(),
+        stroke: Stroke::Dashed,
+        color: 7,
+    })
 }
 
 /// A parameter's axis label with its unit, e.g. `Curvature of the distal phalanx Rph [mm]`.
@@ -401,7 +434,7 @@ pub fn sweep_chart(
 ) -> LineChart {
     let mut keys: Vec<(String, f64)> = Vec::new();
     for r in rows {
-        if !keys.iter().any(|(s, o)| *s == r.series && *o == r.robj) {
+        if !keys.iter().any(|(s, o)| *s == r.series && same(*o, r.robj)) {
             keys.push((r.series.clone(), r.robj));
         }
     }
@@ -411,7 +444,7 @@ pub fn sweep_chart(
         if !series_names.contains(&s.as_str()) {
             series_names.push(s);
         }
-        if !objects.contains(o) {
+        if !objects.iter().any(|x| same(*x, *o)) {
             objects.push(*o);
         }
     }
@@ -420,7 +453,7 @@ pub fn sweep_chart(
         .map(|(s, o)| {
             let mine: Vec<&crate::analyses::sweep::SweepRow> = rows
                 .iter()
-                .filter(|r| r.series == *s && r.robj == *o)
+                .filter(|r| r.series == *s && same(r.robj, *o))
                 .collect();
             let si = series_names.iter().position(|n| n == s).unwrap_or(0);
             let label = if s.is_empty() {
@@ -441,7 +474,7 @@ pub fn sweep_chart(
                 } else {
                     Stroke::DashedRings
                 },
-                color: objects.iter().position(|x| x == o).unwrap_or(0),
+                color: objects.iter().position(|x| same(*x, *o)).unwrap_or(0),
             }
         })
         .collect();
@@ -464,12 +497,14 @@ pub fn synthesis_chart(
     y_label: &str,
     s: &crate::analyses::synthesis::Synthesis,
 ) -> LineChart {
-    let bands: Vec<(f64, &[crate::analyses::limits::Interval])> = s
+    let bands: Vec<(f64, &[Interval])> = s
         .bands
         .iter()
         .map(|b| (b.x, b.intervals.as_slice()))
         .collect();
-    let series = interval_series(&bands, |end| format!("{end} limit for every object"), 0);
+    let (mut series, scan_ends) =
+        interval_series(&bands, |end| format!("{end} limit for every object"), 0);
+    series.extend(scan_end_series(scan_ends));
     let markers = s
         .recommended
         .iter()
