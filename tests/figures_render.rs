@@ -341,6 +341,16 @@ fn a_drawing_is_cropped_to_the_finger() {
         .flat_map(points)
         .collect();
     assert!(!poly.is_empty());
+    // Drawn at sub-pixel precision: the arcs are smooth.
+    let fractional = poly
+        .iter()
+        .filter(|p| (p.0 - p.0.round()).abs() > 0.005 || (p.1 - p.1.round()).abs() > 0.005)
+        .count();
+    assert!(
+        fractional > poly.len() / 2,
+        "{fractional} of {}",
+        poly.len()
+    );
     for p in &poly {
         assert!(
             p.0 >= view[0]

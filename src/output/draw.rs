@@ -7,9 +7,11 @@ use std::f64::consts::PI;
 
 use plotters::prelude::*;
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::finger::design::{Design, Phalanx};
 use crate::finger::geometry::{contact_point, tip_angle};
+use crate::output::plot::layer::{Dash, Entry, Frame, Layer, Swatch, legend_size};
+use crate::output::plot::{finish_svg, render_svg};
 
 /// One configuration of finger and object to draw.
 #[derive(Debug, Clone, PartialEq)]
@@ -156,9 +158,26 @@ pub fn scene_svg(
     robj: f64,
 ) -> Result<String> {
     let view = View::new(fingers, object, robj);
-    crate::output::plot::render_svg(view.canvas, |root| {
-        draw(root, &view, caption, fingers, object, robj)
-    })
+    let mut drawn = None;
+    let svg = render_svg(view.canvas, |root| {
+        drawn = Some(frame(root, &view, caption)?);
+        Ok(())
+    })?;
+    let frame = drawn.ok_or_else(|| Error::Plot {
+        message: "the drawing's frame was not drawn".to_string(),
+    })?;
+    let (layer, legend) = scene_layer(&frame, &view, fingers, object, robj);
+    // The legend in the room kept right of the scene.
+    let (w, _) = legend_size(&legend);
+    let at = (frame.right - w - 8.0, frame.top + 8.0);
+    Ok(finish_svg(
+        svg,
+        &frame,
+        &Layer::default(),
+        &layer,
+        &legend,
+        Some(at),
+    ))
 }
 
 /// Pixels of the drawing outside the plotting area: margins, axis labels and the caption.
@@ -168,7 +187,7 @@ const Y_LABELS: f64 = 50.0;
 const CAPTION: f64 = 30.0;
 /// Height of the plotting area (px) and the width kept right of the scene for the legend (px).
 const PLOT_HEIGHT: f64 = 640.0;
-const LEGEND_WIDTH: f64 = 450.0;
+const LEGEND_WIDTH: f64 = 480.0;
 
 /// What a drawing shows: the scene's extent in mm (the fingers, the palm and the object with a
 /// 10 mm margin) and the canvas that holds it at equal scales in x and y, with room for the
@@ -220,18 +239,13 @@ fn extent(points: impl Iterator<Item = (f64, f64)>, margin: f64) -> ((f64, f64),
     ((x.0 - margin, x.1 + margin), (y.0 - margin, y.1 + margin))
 }
 
-fn draw<DB: DrawingBackend>(
+/// Draw plotters' frame (caption, grid, axes in mm) and return it with the plotting area.
+fn frame<DB: DrawingBackend>(
     root: &DrawingArea<DB, plotters::coord::Shift>,
     view: &View,
     caption: &str,
-    fingers: &[FingerPose],
-    object: (f64, f64),
-    robj: f64,
-) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+) -> std::result::Result<Frame, DrawingAreaErrorKind<DB::ErrorType>> {
     root.fill(&WHITE)?;
-    let shapes: Vec<Shape> = fingers.iter().map(|p| shape(p, object)).collect();
-    let (cy, half) = (0.5 * (view.y.0 + view.y.1), 0.5 * (view.y.1 - view.y.0));
-    let span = 2.0 * half;
     let mut ctx = ChartBuilder::on(root)
         .caption(caption, ("sans-serif", 18))
         .margin(MARGIN as u32)
@@ -244,8 +258,49 @@ fn draw<DB: DrawingBackend>(
         .light_line_style(RGBColor(240, 240, 240))
         .label_style(("sans-serif", 13))
         .draw()?;
-    let dark = RGBColor(50, 50, 50);
-    let grey = RGBColor(190, 190, 190);
+    let (left, bottom) = ctx.backend_coord(&(view.x.0, view.y.0));
+    let (right, top) = ctx.backend_coord(&(view.x.1, view.y.1));
+    Ok(Frame {
+        left: f64::from(left),
+        right: f64::from(right),
+        top: f64::from(top),
+        bottom: f64::from(bottom),
+        x: view.x,
+        y: view.y,
+    })
+}
+
+/// The colours of the drawing.
+const DARK: RGBColor = RGBColor(50, 50, 50);
+const GREY: RGBColor = RGBColor(190, 190, 190);
+const BLUE: RGBColor = RGBColor(0, 90, 181);
+const GREEN: RGBColor = RGBColor(0, 150, 60);
+const RED: RGBColor = RGBColor(220, 50, 32);
+const ORANGE: RGBColor = RGBColor(230, 140, 0);
+const PURPLE: RGBColor = RGBColor(150, 60, 170);
+
+fn line(color: RGBColor, width: f64, dash: Dash) -> Swatch {
+    Swatch::Line {
+        color,
+        width,
+        dash,
+        ring: false,
+    }
+}
+
+/// The scene as SVG elements with sub-pixel coordinates, and its legend.
+fn scene_layer(
+    frame: &Frame,
+    view: &View,
+    fingers: &[FingerPose],
+    object: (f64, f64),
+    robj: f64,
+) -> (Layer, Vec<Entry>) {
+    let mut layer = Layer::default();
+    let mut legend = Vec::new();
+    let mut entry = |label: String, swatch: Swatch| legend.push(Entry { label, swatch });
+    let px = |pts: &[(f64, f64)]| pts.iter().map(|p| frame.px(*p)).collect::<Vec<_>>();
+    let shapes: Vec<Shape> = fingers.iter().map(|p| shape(p, object)).collect();
     // Palm (between the proximal joints, or from the one joint to the line of symmetry's other
     // side) and the line of symmetry.
     let (px0, px1) = shapes
@@ -258,28 +313,25 @@ fn draw<DB: DrawingBackend>(
     } else {
         (px0, px1)
     };
-    ctx.draw_series([Rectangle::new(
-        [(px0 - 12.0, -12.0), (px1 + 12.0, 0.0)],
-        grey.filled(),
-    )])?
-    .label("palm")
-    .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 20, y + 5)], grey.filled()));
-    ctx.draw_series(DashedLineSeries::new(
-        [(0.0, cy - span / 2.0), (0.0, cy + span / 2.0)],
-        10,
-        4,
-        dark.stroke_width(1),
-    ))?
-    .label("line of symmetry")
-    .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], dark));
-    let blue = RGBColor(0, 90, 181);
-    let green = RGBColor(0, 150, 60);
-    let red = RGBColor(220, 50, 32);
-    let orange = RGBColor(230, 140, 0);
+    let palm = [
+        (px0 - 12.0, -12.0),
+        (px1 + 12.0, -12.0),
+        (px1 + 12.0, 0.0),
+        (px0 - 12.0, 0.0),
+    ];
+    layer.shape_px(&px(&palm), GREY, 1.0, None);
+    entry("palm".into(), Swatch::Patch(GREY));
+    layer.polyline_px(
+        &px(&[(0.0, view.y.0), (0.0, view.y.1)]),
+        DARK,
+        1.0,
+        Dash::Dashed,
+        false,
+    );
+    entry("line of symmetry".into(), line(DARK, 1.0, Dash::Dashed));
     let identical = fingers.windows(2).all(|w| w[0].design == w[1].design);
     for (k, (p, s)) in fingers.iter().zip(&shapes).enumerate() {
         let f = p.design;
-        let first = k == 0;
         let side = match (fingers.len(), p.mirrored) {
             (1, _) => String::new(),
             _ if identical => "each finger: ".to_string(),
@@ -287,107 +339,108 @@ fn draw<DB: DrawingBackend>(
             (_, true) => "right ".to_string(),
         };
         // Legend entries once per distinct design.
-        let legend = first || !identical;
-        let drawn = ctx.draw_series([PathElement::new([s.p0, s.j], blue.stroke_width(9))])?;
-        if first {
-            drawn.label("proximal phalanx (L1)").legend(move |(x, y)| {
-                PathElement::new([(x, y), (x + 20, y)], blue.stroke_width(6))
-            });
+        let named = k == 0 || !identical;
+        layer.polyline_px(&px(&[s.p0, s.j]), BLUE, 9.0, Dash::Solid, true);
+        if k == 0 {
+            entry("proximal phalanx (L1)".into(), line(BLUE, 6.0, Dash::Solid));
         }
-        let drawn = ctx.draw_series([PathElement::new(
-            circle_points(s.p0, f.r1()),
-            dark.stroke_width(2),
-        )])?;
-        if legend {
-            drawn
-                .label(format!(
-                    "{side}pulleys r1 = {} mm, r2 = {} mm",
-                    f.r1(),
-                    f.r2()
-                ))
-                .legend(move |(x, y)| Circle::new((x + 10, y), 5, dark.stroke_width(2)));
+        layer.polyline_px(
+            &px(&circle_points(s.p0, f.r1())),
+            DARK,
+            2.0,
+            Dash::Solid,
+            true,
+        );
+        layer.polyline_px(
+            &px(&circle_points(s.j, f.r2())),
+            DARK,
+            2.0,
+            Dash::Solid,
+            true,
+        );
+        if named {
+            entry(
+                format!("{side}pulleys r1 = {} mm, r2 = {} mm", f.r1(), f.r2()),
+                Swatch::Ring(DARK),
+            );
         }
-        ctx.draw_series([PathElement::new(
-            circle_points(s.j, f.r2()),
-            dark.stroke_width(2),
-        )])?;
-        let label = match f.phalanx() {
-            Phalanx::Curved { radius } => {
-                format!("{side}distal phalanx (Rph = {radius} mm, d = {} mm)", f.d())
-            }
-            Phalanx::Straight => format!("{side}distal phalanx (straight, d = {} mm)", f.d()),
-        };
-        let drawn = ctx.draw_series([Polygon::new(s.outline.clone(), green.mix(0.45).filled())])?;
-        if legend {
-            drawn.label(label).legend(move |(x, y)| {
-                Rectangle::new([(x, y - 5), (x + 20, y + 5)], green.mix(0.45).filled())
-            });
+        layer.shape_px(&px(&s.outline), GREEN, 0.45, Some((GREEN, 2.0)));
+        if named {
+            let label = match f.phalanx() {
+                Phalanx::Curved { radius } => {
+                    format!("{side}distal phalanx (Rph = {radius} mm, d = {} mm)", f.d())
+                }
+                Phalanx::Straight => format!("{side}distal phalanx (straight, d = {} mm)", f.d()),
+            };
+            entry(label, Swatch::Patch(RGBColor(140, 205, 165)));
         }
-        ctx.draw_series([PathElement::new(s.outline.clone(), green.stroke_width(2))])?;
         if let (Some(seg), Some(ml)) = (s.limit, f.limit()) {
-            let drawn = ctx.draw_series(DashedLineSeries::new(seg, 5, 3, red.stroke_width(2)))?;
-            if legend {
-                drawn
-                    .label(format!("{side}mechanical limit θ2ML = {ml:.3} rad"))
-                    .legend(move |(x, y)| {
-                        PathElement::new([(x, y), (x + 20, y)], red.stroke_width(2))
-                    });
+            layer.polyline_px(&px(&seg), RED, 2.0, Dash::Dashed, true);
+            if named {
+                entry(
+                    format!("{side}mechanical limit θ2ML = {ml:.3} rad"),
+                    line(RED, 2.0, Dash::Dashed),
+                );
             }
         }
-        let drawn = ctx.draw_series([Circle::new(s.contact, 5, orange.filled())])?;
-        if legend {
-            drawn
-                .label(format!("{side}contact, {:.1} mm from the joint", s.along))
-                .legend(move |(x, y)| Circle::new((x + 10, y), 4, orange.filled()));
+        layer.circle_px(frame.px(s.contact), 5.0, ORANGE, true);
+        if named {
+            entry(
+                format!("{side}contact, {:.1} mm from the joint", s.along),
+                Swatch::Dot(ORANGE),
+            );
         }
         if let Some(force) = p.contact_force.filter(|v| v.is_finite()) {
-            let c = s.contact;
-            let (dx, dy) = (object.0 - c.0, object.1 - c.1);
-            let len = dx.hypot(dy).max(1e-9);
-            let scale = 10.0 * force / len;
-            let tip = (c.0 + dx * scale, c.1 + dy * scale);
-            let back = (-dx / len, -dy / len);
-            let normal = (-back.1, back.0);
-            let head = vec![
-                tip,
-                (
-                    tip.0 + 4.0 * back.0 + 2.0 * normal.0,
-                    tip.1 + 4.0 * back.1 + 2.0 * normal.1,
-                ),
-                (
-                    tip.0 + 4.0 * back.0 - 2.0 * normal.0,
-                    tip.1 + 4.0 * back.1 - 2.0 * normal.1,
-                ),
-            ];
-            let drawn = ctx.draw_series([PathElement::new([c, tip], orange.stroke_width(3))])?;
-            if legend {
-                drawn
-                    .label(format!("{side}contact force F2 = {force:.2} N (10 mm/N)"))
-                    .legend(move |(x, y)| {
-                        PathElement::new([(x, y), (x + 20, y)], orange.stroke_width(3))
-                    });
+            let (shaft, head) = arrow(s.contact, object, force);
+            layer.polyline_px(&px(&shaft), ORANGE, 3.0, Dash::Solid, true);
+            layer.shape_px(&px(&head), ORANGE, 1.0, None);
+            if named {
+                entry(
+                    format!("{side}contact force F2 = {force:.2} N (10 mm/N)"),
+                    line(ORANGE, 3.0, Dash::Solid),
+                );
             }
-            ctx.draw_series([Polygon::new(head, orange.filled())])?;
         }
     }
-    let purple = RGBColor(150, 60, 170);
     let at = if object.0.abs() > 1e-9 {
         format!("({:.1}, {:.1}) mm", object.0, object.1)
     } else {
         format!("Y = {:.1} mm", object.1)
     };
-    ctx.draw_series([PathElement::new(
-        circle_points(object, robj),
-        purple.stroke_width(2),
-    )])?
-    .label(format!("object (Robj = {robj} mm) at {at}"))
-    .legend(move |(x, y)| Circle::new((x + 10, y), 5, purple.stroke_width(2)));
-    ctx.draw_series([Circle::new(object, 3, purple.filled())])?;
-    ctx.configure_series_labels()
-        .background_style(WHITE.mix(0.9))
-        .border_style(dark)
-        .label_font(("sans-serif", 13))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()?;
-    Ok(())
+    layer.polyline_px(
+        &px(&circle_points(object, robj)),
+        PURPLE,
+        2.0,
+        Dash::Solid,
+        true,
+    );
+    layer.circle_px(frame.px(object), 3.0, PURPLE, true);
+    entry(
+        format!("object (Robj = {robj} mm) at {at}"),
+        Swatch::Ring(PURPLE),
+    );
+    (layer, legend)
+}
+
+/// The contact force as an arrow from the contact `c` towards the object's centre, 10 mm per
+/// N: its shaft and its head (a triangle 4 mm long).
+fn arrow(c: (f64, f64), object: (f64, f64), force: f64) -> ([(f64, f64); 2], Vec<(f64, f64)>) {
+    let (dx, dy) = (object.0 - c.0, object.1 - c.1);
+    let len = dx.hypot(dy).max(1e-9);
+    let scale = 10.0 * force / len;
+    let tip = (c.0 + dx * scale, c.1 + dy * scale);
+    let back = (-dx / len, -dy / len);
+    let normal = (-back.1, back.0);
+    let head = vec![
+        tip,
+        (
+            tip.0 + 4.0 * back.0 + 2.0 * normal.0,
+            tip.1 + 4.0 * back.1 + 2.0 * normal.1,
+        ),
+        (
+            tip.0 + 4.0 * back.0 - 2.0 * normal.0,
+            tip.1 + 4.0 * back.1 - 2.0 * normal.1,
+        ),
+    ];
+    ([c, tip], head)
 }

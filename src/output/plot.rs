@@ -10,7 +10,7 @@ use plotters::prelude::*;
 
 use crate::error::{Error, Result};
 
-mod layer;
+pub(crate) mod layer;
 use layer::{Dash, Entry, Frame, Layer, Swatch};
 
 /// Figure size in pixels (about a column of a paper at 100 dpi, doubled).
@@ -247,6 +247,19 @@ fn compose(axes: &Axes, entries: &[Entry], data: impl Fn(&Frame) -> Layer) -> Re
         };
         top.text((0.5 * f64::from(width), y), line, font, BLACK, "middle");
     }
+    Ok(finish_svg(svg, &frame, &top, &layer, entries, legend_at))
+}
+
+/// Complete plotters' SVG of a frame: `top` (titles) over it, then `data` clipped to the
+/// plotting area (in a group of class `data`), then the legend at `legend_at`.
+pub(crate) fn finish_svg(
+    svg: String,
+    frame: &Frame,
+    top: &Layer,
+    data: &Layer,
+    entries: &[Entry],
+    legend_at: Option<(f64, f64)>,
+) -> String {
     let mut out = match svg.rfind("</svg>") {
         Some(end) => svg[..end].to_string(),
         None => svg,
@@ -260,7 +273,7 @@ fn compose(axes: &Axes, entries: &[Entry], data: impl Fn(&Frame) -> Layer) -> Re
             frame.top,
             frame.right - frame.left,
             frame.bottom - frame.top,
-            layer.svg
+            data.svg
         ),
     );
     if let Some(at) = legend_at {
@@ -269,7 +282,7 @@ fn compose(axes: &Axes, entries: &[Entry], data: impl Fn(&Frame) -> Layer) -> Re
         out.push_str(&legend.svg);
     }
     out.push_str("</svg>\n");
-    Ok(out)
+    out
 }
 
 /// Render a line chart to an SVG document.

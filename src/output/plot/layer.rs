@@ -173,6 +173,29 @@ impl Layer {
         }
     }
 
+    /// A closed shape through px points, filled (with `opacity`) and outlined; occupied.
+    pub(crate) fn shape_px(
+        &mut self,
+        points: &[(f64, f64)],
+        fill: RGBColor,
+        opacity: f64,
+        stroke: Option<(RGBColor, f64)>,
+    ) {
+        let outline = stroke.map_or(String::from(r#"stroke="none""#), |(c, w)| {
+            format!(
+                r#"stroke="{}" stroke-width="{w}" stroke-linejoin="round""#,
+                rgb(c)
+            )
+        });
+        let _ = writeln!(
+            self.svg,
+            r#"<polygon fill="{}" fill-opacity="{opacity}" {outline} points="{}"/>"#,
+            rgb(fill),
+            points_attr(points)
+        );
+        self.occupied.extend(along(points, 4.0));
+    }
+
     /// Text at a px position (`anchor`: start, middle or end), with a white halo so it stays
     /// readable over lines.
     pub(crate) fn text(
@@ -208,6 +231,10 @@ pub(crate) enum Swatch {
     Patch(RGBColor),
     /// A marker: filled, and open beside it.
     Markers(RGBColor),
+    /// One ring (an outline circle).
+    Ring(RGBColor),
+    /// One filled dot.
+    Dot(RGBColor),
 }
 
 /// One legend line.
@@ -314,6 +341,17 @@ pub(crate) fn draw_legend(layer: &mut Layer, entries: &[Entry], at: (f64, f64)) 
                     x + 7.0,
                     x + 23.0,
                     c = rgb(color)
+                );
+            }
+            Swatch::Ring(color) | Swatch::Dot(color) => {
+                let paint = match e.swatch {
+                    Swatch::Dot(_) => format!(r#"fill="{}""#, rgb(color)),
+                    _ => format!(r#"fill="none" stroke="{}" stroke-width="2""#, rgb(color)),
+                };
+                let _ = writeln!(
+                    layer.svg,
+                    r#"<circle cx="{:.2}" cy="{y:.2}" r="5" {paint}/>"#,
+                    x + 15.0
                 );
             }
         }
