@@ -391,9 +391,9 @@ fn scene_layer(
             );
         }
         if let Some(force) = p.contact_force.filter(|v| v.is_finite()) {
-            let (shaft, head) = arrow(s.contact, object, force);
-            layer.polyline_px(&px(&shaft), ORANGE, 3.0, Dash::Solid, true);
-            layer.shape_px(&px(&head), ORANGE, 1.0, None);
+            let a = arrow(s.contact, object, force);
+            layer.polyline_px(&px(&a.shaft), ORANGE, 3.0, Dash::Solid, true);
+            layer.shape_px(&px(&a.head), ORANGE, 1.0, None);
             if named {
                 entry(
                     format!("{side}contact force F2 = {force:.2} N (10 mm/N)"),
@@ -422,9 +422,15 @@ fn scene_layer(
     (layer, legend)
 }
 
+/// An arrow in mm: its shaft and its head (a triangle).
+struct Arrow {
+    shaft: [(f64, f64); 2],
+    head: Vec<(f64, f64)>,
+}
+
 /// The contact force as an arrow from the contact `c` towards the object's centre, 10 mm per
-/// N: its shaft and its head (a triangle 4 mm long).
-fn arrow(c: (f64, f64), object: (f64, f64), force: f64) -> ([(f64, f64); 2], Vec<(f64, f64)>) {
+/// N, with a head 4 mm long.
+fn arrow(c: (f64, f64), object: (f64, f64), force: f64) -> Arrow {
     let (dx, dy) = (object.0 - c.0, object.1 - c.1);
     let len = dx.hypot(dy).max(1e-9);
     let scale = 10.0 * force / len;
@@ -442,5 +448,8 @@ fn arrow(c: (f64, f64), object: (f64, f64), force: f64) -> ([(f64, f64); 2], Vec
             tip.1 + 4.0 * back.1 - 2.0 * normal.1,
         ),
     ];
-    ([c, tip], head)
+    Arrow {
+        shaft: [c, tip],
+        head,
+    }
 }
