@@ -364,3 +364,55 @@ pub(crate) fn draw_legend(layer: &mut Layer, entries: &[Entry], at: (f64, f64)) 
     }
     layer.svg.push_str("</g>\n");
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn frame() -> Frame {
+        Frame {
+            left: 100.0,
+            right: 900.0,
+            top: 50.0,
+            bottom: 550.0,
+            x: (0.0, 1.0),
+            y: (0.0, 1.0),
+        }
+    }
+
+    fn near(a: Option<(f64, f64)>, b: (f64, f64)) -> bool {
+        a.is_some_and(|a| (a.0 - b.0).abs() < 1e-9 && (a.1 - b.1).abs() < 1e-9)
+    }
+
+    #[test]
+    fn the_legend_takes_the_first_empty_corner_in_order() {
+        let f = frame();
+        let size = (200.0, 100.0);
+        // Nothing drawn: upper right.
+        assert!(near(
+            emptiest_corner(&f, size, &[]),
+            (900.0 - INSET - 200.0, 50.0 + INSET)
+        ));
+        // A point in the upper right: upper left.
+        let ur = [(850.0, 80.0)];
+        assert!(near(
+            emptiest_corner(&f, size, &ur),
+            (100.0 + INSET, 50.0 + INSET)
+        ));
+        // Points in every corner: none, the legend goes below.
+        let all = [(850.0, 80.0), (150.0, 80.0), (850.0, 520.0), (150.0, 520.0)];
+        assert!(emptiest_corner(&f, size, &all).is_none());
+        // Too big for the plotting area: below.
+        assert!(emptiest_corner(&f, (900.0, 50.0), &[]).is_none());
+    }
+
+    #[test]
+    fn points_along_a_line_are_at_most_the_spacing_apart() {
+        let p = along(&[(0.0, 0.0), (10.0, 0.0), (10.0, 7.0)], 4.0);
+        assert!(near(p.first().copied(), (0.0, 0.0)));
+        assert!(near(p.last().copied(), (10.0, 7.0)));
+        for w in p.windows(2) {
+            assert!((w[1].0 - w[0].0).hypot(w[1].1 - w[0].1) <= 4.0 + 1e-12);
+        }
+    }
+}
