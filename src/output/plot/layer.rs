@@ -248,15 +248,30 @@ const FONT: f64 = 14.0;
 const ROW: f64 = 20.0;
 const INSET: f64 = 8.0;
 
-/// The legend's size in px (text widths estimated generously: 0.6 em per character).
+/// The width of a text in em, estimated from sans-serif glyph widths (DejaVu Sans, rounded
+/// up): narrow letters and punctuation 0.35, wide letters 0.9, capitals and digits 0.7, other
+/// letters 0.6.
+pub(crate) fn text_width_em(text: &str) -> f64 {
+    text.chars()
+        .map(|c| match c {
+            'i' | 'l' | 'j' | 't' | 'f' | 'r' | '.' | ',' | ':' | ';' | '\'' | '|' | '!' | ' '
+            | '(' | ')' | '[' | ']' | '-' | '/' => 0.35,
+            'm' | 'w' | 'M' | 'W' | '●' | '○' => 0.9,
+            c if c.is_ascii_uppercase() || c.is_ascii_digit() => 0.7,
+            _ => 0.6,
+        })
+        .sum()
+}
+
+/// The legend's size in px (5 % wider than the estimated text, for fonts wider than
+/// DejaVu Sans).
 pub(crate) fn legend_size(entries: &[Entry]) -> (f64, f64) {
-    let chars = entries
+    let text = entries
         .iter()
-        .map(|e| e.label.chars().count())
-        .max()
-        .unwrap_or(0) as f64;
+        .map(|e| text_width_em(&e.label))
+        .fold(0.0, f64::max);
     (
-        10.0 + 30.0 + 8.0 + 0.6 * FONT * chars + 10.0,
+        10.0 + 30.0 + 8.0 + 1.05 * FONT * text + 10.0,
         ROW * entries.len() as f64 + 10.0,
     )
 }
