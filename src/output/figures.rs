@@ -1,12 +1,79 @@
 //! Figures built from the analyses: which data goes on which axis, with which label. The
 //! drawing itself is in [`crate::output::plot`].
 
-use crate::analyses::landscape::Landscape;
+use crate::analyses::landscape::{Landscape, LandscapeOptions};
+use crate::analyses::limits::{EndReason, Interval};
 use crate::analyses::pullout::Pullout;
-use crate::finger::design::Design;
+use crate::finger::design::{Design, Param};
 use crate::output::plot::{
     ContourChart, LineChart, Marker, Series, Stroke, SurfaceChart, nice_levels,
 };
+
+/// The parameters a figure's title names, each as (name, value with unit): Rph, θ2ML (or "no
+/// limit"), the spring K and θ20 when K > 0, r2/r1 and Robj.
+fn named_parameters(f: &Design) -> Vec<(Param, String)> {
+    use crate::finger::design::Phalanx;
+    let mut v = vec![(
+        Param::Rph,
+        match f.phalanx() {
+            Phalanx::Curved { radius } => format!("Rph {} mm", short(radius)),
+            Phalanx::Straight => "Rph ∞ (straight)".to_string(),
+        },
+    )];
+    v.push((
+        Param::Theta2Ml,
+        match f.limit() {
+            Some(ml) => format!("θ2ML {ml:.3} rad"),
+            None => "no limit".to_string(),
+        },
+    ));
+    if f.k() > 0.0 {
+        v.push((Param::K, format!("K {} N·mm/rad", short(f.k()))));
+        v.push((Param::Theta20, format!("θ20 {:.2} rad", f.theta2_0())));
+    }
+    v.push((Param::R1, format!("r2/r1 {:.2}", f.r2() / f.r1())));
+    v.push((Param::Robj, format!("Robj {} mm", short(f.robj()))));
+    v
+}
+
+/// A number without trailing zeros (at most 3 decimals).
+fn short(v: f64) -> String {
+    let s = format!("{v:.3}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// What the designs of a figure share, e.g. "Rph 140 mm, θ2ML 0.785 rad, r2/r1 0.30, Robj 20
+/// mm": the parameters that differ between the designs, and those in `varied` (an axis or the
+/// objects of the figure), are left out (the axes and the legend name them). r2/r1 stands for
+/// [`Param::R1`].
+pub fn design_caption(designs: &[&Design], varied: &[Param]) -> String {
+    let Some(first) = designs.first() else {
+        return String::new();
+    };
+    let all: Vec<Vec<(Param, String)>> = designs.iter().map(|d| named_parameters(d)).collect();
+    named_parameters(first)
+        .into_iter()
+        .filter(|p| !varied.contains(&p.0) && all.iter().all(|d| d.contains(p)))
+        .map(|p| p.1)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// A figure's title: `what` on the first line, the designs' shared parameters except `varied`
+/// ([`design_caption`]) on the second (the charts draw a title's lines one under the other).
+pub fn figure_title(what: &str, designs: &[&Design], varied: &[Param]) -> String {
+    let caption = design_caption(designs, varied);
+    if caption.is_empty() {
+        what.to_string()
+    } else {
+        format!("{what}\n{caption}")
+    }
+}
+
+/// Whether two object radii (mm) are the same object.
+fn same(a: f64, b: f64) -> bool {
+    (a - b).abs() < 1e-9
+}
 
 /// Split samples into runs of consecutive points that satisfy `keep`.
 fn pieces<T>(
@@ -70,6 +137,47 @@ pub fn pullout_chart(title: &str, runs: &[(String, &Pullout)]) -> LineChart {
         marker_note: Some(
             "equilibrium: filled = stable, open = unstable; dashed = beyond the tip".to_string(),
         ),
+    }
+}
+
+/// Landscape axes fitted to a design (for `landscape` when the user gives none): Yobj and θ1
+/// spanning every pinching equilibrium (Eqs. 9-11, 13) with a margin (at least 7.5 mm and 0.1 rad below,
+/// 0.2 rad above where the energy rises towards the open finger), rounded outwards to 5 mm and
+/// 0.05 rad, with `points` points along each axis. Without any equilibrium: Fig. 5's axes.
+pub fn landscape_axes(f: &Design, points: usize) -> LandscapeOptions {
+    // The equilibria that pinch the object: those facing away (the finger folded past it)
+    // would stretch the axes far from where a grasp can be.
+    use crate::finger::equilibrium::{Facing, find_equilibria};
+    let eqs: Vec<_> = find_equilibria(f)
+        .into_iter()
+        .filter(|e| e.facing == Facing::Pinch)
+        .collect();
+    let fallback = LandscapeOptions {
+        y_points: points,
+        theta1_points: points,
+        ..LandscapeOptions::default()
+    };
+    if eqs.is_empty() {
+        return fallback;
+    }
+    let span = |v: &mut dyn Iterator<Item = f64>| {
+        v.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x), b.max(x))
+        })
+    };
+    let (y0, y1) = span(&mut eqs.iter().map(|e| e.y));
+    let (t0, t1) = span(&mut eqs.iter().map(|e| e.theta1));
+    let pad_y = (0.25 * (y1 - y0)).max(7.5);
+    let (pad_lo, pad_hi) = ((0.3 * (t1 - t0)).max(0.1), (0.6 * (t1 - t0)).max(0.2));
+    let down = |v: f64, step: f64| (v / step).floor() * step;
+    let up = |v: f64, step: f64| (v / step).ceil() * step;
+    LandscapeOptions {
+        y_from: down(y0 - pad_y, 5.0),
+        y_to: up(y1 + pad_y, 5.0),
+        y_points: points,
+        theta1_from: down(t0 - pad_lo, 0.05).max(0.0),
+        theta1_to: up(t1 + pad_hi, 0.05).min(std::f64::consts::PI),
+        theta1_points: points,
     }
 }
 
@@ -208,7 +316,8 @@ pub fn landscape_surface(title: &str, l: &Landscape, f: &Design) -> SurfaceChart
 }
 
 /// The bounds of a parameter against another for each object (Figs. 11, 12): the upper end of
-/// each interval solid, the lower end dashed, one colour per object.
+/// each interval solid, the lower end dashed, one colour per object; where an interval only
+/// reaches the end of the scanned range, that end is drawn grey and named as such.
 pub fn limits_chart(
     title: &str,
     param: &str,
@@ -216,20 +325,20 @@ pub fn limits_chart(
     rows: &[crate::analyses::limits::Row],
 ) -> LineChart {
     let mut objects: Vec<f64> = rows.iter().map(|r| r.robj).collect();
-    objects.dedup();
+    objects.dedup_by(|a, b| same(*a, *b));
     let mut series = Vec::new();
+    let mut scan_ends = Vec::new();
     for (c, &robj) in objects.iter().enumerate() {
-        let mine: Vec<(f64, &[crate::analyses::limits::Interval])> = rows
+        let mine: Vec<(f64, &[Interval])> = rows
             .iter()
-            .filter(|r| r.robj == robj)
+            .filter(|r| same(r.robj, robj))
             .map(|r| (r.over, r.intervals.as_slice()))
             .collect();
-        series.extend(interval_series(
-            &mine,
-            |end| format!("Robj={robj} {end} limit"),
-            c,
-        ));
+        let (limits, ends) = interval_series(&mine, |end| format!("Robj={robj} {end} limit"), c);
+        series.extend(limits);
+        scan_ends.extend(ends);
     }
+    series.extend(scan_end_series(scan_ends));
     LineChart {
         title: title.to_string(),
         x_label: over.to_string(),
@@ -242,25 +351,40 @@ pub fn limits_chart(
 }
 
 /// The ends of feasible intervals along an abscissa as two series: the upper ends solid, the
-/// lower ends dashed, each interval index its own pieces (broken where a row has fewer).
+/// lower ends dashed, each interval index its own pieces (broken where a row has fewer). An end
+/// that is only the end of the scanned range ([`EndReason::RangeEnd`]) is not a limit: it is
+/// left out of these series and returned apart, as pieces of its own.
+#[allow(clippy::type_complexity)]
 fn interval_series(
-    rows: &[(f64, &[crate::analyses::limits::Interval])],
+    rows: &[(f64, &[Interval])],
     label: impl Fn(&str) -> String,
     color: usize,
-) -> Vec<Series> {
+) -> (Vec<Series>, Vec<Vec<(f64, f64)>>) {
     let most = rows.iter().map(|r| r.1.len()).max().unwrap_or(0);
     let mut series = Vec::new();
+    let mut scan_ends = Vec::new();
     for (end, stroke) in [("upper", Stroke::Solid), ("lower", Stroke::Dashed)] {
         let mut all = Vec::new();
         for k in 0..most {
-            let value = |r: &(f64, &[crate::analyses::limits::Interval])| {
-                r.1.get(k)
-                    .map(|i| if end == "upper" { i.upper } else { i.lower })
+            let value = |r: &(f64, &[Interval])| {
+                r.1.get(k).map(|i| {
+                    if end == "upper" {
+                        (i.upper, i.upper_reason)
+                    } else {
+                        (i.lower, i.lower_reason)
+                    }
+                })
             };
+            let point = |r: &(f64, &[Interval])| (r.0, value(r).map_or(f64::NAN, |v| v.0));
             all.extend(pieces(
                 rows,
-                |r| value(r).is_some(),
-                |r| (r.0, value(r).unwrap_or(f64::NAN)),
+                |r| value(r).is_some_and(|v| v.1 != EndReason::RangeEnd),
+                point,
+            ));
+            scan_ends.extend(pieces(
+                rows,
+                |r| value(r).is_some_and(|v| v.1 == EndReason::RangeEnd),
+                point,
             ));
         }
         if !all.is_empty() {
@@ -273,11 +397,22 @@ fn interval_series(
             });
         }
     }
-    series
+    (series, scan_ends)
+}
+
+/// The grey series of the ends of the scanned range (not limits), if any.
+fn scan_end_series(scan_ends: Vec<Vec<(f64, f64)>>) -> Option<Series> {
+    (!scan_ends.is_empty()).then(|| Series {
+        label: "end of the scanned range (not a limit)".to_string(),
+        pieces: scan_ends,
+        dashed_pieces: Vec::new(),
+        stroke: Stroke::Dashed,
+        color: 7,
+    })
 }
 
 /// A parameter's axis label with its unit, e.g. `Curvature of the distal phalanx Rph [mm]`.
-pub fn axis_label(p: crate::finger::design::Param) -> String {
+pub fn axis_label(p: Param) -> String {
     use crate::finger::design::Param::*;
     let what = match p {
         Rph => "Curvature of the distal phalanx Rph",
@@ -306,7 +441,7 @@ pub fn sweep_chart(
 ) -> LineChart {
     let mut keys: Vec<(String, f64)> = Vec::new();
     for r in rows {
-        if !keys.iter().any(|(s, o)| *s == r.series && *o == r.robj) {
+        if !keys.iter().any(|(s, o)| *s == r.series && same(*o, r.robj)) {
             keys.push((r.series.clone(), r.robj));
         }
     }
@@ -316,7 +451,7 @@ pub fn sweep_chart(
         if !series_names.contains(&s.as_str()) {
             series_names.push(s);
         }
-        if !objects.contains(o) {
+        if !objects.iter().any(|x| same(*x, *o)) {
             objects.push(*o);
         }
     }
@@ -325,7 +460,7 @@ pub fn sweep_chart(
         .map(|(s, o)| {
             let mine: Vec<&crate::analyses::sweep::SweepRow> = rows
                 .iter()
-                .filter(|r| r.series == *s && r.robj == *o)
+                .filter(|r| r.series == *s && same(r.robj, *o))
                 .collect();
             let si = series_names.iter().position(|n| n == s).unwrap_or(0);
             let label = if s.is_empty() {
@@ -344,9 +479,9 @@ pub fn sweep_chart(
                 stroke: if si == 0 {
                     Stroke::Solid
                 } else {
-                    Stroke::Dashed
+                    Stroke::DashedRings
                 },
-                color: objects.iter().position(|x| x == o).unwrap_or(0),
+                color: objects.iter().position(|x| same(*x, *o)).unwrap_or(0),
             }
         })
         .collect();
@@ -369,12 +504,14 @@ pub fn synthesis_chart(
     y_label: &str,
     s: &crate::analyses::synthesis::Synthesis,
 ) -> LineChart {
-    let bands: Vec<(f64, &[crate::analyses::limits::Interval])> = s
+    let bands: Vec<(f64, &[Interval])> = s
         .bands
         .iter()
         .map(|b| (b.x, b.intervals.as_slice()))
         .collect();
-    let series = interval_series(&bands, |end| format!("{end} limit for every object"), 0);
+    let (mut series, scan_ends) =
+        interval_series(&bands, |end| format!("{end} limit for every object"), 0);
+    series.extend(scan_end_series(scan_ends));
     let markers = s
         .recommended
         .iter()
