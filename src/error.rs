@@ -209,6 +209,68 @@ pub enum Error {
         /// "forward (increasing Y)" or "backward (decreasing Y)".
         direction: String,
     },
+    /// Standard output could not be written (a full disk, a closed pipe). A closed pipe
+    /// (`stablegrasp ... | head`) is not a failure: the binary ends quietly with exit code 0.
+    #[error("cannot write to standard output: {source}")]
+    Stdout {
+        /// What the operating system said.
+        source: std::io::Error,
+    },
+    /// A grid or range larger than its cap, refused before anything is allocated.
+    #[error(
+        "{what} would need {needed} {unit}, more than the cap of {cap}: use a coarser grid or raise the cap with --max-cells {needed}"
+    )]
+    TooLarge {
+        /// What is too large, with its factors, e.g. "the map (100000 × 100000)".
+        what: String,
+        /// How many cells (points, samples, designs) it would need.
+        needed: u128,
+        /// What one cell is: "cells", "grid points", "samples", "designs".
+        unit: String,
+        /// The cap in force.
+        cap: u64,
+    },
+    /// Two outputs of one command name the same file.
+    #[error("{} is named twice as an output: {first} and {second}", path.display())]
+    DuplicateOutput {
+        /// The file.
+        path: PathBuf,
+        /// What the first output is.
+        first: String,
+        /// What the second output is.
+        second: String,
+    },
+}
+
+impl Error {
+    /// Whether this is a write to a closed pipe (the reader, e.g. `head`, has had enough):
+    /// not a failure of the program.
+    pub fn is_broken_pipe(&self) -> bool {
+        let Error::Stdout { source } = self else {
+            return false;
+        };
+        // The pipe's error may come wrapped (a CSV or JSON writer's error inside an I/O error).
+        let mut cause: Option<&(dyn std::error::Error + 'static)> = Some(source);
+        while let Some(e) = cause {
+            if let Some(io) = e.downcast_ref::<std::io::Error>() {
+                if io.kind() == std::io::ErrorKind::BrokenPipe {
+                    return true;
+                }
+                if let Some(inner) = io.get_ref() {
+                    cause = Some(inner);
+                    continue;
+                }
+            }
+            if let Some(csv::ErrorKind::Io(io)) =
+                e.downcast_ref::<csv::Error>().map(csv::Error::kind)
+            {
+                cause = Some(io);
+                continue;
+            }
+            cause = e.source();
+        }
+        false
+    }
 }
 
 /// The library's result type.

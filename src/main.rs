@@ -1,5 +1,7 @@
 //! The `stablegrasp` command line: parses arguments, calls the library, maps errors to exit
-//! codes (2 for bad input, 1 for anything else). All logic lives in the library.
+//! codes in one place ([`exit_code`]): 0 on success and when a reader closes the pipe early
+//! (`stablegrasp ... | head`), 2 for bad input and failed writes (every library error), 1 for
+//! anything else. All logic lives in the library.
 
 mod cli;
 
@@ -78,13 +80,33 @@ fn main() -> ExitCode {
     };
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e:#}");
-            if e.downcast_ref::<stablegrasp::Error>().is_some() {
-                ExitCode::from(2)
-            } else {
-                ExitCode::FAILURE
-            }
+        Err(e) => exit_code(&e),
+    }
+}
+
+/// The one mapping from errors to exit codes, printing the message (never panicking, even when
+/// standard error is closed).
+fn exit_code(e: &anyhow::Error) -> ExitCode {
+    use std::io::Write;
+    let library = e.downcast_ref::<stablegrasp::Error>();
+    if library.is_some_and(stablegrasp::Error::is_broken_pipe) {
+        return ExitCode::SUCCESS;
+    }
+    // The chain of causes, each once: a message that already quotes its cause (`cannot write
+    // x: No space left on device`) is not followed by it again.
+    let mut message = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if message.is_empty() {
+            message = text;
+        } else if !message.contains(&text) {
+            message = format!("{message}: {text}");
         }
+    }
+    let _ = writeln!(std::io::stderr(), "error: {message}");
+    if library.is_some() {
+        ExitCode::from(2)
+    } else {
+        ExitCode::FAILURE
     }
 }

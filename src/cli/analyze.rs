@@ -1,7 +1,8 @@
 //! `stablegrasp analyze`: measured pull-out data → equilibria, their statistics over the
 //! repetitions, and the comparison with the model (Section II.D, Table III, Figs. 7-9).
 
-use std::path::PathBuf;
+use std::io::Write;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
 use stablegrasp::experiment::analysis::{
@@ -13,9 +14,10 @@ use stablegrasp::experiment::plan::{
     analyze_manifest, manifest_json, read_manifest, tables, tables_text,
 };
 use stablegrasp::experiment::{AnalyzeOptions, Columns, analyze, read_files};
-use stablegrasp::output::plot::{line_chart_svg, write_file};
+use stablegrasp::output::plot::line_chart_svg;
+use stablegrasp::output::write::{OutputSet, json_pretty, to_stdout};
 
-use super::DesignArgs;
+use super::{DesignArgs, stage_svg};
 
 /// Analyse measured pull-out data: cross-talk correction (Eq. 17), zero crossings, statistics
 /// over repetitions, comparison with the model.
@@ -81,6 +83,28 @@ pub struct AnalyzeArgs {
     /// Draw the measured curves with the model's dashed to this SVG file.
     #[arg(long, value_name = "FILE.svg", conflicts_with = "manifest")]
     plot: Option<PathBuf>,
+    /// Write the table or JSON to this file instead of standard output.
+    #[arg(short = 'o', long = "output", value_name = "FILE")]
+    output: Option<PathBuf>,
+}
+
+/// Where the text goes: `--output` (staged with the figure) or standard output.
+fn emit(
+    set: OutputSet,
+    output: Option<&Path>,
+    text: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> anyhow::Result<()> {
+    match output {
+        Some(path) => {
+            set.write(path, "--output", text)?;
+            set.commit()?;
+        }
+        None => {
+            set.commit()?;
+            to_stdout(text)?;
+        }
+    }
+    Ok(())
 }
 
 /// Run the command.
@@ -109,24 +133,30 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<()> {
     if let Some(manifest) = &args.manifest {
         let entries = read_manifest(manifest, &args.design.raw()?)?;
         let results = analyze_manifest(&entries, &columns, &opts)?;
-        if args.json {
-            println!(
-                "{}",
-                serde_json::to_string_pretty(&manifest_json(&results))?
-            );
-        } else {
-            print!("{}", tables_text(&tables(&results)));
-            let skipped: usize = results.iter().map(|r| r.analysis.skipped.total()).sum();
-            println!("{} experiments, {} line(s) skipped", results.len(), skipped);
-        }
-        return Ok(());
+        return emit(OutputSet::new(), args.output.as_deref(), |w| {
+            if args.json {
+                json_pretty(w, &manifest_json(&results))
+            } else {
+                w.write_all(tables_text(&tables(&results)).as_bytes())?;
+                let skipped: usize = results.iter().map(|r| r.analysis.skipped.total()).sum();
+                writeln!(
+                    w,
+                    "{} experiments, {} line(s) skipped",
+                    results.len(),
+                    skipped
+                )
+            }
+        });
     }
     let design = args.design.load()?;
     let data = read_files(&args.files, &columns)?;
     let mut analysis = analyze(&design, &data, &opts)?;
+    let set = OutputSet::new();
     if let Some(path) = &args.plot {
         let title = "Measured pull-out force (model dashed)";
-        write_file(path, &line_chart_svg(&analysis_chart(title, &analysis))?)?;
+        stage_svg(&set, path, "--plot", || {
+            line_chart_svg(&analysis_chart(title, &analysis))
+        })?;
     }
     if !args.compare {
         analysis.model = None;
@@ -137,10 +167,11 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<()> {
             e.model_y = None;
         }
     }
-    if args.json {
-        println!("{}", serde_json::to_string_pretty(&analysis.to_json())?);
-    } else {
-        print!("{}", analysis.table(&design));
-    }
-    Ok(())
+    emit(set, args.output.as_deref(), |w| {
+        if args.json {
+            json_pretty(w, &analysis.to_json())
+        } else {
+            w.write_all(analysis.table(&design).as_bytes())
+        }
+    })
 }

@@ -2,29 +2,33 @@
 
 use clap::Args;
 use stablegrasp::find_equilibria;
-use stablegrasp::output::report::{EquilibriaJson, equilibria_table};
+use stablegrasp::output::draw::finger_svg;
+use stablegrasp::output::reports::EquilibriaReport;
+use stablegrasp::output::write::OutputSet;
 
-use super::DesignArgs;
+use super::{DesignArgs, OutputArgs};
 
 /// Every equilibrium of finger and object, with its stability and validity.
 #[derive(Args, Debug)]
 pub struct EquilibriaArgs {
     #[command(flatten)]
     design: DesignArgs,
-    /// Print one JSON object instead of a table.
-    #[arg(long)]
-    json: bool,
+    /// `--plot` draws the finger at the first stable precision grasp (else the first
+    /// equilibrium), as `draw` does.
+    #[command(flatten)]
+    output: OutputArgs,
 }
 
 /// Run the command.
 pub fn run(args: &EquilibriaArgs) -> anyhow::Result<()> {
     let design = args.design.load()?;
     let equilibria = find_equilibria(&design);
-    if args.json {
-        let report = EquilibriaJson::new(&design, &equilibria);
-        println!("{}", serde_json::to_string_pretty(&report)?);
-    } else {
-        print!("{}", equilibria_table(&design, &equilibria));
-    }
-    Ok(())
+    let report = EquilibriaReport {
+        design: &design,
+        equilibria: &equilibria,
+    };
+    args.output.emit(OutputSet::new(), &report, || {
+        let pose = super::draw::equilibrium_pose(&equilibria, None)?;
+        finger_svg(&design, &pose)
+    })
 }

@@ -1,24 +1,25 @@
 //! `stablegrasp gripper ...`: the two-finger gripper (equilibria, the Section II.A sweep, the
 //! pull-out curve).
 
-use std::io::Write;
 use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::{Args, Subcommand};
 use stablegrasp::Error;
-use stablegrasp::gripper::map::{MapSpec, write_class_map};
+use stablegrasp::gripper::equilibrium::GripperEquilibrium;
+use stablegrasp::gripper::map::{MapSpec, class_map_svg};
 use stablegrasp::gripper::pullout::{PulloutSpec, pullout};
-use stablegrasp::gripper::report::{
-    GripperEquilibriaJson, PulloutJson, SweepJson, equilibria_table, pullout_csv, pullout_table,
-    sweep_table,
-};
-use stablegrasp::gripper::sweep::{Range, SweepParam, SweepSpec, run_sweep, write_csv};
+use stablegrasp::gripper::sweep::{Range, SweepParam, SweepSpec, run_sweep};
 use stablegrasp::gripper::{Gripper, find_gripper_equilibria};
+use stablegrasp::numerics::range::{DEFAULT_MAX_GRIPPER_DESIGNS, check_size};
 use stablegrasp::output::draw::{FingerPose, scene_svg};
-use stablegrasp::output::plot::write_file;
+use stablegrasp::output::plot::line_chart_svg;
+use stablegrasp::output::reports::{
+    GripperEquilibriaReport, GripperPulloutReport, GripperSweepReport, gripper_pullout_chart,
+};
+use stablegrasp::output::write::{Format, OutputSet, Report, write_atomic};
 
-use super::DesignArgs;
+use super::{DesignArgs, OutputArgs, SizeArgs, finish, spinner, stage_svg};
 
 /// The two-finger gripper: a left finger and its mirror image, the object free in x and y.
 #[derive(Args, Debug)]
@@ -48,8 +49,8 @@ struct DrawArgs {
     #[arg(long, value_name = "N")]
     equilibrium: Option<usize>,
     /// The SVG file to write.
-    #[arg(long, short, value_name = "FILE.svg")]
-    out: PathBuf,
+    #[arg(short = 'o', long = "output", alias = "out", value_name = "FILE.svg")]
+    output: PathBuf,
 }
 
 /// Both fingers' designs: `--design` and `--set` apply to both, `--left-set` and `--right-set`
@@ -81,9 +82,10 @@ impl GripperDesignArgs {
 struct EquilibriaArgs {
     #[command(flatten)]
     design: GripperDesignArgs,
-    /// Print one JSON object instead of a table.
-    #[arg(long)]
-    json: bool,
+    /// `--plot` draws both fingers at the first stable grasp (else the first equilibrium), as
+    /// `gripper draw` does.
+    #[command(flatten)]
+    output: OutputArgs,
 }
 
 #[derive(Args, Debug)]
@@ -91,26 +93,33 @@ struct SweepArgs {
     /// A swept parameter, NAME=a:b:N with NAME one of L0, L1 (mm), ratio (r2/r1); N >= 2 values
     /// from a to b. Repeatable; a parameter not given keeps the paper's range (L0=10:80:8,
     /// L1=40:120:9, ratio=0.2:0.8:7).
-    #[arg(long = "over", value_name = "NAME=a:b:N")]
+    #[arg(long = "over", value_name = "NAME=a:b:N", allow_hyphen_values = true)]
     over: Vec<String>,
-    /// Print one JSON object (counts and every design) instead of the table.
+    /// Print one JSON object (counts and every design, on one line) instead of the table.
     #[arg(long)]
     json: bool,
-    /// Write every design to this CSV file.
-    #[arg(long, value_name = "FILE")]
-    csv: Option<PathBuf>,
-    /// Write an SVG map of the classes to this file.
-    #[arg(long, value_name = "FILE")]
-    map: Option<PathBuf>,
+    /// Print every design as CSV instead of the table. (Deprecated: `--csv FILE` writes the CSV
+    /// to FILE beside the table; use `--csv -o FILE`.)
+    #[arg(long, value_name = "FILE", num_args = 0..=1, conflicts_with = "json")]
+    csv: Option<Option<PathBuf>>,
+    /// Draw an SVG map of the classes to this file.
+    #[arg(long, alias = "map", value_name = "FILE.svg")]
+    plot: Option<PathBuf>,
+    /// Write the table, JSON or CSV to this file instead of standard output.
+    #[arg(short = 'o', long = "output", value_name = "FILE")]
+    output: Option<PathBuf>,
     /// The map's two axes, e.g. L0,L1 or L1,ratio.
     #[arg(long, value_name = "X,Y", default_value = "L0,L1")]
     map_axes: String,
     /// The value of the third parameter in the map (the nearest swept value; default: the middle).
-    #[arg(long, value_name = "VALUE")]
+    #[arg(long, value_name = "VALUE", allow_negative_numbers = true)]
     map_at: Option<f64>,
     /// Number of threads (default: all cores).
     #[arg(long, value_name = "N")]
     threads: Option<usize>,
+    /// Largest number of designs (default 10^6; at most 4·10^6).
+    #[arg(long, value_name = "N")]
+    max_cells: Option<u64>,
 }
 
 #[derive(Args, Debug)]
@@ -118,20 +127,27 @@ struct PulloutArgs {
     #[command(flatten)]
     design: GripperDesignArgs,
     /// First object position Y (mm); default 44, or Robj + 5 for a large object.
-    #[arg(long, value_name = "MM")]
+    #[arg(long, value_name = "MM", allow_negative_numbers = true)]
     from: Option<f64>,
     /// Last object position Y (mm); default the reach L1 + L2 + Robj.
-    #[arg(long, value_name = "MM")]
+    #[arg(long, value_name = "MM", allow_negative_numbers = true)]
     to: Option<f64>,
-    /// Number of samples (default: 1 mm steps).
-    #[arg(long, value_name = "N")]
+    /// Distance between samples (mm) [default: 1].
+    #[arg(
+        long,
+        value_name = "MM",
+        allow_negative_numbers = true,
+        conflicts_with = "samples"
+    )]
+    step: Option<f64>,
+    /// Deprecated: the number of samples; use --step.
+    #[arg(long, value_name = "N", hide = true)]
     samples: Option<usize>,
-    /// Print one JSON object instead of a table.
-    #[arg(long, conflicts_with = "csv")]
-    json: bool,
-    /// Print the samples as CSV instead of a table.
-    #[arg(long)]
-    csv: bool,
+    /// `--plot`: the pull-out force against Y.
+    #[command(flatten)]
+    output: OutputArgs,
+    #[command(flatten)]
+    size: SizeArgs,
 }
 
 /// Run the command.
@@ -146,23 +162,33 @@ pub fn run(args: &GripperArgs) -> anyhow::Result<()> {
 
 fn draw(args: &DrawArgs) -> anyhow::Result<()> {
     let g = args.design.load()?;
-    let eqs = find_gripper_equilibria(&g);
+    let svg = scene(&g, &find_gripper_equilibria(&g), args.equilibrium)?;
+    write_atomic(&args.output, |w| w.write_all(svg.as_bytes()))?;
+    Ok(())
+}
+
+/// Both fingers and the object at the `n`-th equilibrium (1-based; default the first stable
+/// grasp, else the first), as SVG.
+fn scene(g: &Gripper, eqs: &[GripperEquilibrium], n: Option<usize>) -> stablegrasp::Result<String> {
     let invalid = |value: String, reason: String| Error::InvalidOption {
         option: "--equilibrium".to_string(),
         value,
         reason,
     };
     if eqs.is_empty() {
-        return Err(invalid("-".into(), "the gripper has no equilibrium to draw".into()).into());
+        return Err(invalid(
+            "-".into(),
+            "the gripper has no equilibrium to draw".into(),
+        ));
     }
-    let index = match args.equilibrium {
+    let index = match n {
         Some(n) if n >= 1 && n <= eqs.len() => n - 1,
         Some(n) => {
             let reason = format!(
                 "must be between 1 and {} (the gripper's equilibria)",
                 eqs.len()
             );
-            return Err(invalid(n.to_string(), reason).into());
+            return Err(invalid(n.to_string(), reason));
         }
         None => eqs.iter().position(|e| e.is_stable_grasp()).unwrap_or(0),
     };
@@ -186,23 +212,18 @@ fn draw(args: &DrawArgs) -> anyhow::Result<()> {
         e.x,
         e.y
     );
-    write_file(
-        &args.out,
-        &scene_svg(&caption, &fingers, (e.x, e.y), g.robj())?,
-    )?;
-    Ok(())
+    scene_svg(&caption, &fingers, (e.x, e.y), g.robj())
 }
 
 fn equilibria(args: &EquilibriaArgs) -> anyhow::Result<()> {
     let g = args.design.load()?;
     let eqs = find_gripper_equilibria(&g);
-    if args.json {
-        let report = GripperEquilibriaJson::new(&g, &eqs);
-        println!("{}", serde_json::to_string_pretty(&report)?);
-    } else {
-        print!("{}", equilibria_table(&g, &eqs));
-    }
-    Ok(())
+    let report = GripperEquilibriaReport {
+        gripper: &g,
+        equilibria: &eqs,
+    };
+    args.output
+        .emit(OutputSet::new(), &report, || scene(&g, &eqs, None))
 }
 
 fn map_spec(args: &SweepArgs) -> stablegrasp::Result<MapSpec> {
@@ -233,78 +254,130 @@ fn sweep(args: &SweepArgs) -> anyhow::Result<()> {
         .map(|s| Range::parse(s))
         .collect::<stablegrasp::Result<Vec<_>>>()?;
     let spec = SweepSpec::try_from_ranges(&ranges)?;
-    let map = args.map.as_ref().map(|_| map_spec(args)).transpose()?;
+    check_size(
+        "the gripper sweep (L0 × L1 × ratio)",
+        "designs",
+        &[spec.l0.n as u64, spec.l1.n as u64, spec.ratio.n as u64],
+        args.max_cells.unwrap_or(DEFAULT_MAX_GRIPPER_DESIGNS),
+    )?;
+    let map = args.plot.as_ref().map(|_| map_spec(args)).transpose()?;
+    if args.threads == Some(0) {
+        return Err(Error::InvalidOption {
+            option: "--threads".to_string(),
+            value: "0".to_string(),
+            reason: "must be at least 1".to_string(),
+        }
+        .into());
+    }
+    let bar = spinner("gripper sweep");
     let result = match args.threads {
         None => run_sweep(&spec),
-        Some(n) => {
-            if n == 0 {
-                return Err(Error::InvalidOption {
-                    option: "--threads".to_string(),
-                    value: n.to_string(),
-                    reason: "must be at least 1".to_string(),
-                }
-                .into());
-            }
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(n)
-                .build()
-                .context("cannot start the thread pool")?
-                .install(|| run_sweep(&spec))
-        }
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .context("cannot start the thread pool")?
+            .install(|| run_sweep(&spec)),
     };
-    if let Some(path) = &args.csv {
-        let file = std::fs::File::create(path).map_err(|source| Error::WriteFile {
-            path: path.clone(),
-            source,
-        })?;
-        let mut w = std::io::BufWriter::new(file);
-        write_csv(&result, &mut w)
-            .and_then(|()| w.flush())
-            .map_err(|source| Error::WriteFile {
-                path: path.clone(),
-                source,
-            })?;
+    bar.finish_and_clear();
+    let report = GripperSweepReport { result: &result };
+    let set = OutputSet::new();
+    // The deprecated `--csv FILE`: the CSV to FILE, the table (or JSON) to the output.
+    let csv_file = args.csv.as_ref().and_then(Option::as_ref);
+    if let Some(path) = csv_file {
+        set.write(path, "--csv", |w| report.write_csv(w))?;
     }
-    if let (Some(path), Some(spec)) = (&args.map, &map) {
-        write_class_map(&result, spec, path)?;
+    if let (Some(path), Some(spec)) = (&args.plot, &map) {
+        stage_svg(&set, path, "--plot", || class_map_svg(&result, spec))?;
     }
-    if args.json {
-        let stdout = std::io::stdout();
-        let mut out = std::io::BufWriter::new(stdout.lock());
-        serde_json::to_writer(&mut out, &SweepJson::from(&result))?;
-        writeln!(out)?;
-        out.flush()?;
+    let format = if args.json {
+        Format::Json
+    } else if args.csv.is_some() && csv_file.is_none() {
+        Format::Csv
     } else {
-        print!("{}", sweep_table(&result));
-        if let Some(path) = &args.csv {
-            println!("designs written to {}", path.display());
+        Format::Table
+    };
+    let mut notes = Vec::new();
+    if format == Format::Table {
+        if let Some(path) = csv_file {
+            notes.push(format!("designs written to {}", path.display()));
         }
-        if let Some(path) = &args.map {
-            println!("class map written to {}", path.display());
+        if let Some(path) = &args.plot {
+            notes.push(format!("class map written to {}", path.display()));
         }
     }
-    Ok(())
+    let with_notes = WithNotes {
+        report: &report,
+        notes,
+    };
+    finish(set, &with_notes, format, args.output.as_deref())
+}
+
+/// A report followed, in its table only, by lines saying where files went.
+struct WithNotes<'a> {
+    report: &'a dyn Report,
+    notes: Vec<String>,
+}
+
+impl Report for WithNotes<'_> {
+    fn write_table(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        self.report.write_table(w)?;
+        for n in &self.notes {
+            writeln!(w, "{n}")?;
+        }
+        Ok(())
+    }
+
+    fn write_json(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        self.report.write_json(w)
+    }
+
+    fn write_csv(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        self.report.write_csv(w)
+    }
 }
 
 fn pull(args: &PulloutArgs) -> anyhow::Result<()> {
     let g = args.design.load()?;
     let d = PulloutSpec::default_for(&g);
     let from = args.from.unwrap_or(d.from);
-    let to = args.to.unwrap_or(d.to.max(from + 1.0));
-    let samples = args
-        .samples
-        .unwrap_or_else(|| (((to - from).abs().round() as usize) + 1).clamp(2, 100_000));
+    let mut to = args.to.unwrap_or(d.to.max(from + 1.0));
+    let samples = match (args.samples, args.step) {
+        (Some(n), _) => n,
+        (None, step) => {
+            let step = step.unwrap_or(1.0);
+            if !(step > 0.0 && step.is_finite()) {
+                return Err(Error::InvalidOption {
+                    option: "--step".to_string(),
+                    value: step.to_string(),
+                    reason: "must be a positive finite distance (mm)".to_string(),
+                }
+                .into());
+            }
+            // Validates --from and --to before they are used in a count.
+            PulloutSpec::try_new(from, to, 2)?;
+            let n = ((to - from) / step).floor() + 1.0;
+            args.size.check(
+                "the gripper pull-out",
+                "samples",
+                &[n.min(u64::MAX as f64) as u64],
+            )?;
+            let n = n as usize;
+            to = from + (n.max(2) - 1) as f64 * step;
+            n.max(2)
+        }
+    };
+    args.size
+        .check("the gripper pull-out", "samples", &[samples as u64])?;
     let spec = PulloutSpec::try_new(from, to, samples)?;
     let p = pullout(&g, &spec);
-    if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&PulloutJson::new(&g, &p))?
-        );
-    } else if args.csv {
-        print!("{}", pullout_csv(&p));
-    } else {
-        print!("{}", pullout_table(&g, &p));
-    }
-    Ok(())
+    let report = GripperPulloutReport {
+        gripper: &g,
+        pullout: &p,
+    };
+    args.output.emit(OutputSet::new(), &report, || {
+        line_chart_svg(&gripper_pullout_chart(
+            "Gripper pull-out force (object free in x)",
+            &p,
+        ))
+    })
 }

@@ -1,16 +1,16 @@
 //! `stablegrasp limits`: bounds of one design parameter for a stable precision grasp as a
 //! function of another, for several objects (Figs. 11, 12).
 
-use std::fmt::Write as _;
-
 use clap::Args;
-use stablegrasp::analyses::limits::{LimitsOptions, Row, default_scan, try_limits};
-use stablegrasp::numerics::range::{GridRange, parse_list, parse_sweep};
+use stablegrasp::analyses::limits::{LimitsOptions, default_scan, try_limits};
+use stablegrasp::numerics::range::{parse_named, parse_sweep};
 use stablegrasp::output::figures::{axis_label, limits_chart};
-use stablegrasp::output::plot::{line_chart_svg, write_file};
+use stablegrasp::output::plot::line_chart_svg;
+use stablegrasp::output::reports::LimitsReport;
+use stablegrasp::output::write::OutputSet;
 use stablegrasp::{Design, Param};
 
-use super::{DesignArgs, OutputArgs, progress_bar};
+use super::{DesignArgs, ObjectsArgs, OutputArgs, SizeArgs, progress_bar};
 
 /// For each value of --over and each object, the intervals of --param with a valid stable
 /// equilibrium, each end refined to --tolerance, with the reason it ends.
@@ -22,19 +22,21 @@ pub struct LimitsArgs {
     #[arg(long)]
     param: String,
     /// The parameter swept along the abscissa: NAME=FROM:TO:N, e.g. Rph=80:250:100.
-    #[arg(long, value_name = "NAME=FROM:TO:N")]
+    #[arg(long, value_name = "NAME=FROM:TO:N", allow_hyphen_values = true)]
     over: String,
-    /// Object radii [mm]: a list 20,40,55 or a range 20:55:8.
-    #[arg(long, default_value = "20,40,55")]
-    objects: String,
-    /// Range of --param scanned to bracket the ends, FROM:TO:N (default: Table I's range, 64 points).
-    #[arg(long, value_name = "FROM:TO:N")]
+    #[command(flatten)]
+    objects: ObjectsArgs,
+    /// Range of --param scanned to bracket the ends, FROM:TO:N or NAME=FROM:TO:N with NAME the
+    /// --param (default: Table I's range, 64 points).
+    #[arg(long, value_name = "FROM:TO:N", allow_hyphen_values = true)]
     range: Option<String>,
     /// Precision of each end, in --param's unit.
-    #[arg(long, default_value_t = 1e-6)]
+    #[arg(long, default_value_t = 1e-6, allow_negative_numbers = true)]
     tolerance: f64,
     #[command(flatten)]
     output: OutputArgs,
+    #[command(flatten)]
+    size: SizeArgs,
 }
 
 /// Parse the options into the library's.
@@ -49,7 +51,7 @@ pub fn options(args: &LimitsArgs, design: &Design) -> stablegrasp::Result<Limits
         })?;
     let (over, over_range) = parse_sweep("--over", &args.over, 50)?;
     let scan = match &args.range {
-        Some(r) => GridRange::parse("--range", r, 64)?,
+        Some(r) => parse_named("--range", r, &[param.symbol()], 64)?,
         None => default_scan(param, design),
     };
     Ok(LimitsOptions {
@@ -57,40 +59,35 @@ pub fn options(args: &LimitsArgs, design: &Design) -> stablegrasp::Result<Limits
         scan,
         over,
         over_range,
-        objects: parse_list("--objects", &args.objects, 8)?,
+        objects: args.objects.values()?,
         tolerance: args.tolerance,
     })
-}
-
-/// The JSON object of a limits run.
-pub fn to_json(opts: &LimitsOptions, rows: &[Row]) -> serde_json::Value {
-    let rows: Vec<serde_json::Value> = rows
-        .iter()
-        .map(|r| {
-            let mut m = serde_json::Map::new();
-            m.insert("Robj".into(), r.robj.into());
-            m.insert(opts.over.symbol().into(), r.over.into());
-            m.insert(
-                "intervals".into(),
-                serde_json::to_value(&r.intervals).unwrap_or_default(),
-            );
-            serde_json::Value::Object(m)
-        })
-        .collect();
-    serde_json::json!({ "param": opts.param.symbol(), "over": opts.over.symbol(), "rows": rows })
 }
 
 /// Run the command.
 pub fn run(args: &LimitsArgs) -> anyhow::Result<()> {
     let design = args.design.load()?;
     let opts = options(args, &design)?;
+    args.size.check(
+        "the limits scan (objects × --over × --range)",
+        "designs",
+        &[
+            opts.objects.len() as u64,
+            opts.over_range.points as u64,
+            opts.scan.points as u64,
+        ],
+    )?;
     let bar = progress_bar(
         (opts.objects.len() * opts.over_range.points) as u64,
         "limits",
     );
     let rows = try_limits(&design, &opts, &|| bar.inc(1))?;
     bar.finish_and_clear();
-    if let Some(path) = &args.output.plot {
+    let report = LimitsReport {
+        options: &opts,
+        rows: &rows,
+    };
+    args.output.emit(OutputSet::new(), &report, || {
         let title = format!(
             "Bounds of {} for a stable precision grasp",
             opts.param.symbol()
@@ -101,71 +98,6 @@ pub fn run(args: &LimitsArgs) -> anyhow::Result<()> {
             &axis_label(opts.over),
             &rows,
         );
-        write_file(path, &line_chart_svg(&chart)?)?;
-    }
-    if args.output.json {
-        println!("{}", serde_json::to_string_pretty(&to_json(&opts, &rows))?);
-    } else if args.output.csv {
-        let mut w = csv::Writer::from_writer(std::io::stdout());
-        let (p, o) = (opts.param.symbol(), opts.over.symbol());
-        w.write_record([
-            "Robj",
-            o,
-            "interval",
-            &format!("{p}_lower"),
-            "lower_reason",
-            &format!("{p}_upper"),
-            "upper_reason",
-        ])?;
-        for r in &rows {
-            for (k, i) in r.intervals.iter().enumerate() {
-                w.write_record([
-                    r.robj.to_string(),
-                    r.over.to_string(),
-                    (k + 1).to_string(),
-                    i.lower.to_string(),
-                    i.lower_reason.name().to_string(),
-                    i.upper.to_string(),
-                    i.upper_reason.name().to_string(),
-                ])?;
-            }
-        }
-        w.flush()?;
-    } else {
-        print!("{}", table(&opts, &rows));
-    }
-    Ok(())
-}
-
-fn table(opts: &LimitsOptions, rows: &[Row]) -> String {
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "{:>6}  {:>10}  intervals of {} with a stable precision grasp",
-        "Robj",
-        opts.over.symbol(),
-        opts.param.symbol()
-    );
-    for r in rows {
-        let iv: Vec<String> = r
-            .intervals
-            .iter()
-            .map(|i| {
-                format!(
-                    "[{:.6} ({}), {:.6} ({})]",
-                    i.lower,
-                    i.lower_reason.name(),
-                    i.upper,
-                    i.upper_reason.name()
-                )
-            })
-            .collect();
-        let iv = if iv.is_empty() {
-            "none".to_string()
-        } else {
-            iv.join(" ")
-        };
-        let _ = writeln!(s, "{:>6}  {:>10.4}  {iv}", r.robj, r.over);
-    }
-    s
+        line_chart_svg(&chart)
+    })
 }

@@ -14,10 +14,14 @@ pub mod reproduce;
 pub mod simulate;
 pub mod sweep;
 
-use std::path::PathBuf;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
 
+use anyhow::Context as _;
 use clap::Args;
 use stablegrasp::finger::variants::Variant;
+use stablegrasp::numerics::range::{DEFAULT_MAX_CELLS, DEFAULT_OBJECTS, check_size, parse_objects};
+use stablegrasp::output::write::{Format, OutputSet, Report, to_stdout};
 use stablegrasp::{Design, RawDesign};
 
 /// Where the design comes from: the embedded default (the paper's Fig. 5 finger), then a
@@ -44,18 +48,124 @@ impl DesignArgs {
     }
 }
 
-/// How a command prints its result: a table by default, JSON or CSV, and optionally a figure.
+/// How a command writes its result: a table by default, JSON or CSV, to standard output or
+/// to one file, and optionally a figure.
 #[derive(Args, Debug, Clone)]
 pub struct OutputArgs {
-    /// Print one JSON object instead of a table.
+    /// Print one JSON value instead of a table.
     #[arg(long, conflicts_with = "csv")]
     pub json: bool,
-    /// Print CSV instead of a table.
+    /// Print CSV (a header, then one row per record) instead of a table.
     #[arg(long)]
     pub csv: bool,
     /// Also draw the result to this SVG file.
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
+    /// Write the table, JSON or CSV to this file instead of standard output.
+    #[arg(short = 'o', long = "output", value_name = "FILE")]
+    pub output: Option<PathBuf>,
+}
+
+impl OutputArgs {
+    /// The chosen format.
+    pub fn format(&self) -> Format {
+        if self.json {
+            Format::Json
+        } else if self.csv {
+            Format::Csv
+        } else {
+            Format::Table
+        }
+    }
+
+    /// Stage the figure (drawn by `svg`, whose failure names `--plot`), then write `report` to
+    /// `--output` or standard output; the files of `set` appear only if everything succeeded.
+    pub fn emit(
+        &self,
+        set: OutputSet,
+        report: &dyn Report,
+        svg: impl FnOnce() -> stablegrasp::Result<String>,
+    ) -> anyhow::Result<()> {
+        if let Some(path) = &self.plot {
+            stage_svg(&set, path, "--plot", svg)?;
+        }
+        finish(set, report, self.format(), self.output.as_deref())
+    }
+}
+
+/// Draw an SVG and stage it in `set` as `path`; a failure names the option and the file.
+pub fn stage_svg(
+    set: &OutputSet,
+    path: &Path,
+    option: &str,
+    svg: impl FnOnce() -> stablegrasp::Result<String>,
+) -> anyhow::Result<()> {
+    let svg = svg().with_context(|| format!("{option} {}", path.display()))?;
+    set.write_str(path, option, &svg)?;
+    Ok(())
+}
+
+/// Write `report` to `output` (a file, staged with the others) or standard output, then commit
+/// the files of `set` (before standard output, so that a reader closing the pipe early does
+/// not lose them).
+pub fn finish(
+    set: OutputSet,
+    report: &dyn Report,
+    format: Format,
+    output: Option<&Path>,
+) -> anyhow::Result<()> {
+    match output {
+        Some(path) => {
+            set.write(path, "--output", |w| report.write(format, w))?;
+            set.commit()?;
+        }
+        None => {
+            set.commit()?;
+            to_stdout(|w| report.write(format, w))?;
+        }
+    }
+    Ok(())
+}
+
+/// The cap on a command's grid (`--max-cells`), checked before anything is allocated.
+#[derive(Args, Debug, Clone)]
+pub struct SizeArgs {
+    /// Largest grid or range to compute (cells, points, samples or designs); the default cap is
+    /// in the README (10^6; 10^7 points for `landscape`).
+    #[arg(long, value_name = "N")]
+    pub max_cells: Option<u64>,
+}
+
+impl SizeArgs {
+    /// The cap: `--max-cells` or `default`.
+    pub fn cap(&self, default: u64) -> u64 {
+        self.max_cells.unwrap_or(default)
+    }
+
+    /// Refuse a grid of `factors` larger than the cap (see [`check_size`]).
+    pub fn check(&self, what: &str, unit: &str, factors: &[u64]) -> stablegrasp::Result<()> {
+        check_size(what, unit, factors, self.cap(DEFAULT_MAX_CELLS))
+    }
+}
+
+/// The objects of a command: the same option, syntax and default everywhere.
+#[derive(Args, Debug, Clone)]
+pub struct ObjectsArgs {
+    /// Object radii [mm]: a list 20,40,55 or a range 15:35 (8 points; 15:35:N for N).
+    #[arg(long, value_name = "LIST|FROM:TO[:N]", default_value = DEFAULT_OBJECTS, allow_hyphen_values = true)]
+    pub objects: String,
+}
+
+impl ObjectsArgs {
+    /// The radii (mm).
+    pub fn values(&self) -> stablegrasp::Result<Vec<f64>> {
+        parse_objects("--objects", &self.objects)
+    }
+}
+
+/// A line on standard error for people (a note beside the data); never fails.
+pub fn note(text: &str) {
+    let _ = writeln!(std::io::stderr(), "{text}");
 }
 
 /// Several designs on one figure: variants of the base design.
@@ -77,10 +187,11 @@ impl VariantArgs {
     }
 }
 
-/// A progress bar on stderr when both stdout and stderr are terminals; hidden otherwise.
+/// A progress bar on standard error whenever it is a terminal (whatever standard output is);
+/// hidden otherwise, so that logs and pipes stay clean.
 pub fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
     use std::io::IsTerminal;
-    if std::io::stdout().is_terminal() && std::io::stderr().is_terminal() {
+    if std::io::stderr().is_terminal() {
         let bar = indicatif::ProgressBar::new(len);
         if let Ok(style) =
             indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} ({eta})")
@@ -88,6 +199,23 @@ pub fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
             bar.set_style(style);
         }
         bar.set_message(what.to_string());
+        bar
+    } else {
+        indicatif::ProgressBar::hidden()
+    }
+}
+
+/// A spinner with the elapsed time on standard error whenever it is a terminal, for a run whose
+/// steps cannot be counted; hidden otherwise.
+pub fn spinner(what: &str) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if std::io::stderr().is_terminal() {
+        let bar = indicatif::ProgressBar::new_spinner();
+        if let Ok(style) = indicatif::ProgressStyle::with_template("{spinner} {msg} ({elapsed})") {
+            bar.set_style(style);
+        }
+        bar.set_message(what.to_string());
+        bar.enable_steady_tick(std::time::Duration::from_millis(120));
         bar
     } else {
         indicatif::ProgressBar::hidden()

@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
+use stablegrasp::output::write::to_stdout;
 use stablegrasp::reproduce::{Resolution, try_reproduce};
 
 /// Compute every table and figure of the paper that the model yields into a folder (SVG, CSV)
@@ -10,8 +11,13 @@ use stablegrasp::reproduce::{Resolution, try_reproduce};
 #[derive(Args, Debug)]
 pub struct ReproduceArgs {
     /// The output folder.
-    #[arg(long, default_value = "reproduction")]
-    out: PathBuf,
+    #[arg(
+        long = "output-dir",
+        alias = "out",
+        value_name = "DIR",
+        default_value = "reproduction"
+    )]
+    output_dir: PathBuf,
     /// Coarse grids and sweeps: seconds instead of the full resolution.
     #[arg(long)]
     quick: bool,
@@ -25,26 +31,36 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
         Resolution::Full
     };
     let bar = super::progress_bar(6, "reproducing");
-    let r = try_reproduce(&args.out, resolution, &|step| {
+    let r = try_reproduce(&args.output_dir, resolution, &|step| {
         bar.set_message(step.to_string());
         bar.inc(1);
     })?;
     bar.finish_and_clear();
     let agree = r.checks.iter().filter(|c| c.agrees).count();
-    println!(
-        "{agree} of {} comparisons with the paper agree:",
-        r.checks.len()
-    );
-    for c in &r.checks {
-        let mark = if c.agrees { "ok " } else { "NO " };
-        println!(
-            "  {mark} {}: paper {}, computed {}",
-            c.what, c.paper, c.computed
-        );
-    }
-    println!("wrote {} files to {}:", r.files.len(), args.out.display());
-    for f in &r.files {
-        println!("  {}", args.out.join(f).display());
-    }
+    to_stdout(|w| {
+        writeln!(
+            w,
+            "{agree} of {} comparisons with the paper agree:",
+            r.checks.len()
+        )?;
+        for c in &r.checks {
+            let mark = if c.agrees { "ok " } else { "NO " };
+            writeln!(
+                w,
+                "  {mark} {}: paper {}, computed {}",
+                c.what, c.paper, c.computed
+            )?;
+        }
+        writeln!(
+            w,
+            "wrote {} files to {}:",
+            r.files.len(),
+            args.output_dir.display()
+        )?;
+        for f in &r.files {
+            writeln!(w, "  {}", args.output_dir.join(f).display())?;
+        }
+        Ok(())
+    })?;
     Ok(())
 }

@@ -7,8 +7,10 @@ use clap::Args;
 use stablegrasp::experiment::plan::{MANIFEST, PAPER, paper_plan, write_plan};
 use stablegrasp::experiment::simulate::default_start;
 use stablegrasp::experiment::{Protocol, simulate};
+use stablegrasp::numerics::range::{DEFAULT_MAX_CELLS, check_size};
+use stablegrasp::output::write::{OutputSet, to_stdout, write_atomic};
 
-use super::DesignArgs;
+use super::{DesignArgs, note};
 
 /// Simulate a pull-out experiment on the model: start position, stage speed, sampling rate,
 /// sensor noise and cross-talk, repetitions.
@@ -71,15 +73,28 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "N", default_value_t = 3)]
     repetitions: usize,
     /// Write the CSV to this file instead of standard output.
-    #[arg(short, long, value_name = "FILE.csv", conflicts_with = "plan")]
+    #[arg(
+        short = 'o',
+        long = "output",
+        value_name = "FILE.csv",
+        conflicts_with = "plan"
+    )]
     output: Option<PathBuf>,
     /// Simulate a whole plan: `paper` = the 60 + 30 experiments of Section II.D (Table II),
-    /// one file each plus manifest.csv in --out-dir.
-    #[arg(long, value_name = "PLAN", requires = "out_dir")]
+    /// one file each plus manifest.csv in --output-dir (all or none of them).
+    #[arg(long, value_name = "PLAN", requires = "output_dir")]
     plan: Option<String>,
     /// Folder for the plan's files.
-    #[arg(long, value_name = "DIR", requires = "plan")]
-    out_dir: Option<PathBuf>,
+    #[arg(
+        long = "output-dir",
+        alias = "out-dir",
+        value_name = "DIR",
+        requires = "plan"
+    )]
+    output_dir: Option<PathBuf>,
+    /// Largest number of samples (all runs of one experiment) [default: 10^6].
+    #[arg(long, value_name = "N")]
+    max_cells: Option<u64>,
 }
 
 /// Run the command.
@@ -104,49 +119,68 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
             }
             .into());
         }
-        let dir = args.out_dir.clone().unwrap_or_default();
+        let dir = args.output_dir.clone().unwrap_or_default();
         let experiments = paper_plan(&args.design.raw()?)?;
-        let entries = write_plan(&dir, &experiments, &protocol)?;
-        println!(
-            "wrote {} experiments ({} runs each) and {}",
-            entries.len(),
-            protocol.repetitions,
-            dir.join(MANIFEST).display()
-        );
+        for e in &experiments {
+            check_samples(
+                args,
+                &protocol,
+                protocol.start.unwrap_or_else(|| default_start(&e.design)),
+            )?;
+        }
+        let set = OutputSet::new();
+        let entries = write_plan(&set, &dir, &experiments, &protocol)?;
+        set.commit()?;
+        to_stdout(|w| {
+            writeln!(
+                w,
+                "wrote {} experiments ({} runs each) and {}",
+                entries.len(),
+                protocol.repetitions,
+                dir.join(MANIFEST).display()
+            )
+        })?;
         return Ok(());
     }
     let design = args.design.load()?;
+    let start = args.start.unwrap_or_else(|| default_start(&design));
+    check_samples(args, &protocol, start)?;
     let sim = simulate(&design, &protocol)?;
     let n = sim.model.samples.len();
     match &args.output {
-        Some(path) => {
-            let file =
-                std::fs::File::create(path).map_err(|source| stablegrasp::Error::WriteFile {
-                    path: path.clone(),
-                    source,
-                })?;
-            sim.write_csv(file)
-                .map_err(|source| stablegrasp::Error::WriteFile {
-                    path: path.clone(),
-                    source,
-                })?;
-        }
-        None => sim.write_csv(std::io::stdout().lock())?,
+        Some(path) => write_atomic(path, |w| sim.write_csv(w))?,
+        None => to_stdout(|w| sim.write_csv(w))?,
     }
-    let start = args.start.unwrap_or_else(|| default_start(&design));
-    eprintln!(
+    note(&format!(
         "simulated {} run(s) of {n} samples from Y = {:.3} mm (stage from {start} mm at {} mm/s, {} Hz)",
         protocol.repetitions,
         sim.model.samples.first().map_or(start, |s| s.y),
         protocol.speed,
         protocol.rate
-    );
+    ));
     match sim.window {
-        Some(w) => eprintln!(
+        Some(w) => note(&format!(
             "the model's contact is on the distal phalanx for Y in {}..{} mm: analyse with --window {}:{}",
             w.from, w.to, w.from, w.to
-        ),
-        None => eprintln!("the model's contact never lies on the distal phalanx"),
+        )),
+        None => note("the model's contact never lies on the distal phalanx"),
     }
     Ok(())
+}
+
+/// Refuse a run whose samples (stage travel / speed × rate, times the repetitions) exceed the
+/// cap, before simulating.
+fn check_samples(args: &SimulateArgs, p: &Protocol, start: f64) -> stablegrasp::Result<()> {
+    let per_run = ((p.end - start).abs() / p.speed * p.rate).floor() + 1.0;
+    let per_run = if per_run.is_finite() {
+        per_run.min(u64::MAX as f64) as u64
+    } else {
+        u64::MAX
+    };
+    check_size(
+        "the simulated experiment (repetitions × samples per run)",
+        "samples",
+        &[p.repetitions as u64, per_run],
+        args.max_cells.unwrap_or(DEFAULT_MAX_CELLS),
+    )
 }

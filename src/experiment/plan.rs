@@ -31,6 +31,7 @@ use super::data::{Columns, read_runs};
 use super::simulate::{Protocol, simulate};
 use crate::error::{Error, Origin, Result};
 use crate::finger::design::{Design, DesignJson, Param, RawDesign, Value};
+use crate::output::write::OutputSet;
 
 /// The name of the paper's plan for `--plan`.
 pub const PAPER: &str = "paper";
@@ -300,20 +301,19 @@ pub fn parse_manifest(text: &[u8], path: &Path, base: &RawDesign) -> Result<Vec<
     Ok(out)
 }
 
-/// Simulate every experiment of `plan` with `protocol` and write one data file each plus
-/// [`MANIFEST`] into `dir` (created if needed). Experiment i (from 0) uses the noise seed
-/// `protocol.seed + i`, so experiments are independent and the whole plan is reproducible.
+/// Simulate every experiment of `plan` with `protocol` and stage one data file each plus
+/// [`MANIFEST`] into `dir` (created if needed) in `set`: nothing appears until the caller
+/// commits the set, and nothing is left if anything fails. Experiment i (from 0) uses the noise
+/// seed `protocol.seed + i`, so experiments are independent and the whole plan is reproducible.
 /// Each manifest row carries the model's window: the positions where the contact is on the
 /// distal phalanx.
 pub fn write_plan(
+    set: &OutputSet,
     dir: &Path,
     plan: &[PlannedExperiment],
     protocol: &Protocol,
 ) -> Result<Vec<ManifestEntry>> {
-    std::fs::create_dir_all(dir).map_err(|source| Error::WriteFile {
-        path: dir.to_path_buf(),
-        source,
-    })?;
+    set.create_dir(dir)?;
     let entries: Vec<ManifestEntry> = plan
         .par_iter()
         .enumerate()
@@ -324,14 +324,7 @@ pub fn write_plan(
             };
             let sim = simulate(&p.design, &proto)?;
             let path = dir.join(&p.file);
-            let file = std::fs::File::create(&path).map_err(|source| Error::WriteFile {
-                path: path.clone(),
-                source,
-            })?;
-            sim.write_csv(file).map_err(|source| Error::WriteFile {
-                path: path.clone(),
-                source,
-            })?;
+            set.write(&path, &p.file, |w| sim.write_csv(w))?;
             Ok(ManifestEntry {
                 file: p.file.clone(),
                 path,
@@ -342,12 +335,9 @@ pub fn write_plan(
             })
         })
         .collect::<Result<_>>()?;
-    let path = dir.join(MANIFEST);
-    let file = std::fs::File::create(&path).map_err(|source| Error::WriteFile {
-        path: path.clone(),
-        source,
-    })?;
-    write_manifest(file, &entries)?;
+    let mut manifest = Vec::new();
+    write_manifest(&mut manifest, &entries)?;
+    set.write(&dir.join(MANIFEST), MANIFEST, |w| w.write_all(&manifest))?;
     Ok(entries)
 }
 

@@ -1,4 +1,6 @@
-//! Evenly spaced ranges typed on the command line: `FROM:TO:N` (N points, ends included).
+//! Evenly spaced ranges typed on the command line: `FROM:TO:N` (N points, ends included), the
+//! lists of objects, and the caps on the size of every grid, checked before anything is
+//! allocated.
 
 use crate::error::{Error, Result};
 
@@ -56,6 +58,89 @@ impl GridRange {
         (0..self.points)
             .map(|i| self.from + (self.to - self.from) * i as f64 / (self.points - 1) as f64)
             .collect()
+    }
+}
+
+/// The default cap on the size of a grid or range (cells of a map, points of a landscape,
+/// designs of a sweep, samples of a pull-out): what runs in seconds on one core. Raised with
+/// `--max-cells N`.
+pub const DEFAULT_MAX_CELLS: u64 = 1_000_000;
+
+/// The default cap on the points of an energy landscape (one energy evaluation each, about
+/// 100 times cheaper than a design): 10^7.
+pub const DEFAULT_MAX_LANDSCAPE_POINTS: u64 = 10_000_000;
+
+/// The default cap on the designs of a gripper sweep: 10^6 (about a second on one core).
+pub const DEFAULT_MAX_GRIPPER_DESIGNS: u64 = 1_000_000;
+
+/// Refuse a grid of `factors` (each a count, e.g. the points of each axis) whose product
+/// exceeds `cap`, before anything is allocated. `what` names the grid and `unit` one of its
+/// cells in the message, which gives the size it would need.
+pub fn check_size(what: &str, unit: &str, factors: &[u64], cap: u64) -> Result<()> {
+    let needed = factors
+        .iter()
+        .fold(1u128, |acc, &n| acc.saturating_mul(u128::from(n)));
+    if needed > u128::from(cap) {
+        let dims: Vec<String> = factors.iter().map(u64::to_string).collect();
+        let what = if factors.len() > 1 {
+            format!("{what} of {}", dims.join(" × "))
+        } else {
+            what.to_string()
+        };
+        return Err(Error::TooLarge {
+            what,
+            needed,
+            unit: unit.to_string(),
+            cap,
+        });
+    }
+    Ok(())
+}
+
+/// The default objects of every command: the paper's three test objects (Table II), radii in mm.
+pub const DEFAULT_OBJECTS: &str = "20,40,55";
+
+/// Points of an object range given as `FROM:TO` without N.
+pub const DEFAULT_OBJECT_POINTS: usize = 8;
+
+/// Read the object radii of `--objects`: a list `20,40,55` or a range `15:35[:N]`
+/// ([`DEFAULT_OBJECT_POINTS`] points without N). Every radius must be positive and finite.
+pub fn parse_objects(option: &str, text: &str) -> Result<Vec<f64>> {
+    let values = parse_list(option, text, DEFAULT_OBJECT_POINTS)?;
+    if let Some(bad) = values.iter().find(|r| !(r.is_finite() && **r > 0.0)) {
+        return Err(Error::InvalidOption {
+            option: option.to_string(),
+            value: text.to_string(),
+            reason: format!("radius {bad} mm: every radius must be positive and finite"),
+        });
+    }
+    Ok(values)
+}
+
+/// Read a range that may name its variable, `NAME=FROM:TO:N` or `FROM:TO:N`, where the name must
+/// be one of `names` (e.g. `y` for `--y y=105:150:201`).
+pub fn parse_named(
+    option: &str,
+    text: &str,
+    names: &[&str],
+    default_points: usize,
+) -> Result<GridRange> {
+    match text.split_once('=') {
+        Some((name, range)) => {
+            if !names.iter().any(|n| n.eq_ignore_ascii_case(name.trim())) {
+                return Err(Error::InvalidOption {
+                    option: option.to_string(),
+                    value: text.to_string(),
+                    reason: format!(
+                        "this option ranges over `{}`, not `{}`",
+                        names.join("` or `"),
+                        name.trim()
+                    ),
+                });
+            }
+            GridRange::parse(option, range, default_points)
+        }
+        None => GridRange::parse(option, text, default_points),
     }
 }
 
@@ -131,9 +216,64 @@ mod tests {
             "1:2:3:4",
             "1:inf:3",
             "nan:2:3",
+            "1:2:99999999999999999999999",
         ] {
             let e = GridRange::parse("--y", bad, 5).unwrap_err().to_string();
             assert!(e.contains("--y") && e.contains(bad), "{e}");
         }
+    }
+
+    #[test]
+    fn negative_ranges() {
+        let r = GridRange::parse("--over", "-0.6:-0.1:6", 5).unwrap();
+        let v = r.values();
+        assert_eq!(v.len(), 6);
+        assert!((v[1] - -0.5).abs() < 1e-12 && (v[5] - -0.1).abs() < 1e-12);
+    }
+
+    #[test]
+    fn sizes_are_checked_with_the_product() {
+        assert!(check_size("the map", "cells", &[1000, 1000], 1_000_000).is_ok());
+        let e = check_size("the map", "cells", &[100_000, 100_000], 1_000_000)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("10000000000 cells") && e.contains("100000 × 100000"),
+            "{e}"
+        );
+        assert!(e.contains("--max-cells"), "{e}");
+        // No overflow: the product saturates.
+        assert!(check_size("x", "cells", &[u64::MAX, u64::MAX, u64::MAX], u64::MAX).is_err());
+    }
+
+    #[test]
+    fn objects_lists_and_ranges() {
+        assert_eq!(
+            parse_objects("--objects", DEFAULT_OBJECTS).unwrap(),
+            [20.0, 40.0, 55.0]
+        );
+        let r = parse_objects("--objects", "15:35").unwrap();
+        assert_eq!(r.len(), DEFAULT_OBJECT_POINTS);
+        assert_eq!(
+            parse_objects("--objects", "15:35:3").unwrap(),
+            [15.0, 25.0, 35.0]
+        );
+        for bad in ["-5,20", "0", "nan", "20,inf", ""] {
+            assert!(parse_objects("--objects", bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn named_ranges() {
+        let r = parse_named("--y", "y=105:150:3", &["y", "Yobj"], 201).unwrap();
+        assert_eq!(r.points, 3);
+        assert_eq!(
+            parse_named("--y", "105:150", &["y"], 201).unwrap().points,
+            201
+        );
+        let e = parse_named("--y", "theta1=1:2:3", &["y"], 5)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("theta1"), "{e}");
     }
 }

@@ -1,0 +1,819 @@
+//! Every command's result as a typed [`Report`]: the same data written as a table, JSON or CSV
+//! through any [`Write`]. The command line only chooses the format and the destination.
+
+use std::collections::BTreeMap;
+use std::io::{self, Write};
+
+use serde::Serialize;
+
+use super::report::{EquilibriaJson, EquilibriumJson, equilibria_table};
+use super::write::{Report, csv_writer, json_compact, json_pretty};
+use crate::Param;
+use crate::analyses::landscape::Landscape;
+use crate::analyses::limits::{LimitsOptions, Row};
+use crate::analyses::map::{Cell, CellClass, MapOptions};
+use crate::analyses::pullout::{Crossing, Pullout, Sample, Snap};
+use crate::analyses::sweep::SweepRow;
+use crate::analyses::synthesis::Synthesis;
+use crate::finger::design::{Design, DesignJson};
+use crate::finger::equilibrium::Equilibrium;
+use crate::gripper::Gripper;
+use crate::gripper::equilibrium::GripperEquilibrium;
+use crate::gripper::pullout::Pullout as GripperPullout;
+use crate::gripper::report as gripper_report;
+use crate::gripper::sweep::{SweepResult, write_csv as gripper_sweep_csv};
+
+fn opt(v: Option<f64>) -> String {
+    v.map_or(String::new(), |v| v.to_string())
+}
+
+/// `equilibria`: every equilibrium of one design (Eqs. 8, 15), one CSV row each.
+#[derive(Debug, Clone, Copy)]
+pub struct EquilibriaReport<'a> {
+    /// The design.
+    pub design: &'a Design,
+    /// Its equilibria, by increasing Y.
+    pub equilibria: &'a [Equilibrium],
+}
+
+impl Report for EquilibriaReport<'_> {
+    fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
+        w.write_all(equilibria_table(self.design, self.equilibria).as_bytes())
+    }
+
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+        json_pretty(w, &EquilibriaJson::new(self.design, self.equilibria))
+    }
+
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
+        let mut c = csv_writer(w);
+        c.write_record([
+            "index",
+            "state",
+            "y",
+            "theta1",
+            "theta2",
+            "psi",
+            "contact",
+            "contact_force",
+            "eigenvalues",
+            "stable",
+            "valid",
+            "violations",
+        ])?;
+        for (i, e) in self.equilibria.iter().enumerate() {
+            let j = EquilibriumJson::from(e);
+            let eig: Vec<String> = j.eigenvalues.iter().map(f64::to_string).collect();
+            let violations: Vec<&str> = e.violations.iter().map(|v| v.name()).collect();
+            c.write_record([
+                (i + 1).to_string(),
+                e.state.name().to_string(),
+                j.y.to_string(),
+                j.theta1.to_string(),
+                j.theta2.to_string(),
+                opt(j.psi),
+                j.contact.to_string(),
+                j.contact_force.to_string(),
+                eig.join(" "),
+                j.stable.to_string(),
+                j.valid.to_string(),
+                violations.join(" "),
+            ])?;
+        }
+        c.flush()
+    }
+}
+
+/// One labelled pull-out run (Section II.D): the label is empty for the base design alone.
+#[derive(Debug, Clone)]
+pub struct PulloutSeries<'a> {
+    /// The series' label (e.g. `Robj=40`), empty for a single run.
+    pub label: String,
+    /// Its design.
+    pub design: &'a Design,
+    /// Its run.
+    pub run: &'a Pullout,
+}
+
+/// `pullout`: one or several pull-out runs (Figs. 7-9).
+#[derive(Debug, Clone)]
+pub struct PulloutReport<'a> {
+    /// The runs, in the order asked.
+    pub series: Vec<PulloutSeries<'a>>,
+}
+
+#[derive(Serialize)]
+struct RunJson<'a> {
+    samples: &'a [Sample],
+    crossings: &'a [Crossing],
+    snaps: &'a [Snap],
+}
+
+#[derive(Serialize)]
+struct SeriesJson<'a> {
+    label: &'a str,
+    design: DesignJson,
+    #[serde(flatten)]
+    run: RunJson<'a>,
+}
+
+fn run_json(p: &Pullout) -> RunJson<'_> {
+    RunJson {
+        samples: &p.samples,
+        crossings: &p.crossings,
+        snaps: &p.snaps,
+    }
+}
+
+fn pullout_table(w: &mut dyn Write, label: &str, r: &Pullout) -> io::Result<()> {
+    if !label.is_empty() {
+        writeln!(w, "== {label}")?;
+    }
+    writeln!(
+        w,
+        "{:>8}  {:>9}  {:>8}  {:>8}  {:>8}  {:>12}  state",
+        "Y [mm]", "force [N]", "θ1 [rad]", "θ2 [rad]", "Ψ [rad]", "contact [mm]"
+    )?;
+    let f = |v: Option<f64>, p: usize| v.map_or("-".to_string(), |v| format!("{v:.p$}"));
+    for x in &r.samples {
+        writeln!(
+            w,
+            "{:>8.2}  {:>9.4}  {:>8}  {:>8}  {:>8}  {:>12}  {}",
+            x.y,
+            x.force,
+            f(x.theta1, 4),
+            f(x.theta2, 4),
+            f(x.psi, 4),
+            f(x.contact, 2),
+            x.state.name()
+        )?;
+    }
+    for c in &r.crossings {
+        let kind = if c.stable { "stable" } else { "unstable" };
+        writeln!(w, "equilibrium at Y = {:.2} mm ({kind})", c.y)?;
+    }
+    for n in &r.snaps {
+        writeln!(
+            w,
+            "snap at Y = {:.2} mm: θ1 jumps from {:.4} to {:.4} rad",
+            n.y, n.theta1_before, n.theta1_after
+        )?;
+    }
+    if r.crossings.is_empty() {
+        writeln!(w, "no equilibrium with the contact on the phalanx")?;
+    }
+    Ok(())
+}
+
+impl Report for PulloutReport<'_> {
+    fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
+        for s in &self.series {
+            pullout_table(w, &s.label, s.run)?;
+        }
+        Ok(())
+    }
+
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+        if let [one] = self.series.as_slice() {
+            return json_pretty(w, &run_json(one.run));
+        }
+        let series: Vec<SeriesJson> = self
+            .series
+            .iter()
+            .map(|s| SeriesJson {
+                label: &s.label,
+                design: s.design.into(),
+                run: run_json(s.run),
+            })
+            .collect();
+        json_pretty(w, &serde_json::json!({ "series": series }))
+    }
+
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
+        let mut c = csv_writer(w);
+        c.write_record([
+            "series", "y", "force", "theta1", "theta2", "psi", "contact", "state",
+        ])?;
+        for s in &self.series {
+            for x in &s.run.samples {
+                c.write_record([
+                    s.label.clone(),
+                    x.y.to_string(),
+                    x.force.to_string(),
+                    opt(x.theta1),
+                    opt(x.theta2),
+                    opt(x.psi),
+                    opt(x.contact),
+                    x.state.name().to_string(),
+                ])?;
+            }
+        }
+        c.flush()
+    }
+}
+
+/// `limits`: the intervals of one parameter with a stable precision grasp, against another,
+/// for several objects (Figs. 11, 12).
+#[derive(Debug, Clone, Copy)]
+pub struct LimitsReport<'a> {
+    /// The options of the run (the parameters' names).
+    pub options: &'a LimitsOptions,
+    /// One row per object and abscissa.
+    pub rows: &'a [Row],
+}
+
+impl Report for LimitsReport<'_> {
+    fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
+        let o = self.options;
+        writeln!(
+            w,
+            "{:>6}  {:>10}  intervals of {} with a stable precision grasp",
+            "Robj",
+            o.over.symbol(),
+            o.param.symbol()
+        )?;
+        for r in self.rows {
+            let iv: Vec<String> = r
+                .intervals
+                .iter()
+                .map(|i| {
+                    format!(
+                        "[{:.6} ({}), {:.6} ({})]",
+                        i.lower,
+                        i.lower_reason.name(),
+                        i.upper,
+                        i.upper_reason.name()
+                    )
+                })
+                .collect();
+            let iv = if iv.is_empty() {
+                "none".to_string()
+            } else {
+                iv.join(" ")
+            };
+            writeln!(w, "{:>6}  {:>10.4}  {iv}", r.robj, r.over)?;
+        }
+        Ok(())
+    }
+
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+        let o = self.options;
+        let rows: Vec<serde_json::Value> = self
+            .rows
+            .iter()
+            .map(|r| {
+                let mut m = serde_json::Map::new();
+                m.insert("Robj".into(), r.robj.into());
+                m.insert(o.over.symbol().into(), r.over.into());
+                m.insert(
+                    "intervals".into(),
+                    serde_json::to_value(&r.intervals).unwrap_or_default(),
+                );
+                serde_json::Value::Object(m)
+            })
+            .collect();
+        json_pretty(
+            w,
+            &serde_json::json!({ "param": o.param.symbol(), "over": o.over.symbol(), "rows": rows }),
+        )
+    }
+
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
+        let mut c = csv_writer(w);
+        let (p, o) = (self.options.param.symbol(), self.options.over.symbol());
+        c.write_record([
+            "Robj",
+            o,
+            "interval",
+            &format!("{p}_lower"),
+            "lower_reason",
+            &format!("{p}_upper"),
+            "upper_reason",
+        ])?;
+        for r in self.rows {
+            for (k, i) in r.intervals.iter().enumerate() {
+                c.write_record([
+                    r.robj.to_string(),
+                    r.over.to_string(),
+                    (k + 1).to_string(),
+                    i.lower.to_string(),
+                    i.lower_reason.name().to_string(),
+                    i.upper.to_string(),
+                    i.upper_reason.name().to_string(),
+                ])?;
+            }
+        }
+        c.flush()
+    }
+}
+
+/// `map`: every design of a grid over two parameters, classified.
+#[derive(Debug, Clone, Copy)]
+pub struct MapReport<'a> {
+    /// The grid's parameters and ranges.
+    pub options: &'a MapOptions,
+    /// The cells.
+    pub cells: &'a [Cell],
+}
+
+impl MapReport<'_> {
+    fn counts(&self) -> BTreeMap<&'static str, usize> {
+        let mut counts: BTreeMap<&str, usize> = BTreeMap::new();
+        for class in CellClass::ALL {
+            counts.insert(class.name(), 0);
+        }
+        for c in self.cells {
+            *counts.entry(c.class.name()).or_default() += 1;
+        }
+        counts
+    }
+}
+
+impl Report for MapReport<'_> {
+    fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
+        let (x, y) = (self.options.x.0.symbol(), self.options.y.0.symbol());
+        writeln!(w, "{} cells over {x} × {y}", self.cells.len())?;
+        let counts = self.counts();
+        for class in CellClass::ALL {
+            writeln!(w, "{:>16}: {}", class.name(), counts[class.name()])?;
+        }
+        Ok(())
+    }
+
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+        let (x, y) = (self.options.x.0.symbol(), self.options.y.0.symbol());
+        json_pretty(
+            w,
+            &serde_json::json!({
+                "x": x,
+                "y": y,
+                "counts": self.counts(),
+                "cells": self.cells,
+            }),
+        )
+    }
+
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
+        let mut c = csv_writer(w);
+        c.write_record([
+            self.options.x.0.symbol(),
+            self.options.y.0.symbol(),
+            "class",
+            "grasp_y",
+            "stiffness",
+            "tip_margin",
+            "limit_margin",
+            "contact_force",
+            "limit_clearance",
+        ])?;
+        for cell in self.cells {
+            c.write_record([
+                cell.x.to_string(),
+                cell.y.to_string(),
+                cell.class.name().to_string(),
+                opt(cell.grasp_y),
+                opt(cell.stiffness),
+                opt(cell.tip_margin),
+                opt(cell.limit_margin),
+                opt(cell.contact_force),
+                opt(cell.limit_clearance),
+            ])?;
+        }
+        c.flush()
+    }
+}
+
+/// `sweep`: every equilibrium along one parameter for several objects and designs (Fig. 10).
+#[derive(Debug, Clone, Copy)]
+pub struct SweepReport<'a> {
+    /// The swept parameter.
+    pub over: Param,
+    /// One row per series, object and value.
+    pub rows: &'a [SweepRow],
+}
+
+impl SweepReport<'_> {
+    fn rows(&self, w: &mut dyn Write, delimiter: u8) -> io::Result<()> {
+        let mut c = csv::WriterBuilder::new()
+            .delimiter(delimiter)
+            .from_writer(w);
+        c.write_record([
+            "series",
+            "Robj",
+            self.over.symbol(),
+            "grasp_y",
+            "equilibria",
+            "valid_design",
+        ])?;
+        for r in self.rows {
+            c.write_record([
+                r.series.clone(),
+                r.robj.to_string(),
+                r.over.to_string(),
+                r.grasp_y().map_or("-".to_string(), |y| format!("{y:.2}")),
+                r.equilibria.as_ref().map_or(0, Vec::len).to_string(),
+                r.equilibria.is_some().to_string(),
+            ])?;
+        }
+        c.flush()
+    }
+}
+
+impl Report for SweepReport<'_> {
+    /// Tab-separated columns.
+    fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
+        self.rows(w, b'\t')
+    }
+
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+        let over = self.over;
+        let rows: Vec<serde_json::Value> = self
+            .rows
+            .iter()
+            .map(|r| {
+                let eqs: Vec<EquilibriumJson> = r
+                    .equilibria
+                    .iter()
+                    .flatten()
+                    .map(EquilibriumJson::from)
+                    .collect();
+                let mut m = serde_json::Map::new();
+                m.insert("series".into(), r.series.clone().into());
+                m.insert("Robj".into(), r.robj.into());
+                m.insert(over.symbol().into(), r.over.into());
+                m.insert("valid_design".into(), r.equilibria.is_some().into());
+                m.insert("grasp_y".into(), r.grasp_y().into());
+                m.insert(
+                    "equilibria".into(),
+                    serde_json::to_value(eqs).unwrap_or_default(),
+                );
+                serde_json::Value::Object(m)
+            })
+            .collect();
+        json_pretty(
+            w,
+            &serde_json::json!({ "over": over.symbol(), "rows": rows }),
+        )
+    }
+
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
+        self.rows(w, b',')
+    }
+}
+
+/// `landscape`: the potential energy V (Eq. 15) over a grid of (Yobj, θ1) (Figs. 4-6).
+#[derive(Debug, Clone, Copy)]
+pub struct LandscapeReport<'a> {
+    /// The landscape.
+    pub landscape: &'a Landscape,
+}
+
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+impl Report for LandscapeReport<'_> {
+    fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
+        let l = self.landscape;
+        let o = &l.options;
+        let values: Vec<f64> = l.energy.iter().copied().filter(|v| v.is_finite()).collect();
+        let (lo, hi) = values
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
+        writeln!(
+            w,
+            "grid: Y {}..{} mm × θ1 {}..{} rad, {} × {} points",
+            o.y_from, o.y_to, o.theta1_from, o.theta1_to, o.y_points, o.theta1_points
+        )?;
+        writeln!(
+            w,
+            "V: {lo:.2} .. {hi:.2} N·mm over {} points in contact (of {})",
+            values.len(),
+            l.energy.len()
+        )?;
+        let excluded = l.beyond_limit.iter().filter(|v| **v > 0.0).count();
+        if !l.bound.is_empty() {
+            writeln!(
+                w,
+                "the mechanical limit excludes {excluded} grid points (θ2 > θ2ML)"
+            )?;
+        }
+        for e in &l.equilibria {
+            let kind = if e.stable() { "stable" } else { "unstable" };
+            writeln!(
+                w,
+                "equilibrium ({}, {kind}) at Y = {:.2} mm, θ1 = {:.4} rad",
+                e.state.name(),
+                e.y,
+                e.theta1
+            )?;
+        }
+        Ok(())
+    }
+
+    /// `{"y": [...], "theta1": [...], "energy": [[V at (y_i, θ1_j) for i] for j], "beyond_limit":
+    /// (same shape), "equilibria": [...]}`; `null` where the object is not in contact.
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+        let l = self.landscape;
+        let (ys, ts) = (l.options.ys(), l.options.theta1s());
+        let grid = |field: &[f64]| -> Vec<Vec<Option<f64>>> {
+            (0..ts.len())
+                .map(|j| {
+                    (0..ys.len())
+                        .map(|i| finite(field[l.index(i, j)]))
+                        .collect()
+                })
+                .collect()
+        };
+        let eqs: Vec<EquilibriumJson> = l.equilibria.iter().map(EquilibriumJson::from).collect();
+        json_compact(
+            w,
+            &serde_json::json!({
+                "y": ys,
+                "theta1": ts,
+                "energy": grid(&l.energy),
+                "beyond_limit": grid(&l.beyond_limit),
+                "equilibria": eqs,
+            }),
+        )
+    }
+
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
+        let l = self.landscape;
+        let mut c = csv_writer(w);
+        c.write_record(["y", "theta1", "energy", "beyond_limit"])?;
+        let (ys, ts) = (l.options.ys(), l.options.theta1s());
+        for (j, t) in ts.iter().enumerate() {
+            for (i, y) in ys.iter().enumerate() {
+                let k = l.index(i, j);
+                c.write_record([
+                    y.to_string(),
+                    t.to_string(),
+                    opt(finite(l.energy[k])),
+                    opt(finite(l.beyond_limit[k])),
+                ])?;
+            }
+        }
+        c.flush()
+    }
+}
+
+/// `design`: the design region holding every object and the recommended design (Section IV.A).
+#[derive(Debug, Clone, Copy)]
+pub struct SynthesisReport<'a> {
+    /// `limit` or `spring`.
+    pub space: &'a str,
+    /// The abscissa parameter.
+    pub x: Param,
+    /// The ordinate parameter.
+    pub y: Param,
+    /// The object radii (mm).
+    pub objects: &'a [f64],
+    /// The region and recommendation.
+    pub synthesis: &'a Synthesis,
+}
+
+/// "of radius 20-55 mm" for a list of object radii.
+pub fn describe_objects(objects: &[f64]) -> String {
+    let (lo, hi) = objects
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    format!("of radius {lo}-{hi} mm")
+}
+
+impl Report for SynthesisReport<'_> {
+    fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
+        let (px, py, s) = (self.x.symbol(), self.y.symbol(), self.synthesis);
+        writeln!(w, "objects: {:?} mm", self.objects)?;
+        writeln!(w, "{px:>10}  {py} interval holding every object")?;
+        for b in &s.bands {
+            let iv: Vec<String> = b
+                .intervals
+                .iter()
+                .map(|i| {
+                    format!(
+                        "[{:.4} ({}), {:.4} ({})]",
+                        i.lower,
+                        i.lower_reason.name(),
+                        i.upper,
+                        i.upper_reason.name()
+                    )
+                })
+                .collect();
+            let iv = if iv.is_empty() {
+                "none".to_string()
+            } else {
+                iv.join(" ")
+            };
+            writeln!(w, "{:>10.3}  {iv}", b.x)?;
+        }
+        match s.recommended {
+            Some(r) => writeln!(
+                w,
+                "recommended: {px} = {:.3}, {py} = {:.4} (margin {:.4} to the nearest limit)",
+                r.x, r.y, r.margin
+            ),
+            None => writeln!(
+                w,
+                "no design in this region holds every object {} in a stable precision grasp",
+                describe_objects(self.objects)
+            ),
+        }
+    }
+
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+        json_pretty(
+            w,
+            &serde_json::json!({
+                "space": self.space,
+                "x": self.x.symbol(),
+                "y": self.y.symbol(),
+                "objects": self.objects,
+                "region": self.synthesis.bands,
+                "recommended": self.synthesis.recommended,
+            }),
+        )
+    }
+
+    /// One row per interval of the region; the recommendation is not a row (see the JSON).
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
+        let (px, py) = (self.x.symbol(), self.y.symbol());
+        let mut c = csv_writer(w);
+        c.write_record([
+            px,
+            "interval",
+            &format!("{py}_lower"),
+            "lower_reason",
+            &format!("{py}_upper"),
+            "upper_reason",
+        ])?;
+        for b in &self.synthesis.bands {
+            for (k, i) in b.intervals.iter().enumerate() {
+                c.write_record([
+                    b.x.to_string(),
+                    (k + 1).to_string(),
+                    i.lower.to_string(),
+                    i.lower_reason.name().to_string(),
+                    i.upper.to_string(),
+                    i.upper_reason.name().to_string(),
+                ])?;
+            }
+        }
+        c.flush()
+    }
+}
+
+/// `gripper equilibria`: every equilibrium of the two-finger gripper (Section II.A).
+#[derive(Debug, Clone, Copy)]
+pub struct GripperEquilibriaReport<'a> {
+    /// The gripper.
+    pub gripper: &'a Gripper,
+    /// Its equilibria.
+    pub equilibria: &'a [GripperEquilibrium],
+}
+
+impl Report for GripperEquilibriaReport<'_> {
+    fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
+        w.write_all(gripper_report::equilibria_table(self.gripper, self.equilibria).as_bytes())
+    }
+
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+        json_pretty(
+            w,
+            &gripper_report::GripperEquilibriaJson::new(self.gripper, self.equilibria),
+        )
+    }
+
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
+        let mut c = csv_writer(w);
+        c.write_record([
+            "index",
+            "x",
+            "y",
+            "stable",
+            "valid",
+            "left_state",
+            "left_theta1",
+            "left_theta2",
+            "left_contact_force",
+            "right_state",
+            "right_theta1",
+            "right_theta2",
+            "right_contact_force",
+        ])?;
+        for (i, e) in self.equilibria.iter().enumerate() {
+            c.write_record([
+                (i + 1).to_string(),
+                e.x.to_string(),
+                e.y.to_string(),
+                e.stable().to_string(),
+                e.valid().to_string(),
+                e.left.state.name().to_string(),
+                e.left.theta1.to_string(),
+                e.left.theta2.to_string(),
+                e.left.contact_force.to_string(),
+                e.right.state.name().to_string(),
+                e.right.theta1.to_string(),
+                e.right.theta2.to_string(),
+                e.right.contact_force.to_string(),
+            ])?;
+        }
+        c.flush()
+    }
+}
+
+/// `gripper sweep`: the Section II.A reference gripper over a grid of designs.
+#[derive(Debug, Clone, Copy)]
+pub struct GripperSweepReport<'a> {
+    /// The sweep.
+    pub result: &'a SweepResult,
+}
+
+impl Report for GripperSweepReport<'_> {
+    fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
+        w.write_all(gripper_report::sweep_table(self.result).as_bytes())
+    }
+
+    /// Compact (one line): a sweep may hold millions of designs.
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+        json_compact(w, &gripper_report::SweepJson::from(self.result))
+    }
+
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
+        gripper_sweep_csv(self.result, w)
+    }
+}
+
+/// `gripper pullout`: the pull-out curve with the object free in x.
+#[derive(Debug, Clone, Copy)]
+pub struct GripperPulloutReport<'a> {
+    /// The gripper.
+    pub gripper: &'a Gripper,
+    /// The curve.
+    pub pullout: &'a GripperPullout,
+}
+
+impl Report for GripperPulloutReport<'_> {
+    fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
+        w.write_all(gripper_report::pullout_table(self.gripper, self.pullout).as_bytes())
+    }
+
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+        json_pretty(
+            w,
+            &gripper_report::PulloutJson::new(self.gripper, self.pullout),
+        )
+    }
+
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
+        w.write_all(gripper_report::pullout_csv(self.pullout).as_bytes())
+    }
+}
+
+/// The gripper's pull-out curve as a chart: Fobj,y against Y, one piece per run of held
+/// samples, the loss marked on the zero line.
+pub fn gripper_pullout_chart(title: &str, p: &GripperPullout) -> super::plot::LineChart {
+    use super::plot::{LineChart, Marker, Series, Stroke};
+    let points: Vec<(f64, f64)> = p
+        .samples
+        .iter()
+        .filter(|s| s.force_y.is_finite())
+        .map(|s| (s.y, s.force_y))
+        .collect();
+    let markers = p
+        .lost
+        .iter()
+        .map(|l| Marker {
+            x: l.y,
+            y: 0.0,
+            filled: false,
+            color: 0,
+        })
+        .collect();
+    LineChart {
+        title: title.to_string(),
+        x_label: "Object position Yobj [mm]".to_string(),
+        y_label: "Pull-out force Fobj,y = ∂V/∂Y [N]".to_string(),
+        series: vec![Series {
+            label: "gripper, object free in x".to_string(),
+            pieces: if points.is_empty() {
+                Vec::new()
+            } else {
+                vec![points]
+            },
+            dashed_pieces: Vec::new(),
+            stroke: Stroke::Solid,
+            color: 0,
+        }],
+        markers,
+        zero_line: true,
+        marker_note: p
+            .lost
+            .as_ref()
+            .map(|_| "open: where the object is lost".to_string()),
+    }
+}
