@@ -218,7 +218,8 @@ pub enum Error {
     },
     /// A grid or range larger than its cap, refused before anything is allocated.
     #[error(
-        "{what} would need {needed} {unit}, more than the cap of {cap}: use a coarser grid or raise the cap with --max-cells {needed}"
+        "{what} would need {needed} ({:e}) {unit}, more than the cap of {cap}: use a coarser grid or raise the cap with --max-cells {needed}",
+        *needed as f64
     )]
     TooLarge {
         /// What is too large, with its factors, e.g. "the map (100000 × 100000)".

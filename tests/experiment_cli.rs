@@ -137,7 +137,7 @@ fn the_paper_plan_reproduces_table_iii() {
         "simulate-experiment",
         "--plan",
         "paper",
-        "--out-dir",
+        "--output-dir",
         out,
         "--noise",
         "0.005",
@@ -339,10 +339,13 @@ fn bad_data_and_options_are_refused_with_exit_code_2() {
     rejects(&["analyze", &ok, "--set", "Robj=500"], &["Robj"]);
     rejects(&["analyze"], &["FILE"]);
     rejects(
-        &["simulate-experiment", "--plan", "mine", "--out-dir", "x"],
+        &["simulate-experiment", "--plan", "mine", "--output-dir", "x"],
         &["--plan", "mine"],
     );
-    rejects(&["simulate-experiment", "--plan", "paper"], &["--out-dir"]);
+    rejects(
+        &["simulate-experiment", "--plan", "paper"],
+        &["--output-dir"],
+    );
     rejects(&["simulate-experiment", "--speed", "0"], &["--speed"]);
     rejects(&["simulate-experiment", "--noise", "-0.1"], &["--noise"]);
     rejects(

@@ -64,7 +64,7 @@ pub fn run(args: &DesignCmdArgs) -> anyhow::Result<()> {
             points: 37,
         },
     };
-    let objects = args.objects.values()?;
+    let objects = args.objects.values(&args.size)?;
     let scan = default_scan(py, &design);
     args.size.check(
         "the design region (--x × objects × the scan of the ordinate)",

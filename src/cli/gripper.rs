@@ -253,13 +253,21 @@ fn sweep(args: &SweepArgs) -> anyhow::Result<()> {
         .iter()
         .map(|s| Range::parse(s))
         .collect::<stablegrasp::Result<Vec<_>>>()?;
-    let spec = SweepSpec::try_from_ranges(&ranges)?;
+    // The size first (a parameter not given keeps the paper's range), then the library's checks.
+    let paper = SweepSpec::paper(8, 9, 7);
+    let n = |p: SweepParam| {
+        ranges
+            .iter()
+            .find(|r| r.param == p)
+            .map_or(paper.range(p).n, |r| r.n) as u64
+    };
     check_size(
         "the gripper sweep (L0 × L1 × ratio)",
         "designs",
-        &[spec.l0.n as u64, spec.l1.n as u64, spec.ratio.n as u64],
+        &[n(SweepParam::L0), n(SweepParam::L1), n(SweepParam::Ratio)],
         args.max_cells.unwrap_or(DEFAULT_MAX_GRIPPER_DESIGNS),
     )?;
+    let spec = SweepSpec::try_from_ranges(&ranges)?;
     let map = args.plot.as_ref().map(|_| map_spec(args)).transpose()?;
     if args.threads == Some(0) {
         return Err(Error::InvalidOption {

@@ -59,7 +59,7 @@ pub fn options(args: &LimitsArgs, design: &Design) -> stablegrasp::Result<Limits
         scan,
         over,
         over_range,
-        objects: args.objects.values()?,
+        objects: args.objects.values(&args.size)?,
         tolerance: args.tolerance,
     })
 }

@@ -157,9 +157,9 @@ pub struct ObjectsArgs {
 }
 
 impl ObjectsArgs {
-    /// The radii (mm).
-    pub fn values(&self) -> stablegrasp::Result<Vec<f64>> {
-        parse_objects("--objects", &self.objects)
+    /// The radii (mm), at most the cap of `size`.
+    pub fn values(&self, size: &SizeArgs) -> stablegrasp::Result<Vec<f64>> {
+        parse_objects("--objects", &self.objects, size.cap(DEFAULT_MAX_CELLS))
     }
 }
 

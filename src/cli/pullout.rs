@@ -48,14 +48,17 @@ pub fn run(args: &PulloutArgs) -> anyhow::Result<()> {
         step: args.step,
         reverse: args.reverse,
     };
-    opts.validate()?;
     let variants = args.variants.expand(&args.design)?;
-    let samples = ((opts.to - opts.from) / opts.step).floor() as u64 + 1;
-    args.size.check(
-        "the pull-out runs (series × samples)",
-        "samples",
-        &[variants.len() as u64, samples],
-    )?;
+    let samples = (opts.to - opts.from) / opts.step;
+    if samples.is_finite() && samples > 0.0 {
+        // The cap first, so that its message says how to raise it; then the library's checks.
+        args.size.check(
+            "the pull-out runs (series × samples)",
+            "samples",
+            &[variants.len() as u64, samples.floor() as u64 + 1],
+        )?;
+    }
+    opts.validate()?;
     let bar = super::progress_bar(variants.len() as u64, "pull-out runs");
     let runs: Vec<Pullout> = variants
         .iter()

@@ -35,7 +35,7 @@ pub struct SweepArgs {
 pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     let variants = args.variants.expand(&args.design)?;
     let (over, range) = parse_sweep("--over", &args.over, 50)?;
-    let objects = args.objects.values()?;
+    let objects = args.objects.values(&args.size)?;
     args.size.check(
         "the sweep (series × objects × --over)",
         "designs",

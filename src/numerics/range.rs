@@ -104,8 +104,18 @@ pub const DEFAULT_OBJECTS: &str = "20,40,55";
 pub const DEFAULT_OBJECT_POINTS: usize = 8;
 
 /// Read the object radii of `--objects`: a list `20,40,55` or a range `15:35[:N]`
-/// ([`DEFAULT_OBJECT_POINTS`] points without N). Every radius must be positive and finite.
-pub fn parse_objects(option: &str, text: &str) -> Result<Vec<f64>> {
+/// ([`DEFAULT_OBJECT_POINTS`] points without N), at most `cap` of them (checked before the
+/// range is expanded). Every radius must be positive and finite.
+pub fn parse_objects(option: &str, text: &str, cap: u64) -> Result<Vec<f64>> {
+    if text.contains(':') {
+        let range = GridRange::parse(option, text, DEFAULT_OBJECT_POINTS)?;
+        check_size(
+            &format!("{option} {text}"),
+            "objects",
+            &[range.points as u64],
+            cap,
+        )?;
+    }
     let values = parse_list(option, text, DEFAULT_OBJECT_POINTS)?;
     if let Some(bad) = values.iter().find(|r| !(r.is_finite() && **r > 0.0)) {
         return Err(Error::InvalidOption {

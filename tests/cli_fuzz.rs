@@ -1,0 +1,408 @@
+//! A fuzz of the command line: random combinations of every subcommand's real flags with
+//! values good and bad (negatives, NaN, infinities, huge counts, garbage, unwritable paths),
+//! from a fixed seed. No run may panic (exit 101 or "panicked"); every refusal is exit 2 with a
+//! message; nothing else than success or refusal. The grids are kept small so that the whole fuzz
+//! runs in seconds.
+
+use std::time::{Duration, Instant};
+
+/// SplitMix64: a tiny, well-known generator, so the cases are the same on every machine.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+
+    fn pick<'a>(&mut self, items: &[&'a str]) -> &'a str {
+        items[self.below(items.len())]
+    }
+}
+
+/// Values that are wrong for almost every option.
+const GARBAGE: &[&str] = &[
+    "",
+    "nan",
+    "NaN",
+    "-nan",
+    "inf",
+    "-inf",
+    "-1",
+    "0",
+    "1e308",
+    "-1e308",
+    "1e-300",
+    "99999999999999999999999",
+    "abc",
+    "=",
+    ":",
+    "::",
+    "1:2",
+    "2:1:5",
+    "-5:5:3",
+    "1:2:0",
+    "1:2:1",
+    "1:2:nan",
+    "Rph=",
+    "=1:2:3",
+    "Rph=nan:2:3",
+    "Rph=-1:1:2",
+    "nope=1:2:3",
+    "L0=1:2:3",
+    "Rph=80:250:3,4",
+    "--json",
+    "-",
+    "Robj=",
+    "K=V1,V2",
+    "\u{e9}\u{1F600}",
+];
+
+/// Design settings: some ordinary, some degenerate or invalid.
+const SETS: &[&str] = &[
+    "Rph=inf",
+    "Rph=90",
+    "Rph=-5",
+    "Rph=nan",
+    "theta2_ml=none",
+    "theta2_ml=0.2",
+    "theta2_ml=4",
+    "K=70",
+    "K=-1",
+    "theta2_0=-0.3",
+    "Robj=20",
+    "Robj=140",
+    "Robj=0",
+    "Robj=1e9",
+    "L1=60",
+    "L2=0",
+    "r1=0",
+    "r2=1e-12",
+    "d=-1",
+    "Fa=0",
+    "L0=nan",
+    "nope=1",
+    "Rph",
+    "ratio=0.47",
+];
+
+struct Flag {
+    name: &'static str,
+    /// Plausible values; garbage and settings are drawn besides.
+    values: &'static [&'static str],
+}
+
+const fn flag(name: &'static str, values: &'static [&'static str]) -> Flag {
+    Flag { name, values }
+}
+
+/// A switch (no value).
+const fn switch(name: &'static str) -> Flag {
+    Flag { name, values: &[] }
+}
+
+const RANGES: &[&str] = &[
+    "Rph=80:250:3",
+    "theta2_ml=0.2:1.5:3",
+    "theta2_0=-0.6:-0.1:3",
+    "K=20:200:3",
+    "Robj=20:55:3",
+    "L1=60:90:2",
+    "r1=5:20:3",
+];
+const OBJECTS: &[&str] = &["20,40,55", "40", "15:35:3", "15:35", "-5,20", "0", "20:20"];
+const PATHS: &[&str] = &[
+    "@tmp/a.svg",
+    "@tmp/b.svg",
+    "/proc/forbidden/x.svg",
+    "",
+    "/",
+    "@tmp/no/such/x",
+];
+
+fn commands() -> Vec<(Vec<&'static str>, Vec<Flag>)> {
+    let design = || {
+        vec![
+            flag("--set", SETS),
+            flag("--design", &["/nonexistent.toml", "@tmp"]),
+        ]
+    };
+    let output = || {
+        vec![
+            switch("--json"),
+            switch("--csv"),
+            flag("--plot", PATHS),
+            flag("-o", PATHS),
+        ]
+    };
+    let sized = || {
+        let mut v = output();
+        v.push(flag("--max-cells", &["0", "1", "4", "1000", "-1", "abc"]));
+        v
+    };
+    let with = |mut v: Vec<Flag>, more: Vec<Flag>| {
+        v.extend(more);
+        v
+    };
+    vec![
+        (vec!["equilibria"], with(design(), output())),
+        (
+            vec!["pullout"],
+            with(
+                design(),
+                with(
+                    sized(),
+                    vec![
+                        flag("--from", &["40", "100", "-50", "200"]),
+                        flag("--to", &["60", "150", "40"]),
+                        flag("--step", &["5", "10", "-1", "0", "1e-9"]),
+                        switch("--reverse"),
+                        flag("--vary", &["Robj=20,40", "Rph=80,inf", "Robj=", "x=1"]),
+                        flag("--series", &["Rph=90,r1=10", "Rph", "Robj=30"]),
+                    ],
+                ),
+            ),
+        ),
+        (
+            vec!["landscape"],
+            with(
+                design(),
+                with(
+                    sized(),
+                    vec![
+                        flag(
+                            "--y",
+                            &["105:150:7", "y=105:150:5", "-10:10:4", "theta1=1:2:3"],
+                        ),
+                        flag("--theta1", &["1.2:1.6:7", "-3:3:5", "theta1=0:1:3"]),
+                        flag("--surface", PATHS),
+                    ],
+                ),
+            ),
+        ),
+        (
+            vec!["limits", "--param", "theta2_ml", "--over", "Rph=80:250:3"],
+            with(
+                design(),
+                with(
+                    sized(),
+                    vec![
+                        flag("--objects", OBJECTS),
+                        flag(
+                            "--range",
+                            &["0.2:1.5:8", "-0.6:0.6:5", "theta2_ml=0.2:1.5:5"],
+                        ),
+                        flag("--tolerance", &["1e-3", "0", "-1", "1e-30"]),
+                    ],
+                ),
+            ),
+        ),
+        (
+            vec!["map", "--x", "Rph=80:250:3", "--y", "theta2_ml=0.2:1.5:3"],
+            with(design(), with(sized(), vec![flag("--x", RANGES)])),
+        ),
+        (
+            vec!["sweep", "--over", "Rph=80:250:3"],
+            with(
+                design(),
+                with(
+                    sized(),
+                    vec![
+                        flag("--objects", OBJECTS),
+                        flag("--vary", &["r1=10,15", "Rph=80,inf"]),
+                    ],
+                ),
+            ),
+        ),
+        (
+            vec!["design"],
+            with(
+                design(),
+                with(
+                    sized(),
+                    vec![
+                        flag("--objects", OBJECTS),
+                        flag("--space", &["limit", "spring", "other"]),
+                        flag(
+                            "--x",
+                            &["Rph=80:250:3", "80:250:3", "K=20:200:3", "Robj=1:2:3"],
+                        ),
+                    ],
+                ),
+            ),
+        ),
+        (
+            vec!["draw", "-o", "@tmp/draw.svg"],
+            with(
+                design(),
+                vec![
+                    flag("-o", PATHS),
+                    flag("--at", &["120", "-5", "1000"]),
+                    flag("--equilibrium", &["1", "2", "0", "99"]),
+                ],
+            ),
+        ),
+        (
+            vec!["simulate-experiment"],
+            with(
+                design(),
+                vec![
+                    flag("--start", &["44", "-10", "300"]),
+                    flag("--end", &["120", "60", "-1"]),
+                    flag("--speed", &["15.7", "1000", "0", "1e-300"]),
+                    flag("--rate", &["20", "1", "0", "1e9"]),
+                    flag("--noise", &["0", "0.01", "-1"]),
+                    flag("--seed", &["1", "7"]),
+                    flag("--crosstalk", &["0", "0.05"]),
+                    flag("--repetitions", &["1", "2", "0", "100000"]),
+                    flag("-o", PATHS),
+                    flag("--max-cells", &["10", "1000000"]),
+                ],
+            ),
+        ),
+        (
+            vec!["limits"],
+            vec![
+                flag("--param", &["theta2_ml", "K", "theta2_0", "Rph", "nope"]),
+                flag("--over", RANGES),
+                flag("--objects", OBJECTS),
+            ],
+        ),
+        (vec!["map"], vec![flag("--x", RANGES), flag("--y", RANGES)]),
+        (
+            vec!["analyze"],
+            with(
+                design(),
+                vec![
+                    flag("--manifest", &["/nonexistent.csv", "@tmp"]),
+                    flag("--crosstalk", &["0", "0.1"]),
+                    flag("--smooth", &["0", "5", "4"]),
+                    flag("--window", &["60:120", "-5:5", "2:1"]),
+                    switch("--json"),
+                ],
+            ),
+        ),
+        (
+            vec!["gripper", "equilibria"],
+            with(
+                design(),
+                with(
+                    output(),
+                    vec![flag("--left-set", SETS), flag("--right-set", SETS)],
+                ),
+            ),
+        ),
+        (
+            vec!["gripper", "sweep"],
+            vec![
+                flag(
+                    "--over",
+                    &[
+                        "L0=10:80:2",
+                        "L1=40:120:2",
+                        "ratio=0.2:0.8:2",
+                        "L1=-5:5:2",
+                        "L0=1:2:1",
+                    ],
+                ),
+                switch("--json"),
+                switch("--csv"),
+                flag("--plot", PATHS),
+                flag("-o", PATHS),
+                flag("--map-axes", &["L0,L1", "L1,ratio", "L0", "x,y"]),
+                flag("--map-at", &["0.5", "-1", "nan"]),
+                flag("--threads", &["1", "0"]),
+                flag("--max-cells", &["1", "100"]),
+            ],
+        ),
+        (
+            vec!["gripper", "pullout"],
+            with(
+                design(),
+                with(
+                    sized(),
+                    vec![
+                        flag("--from", &["60", "-20"]),
+                        flag("--to", &["120", "50"]),
+                        flag("--step", &["5", "20", "0", "-1"]),
+                        flag("--samples", &["3", "1", "0"]),
+                    ],
+                ),
+            ),
+        ),
+        (
+            vec!["gripper", "draw", "-o", "@tmp/gripper.svg"],
+            with(
+                design(),
+                vec![flag("-o", PATHS), flag("--equilibrium", &["1", "0", "50"])],
+            ),
+        ),
+    ]
+}
+
+#[test]
+fn random_command_lines_never_panic_and_refuse_with_exit_2() {
+    let tmp = std::env::temp_dir().join(format!("stablegrasp-fuzz-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let tmp_text = tmp.to_str().unwrap().to_string();
+    let bin = assert_cmd::cargo::cargo_bin("stablegrasp");
+    let commands = commands();
+    let mut rng = Rng(0x5EED_2026);
+    let started = Instant::now();
+    let (mut ok, mut refused, mut runs) = (0, 0, 0);
+    // A fixed number of cases, and a time budget so that a slow machine stays within limits.
+    while runs < 800 && started.elapsed() < Duration::from_secs(40) {
+        runs += 1;
+        let (sub, flags) = &commands[rng.below(commands.len())];
+        let mut args: Vec<String> = sub.iter().map(|s| s.replace("@tmp", &tmp_text)).collect();
+        for _ in 0..rng.below(5) {
+            let f = &flags[rng.below(flags.len())];
+            args.push(f.name.to_string());
+            if f.values.is_empty() {
+                continue;
+            }
+            let value = match rng.below(10) {
+                0..=6 => rng.pick(f.values),
+                7 | 8 => rng.pick(GARBAGE),
+                _ => rng.pick(SETS),
+            };
+            args.push(value.replace("@tmp", &tmp_text));
+        }
+        let out = std::process::Command::new(&bin)
+            .args(&args)
+            .current_dir(&tmp)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        let code = out.status.code();
+        assert!(
+            !err.contains("panicked") && code != Some(101),
+            "panic: stablegrasp {args:?}\n{err}"
+        );
+        match code {
+            Some(0) => ok += 1,
+            Some(2) => {
+                refused += 1;
+                if std::env::var_os("FUZZ_VERBOSE").is_some() {
+                    eprintln!("refused {args:?}: {}", err.lines().next().unwrap_or(""));
+                }
+                assert!(
+                    err.trim_start().starts_with("error"),
+                    "refusal without a message: {args:?}: {err:?}"
+                );
+            }
+            other => panic!("exit {other:?}: stablegrasp {args:?}\n{err}"),
+        }
+    }
+    eprintln!("{runs} command lines: {ok} succeeded, {refused} refused");
+    // The fuzz exercises both sides.
+    assert!(ok > 0 && refused > 0, "{ok} succeeded, {refused} refused");
+    let _ = std::fs::remove_dir_all(&tmp);
+}
