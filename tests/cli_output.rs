@@ -187,6 +187,21 @@ fn one_failed_output_leaves_no_file() {
         &["--repetitions"],
     );
     assert!(entries(&dir).is_empty(), "left behind: {:?}", entries(&dir));
+
+    // reproduce with report.md unwritable (a folder holds its name): none of its 20 files.
+    let repro = dir.join("repro");
+    std::fs::create_dir_all(repro.join("report.md")).unwrap();
+    rejects(
+        &[
+            "reproduce",
+            "--quick",
+            "--output-dir",
+            repro.to_str().unwrap(),
+        ],
+        &["report.md"],
+    );
+    assert_eq!(entries(&repro), ["report.md"]);
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

@@ -162,7 +162,8 @@ pub fn run(args: &GripperArgs) -> anyhow::Result<()> {
 
 fn draw(args: &DrawArgs) -> anyhow::Result<()> {
     let g = args.design.load()?;
-    let svg = scene(&g, &find_gripper_equilibria(&g), args.equilibrium)?;
+    let svg = scene(&g, &find_gripper_equilibria(&g), args.equilibrium)
+        .with_context(|| format!("--output {}", args.output.display()))?;
     write_atomic(&args.output, |w| w.write_all(svg.as_bytes()))?;
     Ok(())
 }

@@ -3,7 +3,8 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use stablegrasp::output::write::to_stdout;
+use stablegrasp::Error;
+use stablegrasp::output::write::{OutputSet, to_stdout};
 use stablegrasp::reproduce::{Resolution, try_reproduce};
 
 /// Compute every table and figure of the paper that the model yields into a folder (SVG, CSV)
@@ -30,12 +31,40 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
     } else {
         Resolution::Full
     };
+    // All or nothing: the library writes into a staging folder inside the target; its files are
+    // then staged beside their targets and renamed together. Any failure leaves neither the
+    // staging folder nor a partial set of files (nor the target folder, if it was new).
+    let set = OutputSet::new();
+    set.create_dir(&args.output_dir)?;
+    let staging = tempfile::Builder::new()
+        .prefix(".reproduce-")
+        .tempdir_in(&args.output_dir)
+        .map_err(|source| Error::WriteFile {
+            path: args.output_dir.clone(),
+            source,
+        })?;
     let bar = super::progress_bar(6, "reproducing");
-    let r = try_reproduce(&args.output_dir, resolution, &|step| {
+    let r = try_reproduce(staging.path(), resolution, &|step| {
         bar.set_message(step.to_string());
         bar.inc(1);
     })?;
     bar.finish_and_clear();
+    for f in &r.files {
+        let target = args.output_dir.join(f);
+        if let Some(dir) = target.parent() {
+            set.create_dir(dir)?;
+        }
+        let staged = staging.path().join(f);
+        let contents = std::fs::read(&staged).map_err(|source| Error::WriteFile {
+            path: target.clone(),
+            source,
+        })?;
+        set.write(&target, &f.display().to_string(), |w| {
+            w.write_all(&contents)
+        })?;
+    }
+    set.commit()?;
+    drop(staging);
     let agree = r.checks.iter().filter(|c| c.agrees).count();
     to_stdout(|w| {
         writeln!(

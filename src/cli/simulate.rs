@@ -10,7 +10,7 @@ use stablegrasp::experiment::{Protocol, simulate};
 use stablegrasp::numerics::range::{DEFAULT_MAX_CELLS, check_size};
 use stablegrasp::output::write::{OutputSet, to_stdout, write_atomic};
 
-use super::{DesignArgs, note};
+use super::{DesignArgs, note, spinner};
 
 /// Simulate a pull-out experiment on the model: start position, stage speed, sampling rate,
 /// sensor noise and cross-talk, repetitions.
@@ -129,8 +129,10 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
             )?;
         }
         let set = OutputSet::new();
+        let bar = spinner("simulating the plan");
         let entries = write_plan(&set, &dir, &experiments, &protocol)?;
         set.commit()?;
+        bar.finish_and_clear();
         to_stdout(|w| {
             writeln!(
                 w,
