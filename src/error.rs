@@ -224,8 +224,8 @@ pub enum Error {
     TooLarge {
         /// What is too large, with its factors, e.g. "the map (100000 × 100000)".
         what: String,
-        /// How many cells (points, samples, designs) it would need.
-        needed: u128,
+        /// How many cells (points, samples, designs) it would need (saturating at `u64::MAX`).
+        needed: u64,
         /// What one cell is: "cells", "grid points", "samples", "designs".
         unit: String,
         /// The cap in force.

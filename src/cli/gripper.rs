@@ -364,7 +364,8 @@ fn pull(args: &PulloutArgs) -> anyhow::Result<()> {
             }
             // Validates --from and --to before they are used in a count.
             PulloutSpec::try_new(from, to, 2)?;
-            let n = ((to - from) / step).floor() + 1.0;
+            // A whole number of steps (within rounding: 0.3 / 0.1 is 2.9999999999999996).
+            let n = ((to - from) / step + 1e-9).floor() + 1.0;
             args.size.check(
                 "the gripper pull-out",
                 "samples",

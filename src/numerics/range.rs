@@ -77,10 +77,8 @@ pub const DEFAULT_MAX_GRIPPER_DESIGNS: u64 = 1_000_000;
 /// exceeds `cap`, before anything is allocated. `what` names the grid and `unit` one of its
 /// cells in the message, which gives the size it would need.
 pub fn check_size(what: &str, unit: &str, factors: &[u64], cap: u64) -> Result<()> {
-    let needed = factors
-        .iter()
-        .fold(1u128, |acc, &n| acc.saturating_mul(u128::from(n)));
-    if needed > u128::from(cap) {
+    let needed = factors.iter().fold(1u64, |acc, &n| acc.saturating_mul(n));
+    if needed > cap {
         let dims: Vec<String> = factors.iter().map(u64::to_string).collect();
         let what = if factors.len() > 1 {
             format!("{what} of {}", dims.join(" × "))
@@ -258,18 +256,12 @@ mod tests {
 
     #[test]
     fn objects_lists_and_ranges() {
-        assert_eq!(
-            parse_objects("--objects", DEFAULT_OBJECTS).unwrap(),
-            [20.0, 40.0, 55.0]
-        );
-        let r = parse_objects("--objects", "15:35").unwrap();
-        assert_eq!(r.len(), DEFAULT_OBJECT_POINTS);
-        assert_eq!(
-            parse_objects("--objects", "15:35:3").unwrap(),
-            [15.0, 25.0, 35.0]
-        );
-        for bad in ["-5,20", "0", "nan", "20,inf", ""] {
-            assert!(parse_objects("--objects", bad).is_err(), "{bad}");
+        let parse = |text: &str| parse_objects("--objects", text, 100);
+        assert_eq!(parse(DEFAULT_OBJECTS).unwrap(), [20.0, 40.0, 55.0]);
+        assert_eq!(parse("15:35").unwrap().len(), DEFAULT_OBJECT_POINTS);
+        assert_eq!(parse("15:35:3").unwrap(), [15.0, 25.0, 35.0]);
+        for bad in ["-5,20", "0", "nan", "20,inf", "", "15:35:101"] {
+            assert!(parse(bad).is_err(), "{bad}");
         }
     }
 
