@@ -1,6 +1,6 @@
 //! Everything the analyses produce, written for people and programs: JSON shapes and tables
 //! ([`report`], [`reports`]), charts ([`plot`], [`figures`]) and to-scale drawings ([`draw`]),
-//! written to standard output or atomically to files ([`write`]).
+//! written to standard output or atomically to files ([`write`](mod@write)).
 
 pub mod draw;
 pub mod figures;
