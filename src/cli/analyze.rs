@@ -15,9 +15,10 @@ use stablegrasp::experiment::plan::{
 };
 use stablegrasp::experiment::{AnalyzeOptions, Columns, analyze, read_files};
 use stablegrasp::output::plot::line_chart_svg;
-use stablegrasp::output::write::{OutputSet, json_pretty, to_stdout};
+use stablegrasp::output::reports::AnalysisReport;
+use stablegrasp::output::write::{Format, OutputSet, json_pretty, to_stdout};
 
-use super::{DesignArgs, stage_svg};
+use super::{DesignArgs, finish, stage_svg};
 
 /// Analyse measured pull-out data: cross-talk correction (Eq. 17), zero crossings, statistics
 /// over repetitions, comparison with the model.
@@ -78,8 +79,11 @@ pub struct AnalyzeArgs {
     #[arg(long)]
     compare: bool,
     /// Print one JSON object.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "csv")]
     json: bool,
+    /// Print the equilibria as CSV (y_mean, y_std, stable, runs, model_y).
+    #[arg(long, conflicts_with = "manifest")]
+    csv: bool,
     /// Draw the measured curves with the model's dashed to this SVG file.
     #[arg(long, value_name = "FILE.svg", conflicts_with = "manifest")]
     plot: Option<PathBuf>,
@@ -167,11 +171,16 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<()> {
             e.model_y = None;
         }
     }
-    emit(set, args.output.as_deref(), |w| {
-        if args.json {
-            json_pretty(w, &analysis.to_json())
-        } else {
-            w.write_all(analysis.table(&design).as_bytes())
-        }
-    })
+    let format = if args.json {
+        Format::Json
+    } else if args.csv {
+        Format::Csv
+    } else {
+        Format::Table
+    };
+    let report = AnalysisReport {
+        design: &design,
+        analysis: &analysis,
+    };
+    finish(set, &report, format, args.output.as_deref())
 }

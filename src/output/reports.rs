@@ -817,3 +817,38 @@ pub fn gripper_pullout_chart(title: &str, p: &GripperPullout) -> super::plot::Li
             .map(|_| "open: where the object is lost".to_string()),
     }
 }
+
+/// `analyze`: the equilibria found in measured pull-out data (Section II.D), one CSV row each.
+#[derive(Debug, Clone, Copy)]
+pub struct AnalysisReport<'a> {
+    /// The design the data are compared with.
+    pub design: &'a Design,
+    /// The analysis.
+    pub analysis: &'a crate::experiment::analysis::Analysis,
+}
+
+impl Report for AnalysisReport<'_> {
+    fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
+        w.write_all(self.analysis.table(self.design).as_bytes())
+    }
+
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+        json_pretty(w, &self.analysis.to_json())
+    }
+
+    /// `y_mean,y_std,stable,runs,model_y` (mm; `model_y` empty without `--compare`).
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
+        let mut c = csv_writer(w);
+        c.write_record(["y_mean", "y_std", "stable", "runs", "model_y"])?;
+        for e in &self.analysis.to_json().equilibria {
+            c.write_record([
+                e.y_mean.to_string(),
+                opt(e.y_std),
+                e.stable.to_string(),
+                e.runs.to_string(),
+                opt(e.model_y.flatten()),
+            ])?;
+        }
+        c.flush()
+    }
+}
