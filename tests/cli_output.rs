@@ -526,9 +526,9 @@ fn grids_too_large_are_refused_at_once() {
         &[
             "landscape",
             "--y",
-            "105:150:100000",
+            "105:150:5000",
             "--theta1",
-            "1.2:1.6:100000",
+            "1.2:1.6:5000",
         ],
         &["sweep", "--over", "Rph=80:250:1000000000"],
         &[
@@ -571,4 +571,50 @@ fn grids_too_large_are_refused_at_once() {
         &["9 (9e0) cells", "--max-cells 9"],
     );
     run_ok(&strs(&with(&small, &["--max-cells", "9"])));
+}
+
+#[test]
+fn analyze_writes_json_csv_and_svg() {
+    let dir = temp_dir("analyze-formats");
+    let data = dir.join("robj40.csv");
+    run_ok(&[
+        "simulate-experiment",
+        "--set",
+        "Robj=40",
+        "-o",
+        data.to_str().unwrap(),
+    ]);
+    let args = [
+        "analyze",
+        data.to_str().unwrap(),
+        "--set",
+        "Robj=40",
+        "--window",
+        "44:166",
+        "--compare",
+    ];
+    let v = json(&strs(&with(&args, &["--json"])));
+    let csv_text = run_ok(&strs(&with(&args, &["--csv"])));
+    let mut reader = csv::Reader::from_reader(csv_text.as_bytes());
+    let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+    let eqs = v["equilibria"].as_array().unwrap();
+    assert_eq!(rows.len(), eqs.len());
+    // The crossings of the simulated curve are the equilibria the root search finds.
+    let model = json(&["equilibria", "--set", "Robj=40", "--json"]);
+    let model: Vec<f64> = model["equilibria"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["y"].as_f64().unwrap())
+        .collect();
+    assert_eq!(rows.len(), model.len());
+    for ((row, e), y) in rows.iter().zip(eqs).zip(&model) {
+        let y_mean: f64 = row[0].parse().unwrap();
+        assert!((y_mean - e["y_mean"].as_f64().unwrap()).abs() < 1e-12);
+        assert!((y_mean - y).abs() < 0.05, "{y_mean} vs {y}");
+    }
+    let svg = dir.join("analysis.svg");
+    run_ok(&strs(&with(&args, &["--plot", svg.to_str().unwrap()])));
+    roxmltree::Document::parse(&std::fs::read_to_string(&svg).unwrap()).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
 }

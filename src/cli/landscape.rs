@@ -50,12 +50,6 @@ pub fn run(args: &LandscapeArgs) -> anyhow::Result<()> {
     let design = args.design.load()?;
     let y = parse_named("--y", &args.y, &["y", "Yobj"], 201)?;
     let t = parse_named("--theta1", &args.theta1, &["theta1"], 201)?;
-    check_size(
-        "the energy grid (Y × θ1)",
-        "grid points",
-        &[y.points as u64, t.points as u64],
-        args.size.cap(DEFAULT_MAX_LANDSCAPE_POINTS),
-    )?;
     let opts = LandscapeOptions {
         y_from: y.from,
         y_to: y.to,
@@ -64,7 +58,14 @@ pub fn run(args: &LandscapeArgs) -> anyhow::Result<()> {
         theta1_to: t.to,
         theta1_points: t.points,
     };
+    // The library's ceiling first (its message gives it), then the cap that --max-cells raises.
     opts.validate()?;
+    check_size(
+        "the energy grid (Y × θ1)",
+        "grid points",
+        &[y.points as u64, t.points as u64],
+        args.size.cap(DEFAULT_MAX_LANDSCAPE_POINTS),
+    )?;
     let bar = super::progress_bar(t.points as u64, "energy grid rows");
     let l = try_landscape(&design, &opts, &|n| bar.inc(n as u64))?;
     bar.finish_and_clear();

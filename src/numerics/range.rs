@@ -246,12 +246,13 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(
-            e.contains("10000000000 cells") && e.contains("100000 × 100000"),
+            e.contains("10000000000 (1e10) cells") && e.contains("100000 × 100000"),
             "{e}"
         );
         assert!(e.contains("--max-cells"), "{e}");
-        // No overflow: the product saturates.
-        assert!(check_size("x", "cells", &[u64::MAX, u64::MAX, u64::MAX], u64::MAX).is_err());
+        // No overflow: the product saturates (at u64::MAX, above any smaller cap).
+        assert!(check_size("x", "cells", &[u64::MAX, u64::MAX, 3], u64::MAX - 1).is_err());
+        assert!(check_size("x", "cells", &[1 << 32, 1 << 32], u64::MAX - 1).is_err());
     }
 
     #[test]
