@@ -618,3 +618,42 @@ fn analyze_writes_json_csv_and_svg() {
     roxmltree::Document::parse(&std::fs::read_to_string(&svg).unwrap()).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Progress goes to standard error whenever it is a terminal, even with standard output
+/// redirected (run under `script`, which gives the command a terminal; skipped without it).
+#[test]
+fn progress_shows_on_a_terminal_even_when_stdout_is_redirected() {
+    if Command::new("script").arg("--version").output().is_err() {
+        eprintln!("no `script` on this system: skipped");
+        return;
+    }
+    let bin = bin();
+    let bin = bin.to_str().unwrap();
+    for (args, what) in [
+        ("map --x Rph=80:250:20 --y theta2_ml=0.2:1.5:20", "map"),
+        ("sweep --over Rph=80:250:10", "sweep"),
+        ("gripper sweep", "gripper sweep"),
+    ] {
+        let out = Command::new("script")
+            .args(["-qec", &format!("{bin} {args} > /dev/null"), "/dev/null"])
+            .output()
+            .unwrap();
+        let terminal = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{args}: {terminal}");
+        assert!(
+            terminal.contains(what),
+            "{args}: no progress in {terminal:?}"
+        );
+    }
+    // Without a terminal: nothing on standard error.
+    let out = stablegrasp()
+        .args(["map", "--x", "Rph=80:250:20", "--y", "theta2_ml=0.2:1.5:20"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    assert!(
+        out.stderr.is_empty(),
+        "{:?}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
