@@ -67,6 +67,10 @@ fn run(cli: Cli) -> anyhow::Result<()> {
 }
 
 fn main() -> ExitCode {
+    // Interrupted (Ctrl-C, SIGTERM): remove the files still being written, then exit 130 as
+    // shells expect. Without a handler (it cannot be installed) an interruption leaves at most
+    // hidden temporary files, never a partial result.
+    let _ = ctrlc::set_handler(|| stablegrasp::output::write::remove_unfinished_and_exit(130));
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {

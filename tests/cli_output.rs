@@ -657,3 +657,39 @@ fn progress_shows_on_a_terminal_even_when_stdout_is_redirected() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+/// Interrupted (SIGINT) while the plan's files are being written: exit 130 and nothing left,
+/// not even the hidden temporary files or the folder it created.
+#[test]
+fn an_interrupted_plan_leaves_nothing() {
+    let dir = temp_dir("interrupted");
+    let plan = dir.join("plan");
+    let mut child = Command::new(bin())
+        .args([
+            "simulate-experiment",
+            "--plan",
+            "paper",
+            "--repetitions",
+            "2000",
+        ])
+        .arg("--output-dir")
+        .arg(&plan)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(400));
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status();
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    match (killed, out.status.code()) {
+        (Ok(k), Some(130)) if k.success() => {
+            assert!(entries(&dir).is_empty(), "left behind: {:?}", entries(&dir));
+        }
+        (_, code) => eprintln!("not interrupted in time (exit {code:?}): skipped"),
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

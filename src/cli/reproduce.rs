@@ -36,13 +36,7 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
     // staging folder nor a partial set of files (nor the target folder, if it was new).
     let set = OutputSet::new();
     set.create_dir(&args.output_dir)?;
-    let staging = tempfile::Builder::new()
-        .prefix(".reproduce-")
-        .tempdir_in(&args.output_dir)
-        .map_err(|source| Error::WriteFile {
-            path: args.output_dir.clone(),
-            source,
-        })?;
+    let staging = set.staging_dir(&args.output_dir)?;
     let bar = super::progress_bar(6, "reproducing");
     let r = try_reproduce(staging.path(), resolution, &|step| {
         bar.set_message(step.to_string());

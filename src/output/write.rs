@@ -8,6 +8,9 @@
 //! - [`OutputSet`] stages every file of a command in a temporary file beside its target and
 //!   renames them only when all of them are complete: all or nothing. A single file is an
 //!   [`OutputSet`] of one ([`write_atomic`]).
+//! - [`remove_unfinished_and_exit`] removes every file and folder of the sets still in
+//!   progress: the binary calls it when interrupted (Ctrl-C), so that even then nothing partial
+//!   is left.
 
 use std::ffi::OsString;
 use std::io::{self, Write};
@@ -83,6 +86,47 @@ pub fn write_atomic(path: &Path, f: impl FnOnce(&mut dyn Write) -> io::Result<()
     set.commit().map(|_| ())
 }
 
+/// A path that exists only while an [`OutputSet`] is in progress.
+#[derive(Debug, Clone, PartialEq, Eq)]
+enum Unfinished {
+    /// A temporary file, or a target renamed during a commit that has not finished.
+    File(PathBuf),
+    /// A folder the set created (removed only if empty).
+    Dir(PathBuf),
+    /// A staging folder and everything in it.
+    Tree(PathBuf),
+}
+
+/// Every path of the sets in progress, for [`remove_unfinished_and_exit`].
+static UNFINISHED: Mutex<Vec<Unfinished>> = Mutex::new(Vec::new());
+
+fn track(u: Unfinished) {
+    lock(&UNFINISHED).push(u);
+}
+
+fn untrack(u: &Unfinished) {
+    let mut list = lock(&UNFINISHED);
+    if let Some(i) = list.iter().rposition(|x| x == u) {
+        list.remove(i);
+    }
+}
+
+/// Remove every temporary file, staging folder, new folder and half-committed target of the
+/// [`OutputSet`]s in progress, then end the program with `code`. For an interrupted program (a
+/// signal handler). The registry stays locked until the end, so no set creates a file after
+/// the removal (files are created under the same lock).
+pub fn remove_unfinished_and_exit(code: i32) -> ! {
+    let list = lock(&UNFINISHED);
+    for u in list.iter().rev() {
+        let _ = match u {
+            Unfinished::File(p) => std::fs::remove_file(p),
+            Unfinished::Dir(p) => std::fs::remove_dir(p),
+            Unfinished::Tree(p) => std::fs::remove_dir_all(p),
+        };
+    }
+    std::process::exit(code)
+}
+
 /// One staged file: complete in its temporary file, waiting for the rename.
 #[derive(Debug)]
 struct Staged {
@@ -103,6 +147,7 @@ struct Staged {
 pub struct OutputSet {
     staged: Mutex<Vec<Staged>>,
     created_dirs: Mutex<Vec<PathBuf>>,
+    trees: Mutex<Vec<Unfinished>>,
 }
 
 impl OutputSet {
@@ -120,12 +165,37 @@ impl OutputSet {
             missing.push(p.to_path_buf());
             d = p.parent();
         }
+        let mut registry = lock(&UNFINISHED);
         std::fs::create_dir_all(dir).map_err(|source| Error::WriteFile {
             path: dir.to_path_buf(),
             source,
         })?;
+        // Outermost first, so that removal (in reverse) goes deepest first.
+        for d in missing.iter().rev() {
+            registry.push(Unfinished::Dir(d.clone()));
+        }
+        drop(registry);
         lock(&self.created_dirs).extend(missing);
         Ok(())
+    }
+
+    /// A fresh staging folder inside `parent` (which must exist), for a producer that writes its
+    /// files itself: removed with everything in it when dropped, or when the program is
+    /// interrupted.
+    pub fn staging_dir(&self, parent: &Path) -> Result<tempfile::TempDir> {
+        let mut registry = lock(&UNFINISHED);
+        let dir = tempfile::Builder::new()
+            .prefix(".staging-")
+            .tempdir_in(parent)
+            .map_err(|source| Error::WriteFile {
+                path: parent.to_path_buf(),
+                source,
+            })?;
+        let tree = Unfinished::Tree(dir.path().to_path_buf());
+        registry.push(tree.clone());
+        drop(registry);
+        lock(&self.trees).push(tree);
+        Ok(dir)
     }
 
     /// Stage `path`: `f` writes its contents to a temporary file beside it. `what` names the
@@ -168,17 +238,36 @@ impl OutputSet {
             use std::os::unix::fs::PermissionsExt;
             builder.permissions(std::fs::Permissions::from_mode(0o666));
         }
-        let file = builder.tempfile_in(dir).map_err(err)?;
-        let mut w = io::BufWriter::new(file);
-        f(&mut w).and_then(|()| w.flush()).map_err(err)?;
-        let file = w.into_inner().map_err(|e| err(e.into_error()))?;
-        file.as_file().sync_all().map_err(err)?;
-        lock(&self.staged).push(Staged {
-            temp: file.into_temp_path(),
-            target: path.to_path_buf(),
-            what: what.to_string(),
-        });
-        Ok(())
+        // Created and registered under the registry's lock: an interruption sees every file.
+        let (file, temp) = {
+            let mut registry = lock(&UNFINISHED);
+            let file = builder.tempfile_in(dir).map_err(err)?;
+            let temp = Unfinished::File(file.path().to_path_buf());
+            registry.push(temp.clone());
+            (file, temp)
+        };
+        let written = (|| {
+            let mut w = io::BufWriter::new(file);
+            f(&mut w).and_then(|()| w.flush())?;
+            let file = w.into_inner().map_err(io::IntoInnerError::into_error)?;
+            file.as_file().sync_all()?;
+            Ok(file)
+        })();
+        match written {
+            Ok(file) => {
+                lock(&self.staged).push(Staged {
+                    temp: file.into_temp_path(),
+                    target: path.to_path_buf(),
+                    what: what.to_string(),
+                });
+                Ok(())
+            }
+            Err(e) => {
+                // The temporary file is gone with the writer.
+                untrack(&temp);
+                Err(err(e))
+            }
+        }
     }
 
     /// Stage `path` with `contents`.
@@ -202,22 +291,37 @@ impl OutputSet {
         let mut done: Vec<PathBuf> = Vec::with_capacity(staged.len());
         let mut rest = staged.into_iter();
         while let Some(s) = rest.next() {
+            let temp = Unfinished::File(s.temp.to_path_buf());
+            // Until the last rename, a renamed target counts as unfinished: an interruption
+            // removes it with the rest.
+            track(Unfinished::File(s.target.clone()));
             if let Err(e) = s.temp.persist(&s.target) {
+                untrack(&Unfinished::File(s.target.clone()));
                 for path in &done {
                     let _ = std::fs::remove_file(path);
+                    untrack(&Unfinished::File(path.clone()));
                 }
-                // `rest` and the failed temporary file are removed when dropped; so are the
+                // The failed temporary file and `rest` are removed when dropped; so are the
                 // folders this set created, by `Drop`.
-                drop(rest);
                 drop(e.path);
+                untrack(&temp);
+                for r in rest {
+                    untrack(&Unfinished::File(r.temp.to_path_buf()));
+                }
                 return Err(Error::WriteFile {
                     path: s.target,
                     source: e.error,
                 });
             }
+            untrack(&temp);
             done.push(s.target);
         }
-        lock(&self.created_dirs).clear();
+        for path in &done {
+            untrack(&Unfinished::File(path.clone()));
+        }
+        for d in std::mem::take(&mut *lock(&self.created_dirs)) {
+            untrack(&Unfinished::Dir(d));
+        }
         Ok(done)
     }
 }
@@ -226,9 +330,18 @@ impl Drop for OutputSet {
     fn drop(&mut self) {
         // Temporary files first (each `TempPath` removes its file), then the folders, deepest
         // first; a folder that is not empty stays.
-        lock(&self.staged).clear();
-        for dir in lock(&self.created_dirs).iter() {
+        for s in std::mem::take(&mut *lock(&self.staged)) {
+            untrack(&Unfinished::File(s.temp.to_path_buf()));
+        }
+        for t in std::mem::take(&mut *lock(&self.trees)) {
+            if let Unfinished::Tree(p) = &t {
+                let _ = std::fs::remove_dir_all(p);
+            }
+            untrack(&t);
+        }
+        for dir in std::mem::take(&mut *lock(&self.created_dirs)).iter() {
             let _ = std::fs::remove_dir(dir);
+            untrack(&Unfinished::Dir(dir.clone()));
         }
     }
 }
