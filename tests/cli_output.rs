@@ -664,7 +664,7 @@ fn progress_shows_on_a_terminal_even_when_stdout_is_redirected() {
 fn an_interrupted_plan_leaves_nothing() {
     let dir = temp_dir("interrupted");
     let plan = dir.join("plan");
-    let mut child = Command::new(bin())
+    let child = Command::new(bin())
         .args([
             "simulate-experiment",
             "--plan",
