@@ -141,7 +141,8 @@ struct Staged {
 /// final rename stays on one file system and is atomic); [`commit`](OutputSet::commit) renames
 /// them all. Dropping the set without committing, after an error anywhere, removes every
 /// temporary file and every folder the set created, so a failed run leaves nothing behind.
-/// If a rename fails during the commit, the files renamed before it are removed again.
+/// If a rename fails during the commit, the files renamed before it are removed again (a file
+/// they replaced is not restored: the old result is gone either way, no new one is partial).
 /// `write` takes `&self`, so the files may be produced in parallel.
 #[derive(Debug, Default)]
 pub struct OutputSet {
