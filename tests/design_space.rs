@@ -28,7 +28,13 @@ fn limits_json_has_the_documented_shape() {
     let r = &rows[2];
     let mut keys: Vec<&str> = r.as_object().unwrap().keys().map(String::as_str).collect();
     keys.sort();
-    assert_eq!(keys, ["Robj", "Rph", "intervals"]);
+    assert_eq!(keys, ["Robj", "Rph", "intervals", "reasons"]);
+    // A row with an interval needs no reason; every row without one says why.
+    assert_eq!(r["reasons"], serde_json::json!([]));
+    for row in rows {
+        let empty = row["intervals"].as_array().unwrap().is_empty();
+        assert_eq!(empty, !row["reasons"].as_array().unwrap().is_empty(), "{row}");
+    }
     let i = &r["intervals"][0];
     let mut keys: Vec<&str> = i.as_object().unwrap().keys().map(String::as_str).collect();
     keys.sort();
