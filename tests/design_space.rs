@@ -33,7 +33,11 @@ fn limits_json_has_the_documented_shape() {
     assert_eq!(r["reasons"], serde_json::json!([]));
     for row in rows {
         let empty = row["intervals"].as_array().unwrap().is_empty();
-        assert_eq!(empty, !row["reasons"].as_array().unwrap().is_empty(), "{row}");
+        assert_eq!(
+            empty,
+            !row["reasons"].as_array().unwrap().is_empty(),
+            "{row}"
+        );
     }
     let i = &r["intervals"][0];
     let mut keys: Vec<&str> = i.as_object().unwrap().keys().map(String::as_str).collect();

@@ -4,13 +4,14 @@
 use clap::{Args, ValueEnum};
 use stablegrasp::analyses::limits::default_scan;
 use stablegrasp::analyses::synthesis::{Space, try_synthesis};
-use stablegrasp::numerics::range::{GridRange, parse_named};
+use stablegrasp::numerics::range::{GridRange, parse_named, parse_sweep};
 use stablegrasp::output::figures::{axis_label, synthesis_chart};
 use stablegrasp::output::plot::line_chart_svg;
 use stablegrasp::output::reports::{SynthesisReport, describe_objects};
 use stablegrasp::output::write::OutputSet;
+use stablegrasp::{Design, Param};
 
-use super::{DesignArgs, ObjectsArgs, OutputArgs, SizeArgs, progress_bar};
+use super::{DesignArgs, ObjectsArgs, OutputArgs, SizeArgs, not_fixed, progress_bar};
 
 /// Which pair of parameters to design.
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -34,8 +35,22 @@ pub struct DesignCmdArgs {
     space: SpaceArg,
     /// Abscissa values NAME=FROM:TO:N with NAME the space's abscissa (Rph in mm, or K in
     /// N·mm/rad); default Rph=80:250:35 or K=20:200:37. The bare FROM:TO:N is deprecated.
+    /// Any other NAME scans that parameter instead (with --y, any pair).
     #[arg(long, value_name = "NAME=FROM:TO:N", allow_hyphen_values = true)]
     x: Option<String>,
+    /// The ordinate and its scan NAME=FROM:TO:N (any parameter; default: the space's, θ2ML or
+    /// θ20, over Table I's range).
+    #[arg(
+        long,
+        value_name = "NAME=FROM:TO:N",
+        allow_hyphen_values = true,
+        conflicts_with = "range"
+    )]
+    y: Option<String>,
+    /// The scan of the space's ordinate FROM:TO:N: widen it when the recommendation warns that
+    /// it sits at the scan's end.
+    #[arg(long, value_name = "FROM:TO:N", allow_hyphen_values = true)]
+    range: Option<String>,
     /// `--csv`: one row per interval of the region; `--plot`: the region.
     #[command(flatten)]
     output: OutputArgs,
@@ -45,13 +60,38 @@ pub struct DesignCmdArgs {
 
 /// Run the command.
 pub fn run(args: &DesignCmdArgs) -> anyhow::Result<()> {
-    let design = args.design.load()?;
-    let space = match args.space {
+    let raw = args.design.raw()?;
+    let design = Design::try_from(&raw)?;
+    let preset = match args.space {
         SpaceArg::Limit => Space::Limit,
         SpaceArg::Spring => Space::Spring,
     };
+    // --x NAME=... or --y NAME=... naming another parameter than the preset's make a pair.
+    let named =
+        |text: &Option<String>, flag: &str| -> stablegrasp::Result<Option<(Param, GridRange)>> {
+            match text {
+                Some(t) if t.contains('=') => parse_sweep(flag, t, 35).map(Some),
+                _ => Ok(None),
+            }
+        };
+    let (x_named, y_named) = (named(&args.x, "--x")?, named(&args.y, "--y")?);
+    let (px0, py0) = preset.params();
+    let space = match (x_named.map(|v| v.0), y_named.map(|v| v.0)) {
+        (None, None) => preset,
+        (x, y) if x.unwrap_or(px0) == px0 && y.unwrap_or(py0) == py0 => preset,
+        (x, y) => Space::Pair {
+            x: x.unwrap_or(px0),
+            y: y.unwrap_or(py0),
+        },
+    };
     let (px, py) = space.params();
+    not_fixed(&raw, px, "--x")?;
+    not_fixed(&raw, py, "--y")?;
+    if space == Space::Spring {
+        not_fixed(&raw, Param::Theta2Ml, "--space spring")?;
+    }
     let x = match (&args.x, space) {
+        _ if let Some((_, range)) = x_named => range,
         (Some(x), _) => parse_named("--x", x, &[px.symbol()], 35)?,
         (None, Space::Limit) => GridRange {
             from: 80.0,
@@ -65,8 +105,12 @@ pub fn run(args: &DesignCmdArgs) -> anyhow::Result<()> {
         },
         (None, Space::Pair { x, .. }) => default_scan(x, &design),
     };
-    let objects = args.objects.values(&args.size)?;
-    let scan = default_scan(py, &design);
+    let objects = args.objects.values(&raw, &args.size)?;
+    let scan = match (y_named, &args.range) {
+        (Some((_, r)), _) => r,
+        (None, Some(r)) => parse_named("--range", r, &[py.symbol()], 64)?,
+        (None, None) => default_scan(py, &design),
+    };
     args.size.check(
         "the design region (--x × objects × the scan of the ordinate)",
         "designs",

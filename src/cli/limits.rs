@@ -8,9 +8,9 @@ use stablegrasp::output::figures::{axis_label, limits_chart};
 use stablegrasp::output::plot::line_chart_svg;
 use stablegrasp::output::reports::LimitsReport;
 use stablegrasp::output::write::OutputSet;
-use stablegrasp::{Design, Param};
+use stablegrasp::{Design, Param, RawDesign};
 
-use super::{DesignArgs, ObjectsArgs, OutputArgs, SizeArgs, progress_bar};
+use super::{DesignArgs, ObjectsArgs, OutputArgs, SizeArgs, not_fixed, progress_bar};
 
 /// For each value of --over and each object, the intervals of --param with a valid stable
 /// equilibrium, each end refined to --tolerance, with the reason it ends.
@@ -40,7 +40,8 @@ pub struct LimitsArgs {
 }
 
 /// Parse the options into the library's.
-pub fn options(args: &LimitsArgs, design: &Design) -> stablegrasp::Result<LimitsOptions> {
+pub fn options(args: &LimitsArgs, raw: &RawDesign) -> stablegrasp::Result<LimitsOptions> {
+    let design = &Design::try_from(raw)?;
     let param: Param = args
         .param
         .parse()
@@ -50,6 +51,8 @@ pub fn options(args: &LimitsArgs, design: &Design) -> stablegrasp::Result<Limits
             reason: format!("unknown parameter (known: {})", Param::known_keys()),
         })?;
     let (over, over_range) = parse_sweep("--over", &args.over, 50)?;
+    not_fixed(raw, param, "--param")?;
+    not_fixed(raw, over, "--over")?;
     let scan = match &args.range {
         Some(r) => parse_named("--range", r, &[param.symbol()], 64)?,
         None => default_scan(param, design),
@@ -59,15 +62,16 @@ pub fn options(args: &LimitsArgs, design: &Design) -> stablegrasp::Result<Limits
         scan,
         over,
         over_range,
-        objects: args.objects.values(&args.size)?,
+        objects: args.objects.values(raw, &args.size)?,
         tolerance: args.tolerance,
     })
 }
 
 /// Run the command.
 pub fn run(args: &LimitsArgs) -> anyhow::Result<()> {
-    let design = args.design.load()?;
-    let opts = options(args, &design)?;
+    let raw = args.design.raw()?;
+    let design = Design::try_from(&raw)?;
+    let opts = options(args, &raw)?;
     args.size.check(
         "the limits scan (objects × --over × --range)",
         "designs",

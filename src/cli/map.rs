@@ -42,11 +42,14 @@ pub const CLASS_COLORS: [RGBColor; 5] = [
 
 /// Run the command.
 pub fn run(args: &MapArgs) -> anyhow::Result<()> {
-    let design = args.design.load()?;
+    let raw = args.design.raw()?;
+    let design = stablegrasp::Design::try_from(&raw)?;
     let opts = MapOptions {
         x: parse_sweep("--x", &args.x, 100)?,
         y: parse_sweep("--y", &args.y, 100)?,
     };
+    super::not_fixed(&raw, opts.x.0, "--x")?;
+    super::not_fixed(&raw, opts.y.0, "--y")?;
     args.size.check(
         "the map (--x × --y)",
         "cells",

@@ -22,7 +22,7 @@ use clap::Args;
 use stablegrasp::finger::variants::Variant;
 use stablegrasp::numerics::range::{DEFAULT_MAX_CELLS, DEFAULT_OBJECTS, check_size, parse_objects};
 use stablegrasp::output::write::{Format, OutputSet, Report, to_stdout};
-use stablegrasp::{Design, RawDesign};
+use stablegrasp::{Design, Param, RawDesign};
 
 /// Where the design comes from: the embedded default (the paper's Fig. 5 finger), then a
 /// design file, then `--set` overrides.
@@ -151,15 +151,45 @@ impl SizeArgs {
 /// The objects of a command: the same option, syntax and default everywhere.
 #[derive(Args, Debug, Clone)]
 pub struct ObjectsArgs {
-    /// Object radii [mm]: a list 20,40,55 or a range 15:35 (8 points; 15:35:N for N).
-    #[arg(long, value_name = "LIST|FROM:TO[:N]", default_value = DEFAULT_OBJECTS, allow_hyphen_values = true)]
-    pub objects: String,
+    /// Object radii [mm]: a list 20,40,55 or a range 15:35 (8 points; 15:35:N for N); default
+    /// 20,40,55, or the design's Robj where it sets one.
+    #[arg(long, value_name = "LIST|FROM:TO[:N]", allow_hyphen_values = true)]
+    pub objects: Option<String>,
 }
 
 impl ObjectsArgs {
-    /// The radii (mm), at most the cap of `size`.
-    pub fn values(&self, size: &SizeArgs) -> stablegrasp::Result<Vec<f64>> {
-        parse_objects("--objects", &self.objects, size.cap(DEFAULT_MAX_CELLS))
+    /// The radii (mm), at most the cap of `size`. A design that sets Robj (in its file or by
+    /// `--set`) is honoured when `--objects` is not given, and conflicts with it when it is:
+    /// nothing the user set is silently overridden.
+    pub fn values(&self, raw: &RawDesign, size: &SizeArgs) -> stablegrasp::Result<Vec<f64>> {
+        let fixed = raw.explicit(Param::Robj);
+        match (&self.objects, fixed) {
+            (Some(text), Some(origin)) => Err(stablegrasp::Error::InvalidOption {
+                option: "--objects".to_string(),
+                value: text.clone(),
+                reason: format!("sets the object radii, which {origin} fixes: drop one of them"),
+            }),
+            (Some(text), None) => parse_objects("--objects", text, size.cap(DEFAULT_MAX_CELLS)),
+            (None, Some(origin)) => {
+                let robj = Design::try_from(raw)?.robj();
+                note(&format!("objects: Robj = {robj} mm from {origin}"));
+                Ok(vec![robj])
+            }
+            (None, None) => parse_objects("--objects", DEFAULT_OBJECTS, DEFAULT_MAX_CELLS),
+        }
+    }
+}
+
+/// Refuse to scan a parameter that the design fixes: `flag` (e.g. `--over`) would override
+/// the value the user set, so the two contradict each other.
+pub fn not_fixed(raw: &RawDesign, param: Param, flag: &str) -> stablegrasp::Result<()> {
+    match raw.explicit(param) {
+        Some(origin) => Err(stablegrasp::Error::InvalidOption {
+            option: flag.to_string(),
+            value: param.symbol().to_string(),
+            reason: format!("scans {param}, which {origin} fixes: drop one of them"),
+        }),
+        None => Ok(()),
     }
 }
 

@@ -9,7 +9,8 @@ use stablegrasp::output::plot::line_chart_svg;
 use stablegrasp::output::reports::SweepReport;
 use stablegrasp::output::write::OutputSet;
 
-use super::{DesignArgs, ObjectsArgs, OutputArgs, SizeArgs, VariantArgs};
+use super::{DesignArgs, ObjectsArgs, OutputArgs, SizeArgs, VariantArgs, not_fixed};
+use stablegrasp::Param;
 
 /// Sweep one parameter (e.g. Rph) for each object and design series, reporting every
 /// equilibrium and the stable grasp's position.
@@ -35,7 +36,18 @@ pub struct SweepArgs {
 pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     let variants = args.variants.expand(&args.design)?;
     let (over, range) = parse_sweep("--over", &args.over, 50)?;
-    let objects = args.objects.values(&args.size)?;
+    let raw = args.design.raw()?;
+    not_fixed(&raw, over, "--over")?;
+    if over == Param::Robj {
+        return Err(stablegrasp::Error::InvalidOption {
+            option: "--over".into(),
+            value: args.over.clone(),
+            reason: "the objects are given by --objects (a range such as --objects 15:35:11)"
+                .into(),
+        }
+        .into());
+    }
+    let objects = args.objects.values(&raw, &args.size)?;
     args.size.check(
         "the sweep (series × objects × --over)",
         "designs",

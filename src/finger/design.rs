@@ -248,6 +248,16 @@ impl RawDesign {
         &self.values[&param]
     }
 
+    /// Where the user set a parameter (a design file, `--set`, a flag), `None` where it keeps
+    /// the default: what a command that scans or varies the parameter would override.
+    pub fn explicit(&self, param: Param) -> Option<&Origin> {
+        let origin = match param {
+            Param::Ratio => &self.ratio()?.origin,
+            p => &self.get(p).origin,
+        };
+        (*origin != Origin::Default && *origin != Origin::Program).then_some(origin)
+    }
+
     /// The pulley ratio r2/r1 if one was set (it then fixes r1 = r2 / ratio).
     pub fn ratio(&self) -> Option<&RawValue> {
         self.values.get(&Param::Ratio)

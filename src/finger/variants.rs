@@ -37,6 +37,15 @@ pub fn expand(base: &RawDesign, series: &[String], vary: Option<&str>) -> Result
                 value: v.to_string(),
                 reason: "expected KEY=V1,V2,..., e.g. --vary Robj=20,40,55".to_string(),
             })?;
+            if let Some(param) = crate::finger::design::Param::from_key(key.trim())
+                && let Some(origin) = base.explicit(param)
+            {
+                return Err(Error::InvalidOption {
+                    option: "--vary".to_string(),
+                    value: v.to_string(),
+                    reason: format!("varies {param}, which {origin} fixes: drop one of them"),
+                });
+            }
             let values: Vec<Option<String>> = values
                 .split(',')
                 .map(str::trim)

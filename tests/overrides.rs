@@ -1,0 +1,139 @@
+//! Nothing the user set is silently overridden (issue 13): a command that would scan, vary or
+//! replace a value the design fixes refuses, naming both; where it can honour it, it does and
+//! says so.
+
+mod common;
+use common::{json, rejects, stablegrasp};
+
+#[test]
+fn a_scanned_parameter_that_the_design_fixes_is_an_error_naming_both() {
+    let straight = ["--set", "Rph=inf", "--set", "L1=60", "--set", "L2=70"];
+    let mut args = vec!["design"];
+    args.extend(straight);
+    args.extend(["--objects", "15:35"]);
+    rejects(&args, &["--x", "Rph", "--set Rph=inf"]);
+    rejects(
+        &[
+            "limits",
+            "--param",
+            "theta2_ml",
+            "--over",
+            "Rph=80:250:3",
+            "--set",
+            "Rph=90",
+        ],
+        &["--over", "--set Rph=90"],
+    );
+    rejects(
+        &[
+            "map",
+            "--x",
+            "Rph=80:250:3",
+            "--y",
+            "K=0:10:3",
+            "--set",
+            "K=5",
+        ],
+        &["--y", "--set K=5"],
+    );
+    rejects(
+        &["sweep", "--over", "r1=6:20:3", "--set", "r1=10"],
+        &["--over", "--set r1=10"],
+    );
+    rejects(
+        &["pullout", "--set", "Robj=30", "--vary", "Robj=20,40"],
+        &["--vary", "--set Robj=30"],
+    );
+    rejects(
+        &["design", "--space", "spring", "--set", "theta2_ml=0.5"],
+        &["--space spring", "--set theta2_ml=0.5"],
+    );
+    // Sweeping the object radius is what --objects is for: no second Robj column.
+    rejects(&["sweep", "--over", "Robj=15:35:3"], &["--objects"]);
+    // Both r1 and the ratio that sets it.
+    rejects(
+        &["equilibria", "--set", "ratio=0.47", "--set", "r1=3"],
+        &["ratio", "--set r1=3"],
+    );
+}
+
+#[test]
+fn a_design_that_sets_robj_is_honoured_and_conflicts_with_objects() {
+    // limits with --set Robj=30 and no --objects: rows for Robj 30 only, and a note saying so.
+    let out = stablegrasp()
+        .args([
+            "limits",
+            "--param",
+            "theta2_ml",
+            "--over",
+            "Rph=80:250:3",
+            "--set",
+            "Robj=30",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 3);
+    assert!(rows.iter().all(|r| r["Robj"] == 30.0), "{v}");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("Robj = 30"));
+    rejects(
+        &[
+            "limits",
+            "--param",
+            "theta2_ml",
+            "--over",
+            "Rph=80:250:3",
+            "--set",
+            "Robj=30",
+            "--objects",
+            "20,40",
+        ],
+        &["--objects", "--set Robj=30"],
+    );
+}
+
+#[test]
+fn ratio_keeps_r2_and_sets_r1() {
+    // Table III's r2/r1 = 0.47 is r1 = 10 mm with r2 = 4.7 mm (MODEL.md).
+    let v = json(&["equilibria", "--set", "ratio=0.47", "--json"]);
+    assert!((v["design"]["r1"].as_f64().unwrap() - 4.7 / 0.47).abs() < 1e-12);
+    assert_eq!(v["design"]["r2"], 4.7);
+    let by_r1 = json(&["equilibria", "--set", "r1=10", "--json"]);
+    assert_eq!(
+        v["equilibria"].as_array().unwrap().len(),
+        by_r1["equilibria"].as_array().unwrap().len()
+    );
+    for (a, b) in v["equilibria"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(by_r1["equilibria"].as_array().unwrap())
+    {
+        assert!((a["y"].as_f64().unwrap() - b["y"].as_f64().unwrap()).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn design_scans_any_pair_and_a_wider_range_on_request() {
+    let v = json(&[
+        "design",
+        "--x",
+        "L1=60:100:3",
+        "--y",
+        "theta2_ml=0.2:1.5:14",
+        "--objects",
+        "20,40",
+        "--json",
+    ]);
+    assert_eq!(v["x"], "L1");
+    assert_eq!(v["y"], "theta2_ml");
+    assert_eq!(v["region"].as_array().unwrap().len(), 3);
+    assert!(v["warnings"].is_array());
+    rejects(
+        &["design", "--y", "theta2_ml=0.2:1.5:14", "--range", "0:1:5"],
+        &["--range"],
+    );
+}
