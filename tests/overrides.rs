@@ -137,3 +137,33 @@ fn design_scans_any_pair_and_a_wider_range_on_request() {
         &["--range"],
     );
 }
+
+#[test]
+fn equilibria_takes_several_objects_and_keeps_every_one_with_its_verdict() {
+    let v = json(&[
+        "equilibria",
+        "--objects",
+        "20,40,150",
+        "--set",
+        "theta2_ml=0.78",
+        "--json",
+    ]);
+    let objects = v["objects"].as_array().unwrap();
+    assert_eq!(objects.len(), 3);
+    // Table III, Rph 140, r2/r1 0.30: 140.2 and 160.2 mm (calculated); Robj 150 > Rph.
+    for (o, paper) in objects.iter().zip([140.2, 160.2]) {
+        assert_eq!(o["verdict"]["stable_grasp"], true);
+        assert!(
+            (o["verdict"]["y"].as_f64().unwrap() - paper).abs() < 0.5,
+            "{o}"
+        );
+    }
+    assert_eq!(objects[2]["verdict"]["reason"], "invalid_design");
+    assert!(objects[2]["error"].as_str().unwrap().contains("--objects"));
+    let csv = common::run_ok(&["equilibria", "--objects", "20,150", "--csv"]);
+    let last = csv.lines().last().unwrap();
+    assert!(
+        last.starts_with("150,0,") && last.ends_with(",invalid_design"),
+        "{csv}"
+    );
+}

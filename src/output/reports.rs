@@ -16,7 +16,7 @@ use crate::analyses::pullout::{Crossing, Pullout, Sample, Snap};
 use crate::analyses::sweep::SweepRow;
 use crate::analyses::synthesis::Synthesis;
 use crate::finger::design::{Design, DesignJson};
-use crate::finger::equilibrium::Equilibrium;
+use crate::finger::equilibrium::{Equilibrium, Reason, Verdict};
 use crate::gripper::Gripper;
 use crate::gripper::equilibrium::GripperEquilibrium;
 use crate::gripper::pullout::Pullout as GripperPullout;
@@ -79,6 +79,99 @@ impl Report for EquilibriaReport<'_> {
                 j.valid.to_string(),
                 violations.join(" "),
             ])?;
+        }
+        c.flush()
+    }
+}
+
+/// `equilibria --objects`: the equilibria of one design for each of several objects, each with
+/// its verdict; an object the design cannot take (e.g. Robj >= Rph) keeps its place with the
+/// reason `invalid_design` and the message.
+#[derive(Debug, Clone, Copy)]
+pub struct ObjectsReport<'a> {
+    /// Per object radius (mm): the design and its equilibria, or why the design is invalid.
+    pub cases: &'a [(f64, Result<(Design, Vec<Equilibrium>), String>)],
+}
+
+impl Report for ObjectsReport<'_> {
+    fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
+        for (i, (robj, case)) in self.cases.iter().enumerate() {
+            if i > 0 {
+                writeln!(w)?;
+            }
+            match case {
+                Ok((d, eqs)) => w.write_all(equilibria_table(d, eqs).as_bytes())?,
+                Err(msg) => writeln!(w, "Robj = {robj} mm: invalid design: {msg}")?,
+            }
+        }
+        Ok(())
+    }
+
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+        let objects: Vec<serde_json::Value> = self
+            .cases
+            .iter()
+            .map(|(robj, case)| match case {
+                Ok((d, eqs)) => serde_json::to_value(EquilibriaJson::new(d, eqs))
+                    .unwrap_or(serde_json::Value::Null),
+                Err(msg) => serde_json::json!({
+                    "Robj": robj,
+                    "error": msg,
+                    "verdict": Verdict::invalid_design(),
+                }),
+            })
+            .collect();
+        json_pretty(w, &serde_json::json!({ "objects": objects }))
+    }
+
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
+        let mut c = csv_writer(w);
+        c.write_record([
+            "Robj",
+            "index",
+            "state",
+            "y",
+            "theta1",
+            "theta2",
+            "psi",
+            "contact",
+            "contact_force",
+            "stable",
+            "valid",
+            "violations",
+            "reason",
+        ])?;
+        for (robj, case) in self.cases {
+            let (eqs, reason) = match case {
+                Ok((d, eqs)) => (eqs.as_slice(), Verdict::of(d, eqs).reason),
+                Err(_) => (&[][..], Some(Reason::InvalidDesign)),
+            };
+            let reason = reason.map_or(String::new(), |r| r.name().to_string());
+            // An object without equilibria keeps its row, with the reason.
+            if eqs.is_empty() {
+                let mut row = vec![robj.to_string(), "0".to_string()];
+                row.extend(std::iter::repeat_n(String::new(), 10));
+                row.push(reason.clone());
+                c.write_record(&row)?;
+            }
+            for (i, e) in eqs.iter().enumerate() {
+                let violations: Vec<&str> = e.violations.iter().map(|v| v.name()).collect();
+                c.write_record([
+                    robj.to_string(),
+                    (i + 1).to_string(),
+                    e.state.name().to_string(),
+                    e.y.to_string(),
+                    e.theta1.to_string(),
+                    e.theta2.to_string(),
+                    opt(e.contact.psi),
+                    e.contact.along.to_string(),
+                    e.contact_force.to_string(),
+                    e.stable().to_string(),
+                    e.valid().to_string(),
+                    violations.join(" "),
+                    reason.clone(),
+                ])?;
+            }
         }
         c.flush()
     }
