@@ -5,7 +5,7 @@ use clap::{Args, ValueEnum};
 use stablegrasp::analyses::limits::default_scan;
 use stablegrasp::analyses::synthesis::{Space, try_synthesis};
 use stablegrasp::numerics::range::{GridRange, parse_named, parse_sweep};
-use stablegrasp::output::figures::{axis_label, synthesis_chart};
+use stablegrasp::output::figures::{axis_label, figure_title, synthesis_chart};
 use stablegrasp::output::plot::line_chart_svg;
 use stablegrasp::output::reports::{SynthesisReport, describe_objects};
 use stablegrasp::output::write::OutputSet;
@@ -128,10 +128,11 @@ pub fn run(args: &DesignCmdArgs) -> anyhow::Result<()> {
         synthesis: &s,
     };
     args.output.emit(OutputSet::new(), &report, || {
-        let title = format!(
+        let what = format!(
             "Designs holding every object {}",
             describe_objects(&objects)
         );
+        let title = figure_title(&what, &[&design], &[px, py, Param::Robj]);
         line_chart_svg(&synthesis_chart(
             &title,
             &axis_label(px),

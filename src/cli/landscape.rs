@@ -4,8 +4,12 @@ use std::path::PathBuf;
 
 use clap::Args;
 use stablegrasp::analyses::landscape::{LandscapeOptions, try_landscape};
-use stablegrasp::numerics::range::{DEFAULT_MAX_LANDSCAPE_POINTS, check_size, parse_named};
-use stablegrasp::output::figures::{landscape_contour, landscape_surface};
+use stablegrasp::numerics::range::{
+    DEFAULT_MAX_LANDSCAPE_POINTS, GridRange, check_size, parse_named,
+};
+use stablegrasp::output::figures::{
+    figure_title, landscape_axes, landscape_contour, landscape_surface,
+};
 use stablegrasp::output::plot::{contour_chart_svg, surface_chart_svg};
 use stablegrasp::output::reports::LandscapeReport;
 use stablegrasp::output::write::OutputSet;
@@ -18,22 +22,13 @@ use super::{DesignArgs, OutputArgs, SizeArgs, stage_svg};
 pub struct LandscapeArgs {
     #[command(flatten)]
     design: DesignArgs,
-    /// Object positions [mm]: FROM:TO:N (or y=FROM:TO:N).
-    #[arg(
-        long = "y",
-        value_name = "FROM:TO:N",
-        default_value = "105:150:201",
-        allow_hyphen_values = true
-    )]
-    y: String,
-    /// Proximal angles [rad]: FROM:TO:N (or theta1=FROM:TO:N).
-    #[arg(
-        long = "theta1",
-        value_name = "FROM:TO:N",
-        default_value = "1.2:1.6:201",
-        allow_hyphen_values = true
-    )]
-    theta1: String,
+    /// Object positions [mm]: FROM:TO:N (or y=FROM:TO:N); default: spanning the design's
+    /// equilibria with a margin, 201 points.
+    #[arg(long = "y", value_name = "FROM:TO:N", allow_hyphen_values = true)]
+    y: Option<String>,
+    /// Proximal angles [rad]: FROM:TO:N (or theta1=FROM:TO:N); default: fitted like --y.
+    #[arg(long = "theta1", value_name = "FROM:TO:N", allow_hyphen_values = true)]
+    theta1: Option<String>,
     /// Draw the 3-D surface to this SVG file (`--plot` draws the contour plot).
     #[arg(long, value_name = "FILE.svg")]
     surface: Option<PathBuf>,
@@ -48,8 +43,24 @@ pub struct LandscapeArgs {
 /// Run the command.
 pub fn run(args: &LandscapeArgs) -> anyhow::Result<()> {
     let design = args.design.load()?;
-    let y = parse_named("--y", &args.y, &["y", "Yobj"], 201)?;
-    let t = parse_named("--theta1", &args.theta1, &["theta1"], 201)?;
+    // Axes fitted to the design's equilibria where the user gives none.
+    let fitted = landscape_axes(&design, 201);
+    let y = match &args.y {
+        Some(text) => parse_named("--y", text, &["y", "Yobj"], 201)?,
+        None => GridRange {
+            from: fitted.y_from,
+            to: fitted.y_to,
+            points: fitted.y_points,
+        },
+    };
+    let t = match &args.theta1 {
+        Some(text) => parse_named("--theta1", text, &["theta1"], 201)?,
+        None => GridRange {
+            from: fitted.theta1_from,
+            to: fitted.theta1_to,
+            points: fitted.theta1_points,
+        },
+    };
     let opts = LandscapeOptions {
         y_from: y.from,
         y_to: y.to,
@@ -69,7 +80,7 @@ pub fn run(args: &LandscapeArgs) -> anyhow::Result<()> {
     let bar = super::progress_bar(t.points as u64, "energy grid rows");
     let l = try_landscape(&design, &opts, &|n| bar.inc(n as u64))?;
     bar.finish_and_clear();
-    let title = "Potential energy V(Yobj, θ1)";
+    let title = &figure_title("Potential energy V(Yobj, θ1)", &[&design], &[]);
     let set = OutputSet::new();
     if let Some(path) = &args.surface {
         stage_svg(&set, path, "--surface", || {

@@ -4,7 +4,7 @@
 use clap::Args;
 use stablegrasp::analyses::limits::{LimitsOptions, default_scan, try_limits};
 use stablegrasp::numerics::range::{parse_named, parse_sweep};
-use stablegrasp::output::figures::{axis_label, limits_chart};
+use stablegrasp::output::figures::{axis_label, figure_title, limits_chart};
 use stablegrasp::output::plot::line_chart_svg;
 use stablegrasp::output::reports::LimitsReport;
 use stablegrasp::output::write::OutputSet;
@@ -92,10 +92,11 @@ pub fn run(args: &LimitsArgs) -> anyhow::Result<()> {
         rows: &rows,
     };
     args.output.emit(OutputSet::new(), &report, || {
-        let title = format!(
+        let what = format!(
             "Bounds of {} for a stable precision grasp",
             opts.param.symbol()
         );
+        let title = figure_title(&what, &[&design], &[opts.param, opts.over, Param::Robj]);
         let chart = limits_chart(
             &title,
             &axis_label(opts.param),

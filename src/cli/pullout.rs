@@ -2,7 +2,7 @@
 
 use clap::Args;
 use stablegrasp::analyses::pullout::{Pullout, PulloutOptions, try_pullout};
-use stablegrasp::output::figures::pullout_chart;
+use stablegrasp::output::figures::{figure_title, pullout_chart};
 use stablegrasp::output::plot::line_chart_svg;
 use stablegrasp::output::reports::{PulloutReport, PulloutSeries};
 use stablegrasp::output::write::OutputSet;
@@ -86,11 +86,13 @@ pub fn run(args: &PulloutArgs) -> anyhow::Result<()> {
             .map(|v| v.label.clone())
             .zip(&runs)
             .collect();
-        let title = if args.reverse {
+        let what = if args.reverse {
             "Push-in force (reverse run)"
         } else {
             "Pull-out force"
         };
-        line_chart_svg(&pullout_chart(title, &labelled))
+        let designs: Vec<&stablegrasp::Design> = variants.iter().map(|v| &v.design).collect();
+        let title = figure_title(what, &designs, &[]);
+        line_chart_svg(&pullout_chart(&title, &labelled))
     })
 }

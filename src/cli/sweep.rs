@@ -4,7 +4,7 @@
 use clap::Args;
 use stablegrasp::analyses::sweep::sweep;
 use stablegrasp::numerics::range::parse_sweep;
-use stablegrasp::output::figures::{axis_label, sweep_chart};
+use stablegrasp::output::figures::{axis_label, figure_title, sweep_chart};
 use stablegrasp::output::plot::line_chart_svg;
 use stablegrasp::output::reports::SweepReport;
 use stablegrasp::output::write::OutputSet;
@@ -62,7 +62,9 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     bar.finish_and_clear();
     let report = SweepReport { over, rows: &rows };
     args.output.emit(OutputSet::new(), &report, || {
-        let title = format!("Stable equilibrium position against {}", over.symbol());
+        let what = format!("Stable equilibrium position against {}", over.symbol());
+        let designs: Vec<&stablegrasp::Design> = variants.iter().map(|v| &v.design).collect();
+        let title = figure_title(&what, &designs, &[over, Param::Robj]);
         line_chart_svg(&sweep_chart(&title, &axis_label(over), &rows))
     })
 }

@@ -84,13 +84,17 @@ impl Report for EquilibriaReport<'_> {
     }
 }
 
+/// One object of `equilibria --objects`: its radius (mm) and the design with its equilibria, or
+/// why the design is invalid (the message).
+pub type ObjectCase = (f64, Result<(Design, Vec<Equilibrium>), String>);
+
 /// `equilibria --objects`: the equilibria of one design for each of several objects, each with
 /// its verdict; an object the design cannot take (e.g. Robj >= Rph) keeps its place with the
 /// reason `invalid_design` and the message.
 #[derive(Debug, Clone, Copy)]
 pub struct ObjectsReport<'a> {
     /// Per object radius (mm): the design and its equilibria, or why the design is invalid.
-    pub cases: &'a [(f64, Result<(Design, Vec<Equilibrium>), String>)],
+    pub cases: &'a [ObjectCase],
 }
 
 impl Report for ObjectsReport<'_> {
