@@ -185,8 +185,12 @@ pub fn find_equilibria(f: &Design) -> Vec<Equilibrium> {
 /// The free-state equilibria alone (unsorted). They do not depend on θ2ML except through the
 /// `exceeds_limit` violation, which [`with_limit`] re-evaluates for another limit.
 pub fn free_equilibria(f: &Design) -> Vec<Equilibrium> {
+    // Facing away, the proximal balance τ2 Y = Fa r1 σ arm (Y > 0, σ arm < 0) needs a negative
+    // distal torque τ2 = r2 Fa + K (θ2 - θ20), impossible when even θ2 = -π leaves it positive.
+    let away_possible = f.distal_torque(-PI) < 0.0;
     Facing::ALL
         .into_iter()
+        .filter(|facing| *facing == Facing::Pinch || away_possible)
         .flat_map(|facing| match f.phalanx() {
             Phalanx::Curved { radius } => free_curved(f, radius, facing),
             Phalanx::Straight => free_straight(f, facing).into_iter().collect(),
@@ -346,12 +350,23 @@ fn free_curved(f: &Design, radius: f64, facing: Facing) -> Vec<Equilibrium> {
             None => [f64::NAN; 3],
         }
     };
+    // θ1 falls along the pinch curve and rises along the other (cos θ1 is monotone in Ψ), so
+    // the unwrapped θ2 = Ψ + π/2 - θ1 (pinch) stays below hi - θ1(hi) + π/2, and
+    // θ2 = Ψ - π/2 - θ1 (away) above lo - θ1(hi) - π/2: where that bound keeps it inside
+    // (-π, π) there is no fold to look for.
+    let theta1_hi = curve_point_facing(f, radius, facing, hi).map_or(0.0, |p| p.theta1);
+    let may_fold = match facing {
+        Facing::Pinch => hi - theta1_hi + FRAC_PI_2 >= PI,
+        Facing::Away => lo - theta1_hi - FRAC_PI_2 <= -PI,
+    };
     let mut ends = vec![lo];
-    ends.extend(
-        all_roots(folded, lo, hi, CURVE_CELLS, 1e-14, 1e-12)
-            .into_iter()
-            .map(|r| r.x),
-    );
+    if may_fold {
+        ends.extend(
+            all_roots(folded, lo, hi, CURVE_CELLS, 1e-14, 1e-12)
+                .into_iter()
+                .map(|r| r.x),
+        );
+    }
     ends.push(hi);
     ends.windows(2)
         .flat_map(|w| {
