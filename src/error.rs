@@ -209,6 +209,20 @@ pub enum Error {
         /// "forward (increasing Y)" or "backward (decreasing Y)".
         direction: String,
     },
+    /// A value of a general finger design (GENERAL.md) that is readable but invalid: a bound
+    /// pair with min > max, an unsorted torque table, a linkage that does not assemble, fewer
+    /// than two phalanges, an object out of reach.
+    #[error("invalid design: {key} = {value} (from {origin}) {reason}")]
+    InvalidGeneral {
+        /// The value's path in the design file, e.g. `phalanx.2.max`.
+        key: String,
+        /// Its value, as a readable string.
+        value: String,
+        /// Where it came from.
+        origin: Origin,
+        /// What it must satisfy.
+        reason: String,
+    },
 }
 
 /// The library's result type.

@@ -24,6 +24,7 @@ pub mod analyses;
 pub mod error;
 pub mod experiment;
 pub mod finger;
+pub mod general;
 pub mod gripper;
 pub mod numerics;
 pub mod output;

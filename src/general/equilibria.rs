@@ -1,0 +1,1016 @@
+//! Every equilibrium of two identical mirrored general fingers holding the object on the line of
+//! symmetry, O = (0, Y) (GENERAL.md, "Equilibria and stability").
+//!
+//! The coordinates are z = (θ1, ..., θM, Y). An *active set* names the contacts that touch (each
+//! profile, each end corner, the palm) and the joints that rest on a bound. The equilibria of an
+//! active set are the critical points of V on the manifold where its constraints hold (the KKT
+//! conditions); they are found by reducing that manifold to an explicit parametrization:
+//!
+//! - Each constraint is solved in closed form for one joint angle: the highest free joint at or
+//!   below the contact's phalanx turns a rigid piece of the chain, so the condition reads
+//!   A cos φ + B sin φ = k (two branches).
+//! - A single contact: the object's balance along y makes the contact normal horizontal. For an
+//!   arc this fixes the arc's centre at x = R - Robj and Y = its height (the paper's equilibrium
+//!   curve, MODEL.md); for a corner, the corner at x = -Robj and Y = its height; for a straight
+//!   profile, the phalanx vertical at x = -Robj - d, and Y follows from the torque balance. On that
+//!   set the equilibria are the critical points of V over the remaining joint angles (the
+//!   envelope theorem: ∂V/∂Y vanishes there).
+//! - Several contacts: each eliminates a joint; the remaining joint angles and Y (unless the palm
+//!   fixes Y = Robj) parametrize the manifold, and equilibria are critical points of V on it.
+//!
+//! With one parameter left, the critical points are every root of V' found by the complete 1-D
+//! search of [`crate::numerics::roots`]. With two, the search is nested: on a grid of the first
+//! parameter, every root of ∂V/∂v in the second (complete in 1-D); the curves these roots trace
+//! are followed and a sign change of ∂V/∂u along them seeds a 2-D Newton step. Active sets that
+//! leave three or more parameters are not searched (M >= 4 with at most one bound active).
+//!
+//! Every candidate is then checked on the full KKT system: multipliers from ∇V = Jᵀλ, contact
+//! forces > 0, limit multipliers of the right sign, no penetration of any other profile, corner or
+//! the palm, and stability from the Hessian of the Lagrangian reduced to the tangent space of the
+//! active constraints.
+
+use std::f64::consts::{FRAC_PI_2, PI};
+
+use nalgebra::{DMatrix, DVector, SMatrix};
+use num_dual::{Dual2DVec64, DualNum, first_derivative, hessian, third_derivative};
+
+use crate::finger::stability::{Hessian, Stability};
+use crate::general::design::{GeneralDesign, Profile};
+use crate::general::model::{
+    Candidate, P2, atan2, chain, corner_point, energy, gap, joint_domain, profile_distance,
+    profile_position, rot, table_torque,
+};
+use crate::numerics::roots::all_roots;
+
+/// Which bound of a joint is active.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum BoundKind {
+    /// θi = θi,min.
+    Min,
+    /// θi = θi,max.
+    Max,
+}
+
+impl BoundKind {
+    /// The JSON name.
+    pub fn name(self) -> &'static str {
+        match self {
+            BoundKind::Min => "min",
+            BoundKind::Max => "max",
+        }
+    }
+}
+
+/// An active contact of an equilibrium.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Contact {
+    /// Which candidate touches the object.
+    pub candidate: Candidate,
+    /// Where, in mm along the phalanx from its joint (R sin Ψ on an arc); for the palm, the
+    /// distance from the proximal joint along the palm (L0).
+    pub position: f64,
+    /// The contact force (N), positive when it pushes.
+    pub force: f64,
+}
+
+/// A joint resting on a bound.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Limit {
+    /// The joint (0-based).
+    pub joint: usize,
+    /// Which bound.
+    pub bound: BoundKind,
+    /// The bound's reaction (N·mm), positive when the joint presses against it.
+    pub multiplier: f64,
+}
+
+/// Precision (the distal phalanx the only contact) or power grasp.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Grasp {
+    /// Only the distal phalanx (its profile or its corner) touches.
+    Precision,
+    /// Any other contact set.
+    Power,
+}
+
+/// One equilibrium of the general finger.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeneralEquilibrium {
+    /// The object's height Y (mm).
+    pub y: f64,
+    /// θ1..θM (rad).
+    pub angles: Vec<f64>,
+    /// The active contacts.
+    pub contacts: Vec<Contact>,
+    /// The active joint bounds.
+    pub limits: Vec<Limit>,
+    /// Precision or power.
+    pub grasp: Grasp,
+    /// The Hessian of the Lagrangian on the tangent space of the active constraints (in an
+    /// orthonormal basis of it) and what it says.
+    pub hessian: Hessian,
+    /// Why this is not a valid grasp (empty when it is one): `beyond_tip`, `tensile_contact`,
+    /// `leaves_limit`, `exceeds_limit`, `penetrates_palm`, `penetrates_profile_N`,
+    /// `penetrates_corner_N`.
+    pub violations: Vec<String>,
+}
+
+impl GeneralEquilibrium {
+    /// No violation.
+    pub fn valid(&self) -> bool {
+        self.violations.is_empty()
+    }
+    /// Positive definite reduced Hessian.
+    pub fn stable(&self) -> bool {
+        self.hessian.stability == Stability::Stable
+    }
+}
+
+/// An active set: touching candidates and joints on a bound.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ActiveSet {
+    /// Contacts, by phalanx (palm first).
+    pub contacts: Vec<Candidate>,
+    /// (joint, bound), by joint.
+    pub limits: Vec<(usize, BoundKind)>,
+}
+
+/// How an active set's manifold is parametrized.
+#[derive(Debug, Clone)]
+enum Kind {
+    /// One arc or corner contact on phalanx `i`, the horizontal normal solved for joint `j`.
+    Fold { contact: Candidate, j: usize },
+    /// One straight profile contact on phalanx `i`, solved for joints i - 1 and i.
+    FoldStraight { i: usize },
+    /// Several contacts, each solved for its joint; Y a parameter unless the palm touches.
+    Multi {
+        elims: Vec<(Candidate, usize)>,
+        palm: bool,
+    },
+}
+
+#[derive(Debug, Clone)]
+struct Plan {
+    kind: Kind,
+    /// Joint values fixed by bounds.
+    fixed: Vec<Option<f64>>,
+    /// Joint parameters, then Y if `y_param`.
+    joints: Vec<usize>,
+    y_param: bool,
+    /// Number of eliminations (2^n branch combinations).
+    elims: usize,
+}
+
+impl Plan {
+    fn dim(&self) -> usize {
+        self.joints.len() + usize::from(self.y_param)
+    }
+}
+
+fn phalanx_of(c: Candidate) -> Option<usize> {
+    match c {
+        Candidate::Palm => None,
+        Candidate::Profile(i) | Candidate::Corner(i) => Some(i),
+    }
+}
+
+fn plan(f: &GeneralDesign, set: &ActiveSet) -> Option<Plan> {
+    let m = f.m();
+    let mut fixed = vec![None; m];
+    for &(j, b) in &set.limits {
+        let p = &f.phalanges[j];
+        fixed[j] = match b {
+            BoundKind::Min => p.min,
+            BoundKind::Max => p.max,
+        };
+    }
+    let free = |j: usize| fixed[j].is_none();
+    let finger: Vec<Candidate> = set
+        .contacts
+        .iter()
+        .copied()
+        .filter(|c| *c != Candidate::Palm)
+        .collect();
+    let palm = finger.len() < set.contacts.len();
+    if finger.is_empty() {
+        return None;
+    }
+    let (kind, eliminated, y_param) = if !palm && finger.len() == 1 {
+        let c = finger[0];
+        let i = phalanx_of(c)?;
+        match (c, f.phalanges[i].profile) {
+            (Candidate::Profile(_), Profile::Straight) => {
+                if i == 0 || !free(i) || !free(i - 1) {
+                    return None;
+                }
+                (Kind::FoldStraight { i }, vec![i - 1, i], false)
+            }
+            _ => {
+                let j = (0..=i).rev().find(|&j| free(j))?;
+                (Kind::Fold { contact: c, j }, vec![j], false)
+            }
+        }
+    } else {
+        let mut elims = Vec::new();
+        let mut low = 0;
+        for &c in &finger {
+            let i = phalanx_of(c)?;
+            let j = (low..=i).rev().find(|&j| free(j))?;
+            elims.push((c, j));
+            low = i + 1;
+        }
+        let eliminated = elims.iter().map(|e| e.1).collect();
+        (Kind::Multi { elims, palm }, eliminated, !palm)
+    };
+    let joints: Vec<usize> = (0..m)
+        .filter(|&j| free(j) && !eliminated.contains(&j))
+        .collect();
+    Some(Plan {
+        kind,
+        fixed,
+        joints,
+        y_param,
+        elims: eliminated
+            .len()
+            .min(if matches!(kind_of(&set.contacts), 1) {
+                1
+            } else {
+                8
+            }),
+    })
+    .map(|mut p| {
+        p.elims = match &p.kind {
+            Kind::Fold { .. } => 1,
+            Kind::FoldStraight { .. } => 1,
+            Kind::Multi { elims, .. } => elims.len(),
+        };
+        p
+    })
+}
+
+fn kind_of(c: &[Candidate]) -> usize {
+    c.len()
+}
+
+/// φ with A cos φ + B sin φ = k on branch `s` (±1): φ = atan2(B, A) + s acos(k / |(A, B)|).
+fn solve_rotation<D: DualNum<Primitive = f64>>(a: D, b: D, k: D, s: f64) -> Option<D> {
+    let r = (a.clone() * a.clone() + b.clone() * b.clone()).sqrt();
+    let ratio = k / r;
+    if !(ratio.re().abs() <= 1.0) {
+        return None;
+    }
+    Some(atan2(b, a) + ratio.acos() * s)
+}
+
+/// J_j and φ_{j-1} from the first j joint angles.
+fn partial<D: DualNum<Primitive = f64>>(f: &GeneralDesign, theta: &[D]) -> (P2<D>, D) {
+    let (joints, phis) = chain(f, theta);
+    let phi = phis.last().cloned().unwrap_or(D::from(0.0));
+    (joints[theta.len()].clone(), phi)
+}
+
+/// Phalanx i's joint and direction in the frame of phalanx j (mm, rad), the joints between
+/// fixed at their bounds.
+fn rigid(f: &GeneralDesign, fixed: &[Option<f64>], j: usize, i: usize) -> ([f64; 2], f64) {
+    let mut v = [0.0, 0.0];
+    let mut rho = 0.0;
+    for l in j..i {
+        v[0] += f.phalanges[l].length * rho.cos();
+        v[1] += f.phalanges[l].length * rho.sin();
+        rho += fixed[l + 1].unwrap_or(0.0);
+    }
+    (v, rho)
+}
+
+fn rotate(rho: f64, p: [f64; 2]) -> [f64; 2] {
+    let (s, c) = rho.sin_cos();
+    [c * p[0] - s * p[1], s * p[0] + c * p[1]]
+}
+
+/// The feature's point (arc centre or corner) on phalanx i in the frame of phalanx j.
+fn rigid_point(f: &GeneralDesign, fixed: &[Option<f64>], j: usize, c: Candidate) -> [f64; 2] {
+    let i = phalanx_of(c).unwrap_or(0);
+    let (v, rho) = rigid(f, fixed, j, i);
+    let p = &f.phalanges[i];
+    let local = match (c, p.profile) {
+        (Candidate::Profile(_), Profile::Arc { radius }) => [0.0, -(radius + p.thickness)],
+        _ => {
+            let (a, b) = p.corner();
+            [a, -b]
+        }
+    };
+    let r = rotate(rho, local);
+    [v[0] + r[0], v[1] + r[1]]
+}
+
+/// The joint angles (and Y, unless a straight profile's torque balance must give it) of the
+/// manifold point with parameters `params`, on the branches given by the bits of `branches`.
+fn configure<D: DualNum<Primitive = f64>>(
+    f: &GeneralDesign,
+    plan: &Plan,
+    params: &[D],
+    branches: u32,
+) -> Option<(Vec<D>, Option<D>)> {
+    let m = f.m();
+    let mut theta: Vec<Option<D>> = plan.fixed.iter().map(|x| x.map(D::from)).collect();
+    for (k, &j) in plan.joints.iter().enumerate() {
+        theta[j] = Some(params[k].clone());
+    }
+    let known = |theta: &[Option<D>], j: usize| -> Option<Vec<D>> {
+        theta[..j].iter().cloned().collect::<Option<Vec<D>>>()
+    };
+    let sign = |bit: usize| if branches >> bit & 1 == 0 { 1.0 } else { -1.0 };
+    let y = match &plan.kind {
+        Kind::Fold { contact, j } => {
+            let (jj, phi_prev) = partial(f, &known(&theta, *j)?);
+            let p = rigid_point(f, &plan.fixed, *j, *contact);
+            let target = match (contact, f.phalanges[phalanx_of(*contact)?].profile) {
+                (Candidate::Profile(_), Profile::Arc { radius }) => radius - f.robj,
+                _ => -f.robj,
+            };
+            let k = -jj[0].clone() + target;
+            let phi = solve_rotation(D::from(p[0]), D::from(-p[1]), k, sign(0))?;
+            let y = jj[1].clone() + rot(&phi, p)[1].clone();
+            theta[*j] = Some(phi - phi_prev);
+            Some(y)
+        }
+        Kind::FoldStraight { i } => {
+            let j = i - 1;
+            let (jj, phi_prev) = partial(f, &known(&theta, j)?);
+            let k = -jj[0].clone() - f.robj - f.phalanges[*i].thickness;
+            let l = f.phalanges[j].length;
+            let phi = solve_rotation(D::from(l), D::from(0.0), k, sign(0))?;
+            theta[*i] = Some(-phi.clone() + FRAC_PI_2);
+            theta[j] = Some(phi - phi_prev);
+            None
+        }
+        Kind::Multi { elims, palm } => {
+            let y = if *palm {
+                D::from(f.robj)
+            } else {
+                params[plan.joints.len()].clone()
+            };
+            for (bit, &(c, j)) in elims.iter().enumerate() {
+                let (jj, phi_prev) = partial(f, &known(&theta, j)?);
+                let i = phalanx_of(c)?;
+                let ph = &f.phalanges[i];
+                let (a, b, k) = match (c, ph.profile) {
+                    (Candidate::Profile(_), Profile::Straight) => {
+                        // (O - Jj)·Rot(φ) m = d + Robj + v·m with m = n_i, v = J_i in frame j.
+                        let (v, rho) = rigid(f, &plan.fixed, j, i);
+                        let mm = rotate(rho, [0.0, -1.0]);
+                        let ex = -jj[0].clone();
+                        let ey = y.clone() - jj[1].clone();
+                        let a = ex.clone() * mm[0] + ey.clone() * mm[1];
+                        let b = ey * mm[0] - ex * mm[1];
+                        let k = D::from(ph.thickness + f.robj + v[0] * mm[0] + v[1] * mm[1]);
+                        (a, b, k)
+                    }
+                    _ => {
+                        // |Jj + Rot(φ) p - O| = r: 2 q·Rot(φ) p = r² - |p|² - |q|², q = Jj - O.
+                        let p = rigid_point(f, &plan.fixed, j, c);
+                        let r2_minus_p2 = match (c, ph.profile) {
+                            (Candidate::Profile(_), Profile::Arc { radius }) => {
+                                let (v, rho) = rigid(f, &plan.fixed, j, i);
+                                let n = rotate(rho, [0.0, -1.0]);
+                                -(f.robj + ph.thickness) * (2.0 * radius + ph.thickness - f.robj)
+                                    - (v[0] * v[0] + v[1] * v[1])
+                                    - 2.0 * (radius + ph.thickness) * (v[0] * n[0] + v[1] * n[1])
+                            }
+                            _ => f.robj * f.robj - (p[0] * p[0] + p[1] * p[1]),
+                        };
+                        let qx = jj[0].clone();
+                        let qy = jj[1].clone() - y.clone();
+                        let q2 = qx.clone() * qx.clone() + qy.clone() * qy.clone();
+                        let a = qx.clone() * p[0] + qy.clone() * p[1];
+                        let b = qy * p[0] - qx * p[1];
+                        let k = (-q2 + r2_minus_p2) * 0.5;
+                        (a, b, k)
+                    }
+                };
+                let phi = solve_rotation(a, b, k, sign(bit))?;
+                theta[j] = Some(phi - phi_prev);
+            }
+            Some(y)
+        }
+    };
+    let theta: Vec<D> = theta.into_iter().collect::<Option<Vec<D>>>()?;
+    debug_assert_eq!(theta.len(), m);
+    Some((theta, y))
+}
+
+/// V on the manifold at `params`.
+fn reduced_energy<D: DualNum<Primitive = f64>>(
+    f: &GeneralDesign,
+    plan: &Plan,
+    params: &[D],
+    branches: u32,
+) -> Option<D> {
+    let (theta, _) = configure(f, plan, params, branches)?;
+    energy(f, &theta)
+}
+
+fn param_domain(f: &GeneralDesign, plan: &Plan, k: usize) -> (f64, f64) {
+    if k < plan.joints.len() {
+        joint_domain(f, plan.joints[k])
+    } else {
+        let top: f64 = f
+            .phalanges
+            .iter()
+            .map(|p| p.length + p.thickness + p.corner().1)
+            .sum();
+        (f.robj, top + 2.0 * f.robj)
+    }
+}
+
+/// Sampling cells of each 1-D search; the dense-scan tests check this resolution.
+const CELLS: usize = 48;
+/// Grid lines of the outer parameter of a 2-D search.
+const OUTER: usize = 64;
+
+/// The sub-intervals of [lo, hi] where `defined` holds, found on `n` cells and their edges
+/// refined by bisection.
+fn defined_runs(defined: impl Fn(f64) -> bool, lo: f64, hi: f64, n: usize) -> Vec<(f64, f64)> {
+    let xs: Vec<f64> = (0..=n)
+        .map(|i| lo + (hi - lo) * i as f64 / n as f64)
+        .collect();
+    let ok: Vec<bool> = xs.iter().map(|&x| defined(x)).collect();
+    let edge = |mut inside: f64, mut outside: f64| {
+        for _ in 0..60 {
+            let mid = 0.5 * (inside + outside);
+            if defined(mid) {
+                inside = mid;
+            } else {
+                outside = mid;
+            }
+        }
+        inside
+    };
+    let mut runs = Vec::new();
+    let mut k = 0;
+    while k <= n {
+        if !ok[k] {
+            k += 1;
+            continue;
+        }
+        let start = k;
+        while k < n && ok[k + 1] {
+            k += 1;
+        }
+        let a = if start > 0 {
+            edge(xs[start], xs[start - 1])
+        } else {
+            xs[0]
+        };
+        let b = if k < n { edge(xs[k], xs[k + 1]) } else { xs[n] };
+        if b > a {
+            runs.push((a, b));
+        }
+        k += 1;
+    }
+    runs
+}
+
+/// Every root of g on [lo, hi] where g is defined; `eval` gives [g, g', g''].
+fn roots_1d(eval: impl Fn(f64) -> Option<[f64; 3]>, lo: f64, hi: f64) -> Vec<f64> {
+    let mut out = Vec::new();
+    for (a, b) in defined_runs(|x| eval(x).is_some(), lo, hi, CELLS) {
+        let pad = 1e-10 * (b - a).max(1e-12);
+        let (a, b) = (a + pad, b - pad);
+        if !(b > a) {
+            continue;
+        }
+        let scale = (0..=8)
+            .filter_map(|k| eval(a + (b - a) * k as f64 / 8.0))
+            .map(|v| v[0].abs() + v[1].abs() * (b - a))
+            .fold(1e-300, f64::max);
+        let g = |x: f64| eval(x).unwrap_or([f64::NAN; 3]);
+        out.extend(
+            all_roots(g, a, b, CELLS, 1e-14 * (1.0 + a.abs()), 1e-12 * scale)
+                .into_iter()
+                .map(|r| r.x),
+        );
+    }
+    out
+}
+
+/// Critical points of the reduced energy of `plan` on branch combination `branches`.
+fn critical_points(f: &GeneralDesign, plan: &Plan, branches: u32) -> Vec<Vec<f64>> {
+    match plan.dim() {
+        0 => {
+            if configure::<f64>(f, plan, &[], branches).is_some() {
+                vec![vec![]]
+            } else {
+                vec![]
+            }
+        }
+        1 => {
+            let (lo, hi) = param_domain(f, plan, 0);
+            let eval = |x: f64| {
+                let (_, d1, d2, d3) =
+                    third_derivative(|x| reduced_energy(f, plan, &[x], branches), x)?;
+                Some([d1, d2, d3])
+            };
+            roots_1d(eval, lo, hi)
+                .into_iter()
+                .map(|x| vec![x])
+                .collect()
+        }
+        2 => critical_points_2d(f, plan, branches),
+        _ => vec![],
+    }
+}
+
+/// The nested 2-D search (see the module documentation).
+fn critical_points_2d(f: &GeneralDesign, plan: &Plan, branches: u32) -> Vec<Vec<f64>> {
+    let (ulo, uhi) = param_domain(f, plan, 0);
+    let (vlo, vhi) = param_domain(f, plan, 1);
+    let pad = 1e-9 * (uhi - ulo);
+    let inner = |u: f64| -> Vec<(f64, f64)> {
+        let eval = |v: f64| {
+            let (_, d1, d2, d3) = third_derivative(
+                |v| reduced_energy(f, plan, &[num_dual::Dual3_64::from(u), v], branches),
+                v,
+            )?;
+            Some([d1, d2, d3])
+        };
+        roots_1d(eval, vlo, vhi)
+            .into_iter()
+            .filter_map(|v| {
+                let (_, gu) = first_derivative(
+                    |u| reduced_energy(f, plan, &[u, num_dual::Dual64::from(v)], branches),
+                    u,
+                )?;
+                Some((v, gu))
+            })
+            .collect()
+    };
+    let us: Vec<f64> = (0..=OUTER)
+        .map(|k| ulo + pad + (uhi - ulo - 2.0 * pad) * k as f64 / OUTER as f64)
+        .collect();
+    let lines: Vec<Vec<(f64, f64)>> = us.iter().map(|&u| inner(u)).collect();
+    let mut seeds = Vec::new();
+    for k in 0..OUTER {
+        let (a, b) = (&lines[k], &lines[k + 1]);
+        if a.len() == b.len() {
+            for (p, q) in a.iter().zip(b) {
+                if p.1 * q.1 <= 0.0 {
+                    let t = p.1 / (p.1 - q.1);
+                    let t = if t.is_finite() { t } else { 0.5 };
+                    seeds.push([us[k] + t * (us[k + 1] - us[k]), p.0 + t * (q.0 - p.0)]);
+                }
+            }
+        } else {
+            // The root curves fold between these grid lines: try Newton from every root.
+            seeds.extend(a.iter().map(|p| [us[k], p.0]));
+            seeds.extend(b.iter().map(|q| [us[k + 1], q.0]));
+        }
+    }
+    let mut out: Vec<Vec<f64>> = Vec::new();
+    for s in seeds {
+        if let Some(x) = newton_2d(f, plan, branches, s, (ulo, uhi), (vlo, vhi))
+            && !out
+                .iter()
+                .any(|o| (o[0] - x[0]).abs() < 1e-9 && (o[1] - x[1]).abs() < 1e-9)
+        {
+            out.push(x.to_vec());
+        }
+    }
+    out
+}
+
+fn newton_2d(
+    f: &GeneralDesign,
+    plan: &Plan,
+    branches: u32,
+    start: [f64; 2],
+    ud: (f64, f64),
+    vd: (f64, f64),
+) -> Option<[f64; 2]> {
+    let mut x = nalgebra::SVector::<f64, 2>::from(start);
+    for _ in 0..40 {
+        let (_, g, h) = hessian(
+            |p: nalgebra::SVector<_, 2>| reduced_energy(f, plan, &[p[0], p[1]], branches),
+            &x,
+        )?;
+        let step = h.lu().solve(&g)?;
+        x -= step;
+        if !(x[0] > ud.0 && x[0] < ud.1 && x[1] > vd.0 && x[1] < vd.1) {
+            return None;
+        }
+        if step.norm() < 1e-13 * (1.0 + x.norm()) {
+            let (_, g, _) = hessian(
+                |p: nalgebra::SVector<_, 2>| reduced_energy(f, plan, &[p[0], p[1]], branches),
+                &x,
+            )?;
+            let scale = 1.0 + f.robj;
+            return (g.norm() < 1e-7 * scale).then_some([x[0], x[1]]);
+        }
+    }
+    None
+}
+
+/// Every active set of the design: every non-empty set of contacts (at most one per phalanx, the
+/// palm alone excluded) with every combination of joint bounds.
+pub fn active_sets(f: &GeneralDesign) -> Vec<ActiveSet> {
+    let m = f.m();
+    let mut contact_sets = Vec::new();
+    let total = 2 * 3usize.pow(m as u32);
+    for code in 0..total {
+        let mut c = code;
+        let mut contacts = Vec::new();
+        if c % 2 == 1 {
+            contacts.push(Candidate::Palm);
+        }
+        c /= 2;
+        for i in 0..m {
+            match c % 3 {
+                1 => contacts.push(Candidate::Profile(i)),
+                2 => contacts.push(Candidate::Corner(i)),
+                _ => {}
+            }
+            c /= 3;
+        }
+        if contacts.iter().any(|x| *x != Candidate::Palm) {
+            contact_sets.push(contacts);
+        }
+    }
+    let mut limit_sets: Vec<Vec<(usize, BoundKind)>> = vec![vec![]];
+    for (j, p) in f.phalanges.iter().enumerate() {
+        let mut next = Vec::new();
+        for s in &limit_sets {
+            next.push(s.clone());
+            for (b, present) in [
+                (BoundKind::Min, p.min.is_some()),
+                (BoundKind::Max, p.max.is_some()),
+            ] {
+                if present {
+                    let mut t = s.clone();
+                    t.push((j, b));
+                    next.push(t);
+                }
+            }
+        }
+        limit_sets = next;
+    }
+    let mut out = Vec::new();
+    for c in &contact_sets {
+        for l in &limit_sets {
+            out.push(ActiveSet {
+                contacts: c.clone(),
+                limits: l.clone(),
+            });
+        }
+    }
+    out
+}
+
+/// Every equilibrium of the design (object on the line of symmetry), by increasing Y.
+pub fn find_general_equilibria(f: &GeneralDesign) -> Vec<GeneralEquilibrium> {
+    let mut out: Vec<GeneralEquilibrium> = Vec::new();
+    for set in active_sets(f) {
+        out.extend(equilibria_of(f, &set));
+    }
+    out.sort_by(|a, b| a.y.total_cmp(&b.y));
+    out
+}
+
+/// The equilibria of one active set.
+pub fn equilibria_of(f: &GeneralDesign, set: &ActiveSet) -> Vec<GeneralEquilibrium> {
+    let Some(plan) = plan(f, set) else {
+        return Vec::new();
+    };
+    if plan.dim() > 2 {
+        return Vec::new();
+    }
+    let mut out: Vec<GeneralEquilibrium> = Vec::new();
+    for branches in 0..(1u32 << plan.elims) {
+        for params in critical_points(f, &plan, branches) {
+            let Some((theta, y)) = configure::<f64>(f, &plan, &params, branches) else {
+                continue;
+            };
+            let y = match y {
+                Some(y) => y,
+                None => match straight_height(f, &plan, &theta) {
+                    Some(y) => y,
+                    None => continue,
+                },
+            };
+            if let Some(e) = classify(f, set, &theta, y)
+                && !out.iter().any(|o| same(o, &e))
+            {
+                out.push(e);
+            }
+        }
+    }
+    out
+}
+
+fn same(a: &GeneralEquilibrium, b: &GeneralEquilibrium) -> bool {
+    (a.y - b.y).abs() < 1e-9
+        && a.angles
+            .iter()
+            .zip(&b.angles)
+            .all(|(p, q)| (p - q).abs() < 1e-9)
+}
+
+/// ∂V/∂θ (N·mm) at θ.
+fn torques(f: &GeneralDesign, theta: &[f64]) -> Option<DVector<f64>> {
+    let x = DVector::from_column_slice(theta);
+    let (_, g, _) = hessian(|t: DVector<Dual2DVec64>| energy(f, t.as_slice()), &x)?;
+    Some(g)
+}
+
+/// A straight profile's contact height from the torque balance of its two eliminated joints:
+/// τj = F (Y - Jj.y) for j = i - 1, i.
+fn straight_height(f: &GeneralDesign, plan: &Plan, theta: &[f64]) -> Option<f64> {
+    let Kind::FoldStraight { i } = plan.kind else {
+        return None;
+    };
+    let tau = torques(f, theta)?;
+    let (joints, _) = chain(f, theta);
+    let force = (tau[i - 1] - tau[i]) / (joints[i][1] - joints[i - 1][1]);
+    let y = joints[i][1] + tau[i] / force;
+    y.is_finite().then_some(y)
+}
+
+/// Check a manifold critical point on the full KKT system; `None` where it is not an equilibrium
+/// in the physical domain (a contact behind its joint, θ1 outside (0, π)).
+fn classify(
+    f: &GeneralDesign,
+    set: &ActiveSet,
+    theta: &[f64],
+    y: f64,
+) -> Option<GeneralEquilibrium> {
+    let m = f.m();
+    if !(theta[0] > 0.0 && theta[0] < PI) || theta.iter().any(|t| !(t.abs() < PI + 1e-12)) {
+        return None;
+    }
+    let (joints, phis) = chain(f, theta);
+    let mut violations = Vec::new();
+    // Where each contact lies.
+    let mut positions = Vec::new();
+    for &c in &set.contacts {
+        let pos = match c {
+            Candidate::Palm => f.l0,
+            Candidate::Corner(i) => f.phalanges[i].corner().0,
+            Candidate::Profile(i) => {
+                let p = &f.phalanges[i];
+                let (s, psi) = profile_position(f, i, joints[i], phis[i], y);
+                let ahead = match psi {
+                    Some(psi) => psi > 0.0 && psi < PI,
+                    None => s > 0.0,
+                };
+                if !ahead {
+                    return None;
+                }
+                let beyond = match (psi, p.end_angle()) {
+                    (Some(psi), Some(end)) => psi > end,
+                    _ => s > p.length,
+                };
+                if beyond {
+                    violations.push("beyond_tip".to_string());
+                }
+                s
+            }
+        };
+        positions.push(pos);
+    }
+    // KKT multipliers.
+    let n = m + 1;
+    let mut z = theta.to_vec();
+    z.push(y);
+    let zv = DVector::from_column_slice(&z);
+    let (_, grad_v, hess_v) =
+        hessian(|q: DVector<Dual2DVec64>| energy(f, &q.as_slice()[..m]), &zv)?;
+    let mut rows: Vec<DVector<f64>> = Vec::new();
+    let mut curvatures: Vec<DMatrix<f64>> = Vec::new();
+    for &c in &set.contacts {
+        let (_, g, h) = hessian(
+            |q: DVector<Dual2DVec64>| {
+                let s = q.as_slice();
+                let (jj, ph) = chain(f, &s[..m]);
+                Some(gap(f, c, &jj, &ph, &s[m]))
+            },
+            &zv,
+        )?;
+        rows.push(g);
+        curvatures.push(h);
+    }
+    for &(j, b) in &set.limits {
+        let mut e = DVector::zeros(n);
+        e[j] = if b == BoundKind::Max { -1.0 } else { 1.0 };
+        rows.push(e);
+        curvatures.push(DMatrix::zeros(n, n));
+    }
+    let r = rows.len();
+    let jac = DMatrix::from_fn(r, n, |a, b| rows[a][b]);
+    let lambda = jac.transpose().svd(true, true).solve(&grad_v, 1e-14).ok()?;
+    let residual = (&grad_v - jac.transpose() * &lambda).norm();
+    if !(residual <= 1e-6 * (1.0 + grad_v.norm())) {
+        return None;
+    }
+    let scale = 1e-9 * (1.0 + grad_v.norm());
+    let contacts: Vec<Contact> = set
+        .contacts
+        .iter()
+        .enumerate()
+        .map(|(k, &c)| Contact {
+            candidate: c,
+            position: positions[k],
+            force: lambda[k],
+        })
+        .collect();
+    if contacts.iter().any(|c| !(c.force > 0.0)) {
+        violations.push("tensile_contact".to_string());
+    }
+    let limits: Vec<Limit> = set
+        .limits
+        .iter()
+        .enumerate()
+        .map(|(k, &(joint, bound))| Limit {
+            joint,
+            bound,
+            multiplier: lambda[set.contacts.len() + k],
+        })
+        .collect();
+    if limits.iter().any(|l| l.multiplier < -scale) {
+        violations.push("leaves_limit".to_string());
+    }
+    let limited: Vec<usize> = set.limits.iter().map(|l| l.0).collect();
+    for (j, p) in f.phalanges.iter().enumerate() {
+        if limited.contains(&j) {
+            continue;
+        }
+        let t = theta[j];
+        if p.max.is_some_and(|b| t > b + 1e-12) || p.min.is_some_and(|b| t < b - 1e-12) {
+            violations.push("exceeds_limit".to_string());
+        }
+    }
+    // No penetration elsewhere.
+    let tol = 1e-7 * (1.0 + f.robj);
+    if !set.contacts.contains(&Candidate::Palm) && y < f.robj - tol {
+        violations.push("penetrates_palm".to_string());
+    }
+    for i in 0..m {
+        if !set.contacts.contains(&Candidate::Profile(i))
+            && profile_distance(f, i, joints[i], phis[i], y) < f.robj - tol
+        {
+            violations.push(format!("penetrates_profile_{}", i + 1));
+        }
+        if !set.contacts.contains(&Candidate::Corner(i)) {
+            let e = corner_point(&f.phalanges[i], &joints[i], &phis[i]);
+            if e[0].hypot(e[1] - y) < f.robj - tol {
+                violations.push(format!("penetrates_corner_{}", i + 1));
+            }
+        }
+    }
+    // Reduced Hessian of the Lagrangian.
+    let mut hl = hess_v.clone();
+    for (k, h) in curvatures.iter().enumerate() {
+        hl -= h * lambda[k];
+    }
+    let hessian = reduced_stability(f, theta, &set.limits, &jac, &hl);
+    let distal = m - 1;
+    let grasp = match contacts.as_slice() {
+        [c] if matches!(c.candidate, Candidate::Profile(i) | Candidate::Corner(i) if i == distal) => {
+            Grasp::Precision
+        }
+        _ => Grasp::Power,
+    };
+    Some(GeneralEquilibrium {
+        y,
+        angles: theta.to_vec(),
+        contacts,
+        limits,
+        grasp,
+        hessian,
+        violations,
+    })
+}
+
+/// An orthonormal basis (columns) of the null space of `jac` (r × n).
+pub(crate) fn tangent_basis(jac: &DMatrix<f64>) -> DMatrix<f64> {
+    let n = jac.ncols();
+    if jac.nrows() == 0 {
+        return DMatrix::identity(n, n);
+    }
+    let jjt = jac * jac.transpose();
+    let proj = match jjt.clone().try_inverse() {
+        Some(inv) => DMatrix::identity(n, n) - jac.transpose() * inv * jac,
+        None => DMatrix::identity(n, n) - jac.clone().pseudo_inverse(1e-12).unwrap() * jac,
+    };
+    let eig = proj.symmetric_eigen();
+    let cols: Vec<DVector<f64>> = (0..n)
+        .filter(|&k| eig.eigenvalues[k] > 0.5)
+        .map(|k| eig.eigenvectors.column(k).into_owned())
+        .collect();
+    if cols.is_empty() {
+        DMatrix::zeros(n, 0)
+    } else {
+        DMatrix::from_columns(&cols)
+    }
+}
+
+fn analyse(h: &DMatrix<f64>) -> Hessian {
+    fn fixed<const N: usize>(h: &DMatrix<f64>) -> Hessian {
+        Hessian::from_matrix(SMatrix::<f64, N, N>::from_fn(|a, b| h[(a, b)]))
+    }
+    match h.nrows() {
+        0 => Hessian {
+            matrix: DMatrix::zeros(0, 0),
+            eigenvalues: vec![],
+            stiffness: f64::INFINITY,
+            stability: Stability::Stable,
+        },
+        1 => fixed::<1>(h),
+        2 => fixed::<2>(h),
+        3 => fixed::<3>(h),
+        4 => fixed::<4>(h),
+        5 => fixed::<5>(h),
+        6 => fixed::<6>(h),
+        _ => fixed::<7>(h),
+    }
+}
+
+/// Stability from the Hessian of the Lagrangian `hl` reduced to the null space of `jac`. At a
+/// joint angle on a point of a torque table, V is only C¹: the reduced Hessian is formed with the
+/// slope on either side, and the equilibrium is stable (unstable) only if both say so, neutral
+/// otherwise.
+fn reduced_stability(
+    f: &GeneralDesign,
+    theta: &[f64],
+    limits: &[(usize, BoundKind)],
+    jac: &DMatrix<f64>,
+    hl: &DMatrix<f64>,
+) -> Hessian {
+    let z = tangent_basis(jac);
+    let reduce = |h: &DMatrix<f64>| {
+        let r = z.transpose() * h * &z;
+        (&r + r.transpose()) * 0.5
+    };
+    let base = analyse(&reduce(hl));
+    let crate::general::design::Actuation::Tables(tables) = &f.actuation else {
+        return base;
+    };
+    let mut alt = hl.clone();
+    let mut kinked = false;
+    for (j, t) in tables.iter().enumerate() {
+        if limits.iter().any(|l| l.0 == j) {
+            continue;
+        }
+        let on_point = t.points.iter().any(|p| (p.0 - theta[j]).abs() < 1e-9);
+        if on_point {
+            let (_, left, right) = table_torque(t, theta[j]);
+            // The energy's second derivative used the segment ending at the point (the left).
+            alt[(j, j)] += right - left;
+            kinked = true;
+        }
+    }
+    if !kinked {
+        return base;
+    }
+    let other = analyse(&reduce(&alt));
+    if base.stability == other.stability {
+        base
+    } else {
+        Hessian {
+            stability: Stability::Neutral,
+            ..base
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn debug_free_search() {
+        let g = GeneralDesign::from_paper(&crate::Design::default());
+        let set = ActiveSet {
+            contacts: vec![Candidate::Profile(1)],
+            limits: vec![],
+        };
+        let p = plan(&g, &set).unwrap();
+        println!("{p:?}");
+        for x in [0.5, 1.0, 1.37, 1.38, 1.42] {
+            println!(
+                "{x} {:?}",
+                third_derivative(|x| reduced_energy(&g, &p, &[x], 0), x)
+            );
+        }
+        println!(
+            "{:?}",
+            defined_runs(|x| reduced_energy(&g, &p, &[x], 0).is_some(), 0.0, PI, 48)
+        );
+        for b in 0..2 {
+            let cp = critical_points(&g, &p, b);
+            println!("branch {b}: {cp:?}");
+            for c in cp {
+                let (t, y) = configure::<f64>(&g, &p, &c, b).unwrap();
+                println!("{t:?} {y:?} {:?}", classify(&g, &set, &t, y.unwrap()));
+            }
+        }
+    }
+}

@@ -1,0 +1,329 @@
+//! Geometry and energy of the general finger (GENERAL.md, "Frame" and "Energy"), written once and
+//! generic over num-dual's number types so that every derivative is exact.
+//!
+//! A point fixed to phalanx i is given in its frame as p = (p.x, p.y): the world point is
+//! Ji + Rot(φi) p, so ui = Rot(φi)(1, 0) and the inner normal ni = Rot(φi)(0, -1). The straight
+//! profile is p = (s, -di); the arc's centre is (0, -(Ri + di)) and its point at angle Ψ is
+//! (Ri sin Ψ, -(Ri + di) + Ri cos Ψ) (Eq. 6).
+
+use std::f64::consts::PI;
+
+use num_dual::DualNum;
+
+use crate::general::design::{Actuation, FourBar, GeneralDesign, Phalanx, Profile, TorqueTable};
+
+/// A 2-D point or vector.
+pub type P2<D> = [D; 2];
+
+/// atan2(y, x) with exact derivatives everywhere but the origin (num-dual's `atan2` divides by
+/// x, so its derivatives are NaN where x = 0): atan(y/x) or -atan(x/y), whichever is bounded, shifted
+/// to atan2's value; the two differ by a constant.
+pub fn atan2<D: DualNum<Primitive = f64>>(y: D, x: D) -> D {
+    let value = y.re().atan2(x.re());
+    let base = if x.re().abs() >= y.re().abs() {
+        (y / x).atan()
+    } else {
+        -(x / y).atan()
+    };
+    let shift = value - base.re();
+    base + shift
+}
+
+/// Rot(φ) p for a dual angle and a constant p.
+pub fn rot<D: DualNum<Primitive = f64>>(phi: &D, p: [f64; 2]) -> P2<D> {
+    let (s, c) = phi.sin_cos();
+    [c.clone() * p[0] - s.clone() * p[1], s * p[0] + c * p[1]]
+}
+
+/// The joints J1..J(M+1) (mm) and absolute angles φ1..φM (rad) of the chain at joint angles θ.
+pub fn chain<D: DualNum<Primitive = f64>>(f: &GeneralDesign, theta: &[D]) -> (Vec<P2<D>>, Vec<D>) {
+    let mut joints = Vec::with_capacity(theta.len() + 1);
+    let mut phis = Vec::with_capacity(theta.len());
+    let mut j = [D::from(-f.l0), D::from(0.0)];
+    let mut phi = D::from(0.0);
+    joints.push(j.clone());
+    for (t, p) in theta.iter().zip(&f.phalanges) {
+        phi += t.clone();
+        let d = rot(&phi, [p.length, 0.0]);
+        j = [j[0].clone() + d[0].clone(), j[1].clone() + d[1].clone()];
+        joints.push(j.clone());
+        phis.push(phi.clone());
+    }
+    (joints, phis)
+}
+
+/// A contact candidate (GENERAL.md, "Equilibria").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Candidate {
+    /// The palm, the line y = 0.
+    Palm,
+    /// The profile of phalanx i (0-based index).
+    Profile(usize),
+    /// The end corner of phalanx i (0-based index).
+    Corner(usize),
+}
+
+impl Candidate {
+    /// The phalanx number in the JSON convention: 1-based, 0 for the palm.
+    pub fn phalanx_number(self) -> usize {
+        match self {
+            Candidate::Palm => 0,
+            Candidate::Profile(i) | Candidate::Corner(i) => i + 1,
+        }
+    }
+
+    /// The JSON `at` name.
+    pub fn at(self) -> &'static str {
+        match self {
+            Candidate::Palm => "palm",
+            Candidate::Profile(_) => "profile",
+            Candidate::Corner(_) => "corner",
+        }
+    }
+}
+
+/// The gap (mm) between the object at O = (0, y) and one candidate: positive when apart, zero
+/// at contact, and of unit gradient in O so that its KKT multiplier is the contact force (N).
+/// For a profile this is the gap to the whole line (straight) or circle (arc) that carries it;
+/// where along the profile the contact lies is checked separately.
+pub fn gap<D: DualNum<Primitive = f64>>(
+    f: &GeneralDesign,
+    c: Candidate,
+    joints: &[P2<D>],
+    phis: &[D],
+    y: &D,
+) -> D {
+    match c {
+        Candidate::Palm => y.clone() - f.robj,
+        Candidate::Corner(i) => {
+            let e = corner_point(&f.phalanges[i], &joints[i], &phis[i]);
+            (e[0].clone().powi(2) + (e[1].clone() - y.clone()).powi(2)).sqrt() - f.robj
+        }
+        Candidate::Profile(i) => {
+            let p = &f.phalanges[i];
+            match p.profile {
+                Profile::Straight => {
+                    let n = rot(&phis[i], [0.0, -1.0]);
+                    let ox = -joints[i][0].clone();
+                    let oy = y.clone() - joints[i][1].clone();
+                    ox * n[0].clone() + oy * n[1].clone() - (p.thickness + f.robj)
+                }
+                Profile::Arc { radius } => {
+                    let c = rot(&phis[i], [0.0, -(radius + p.thickness)]);
+                    let cx = joints[i][0].clone() + c[0].clone();
+                    let cy = joints[i][1].clone() + c[1].clone() - y.clone();
+                    -(cx.clone() * cx + cy.clone() * cy).sqrt() + (radius - f.robj)
+                }
+            }
+        }
+    }
+}
+
+/// The end corner of a phalanx whose joint is `j` and direction `phi` (mm).
+pub fn corner_point<D: DualNum<Primitive = f64>>(p: &Phalanx, j: &P2<D>, phi: &D) -> P2<D> {
+    let (a, b) = p.corner();
+    let d = rot(phi, [a, -b]);
+    [j[0].clone() + d[0].clone(), j[1].clone() + d[1].clone()]
+}
+
+/// Where the object at (0, y) touches phalanx i's profile (or its supporting line or circle):
+/// the distance from the joint along the phalanx (mm), R sin Ψ for an arc, and Ψ itself (rad;
+/// `None` for a straight profile).
+pub fn profile_position(
+    f: &GeneralDesign,
+    i: usize,
+    joint: P2<f64>,
+    phi: f64,
+    y: f64,
+) -> (f64, Option<f64>) {
+    let p = &f.phalanges[i];
+    let o = local(joint, phi, [0.0, y]);
+    match p.profile {
+        Profile::Straight => (o[0], None),
+        Profile::Arc { radius } => {
+            let t = radius + p.thickness + o[1];
+            let psi = o[0].atan2(t);
+            (radius * psi.sin(), Some(psi))
+        }
+    }
+}
+
+/// A world point q in the frame of a phalanx with joint j and direction φ.
+pub fn local(j: P2<f64>, phi: f64, q: P2<f64>) -> P2<f64> {
+    let (s, c) = phi.sin_cos();
+    let (dx, dy) = (q[0] - j[0], q[1] - j[1]);
+    [c * dx + s * dy, -s * dx + c * dy]
+}
+
+/// The distance (mm) from O = (0, y) to phalanx i's finite profile (the segment or arc between
+/// the joint end and the corner), for the no-penetration check.
+pub fn profile_distance(f: &GeneralDesign, i: usize, joint: P2<f64>, phi: f64, y: f64) -> f64 {
+    let p = &f.phalanges[i];
+    let o = local(joint, phi, [0.0, y]);
+    match (p.profile, p.end_angle()) {
+        (Profile::Arc { radius }, Some(end)) => {
+            let (cx, cy) = (0.0, -(radius + p.thickness));
+            let (dx, dy) = (o[0] - cx, o[1] - cy);
+            let psi = dx.atan2(dy);
+            if (0.0..=end).contains(&psi) {
+                (dx.hypot(dy) - radius).abs()
+            } else {
+                let start = [0.0, -p.thickness];
+                let (a, b) = p.corner();
+                let stop = [a, -b];
+                (o[0] - start[0])
+                    .hypot(o[1] - start[1])
+                    .min((o[0] - stop[0]).hypot(o[1] - stop[1]))
+            }
+        }
+        _ => {
+            let s = o[0].clamp(0.0, p.length);
+            (o[0] - s).hypot(o[1] + p.thickness)
+        }
+    }
+}
+
+// ---- energy --------------------------------------------------------------------------------
+
+/// |P - J1| (mm) for the four-bar at distal angle θ2: it depends on θ2 alone, since
+/// P - J1 = Rot(θ1) q with q = (L1, 0) + c (cos(θ2 + ψ), sin(θ2 + ψ)).
+pub fn coupler_span(l1: f64, f: &FourBar, theta2: f64) -> f64 {
+    let g = theta2 + f.psi;
+    (l1 + f.c * g.cos()).hypot(f.c * g.sin())
+}
+
+/// θa - θ1 (rad) for the four-bar at distal angle θ2: the loop closure |A - P| = b on the
+/// chosen branch. With q as in [`coupler_span`] and β = arg q, A - J1 = a e(θa) gives
+/// cos(θa - θ1 - β) = (a² + |q|² - b²) / (2 a |q|); branch +1 takes the positive angle, which
+/// makes (P - J1) × (A - J1) = a |q| sin(θa - θ1 - β) > 0. `None` where it does not assemble.
+pub fn input_offset<D: DualNum<Primitive = f64>>(l1: f64, f: &FourBar, theta2: &D) -> Option<D> {
+    let g = theta2.clone() + f.psi;
+    let (s, c) = g.sin_cos();
+    let qx = c.clone() * f.c + l1;
+    let qy = s.clone() * f.c;
+    let q2 = qx.clone() * qx.clone() + qy.clone() * qy;
+    let q = q2.clone().sqrt();
+    // arg q, continuous in θ2: measured from the longer of the two vectors it sums.
+    let beta = if f.c > l1 {
+        g + atan2(-s * l1, c * l1 + f.c)
+    } else {
+        atan2(s * f.c, c * f.c + l1)
+    };
+    let cos_arg = (q2 + (f.a * f.a - f.b * f.b)) / (q * (2.0 * f.a));
+    if !(cos_arg.re().abs() <= 1.0) {
+        return None;
+    }
+    Some(beta + cos_arg.acos() * f.branch)
+}
+
+/// ∫ from θ0 to θ of the table's T (N·mm): exact for the piecewise-linear T held constant
+/// beyond the ends (Eq. 18).
+pub fn table_integral<D: DualNum<Primitive = f64>>(t: &TorqueTable, theta0: f64, theta: &D) -> D {
+    antiderivative(t, theta) - antiderivative(t, &D::from(theta0))
+}
+
+/// An antiderivative G of T with G(θ of the first point) = 0.
+fn antiderivative<D: DualNum<Primitive = f64>>(t: &TorqueTable, theta: &D) -> D {
+    let pts = &t.points;
+    let x = theta.re();
+    let (t0, v0) = pts[0];
+    if x <= t0 || pts.len() == 1 {
+        return (theta.clone() - t0) * v0;
+    }
+    let mut acc = 0.0;
+    for w in pts.windows(2) {
+        let ((a, ta), (b, tb)) = (w[0], w[1]);
+        let slope = (tb - ta) / (b - a);
+        if x <= b {
+            let d = theta.clone() - a;
+            return d.clone() * ta + d.clone() * d * (0.5 * slope) + acc;
+        }
+        acc += 0.5 * (ta + tb) * (b - a);
+    }
+    let (tn, vn) = pts[pts.len() - 1];
+    (theta.clone() - tn) * vn + acc
+}
+
+/// The table's T at θ (N·mm) and its one-sided slopes dT/dθ from the left and from the right
+/// (N·mm/rad): they differ at a point of the table, where V is only C¹.
+pub fn table_torque(t: &TorqueTable, theta: f64) -> (f64, f64, f64) {
+    let pts = &t.points;
+    let n = pts.len();
+    let slope = |k: usize| (pts[k + 1].1 - pts[k].1) / (pts[k + 1].0 - pts[k].0);
+    let seg_slope = |x: f64, left: bool| -> f64 {
+        if n == 1 {
+            return 0.0;
+        }
+        for k in 0..n - 1 {
+            let (a, b) = (pts[k].0, pts[k + 1].0);
+            let inside = if left {
+                x > a && x <= b
+            } else {
+                x >= a && x < b
+            };
+            if inside {
+                return slope(k);
+            }
+        }
+        0.0
+    };
+    let value = if theta <= pts[0].0 {
+        pts[0].1
+    } else if theta >= pts[n - 1].0 {
+        pts[n - 1].1
+    } else {
+        let k = (0..n - 1).find(|&k| theta <= pts[k + 1].0).unwrap_or(0);
+        pts[k].1 + slope(k) * (theta - pts[k].0)
+    };
+    (value, seg_slope(theta, true), seg_slope(theta, false))
+}
+
+/// The actuation energy Va(θ) (N·mm) of GENERAL.md: Fa Σ ri θi for a tendon, Ta θa for a
+/// four-bar (θa from the loop closure), Σ ∫ Ti for torque tables. `None` where a linkage does
+/// not assemble.
+pub fn actuation_energy<D: DualNum<Primitive = f64>>(f: &GeneralDesign, theta: &[D]) -> Option<D> {
+    match &f.actuation {
+        Actuation::Tendon { force, pulleys } => Some(
+            theta
+                .iter()
+                .zip(pulleys)
+                .fold(D::from(0.0), |acc, (t, r)| acc + t.clone() * (force * r)),
+        ),
+        Actuation::FourBar(fb) => {
+            let offset = input_offset(f.phalanges[0].length, fb, &theta[1])?;
+            Some((theta[0].clone() + offset) * fb.torque)
+        }
+        Actuation::Tables(tables) => Some(
+            theta
+                .iter()
+                .zip(tables)
+                .zip(&f.phalanges)
+                .fold(D::from(0.0), |acc, ((t, tab), p)| {
+                    acc + table_integral(tab, p.rest, t)
+                }),
+        ),
+    }
+}
+
+/// The potential energy V(θ) = Va(θ) + Σ ½ Ki (θi - θi0)² (Eqs. 15, 18), in N·mm.
+pub fn energy<D: DualNum<Primitive = f64>>(f: &GeneralDesign, theta: &[D]) -> Option<D> {
+    let springs = theta
+        .iter()
+        .zip(&f.phalanges)
+        .fold(D::from(0.0), |acc, (t, p)| {
+            let d = t.clone() - p.rest;
+            acc + d.clone() * d * (0.5 * p.stiffness)
+        });
+    Some(actuation_energy(f, theta)? + springs)
+}
+
+/// The search domain of joint i's angle (rad): θ1 in (0, π) keeps the proximal phalanx above the
+/// palm, the others in (-π, π); intersected with the joint's bounds.
+pub fn joint_domain(f: &GeneralDesign, i: usize) -> (f64, f64) {
+    let (lo, hi) = if i == 0 { (0.0, PI) } else { (-PI, PI) };
+    let p = &f.phalanges[i];
+    (
+        p.min.map_or(lo, |m| m.max(lo)),
+        p.max.map_or(hi, |m| m.min(hi)),
+    )
+}
