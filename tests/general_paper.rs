@@ -1,47 +1,153 @@
-//! The paper's finger through the general model equals the paper's solver.
-use stablegrasp::general::{GeneralDesign, find_general_equilibria};
-use stablegrasp::{Design, find_equilibria};
+//! The paper's finger through the general model (issue 9, item 1): its precision equilibria
+//! (distal contact only, free or against θ2ML) equal the paper's own solver
+//! `stablegrasp::find_equilibria` to 1e-9 mm and 1e-9 rad, with the same stability, on Table III,
+//! Figs. 4-6 and random designs.
 
-#[test]
-fn debug_print() {
-    let d = Design::default();
-    for e in find_equilibria(&d) {
-        println!(
-            "paper {:?} y={} t1={} t2={} stable={} valid={:?}",
-            e.state,
-            e.y,
-            e.theta1,
-            e.theta2,
-            e.stable(),
-            e.violations
+use proptest::prelude::*;
+use stablegrasp::finger::stability::Stability;
+use stablegrasp::general::equilibria::{BoundKind, GeneralEquilibrium};
+use stablegrasp::general::model::Candidate;
+use stablegrasp::general::{GeneralDesign, find_general_equilibria};
+use stablegrasp::{Design, State, find_equilibria};
+
+fn design(sets: &[String]) -> Design {
+    Design::from_sources(None, sets).unwrap()
+}
+
+/// The general equilibria with the distal profile as the only contact and at most the distal
+/// bound active, in the paper's domain (Y > Robj).
+fn distal_only(g: &GeneralDesign, all: &[GeneralEquilibrium]) -> Vec<GeneralEquilibrium> {
+    all.iter()
+        .filter(|e| {
+            e.contacts.len() == 1
+                && e.contacts[0].candidate == Candidate::Profile(1)
+                && e.limits
+                    .iter()
+                    .all(|l| l.joint == 1 && l.bound == BoundKind::Max)
+                && e.y > g.robj
+        })
+        .cloned()
+        .collect()
+}
+
+/// Compare the two solvers on one design; returns the number of equilibria compared.
+fn compare(d: &Design) -> usize {
+    let paper = find_equilibria(d);
+    let g = GeneralDesign::from_paper(d);
+    let general = distal_only(&g, &find_general_equilibria(&g));
+    assert_eq!(
+        paper.len(),
+        general.len(),
+        "{d:?}\npaper: {paper:#?}\ngeneral: {general:#?}"
+    );
+    for p in &paper {
+        let limit = p.state == State::Limit;
+        let e = general
+            .iter()
+            .find(|e| (e.y - p.y).abs() < 1e-9 && e.limits.is_empty() != limit)
+            .unwrap_or_else(|| panic!("{d:?}: paper equilibrium {p:?} missing in {general:#?}"));
+        assert!(
+            (e.angles[0] - p.theta1).abs() < 1e-9,
+            "{d:?}: {p:?} vs {e:?}"
+        );
+        assert!(
+            (e.angles[1] - p.theta2).abs() < 1e-9,
+            "{d:?}: {p:?} vs {e:?}"
+        );
+        let neutral = |s: Stability| s == Stability::Neutral;
+        if !neutral(p.hessian.stability) && !neutral(e.hessian.stability) {
+            assert_eq!(p.stable(), e.stable(), "{d:?}: {p:?} vs {e:?}");
+        }
+        // The contact force agrees with Eqs. 14 and 16.
+        assert!(
+            (e.contacts[0].force - p.contact_force).abs() < 1e-7 * (1.0 + p.contact_force.abs()),
+            "{d:?}: force {} vs {}",
+            e.contacts[0].force,
+            p.contact_force
         );
     }
-    let g = GeneralDesign::from_paper(&d);
-    for e in find_general_equilibria(&g) {
-        println!(
-            "gen y={} th={:?} c={:?} l={:?} st={:?} v={:?}",
-            e.y, e.angles, e.contacts, e.limits, e.hessian.stability, e.violations
-        );
-    }
+    paper.len()
 }
 
 #[test]
-fn debug_free() {
-    use stablegrasp::general::equilibria::{ActiveSet, equilibria_of};
-    use stablegrasp::general::model::{Candidate, energy};
+fn table_iii_designs_agree() {
+    let mut n = 0;
+    for rph in ["80", "90", "140", "200", "inf"] {
+        for r1 in ["15.5", "10"] {
+            for robj in ["20", "40", "55"] {
+                let sets = [
+                    format!("Rph={rph}"),
+                    format!("r1={r1}"),
+                    format!("Robj={robj}"),
+                    "theta2_ml=0.78".to_string(),
+                ];
+                n += compare(&design(&sets));
+            }
+        }
+    }
+    assert!(n > 20, "only {n} equilibria compared");
+}
+
+#[test]
+fn figures_4_to_6_agree() {
+    // Fig. 4: no limit; Fig. 5: the default; Fig. 6: spring K = 70, θ20 = 0.40, no limit.
+    let fig4 = design(&["theta2_ml=none".to_string()]);
+    let fig5 = Design::default();
+    let fig6 = design(&[
+        "theta2_ml=none".to_string(),
+        "K=70".to_string(),
+        "theta2_0=0.4".to_string(),
+    ]);
+    assert_eq!(compare(&fig4), 1);
+    assert_eq!(compare(&fig5), 2);
+    assert_eq!(compare(&fig6), 2);
+    // The paper's printed values (MODEL.md, reproduction targets).
+    let g = GeneralDesign::from_paper(&fig6);
+    let ys: Vec<f64> = distal_only(&g, &find_general_equilibria(&g))
+        .iter()
+        .map(|e| e.y)
+        .collect();
+    assert!(
+        (ys[0] - 116.2).abs() < 0.1 && (ys[1] - 153.6).abs() < 0.1,
+        "{ys:?}"
+    );
+}
+
+#[test]
+fn paper_finger_end_corner_escape_point() {
+    // Issue 9: for Rph 140, Robj 20, θ2ML π/4 an independent physics engine finds an unstable
+    // end-corner equilibrium at about 168.7 mm.
     let g = GeneralDesign::from_paper(&Design::default());
-    let set = ActiveSet {
-        contacts: vec![Candidate::Profile(1)],
-        limits: vec![],
-    };
-    println!("{:?}", equilibria_of(&g, &set));
-    // W(θ1) by hand
-    for k in 0..20 {
-        let t1 = 1.3 + 0.01 * k as f64;
-        let j2x = -40.0 + 80.0 * t1.cos();
-        let s = (140.0 - 20.0 - j2x) / 148.5;
-        let phi = std::f64::consts::PI - s.asin();
-        let v: f64 = energy(&g, &[t1, phi - t1]).unwrap();
-        println!("{t1} {v}");
+    let corner: Vec<_> = find_general_equilibria(&g)
+        .into_iter()
+        .filter(|e| {
+            e.valid() && e.contacts.len() == 1 && e.contacts[0].candidate == Candidate::Corner(1)
+        })
+        .filter(|e| e.y > 100.0)
+        .collect();
+    assert_eq!(corner.len(), 1, "{corner:#?}");
+    assert!((corner[0].y - 168.7).abs() < 0.1, "{}", corner[0].y);
+    assert!(!corner[0].stable());
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+    #[test]
+    fn random_designs_agree(
+        l0 in 20.0..60.0f64, l1 in 50.0..110.0f64, l2 in 50.0..110.0f64,
+        r1 in 5.0..20.0f64, r2 in 2.0..10.0f64, d in 0.0..10.0f64,
+        rph in prop_oneof![Just(f64::INFINITY), 60.0..300.0f64],
+        limit in prop_oneof![Just(None), (0.2..1.3f64).prop_map(Some)],
+        k in prop_oneof![Just(0.0), 0.0..120.0f64],
+        t20 in -0.6..0.6f64, robj in 10.0..50.0f64,
+    ) {
+        prop_assume!(robj < rph);
+        let sets = [
+            format!("L0={l0}"), format!("L1={l1}"), format!("L2={l2}"), format!("r1={r1}"),
+            format!("r2={r2}"), format!("d={d}"), format!("Rph={rph}"),
+            format!("theta2_ml={}", limit.map_or("none".to_string(), |x: f64| x.to_string())),
+            format!("K={k}"), format!("theta2_0={t20}"), format!("Robj={robj}"),
+        ];
+        compare(&design(&sets));
     }
 }
