@@ -34,6 +34,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use nalgebra::{DMatrix, DVector, SMatrix};
 use num_dual::{Dual2DVec64, DualNum, first_derivative, hessian, third_derivative};
 
+use crate::finger::geometry::wrap;
 use crate::finger::stability::{Hessian, Stability};
 use crate::general::design::{GeneralDesign, Profile};
 use crate::general::model::{
@@ -331,7 +332,7 @@ fn configure<D: DualNum<Primitive = f64>>(
             let k = -jj[0].clone() + target;
             let phi = solve_rotation(D::from(p[0]), D::from(-p[1]), k, sign(0))?;
             let y = jj[1].clone() + rot(&phi, p)[1].clone();
-            theta[*j] = Some(phi - phi_prev);
+            theta[*j] = Some(wrap(phi - phi_prev));
             Some(y)
         }
         Kind::FoldStraight { i } => {
@@ -340,8 +341,8 @@ fn configure<D: DualNum<Primitive = f64>>(
             let k = -jj[0].clone() - f.robj - f.phalanges[*i].thickness;
             let l = f.phalanges[j].length;
             let phi = solve_rotation(D::from(l), D::from(0.0), k, sign(0))?;
-            theta[*i] = Some(-phi.clone() + FRAC_PI_2);
-            theta[j] = Some(phi - phi_prev);
+            theta[*i] = Some(wrap(-phi.clone() + FRAC_PI_2));
+            theta[j] = Some(wrap(phi - phi_prev));
             None
         }
         Kind::Multi { elims, palm } => {
@@ -389,7 +390,7 @@ fn configure<D: DualNum<Primitive = f64>>(
                     }
                 };
                 let phi = solve_rotation(a, b, k, sign(bit))?;
-                theta[j] = Some(phi - phi_prev);
+                theta[j] = Some(wrap(phi - phi_prev));
             }
             Some(y)
         }
@@ -977,40 +978,6 @@ fn reduced_stability(
         Hessian {
             stability: Stability::Neutral,
             ..base
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn debug_free_search() {
-        let g = GeneralDesign::from_paper(&crate::Design::default());
-        let set = ActiveSet {
-            contacts: vec![Candidate::Profile(1)],
-            limits: vec![],
-        };
-        let p = plan(&g, &set).unwrap();
-        println!("{p:?}");
-        for x in [0.5, 1.0, 1.37, 1.38, 1.42] {
-            println!(
-                "{x} {:?}",
-                third_derivative(|x| reduced_energy(&g, &p, &[x], 0), x)
-            );
-        }
-        println!(
-            "{:?}",
-            defined_runs(|x| reduced_energy(&g, &p, &[x], 0).is_some(), 0.0, PI, 48)
-        );
-        for b in 0..2 {
-            let cp = critical_points(&g, &p, b);
-            println!("branch {b}: {cp:?}");
-            for c in cp {
-                let (t, y) = configure::<f64>(&g, &p, &c, b).unwrap();
-                println!("{t:?} {y:?} {:?}", classify(&g, &set, &t, y.unwrap()));
-            }
         }
     }
 }
