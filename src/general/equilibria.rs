@@ -38,8 +38,8 @@ use crate::finger::geometry::wrap;
 use crate::finger::stability::{Hessian, Stability};
 use crate::general::design::{GeneralDesign, Profile};
 use crate::general::model::{
-    Candidate, P2, atan2, chain, corner_point, energy, gap, joint_domain, profile_distance,
-    profile_position, rot, table_torque,
+    Candidate, P2, atan2, chain, corner_point, energy, gap, joint_domain, joint_energy,
+    profile_distance, profile_position, rot, table_torque,
 };
 use crate::numerics::roots::all_roots;
 
@@ -158,6 +158,9 @@ struct Plan {
     /// Joint parameters, then Y if `y_param`.
     joints: Vec<usize>,
     y_param: bool,
+    /// Free joints above every contact: V is separable and no constraint involves them, so each
+    /// sits at a root of its own torque, found alone.
+    decoupled: Vec<usize>,
     /// Number of eliminations (2^n branch combinations).
     elims: usize,
 }
@@ -223,34 +226,23 @@ fn plan(f: &GeneralDesign, set: &ActiveSet) -> Option<Plan> {
         let eliminated = elims.iter().map(|e| e.1).collect();
         (Kind::Multi { elims, palm }, eliminated, !palm)
     };
+    let top = finger.iter().filter_map(|&c| phalanx_of(c)).max()?;
     let joints: Vec<usize> = (0..m)
-        .filter(|&j| free(j) && !eliminated.contains(&j))
+        .filter(|&j| free(j) && !eliminated.contains(&j) && j <= top)
         .collect();
+    let decoupled: Vec<usize> = (top + 1..m).filter(|&j| free(j)).collect();
+    let elims = match &kind {
+        Kind::Fold { .. } | Kind::FoldStraight { .. } => 1,
+        Kind::Multi { elims, .. } => elims.len(),
+    };
     Some(Plan {
         kind,
         fixed,
         joints,
         y_param,
-        elims: eliminated
-            .len()
-            .min(if matches!(kind_of(&set.contacts), 1) {
-                1
-            } else {
-                8
-            }),
+        decoupled,
+        elims,
     })
-    .map(|mut p| {
-        p.elims = match &p.kind {
-            Kind::Fold { .. } => 1,
-            Kind::FoldStraight { .. } => 1,
-            Kind::Multi { elims, .. } => elims.len(),
-        };
-        p
-    })
-}
-
-fn kind_of(c: &[Candidate]) -> usize {
-    c.len()
 }
 
 /// φ with A cos φ + B sin φ = k on branch `s` (±1): φ = atan2(B, A) + s acos(k / |(A, B)|).
@@ -684,7 +676,35 @@ pub fn equilibria_of(f: &GeneralDesign, set: &ActiveSet) -> Vec<GeneralEquilibri
     if plan.dim() > 2 {
         return Vec::new();
     }
+    // Every combination of the decoupled joints' torque roots, each fixed in turn.
+    let mut plans = vec![plan.clone()];
+    for &j in &plan.decoupled {
+        let (lo, hi) = joint_domain(f, j);
+        let eval = |x: f64| {
+            let (_, d1, d2, d3) = third_derivative(|t| joint_energy(f, j, &t), x)?;
+            Some([d1, d2, d3])
+        };
+        let roots = roots_1d(eval, lo, hi);
+        plans = plans
+            .into_iter()
+            .flat_map(|p| {
+                roots.iter().map(move |&r| {
+                    let mut q = p.clone();
+                    q.fixed[j] = Some(r);
+                    q
+                })
+            })
+            .collect();
+    }
     let mut out: Vec<GeneralEquilibrium> = Vec::new();
+    for plan in &plans {
+        search(f, set, plan, &mut out);
+    }
+    out
+}
+
+fn search(f: &GeneralDesign, set: &ActiveSet, plan: &Plan, out: &mut Vec<GeneralEquilibrium>) {
+    let plan = plan.clone();
     for branches in 0..(1u32 << plan.elims) {
         for params in critical_points(f, &plan, branches) {
             let Some((theta, y)) = configure::<f64>(f, &plan, &params, branches) else {
@@ -704,7 +724,6 @@ pub fn equilibria_of(f: &GeneralDesign, set: &ActiveSet) -> Vec<GeneralEquilibri
             }
         }
     }
-    out
 }
 
 fn same(a: &GeneralEquilibrium, b: &GeneralEquilibrium) -> bool {

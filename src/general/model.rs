@@ -278,43 +278,34 @@ pub fn table_torque(t: &TorqueTable, theta: f64) -> (f64, f64, f64) {
     (value, seg_slope(theta, true), seg_slope(theta, false))
 }
 
-/// The actuation energy Va(θ) (N·mm) of GENERAL.md: Fa Σ ri θi for a tendon, Ta θa for a
-/// four-bar (θa from the loop closure), Σ ∫ Ti for torque tables. `None` where a linkage does
-/// not assemble.
-pub fn actuation_energy<D: DualNum<Primitive = f64>>(f: &GeneralDesign, theta: &[D]) -> Option<D> {
-    match &f.actuation {
-        Actuation::Tendon { force, pulleys } => Some(
-            theta
-                .iter()
-                .zip(pulleys)
-                .fold(D::from(0.0), |acc, (t, r)| acc + t.clone() * (force * r)),
-        ),
-        Actuation::FourBar(fb) => {
-            let offset = input_offset(f.phalanges[0].length, fb, &theta[1])?;
-            Some((theta[0].clone() + offset) * fb.torque)
-        }
-        Actuation::Tables(tables) => Some(
-            theta
-                .iter()
-                .zip(tables)
-                .zip(&f.phalanges)
-                .fold(D::from(0.0), |acc, ((t, tab), p)| {
-                    acc + table_integral(tab, p.rest, t)
-                }),
-        ),
-    }
+/// Joint i's share of V (N·mm): V = Σi vi(θi) is separable for every actuation of GENERAL.md.
+/// vi = Fa ri θi (tendon), Ta θ1 and Ta (θa - θ1)(θ2) (four-bar: θa - θ1 depends on θ2 alone, see
+/// [`input_offset`]), ∫ from θi0 to θi of Ti (torque tables); plus the spring ½ Ki (θi - θi0)²
+/// (Eqs. 15, 18). `None` where the linkage does not assemble.
+pub fn joint_energy<D: DualNum<Primitive = f64>>(
+    f: &GeneralDesign,
+    i: usize,
+    theta: &D,
+) -> Option<D> {
+    let p = &f.phalanges[i];
+    let actuation = match &f.actuation {
+        Actuation::Tendon { force, pulleys } => theta.clone() * (force * pulleys[i]),
+        Actuation::FourBar(fb) if i == 0 => theta.clone() * fb.torque,
+        Actuation::FourBar(fb) => input_offset(f.phalanges[0].length, fb, theta)? * fb.torque,
+        Actuation::Tables(tables) => table_integral(&tables[i], p.rest, theta),
+    };
+    let d = theta.clone() - p.rest;
+    Some(actuation + d.clone() * d * (0.5 * p.stiffness))
 }
 
-/// The potential energy V(θ) = Va(θ) + Σ ½ Ki (θi - θi0)² (Eqs. 15, 18), in N·mm.
+/// The potential energy V(θ) = Va(θ) + Σ ½ Ki (θi - θi0)² (Eqs. 15, 18), in N·mm: the sum of
+/// [`joint_energy`] over the joints.
 pub fn energy<D: DualNum<Primitive = f64>>(f: &GeneralDesign, theta: &[D]) -> Option<D> {
-    let springs = theta
-        .iter()
-        .zip(&f.phalanges)
-        .fold(D::from(0.0), |acc, (t, p)| {
-            let d = t.clone() - p.rest;
-            acc + d.clone() * d * (0.5 * p.stiffness)
-        });
-    Some(actuation_energy(f, theta)? + springs)
+    let mut v = D::from(0.0);
+    for (i, t) in theta.iter().enumerate() {
+        v += joint_energy(f, i, t)?;
+    }
+    Some(v)
 }
 
 /// The search domain of joint i's angle (rad): θ1 in (0, π) keeps the proximal phalanx above the

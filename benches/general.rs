@@ -1,0 +1,32 @@
+//! Every equilibrium of general fingers (issue 9): a three-phalanx tendon finger, a four-bar
+//! finger, and the paper's Fig. 5 finger through the general path.
+
+use std::hint::black_box;
+use std::path::Path;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use stablegrasp::Design;
+use stablegrasp::general::{GeneralDesign, RawGeneral, find_general_equilibria};
+
+fn example(name: &str) -> GeneralDesign {
+    let path = format!("{}/examples/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    GeneralDesign::try_from(&RawGeneral::from_file(Path::new(&path)).unwrap()).unwrap()
+}
+
+fn bench(c: &mut Criterion) {
+    let three = example("three-phalanx");
+    let four = example("fourbar");
+    let paper = GeneralDesign::from_paper(&Design::default());
+    c.bench_function("general/three_phalanx_tendon", |b| {
+        b.iter(|| find_general_equilibria(black_box(&three)))
+    });
+    c.bench_function("general/fourbar", |b| {
+        b.iter(|| find_general_equilibria(black_box(&four)))
+    });
+    c.bench_function("general/paper_fig5", |b| {
+        b.iter(|| find_general_equilibria(black_box(&paper)))
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
