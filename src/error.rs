@@ -215,9 +215,9 @@ pub enum Error {
     #[error("invalid design: {key} = {value} (from {origin}) {reason}")]
     InvalidGeneral {
         /// The value's path in the design file, e.g. `phalanx.2.max`.
-        key: String,
+        key: Box<str>,
         /// Its value, as a readable string.
-        value: String,
+        value: Box<str>,
         /// Where it came from.
         origin: Origin,
         /// What it must satisfy.

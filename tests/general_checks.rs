@@ -161,7 +161,7 @@ fn four_bar_torques_are_the_linkage_virtual_work() {
 
 /// An orthonormal basis of the null space of the rows.
 fn null_space(rows: &[DVector<f64>], n: usize) -> Vec<DVector<f64>> {
-    let mut basis: Vec<DVector<f64>> = rows.iter().map(|r| r.clone()).collect();
+    let mut basis: Vec<DVector<f64>> = rows.to_vec();
     let mut out = Vec::new();
     // Gram-Schmidt of the rows, then of the unit vectors against them.
     let mut ortho: Vec<DVector<f64>> = Vec::new();
@@ -358,7 +358,7 @@ fn scan_residual(g: &GeneralDesign, t1: f64, t2: f64) -> Option<([f64; 2], [f64;
     };
     let rd = radius + p[2].thickness;
     let s = (radius - g.robj - j3[0]) / rd;
-    if !(s.abs() <= 1.0) {
+    if s.is_nan() || s.abs() > 1.0 {
         return None;
     }
     let phi3 = PI - s.asin();
@@ -432,7 +432,7 @@ fn scan(g: &GeneralDesign) -> Vec<([f64; 3], f64)> {
                     break;
                 }
             }
-            if !ok || !(x[0] > 0.0 && x[0] < PI && x[1].abs() < PI) {
+            if !(ok && x[0] > 0.0 && x[0] < PI && x[1].abs() < PI) {
                 continue;
             }
             let (_, t, y) = scan_residual(g, x[0], x[1]).unwrap();

@@ -433,8 +433,8 @@ pub struct GeneralDesign {
 
 fn invalid(key: &str, value: impl std::fmt::Display, origin: &Origin, reason: &str) -> Error {
     Error::InvalidGeneral {
-        key: key.to_string(),
-        value: value.to_string(),
+        key: key.into(),
+        value: value.to_string().into(),
         origin: origin.clone(),
         reason: reason.to_string(),
     }

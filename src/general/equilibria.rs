@@ -31,8 +31,11 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use nalgebra::{DMatrix, DVector, SMatrix};
-use num_dual::{Dual2DVec64, DualNum, first_derivative, hessian, third_derivative};
+use nalgebra::{DMatrix, DVector, SMatrix, SVector};
+use num_dual::{
+    Dual2DVec64, Dual2SVec64, DualNum, first_derivative, hessian, second_derivative,
+    third_derivative,
+};
 
 use crate::finger::geometry::wrap;
 use crate::finger::stability::{Hessian, Stability};
@@ -429,7 +432,7 @@ fn defined_runs(defined: impl Fn(f64) -> bool, lo: f64, hi: f64, n: usize) -> Ve
         .collect();
     let ok: Vec<bool> = xs.iter().map(|&x| defined(x)).collect();
     let edge = |mut inside: f64, mut outside: f64| {
-        for _ in 0..60 {
+        for _ in 0..45 {
             let mid = 0.5 * (inside + outside);
             if defined(mid) {
                 inside = mid;
@@ -464,17 +467,24 @@ fn defined_runs(defined: impl Fn(f64) -> bool, lo: f64, hi: f64, n: usize) -> Ve
     runs
 }
 
-/// Every root of g on [lo, hi] where g is defined; `eval` gives [g, g', g''].
-fn roots_1d(eval: impl Fn(f64) -> Option<[f64; 3]>, lo: f64, hi: f64) -> Vec<f64> {
+/// Every root of g on [lo, hi] where `defined` holds (a cheap test without derivatives);
+/// `eval` gives [g, g', g''].
+fn roots_1d(
+    defined: impl Fn(f64) -> bool,
+    eval: impl Fn(f64) -> Option<[f64; 3]>,
+    lo: f64,
+    hi: f64,
+) -> Vec<f64> {
     let mut out = Vec::new();
-    for (a, b) in defined_runs(|x| eval(x).is_some(), lo, hi, CELLS) {
+    for (a, b) in defined_runs(defined, lo, hi, CELLS) {
         let pad = 1e-10 * (b - a).max(1e-12);
         let (a, b) = (a + pad, b - pad);
         if !(b > a) {
             continue;
         }
-        let scale = (0..=8)
-            .filter_map(|k| eval(a + (b - a) * k as f64 / 8.0))
+        let scale = [a, 0.5 * (a + b), b]
+            .into_iter()
+            .filter_map(&eval)
             .map(|v| v[0].abs() + v[1].abs() * (b - a))
             .fold(1e-300, f64::max);
         let g = |x: f64| eval(x).unwrap_or([f64::NAN; 3]);
@@ -504,7 +514,8 @@ fn critical_points(f: &GeneralDesign, plan: &Plan, branches: u32) -> Vec<Vec<f64
                     third_derivative(|x| reduced_energy(f, plan, &[x], branches), x)?;
                 Some([d1, d2, d3])
             };
-            roots_1d(eval, lo, hi)
+            let defined = |x: f64| configure::<f64>(f, plan, &[x], branches).is_some();
+            roots_1d(defined, eval, lo, hi)
                 .into_iter()
                 .map(|x| vec![x])
                 .collect()
@@ -527,7 +538,8 @@ fn critical_points_2d(f: &GeneralDesign, plan: &Plan, branches: u32) -> Vec<Vec<
             )?;
             Some([d1, d2, d3])
         };
-        roots_1d(eval, vlo, vhi)
+        let defined = |v: f64| configure::<f64>(f, plan, &[u, v], branches).is_some();
+        roots_1d(defined, eval, vlo, vhi)
             .into_iter()
             .filter_map(|v| {
                 let (_, gu) = first_derivative(
@@ -684,7 +696,8 @@ pub fn equilibria_of(f: &GeneralDesign, set: &ActiveSet) -> Vec<GeneralEquilibri
             let (_, d1, d2, d3) = third_derivative(|t| joint_energy(f, j, &t), x)?;
             Some([d1, d2, d3])
         };
-        let roots = roots_1d(eval, lo, hi);
+        let defined = |x: f64| joint_energy(f, j, &x).is_some();
+        let roots = roots_1d(defined, eval, lo, hi);
         plans = plans
             .into_iter()
             .flat_map(|p| {
@@ -734,11 +747,63 @@ fn same(a: &GeneralEquilibrium, b: &GeneralEquilibrium) -> bool {
             .all(|(p, q)| (p - q).abs() < 1e-9)
 }
 
-/// ∂V/∂θ (N·mm) at θ.
-fn torques(f: &GeneralDesign, theta: &[f64]) -> Option<DVector<f64>> {
-    let x = DVector::from_column_slice(theta);
-    let (_, g, _) = hessian(|t: DVector<Dual2DVec64>| energy(f, t.as_slice()), &x)?;
-    Some(g)
+/// ∂V/∂θ (N·mm) and ∂²V/∂θ² at θ: V is separable, so its Hessian is diagonal.
+fn torques(f: &GeneralDesign, theta: &[f64]) -> Option<(DVector<f64>, DVector<f64>)> {
+    let m = theta.len();
+    let mut g = DVector::zeros(m);
+    let mut h = DVector::zeros(m);
+    for j in 0..m {
+        let (_, d1, d2) = second_derivative(|t| joint_energy(f, j, &t), theta[j])?;
+        g[j] = d1;
+        h[j] = d2;
+    }
+    Some((g, h))
+}
+
+/// Gradient and Hessian of candidate `c`'s gap in z = (θ, Y), with fixed-size dual numbers for
+/// the usual sizes.
+fn gap_derivatives(
+    f: &GeneralDesign,
+    c: Candidate,
+    z: &[f64],
+) -> Option<(DVector<f64>, DMatrix<f64>)> {
+    fn fixed<const N: usize>(
+        f: &GeneralDesign,
+        c: Candidate,
+        z: &[f64],
+    ) -> Option<(DVector<f64>, DMatrix<f64>)> {
+        let x = SVector::<f64, N>::from_column_slice(z);
+        let (_, g, h) = hessian(
+            |q: SVector<Dual2SVec64<N>, N>| {
+                let s = q.as_slice();
+                let (jj, ph) = chain(f, &s[..N - 1]);
+                Some(gap(f, c, &jj, &ph, &s[N - 1]))
+            },
+            &x,
+        )?;
+        Some((
+            DVector::from_column_slice(g.as_slice()),
+            DMatrix::from_column_slice(N, N, h.as_slice()),
+        ))
+    }
+    match z.len() {
+        3 => fixed::<3>(f, c, z),
+        4 => fixed::<4>(f, c, z),
+        5 => fixed::<5>(f, c, z),
+        6 => fixed::<6>(f, c, z),
+        _ => {
+            let m = z.len() - 1;
+            hessian(
+                |q: DVector<Dual2DVec64>| {
+                    let s = q.as_slice();
+                    let (jj, ph) = chain(f, &s[..m]);
+                    Some(gap(f, c, &jj, &ph, &s[m]))
+                },
+                &DVector::from_column_slice(z),
+            )
+            .map(|(_, g, h)| (g, h))
+        }
+    }
 }
 
 /// A straight profile's contact height from the torque balance of its two eliminated joints:
@@ -747,7 +812,7 @@ fn straight_height(f: &GeneralDesign, plan: &Plan, theta: &[f64]) -> Option<f64>
     let Kind::FoldStraight { i } = plan.kind else {
         return None;
     };
-    let tau = torques(f, theta)?;
+    let (tau, _) = torques(f, theta)?;
     let (joints, _) = chain(f, theta);
     let force = (tau[i - 1] - tau[i]) / (joints[i][1] - joints[i - 1][1]);
     let y = joints[i][1] + tau[i] / force;
@@ -800,20 +865,13 @@ fn classify(
     let n = m + 1;
     let mut z = theta.to_vec();
     z.push(y);
-    let zv = DVector::from_column_slice(&z);
-    let (_, grad_v, hess_v) =
-        hessian(|q: DVector<Dual2DVec64>| energy(f, &q.as_slice()[..m]), &zv)?;
+    let (tau, curv) = torques(f, theta)?;
+    let grad_v = DVector::from_fn(n, |k, _| if k < m { tau[k] } else { 0.0 });
+    let hess_v = DMatrix::from_fn(n, n, |a, b| if a == b && a < m { curv[a] } else { 0.0 });
     let mut rows: Vec<DVector<f64>> = Vec::new();
     let mut curvatures: Vec<DMatrix<f64>> = Vec::new();
     for &c in &set.contacts {
-        let (_, g, h) = hessian(
-            |q: DVector<Dual2DVec64>| {
-                let s = q.as_slice();
-                let (jj, ph) = chain(f, &s[..m]);
-                Some(gap(f, c, &jj, &ph, &s[m]))
-            },
-            &zv,
-        )?;
+        let (g, h) = gap_derivatives(f, c, &z)?;
         rows.push(g);
         curvatures.push(h);
     }
