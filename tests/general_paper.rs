@@ -3,7 +3,11 @@
 //! `stablegrasp::find_equilibria` to 1e-9 mm and 1e-9 rad, with the same stability, on Table III,
 //! Figs. 4-6 and random designs.
 
+use std::f64::consts::{FRAC_PI_2, PI};
+
 use proptest::prelude::*;
+use stablegrasp::finger::design::Phalanx;
+use stablegrasp::finger::equilibrium::{curve_domain, curve_point, torque_residual};
 use stablegrasp::finger::stability::Stability;
 use stablegrasp::general::equilibria::{BoundKind, GeneralEquilibrium};
 use stablegrasp::general::model::Candidate;
@@ -30,13 +34,51 @@ fn distal_only(g: &GeneralDesign, all: &[GeneralEquilibrium]) -> Vec<GeneralEqui
         .collect()
 }
 
+/// 1e-9 mm for positions within reach of the finger; relative 1e-11 for the far equilibria of a
+/// straight phalanx whose contact lies metres beyond its tip (f64 cannot do better there).
+fn ytol(y: f64) -> f64 {
+    1e-9 * (y.abs() / 100.0).max(1.0)
+}
+
 /// Compare the two solvers on one design; returns the number of equilibria compared.
 fn compare(d: &Design) -> usize {
     let paper = find_equilibria(d);
     let g = GeneralDesign::from_paper(d);
     let general = distal_only(&g, &find_general_equilibria(&g));
+    // Beyond the tip the paper's solver can drop an equilibrium that the general solver finds
+    // (seen near θ1 = 0, where θ1 = acos(...) has an infinite slope on its Ψ grid, and at
+    // Ψ > π/2, far past the tip). Every such extra equilibrium must be genuine
+    // (the paper's own free-state torque balance, Eqs. 10-11, holds at it) and beyond the tip.
+    let extra: Vec<&GeneralEquilibrium> = general
+        .iter()
+        .filter(|e| !paper.iter().any(|p| (e.y - p.y).abs() < ytol(p.y)))
+        .collect();
+    for e in &extra {
+        let Phalanx::Curved { radius } = d.phalanx() else {
+            panic!("{d:?}: extra equilibrium {e:?} on a straight phalanx");
+        };
+        let psi = e.angles[0] + e.angles[1] - FRAC_PI_2;
+        let psi = psi.rem_euclid(2.0 * PI);
+        // Only beyond the tip, where the paper's solver is not asked to be complete.
+        let (lo, hi) = curve_domain(d, radius).unwrap();
+        assert!(e.limits.is_empty(), "{d:?}: extra {e:?}");
+        assert!(
+            e.violations.iter().any(|v| v == "beyond_tip"),
+            "{d:?}: extra {e:?}"
+        );
+        assert!(
+            psi > lo && psi < hi,
+            "{d:?}: extra {e:?} (Ψ {psi} in [{lo}, {hi}])"
+        );
+        let point = curve_point(d, radius, psi).unwrap();
+        assert!((point.theta1 - e.angles[0]).abs() < 1e-9, "{d:?}: {e:?}");
+        assert!(
+            torque_residual(d, &point).abs() < 1e-9 * (d.l1() + d.l2()),
+            "{d:?}: {e:?}"
+        );
+    }
     assert_eq!(
-        paper.len(),
+        paper.len() + extra.len(),
         general.len(),
         "{d:?}\npaper: {paper:#?}\ngeneral: {general:#?}"
     );
@@ -44,7 +86,7 @@ fn compare(d: &Design) -> usize {
         let limit = p.state == State::Limit;
         let e = general
             .iter()
-            .find(|e| (e.y - p.y).abs() < 1e-9 && e.limits.is_empty() != limit)
+            .find(|e| (e.y - p.y).abs() < ytol(p.y) && e.limits.is_empty() != limit)
             .unwrap_or_else(|| panic!("{d:?}: paper equilibrium {p:?} missing in {general:#?}"));
         assert!(
             (e.angles[0] - p.theta1).abs() < 1e-9,

@@ -494,10 +494,7 @@ impl Checker<'_> {
     fn non_negative_or(&self, key: &str, n: &Option<RawNum>, default: f64) -> Result<f64> {
         match self.optional(key, n)? {
             None => Ok(default),
-            Some((x, o)) if x.is_finite() && x >= 0.0 => {
-                let _ = o;
-                Ok(x)
-            }
+            Some((x, _)) if x.is_finite() && x >= 0.0 => Ok(x),
             Some((x, o)) => Err(invalid(key, x, &o, "must be finite and not negative")),
         }
     }
@@ -598,7 +595,10 @@ impl TryFrom<&RawGeneral> for GeneralDesign {
         };
         design.check_reach(raw)?;
         if let Actuation::FourBar(f) = &design.actuation {
-            let origin = raw.fourbar.as_ref().map(|f| f.origin.clone()).unwrap();
+            let origin = raw
+                .fourbar
+                .as_ref()
+                .map_or(Origin::Program, |f| f.origin.clone());
             design.check_assembly(f, &origin)?;
         }
         Ok(design)
@@ -786,14 +786,12 @@ impl GeneralDesign {
 
     /// The farthest any profile point can be from J1 (mm): an upper bound on the chain's reach.
     pub fn reach(&self) -> f64 {
-        let n = self.phalanges.len();
         self.phalanges
             .iter()
             .enumerate()
             .map(|(i, p)| {
                 let below: f64 = self.phalanges[..i].iter().map(|q| q.length).sum();
                 let (a, b) = p.corner();
-                let _ = n;
                 below + a.hypot(b).max(p.thickness.hypot(p.length)).max(a + b)
             })
             .fold(0.0, f64::max)

@@ -410,13 +410,19 @@ fn param_domain(f: &GeneralDesign, plan: &Plan, k: usize) -> (f64, f64) {
     if k < plan.joints.len() {
         joint_domain(f, plan.joints[k])
     } else {
-        let top: f64 = f
-            .phalanges
-            .iter()
-            .map(|p| p.length + p.thickness + p.corner().1)
-            .sum();
-        (f.robj, top + 2.0 * f.robj)
+        (f.robj, y_top(f))
     }
+}
+
+/// The highest object position searched (mm): above it no profile point of the chain (each
+/// profile within its length and its depth of J) can reach the object.
+fn y_top(f: &GeneralDesign) -> f64 {
+    let top: f64 = f
+        .phalanges
+        .iter()
+        .map(|p| p.length + p.thickness + p.corner().1)
+        .sum();
+    top + 2.0 * f.robj
 }
 
 /// Sampling cells of each 1-D search; the dense-scan tests check this resolution.
@@ -976,7 +982,10 @@ pub(crate) fn tangent_basis(jac: &DMatrix<f64>) -> DMatrix<f64> {
     let jjt = jac * jac.transpose();
     let proj = match jjt.clone().try_inverse() {
         Some(inv) => DMatrix::identity(n, n) - jac.transpose() * inv * jac,
-        None => DMatrix::identity(n, n) - jac.clone().pseudo_inverse(1e-12).unwrap() * jac,
+        None => match jac.clone().pseudo_inverse(1e-12) {
+            Ok(pinv) => DMatrix::identity(n, n) - pinv * jac,
+            Err(_) => DMatrix::identity(n, n),
+        },
     };
     let eig = proj.symmetric_eigen();
     let cols: Vec<DVector<f64>> = (0..n)

@@ -1,0 +1,126 @@
+//! Completeness of the power-grasp search (issue 9, item 2): on the paper's finger with both
+//! phalanges touching the object, a dense scan of an independent formulation — the paper's own
+//! closed-form geometry (`finger::geometry::theta2_from_contact`) along Y, θ1 from the proximal
+//! line's contact — finds exactly the equilibria the general solver reports for that active set.
+
+use std::f64::consts::PI;
+
+use num_dual::{Dual64, DualNum, first_derivative};
+use proptest::prelude::*;
+use stablegrasp::Design;
+use stablegrasp::finger::energy::potential;
+use stablegrasp::finger::geometry::{contact_point, theta2_from_contact};
+use stablegrasp::general::model::Candidate;
+use stablegrasp::general::{GeneralDesign, find_general_equilibria};
+
+/// θ1 with the proximal phalanx's line (thickness 0) touching the object at (0, y):
+/// L0 sin θ1 - y cos θ1 = Robj, both roots.
+fn theta1_roots<D: DualNum<Primitive = f64>>(d: &Design, y: D) -> [Option<D>; 2] {
+    let r = (y.clone() * y.clone() + d.l0() * d.l0()).sqrt();
+    let ratio = r.recip() * d.robj();
+    if ratio.re().abs() > 1.0 {
+        return [None, None];
+    }
+    // L0 sin θ - y cos θ = r sin(θ - δ), δ = atan(y / L0).
+    let delta = (y / d.l0()).atan();
+    let a = ratio.asin();
+    [Some(delta.clone() + a.clone()), Some(delta + PI - a)]
+}
+
+/// V along the two-contact curve on root `k` of θ1, with its derivative in Y.
+fn energy_along(d: &Design, k: usize, y: f64) -> Option<(f64, f64, f64, f64)> {
+    let (_, dv) = first_derivative(
+        |y: Dual64| {
+            let t1 = theta1_roots(d, y)[k]?;
+            let t2 = theta2_from_contact(d, t1, Dual64::from(0.0), y)?;
+            Some(potential(d, t1, t2))
+        },
+        y,
+    )?;
+    let t1 = theta1_roots(d, y)[k]?;
+    let t2 = theta2_from_contact(d, t1, 0.0, y)?;
+    // The physical domain: θ1 in (0, π), both contacts ahead of their joints.
+    let s1 = d.l0() * t1.cos() + y * t1.sin();
+    let cp = contact_point(d, t1, t2, 0.0, y);
+    let ahead = cp.psi.map_or(cp.along > 0.0, |p| p > 0.0 && p < PI);
+    (t1 > 0.0 && t1 < PI && s1 > 0.0 && ahead).then_some((dv, t1, t2, y))
+}
+
+fn scan(d: &Design) -> Vec<(f64, f64, f64)> {
+    let (lo, hi) = (d.robj() + 1e-6, d.l1() + d.l2() + 3.0 * d.robj() + d.d());
+    let n = 20000;
+    let mut out = Vec::new();
+    for k in 0..2 {
+        let ys: Vec<f64> = (0..=n)
+            .map(|i| lo + (hi - lo) * i as f64 / n as f64)
+            .collect();
+        let vals: Vec<Option<f64>> = ys
+            .iter()
+            .map(|&y| energy_along(d, k, y).map(|v| v.0))
+            .collect();
+        for i in 0..n {
+            let (Some(a), Some(b)) = (vals[i], vals[i + 1]) else {
+                continue;
+            };
+            if a * b > 0.0 {
+                continue;
+            }
+            let (mut p, mut q, mut fp) = (ys[i], ys[i + 1], a);
+            for _ in 0..80 {
+                let mid = 0.5 * (p + q);
+                let Some((fm, ..)) = energy_along(d, k, mid) else {
+                    break;
+                };
+                if fm * fp > 0.0 {
+                    p = mid;
+                    fp = fm;
+                } else {
+                    q = mid;
+                }
+            }
+            if let Some((_, t1, t2, y)) = energy_along(d, k, 0.5 * (p + q)) {
+                out.push((y, t1, t2));
+            }
+        }
+    }
+    out
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 60, ..ProptestConfig::default() })]
+    #[test]
+    fn two_contact_equilibria_match_a_dense_scan(
+        l0 in 20.0..60.0f64, l1 in 50.0..110.0f64, l2 in 50.0..110.0f64,
+        r1 in 5.0..20.0f64, r2 in 2.0..10.0f64, dd in 0.0..10.0f64,
+        rph in prop_oneof![Just(f64::INFINITY), 60.0..300.0f64],
+        k in prop_oneof![Just(0.0), 0.0..120.0f64], t20 in -0.6..0.6f64, robj in 10.0..50.0f64,
+    ) {
+        prop_assume!(robj < rph);
+        let sets = [
+            format!("L0={l0}"), format!("L1={l1}"), format!("L2={l2}"), format!("r1={r1}"),
+            format!("r2={r2}"), format!("d={dd}"), format!("Rph={rph}"), "theta2_ml=none".to_string(),
+            format!("K={k}"), format!("theta2_0={t20}"), format!("Robj={robj}"),
+        ];
+        let d = Design::from_sources(None, &sets).unwrap();
+        let g = GeneralDesign::from_paper(&d);
+        let solver: Vec<_> = find_general_equilibria(&g)
+            .into_iter()
+            .filter(|e| e.limits.is_empty()
+                && e.contacts.iter().map(|c| c.candidate).collect::<Vec<_>>() == [Candidate::Profile(0), Candidate::Profile(1)]
+                && e.y > g.robj)
+            .collect();
+        let found = scan(&d);
+        for (y, t1, t2) in &found {
+            prop_assert!(
+                solver.iter().any(|e| (e.y - y).abs() < 1e-6 && (e.angles[0] - t1).abs() < 1e-6 && (e.angles[1] - t2).abs() < 1e-6),
+                "scan found Y = {y}, θ = ({t1}, {t2}) which the solver missed: {solver:#?}"
+            );
+        }
+        for e in &solver {
+            prop_assert!(
+                found.iter().any(|(y, ..)| (e.y - y).abs() < 1e-6),
+                "the solver's {e:?} is not in the scan {found:?}"
+            );
+        }
+    }
+}
