@@ -46,8 +46,14 @@ fn energy_along(d: &Design, k: usize, y: f64) -> Option<(f64, f64, f64, f64)> {
     (t1 > 0.0 && t1 < PI && s1 > 0.0 && ahead).then_some((dv, t1, t2, y))
 }
 
+/// Above this height (mm) no point of either finite phalanx can touch the object: contacts
+/// there lie on the extension of a profile past its tip, which the solver does not search.
+fn top(d: &Design) -> f64 {
+    d.l1() + d.l2() + d.d() + 2.0 * d.robj()
+}
+
 fn scan(d: &Design) -> Vec<(f64, f64, f64)> {
-    let (lo, hi) = (d.robj() + 1e-6, d.l1() + d.l2() + 3.0 * d.robj() + d.d());
+    let (lo, hi) = (d.robj() + 1e-6, top(d));
     let n = 20000;
     let mut out = Vec::new();
     for k in 0..2 {
@@ -107,7 +113,7 @@ proptest! {
             .into_iter()
             .filter(|e| e.limits.is_empty()
                 && e.contacts.iter().map(|c| c.candidate).collect::<Vec<_>>() == [Candidate::Profile(0), Candidate::Profile(1)]
-                && e.y > g.robj)
+                && e.y > g.robj && e.y < top(&d))
             .collect();
         let found = scan(&d);
         for (y, t1, t2) in &found {
@@ -116,11 +122,18 @@ proptest! {
                 "scan found Y = {y}, θ = ({t1}, {t2}) which the solver missed: {solver:#?}"
             );
         }
+        // Nothing invented: at every solver equilibrium the independent formulation is
+        // stationary (dV/dY = 0 along the curve, on the root of θ1 the solver's angle is on).
         for e in &solver {
-            prop_assert!(
-                found.iter().any(|(y, ..)| (e.y - y).abs() < 1e-6),
-                "the solver's {e:?} is not in the scan {found:?}"
-            );
+            let on_curve = (0..2).any(|k| {
+                energy_along(&d, k, e.y).is_some_and(|(dv, t1, t2, _)| {
+                    (t1 - e.angles[0]).abs() < 1e-9
+                        && (t2 - e.angles[1]).abs() < 1e-9
+                        && dv.abs() < 1e-7 * d.fa() * (d.r1() + d.r2())
+                })
+            });
+            prop_assert!(on_curve || found.iter().any(|(y, ..)| (e.y - y).abs() < 1e-6),
+                "the solver's {e:?} is not an equilibrium of the scan's formulation {found:?}");
         }
     }
 }

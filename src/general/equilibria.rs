@@ -536,7 +536,16 @@ fn critical_points_2d(f: &GeneralDesign, plan: &Plan, branches: u32) -> Vec<Vec<
     let (ulo, uhi) = param_domain(f, plan, 0);
     let (vlo, vhi) = param_domain(f, plan, 1);
     let pad = 1e-9 * (uhi - ulo);
-    let inner = |u: f64| -> Vec<(f64, f64)> {
+    let vpad = 1e-9 * (vhi - vlo);
+    let edge_sign = |u: f64, v: f64| {
+        first_derivative(
+            |v| reduced_energy(f, plan, &[num_dual::Dual64::from(u), v], branches),
+            v,
+        )
+        .map_or(0.0, |(_, d)| d.signum())
+    };
+    let inner = |u: f64| -> Line {
+        let edges = [edge_sign(u, vlo + vpad), edge_sign(u, vhi - vpad)];
         let eval = |v: f64| {
             let (_, d1, d2, d3) = third_derivative(
                 |v| reduced_energy(f, plan, &[num_dual::Dual3_64::from(u), v], branches),
@@ -545,7 +554,7 @@ fn critical_points_2d(f: &GeneralDesign, plan: &Plan, branches: u32) -> Vec<Vec<
             Some([d1, d2, d3])
         };
         let defined = |v: f64| configure::<f64>(f, plan, &[u, v], branches).is_some();
-        roots_1d(defined, eval, vlo, vhi)
+        let roots = roots_1d(defined, eval, vlo, vhi)
             .into_iter()
             .filter_map(|v| {
                 let (_, gu) = first_derivative(
@@ -554,28 +563,22 @@ fn critical_points_2d(f: &GeneralDesign, plan: &Plan, branches: u32) -> Vec<Vec<
                 )?;
                 Some((v, gu))
             })
-            .collect()
+            .collect();
+        Line { roots, edges }
     };
     let us: Vec<f64> = (0..=OUTER)
         .map(|k| ulo + pad + (uhi - ulo - 2.0 * pad) * k as f64 / OUTER as f64)
         .collect();
-    let lines: Vec<Vec<(f64, f64)>> = us.iter().map(|&u| inner(u)).collect();
+    let lines: Vec<Line> = us.iter().map(|&u| inner(u)).collect();
     let mut seeds = Vec::new();
     for k in 0..OUTER {
-        let (a, b) = (&lines[k], &lines[k + 1]);
-        if a.len() == b.len() {
-            for (p, q) in a.iter().zip(b) {
-                if p.1 * q.1 <= 0.0 {
-                    let t = p.1 / (p.1 - q.1);
-                    let t = if t.is_finite() { t } else { 0.5 };
-                    seeds.push([us[k] + t * (us[k + 1] - us[k]), p.0 + t * (q.0 - p.0)]);
-                }
-            }
-        } else {
-            // The root curves fold between these grid lines: try Newton from every root.
-            seeds.extend(a.iter().map(|p| [us[k], p.0]));
-            seeds.extend(b.iter().map(|q| [us[k + 1], q.0]));
-        }
+        seed_between(
+            &inner,
+            (us[k], &lines[k]),
+            (us[k + 1], &lines[k + 1]),
+            0,
+            &mut seeds,
+        );
     }
     let mut out: Vec<Vec<f64>> = Vec::new();
     for s in seeds {
@@ -588,6 +591,47 @@ fn critical_points_2d(f: &GeneralDesign, plan: &Plan, branches: u32) -> Vec<Vec<
         }
     }
     out
+}
+
+/// The roots (v, ∂V/∂u) of ∂V/∂v on one grid line of the outer parameter u, and the sign of
+/// ∂V/∂v at the two ends of v's range.
+struct Line {
+    roots: Vec<(f64, f64)>,
+    edges: [f64; 2],
+}
+
+/// Newton seeds between two grid lines of the outer parameter. Where both lines carry as many
+/// roots of ∂V/∂v and ∂V/∂v keeps its sign at both ends of v's range (no root curve leaves or
+/// enters through them), the roots are paired in order and a sign change of ∂V/∂u along a pair
+/// seeds a Newton step at the interpolated crossing. Otherwise (a root curve folds, ends at the
+/// edge of the manifold or crosses an end of v's range) the interval is halved until they agree,
+/// down to 1/256 of a grid cell, and at that depth every root seeds one.
+fn seed_between(
+    inner: &impl Fn(f64) -> Line,
+    a: (f64, &Line),
+    b: (f64, &Line),
+    depth: usize,
+    seeds: &mut Vec<[f64; 2]>,
+) {
+    let (ra, rb) = (&a.1.roots, &b.1.roots);
+    let same_edges = a.1.edges == b.1.edges;
+    if ra.len() == rb.len() && same_edges {
+        for (p, q) in ra.iter().zip(rb) {
+            if p.1 * q.1 <= 0.0 {
+                let t = p.1 / (p.1 - q.1);
+                let t = if t.is_finite() { t } else { 0.5 };
+                seeds.push([a.0 + t * (b.0 - a.0), p.0 + t * (q.0 - p.0)]);
+            }
+        }
+    } else if depth < 8 {
+        let mid = 0.5 * (a.0 + b.0);
+        let line = inner(mid);
+        seed_between(inner, a, (mid, &line), depth + 1, seeds);
+        seed_between(inner, (mid, &line), b, depth + 1, seeds);
+    } else {
+        seeds.extend(ra.iter().map(|p| [a.0, p.0]));
+        seeds.extend(rb.iter().map(|q| [b.0, q.0]));
+    }
 }
 
 fn newton_2d(
