@@ -538,3 +538,15 @@ fn the_json_has_the_issue_9_shape() {
     assert_eq!(grasp["contacts"][0]["phalanx"], 2);
     let _ = BoundKind::Max;
 }
+
+#[test]
+fn results_do_not_depend_on_the_thread_count() {
+    let g = example("three-phalanx");
+    let many = find_general_equilibria(&g);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let one = pool.install(|| find_general_equilibria(&g));
+    assert_eq!(many, one);
+}

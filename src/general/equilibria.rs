@@ -721,11 +721,15 @@ pub fn active_sets(f: &GeneralDesign) -> Vec<ActiveSet> {
 }
 
 /// Every equilibrium of the design (object on the line of symmetry), by increasing Y.
+/// The active sets are searched in parallel (rayon); the result does not depend on the number
+/// of threads.
 pub fn find_general_equilibria(f: &GeneralDesign) -> Vec<GeneralEquilibrium> {
-    let mut out: Vec<GeneralEquilibrium> = Vec::new();
-    for set in active_sets(f) {
-        out.extend(equilibria_of(f, &set));
-    }
+    use rayon::prelude::*;
+    let per_set: Vec<Vec<GeneralEquilibrium>> = active_sets(f)
+        .par_iter()
+        .map(|set| equilibria_of(f, set))
+        .collect();
+    let mut out: Vec<GeneralEquilibrium> = per_set.into_iter().flatten().collect();
     out.sort_by(|a, b| a.y.total_cmp(&b.y));
     out
 }
