@@ -550,3 +550,65 @@ fn results_do_not_depend_on_the_thread_count() {
     let one = pool.install(|| find_general_equilibria(&g));
     assert_eq!(many, one);
 }
+
+/// At a point of a torque table V is only C¹: the solver must not pretend one side's Hessian.
+/// Put a kink of T1 exactly at the paper finger's free equilibrium (θ1*, θ2*) (T1(θ1*) = Fa r1,
+/// so the equilibrium stays), with slope 0 on the left and S on the right. The smooth designs
+/// "tendon" and "tendon + spring S at rest θ1*" have the two one-sided Hessians; the kinked
+/// equilibrium must be stable (unstable) only if both are, neutral otherwise.
+#[test]
+fn a_torque_table_kink_at_an_equilibrium_is_judged_on_both_sides() {
+    use stablegrasp::finger::stability::Stability;
+    let tendon = GeneralDesign::from_paper(&Design::default());
+    let free = |g: &GeneralDesign| {
+        find_general_equilibria(g)
+            .into_iter()
+            .find(|e| {
+                e.limits.is_empty()
+                    && e.contacts.len() == 1
+                    && e.contacts[0].candidate == Candidate::Profile(1)
+                    && (e.y - 112.6).abs() < 1.0
+            })
+            .unwrap()
+    };
+    let star = free(&tendon);
+    let (t1, t2) = (star.angles[0], star.angles[1]);
+    let Actuation::Tendon { force, pulleys } = tendon.actuation.clone() else {
+        unreachable!()
+    };
+    for s in [300.0, 5000.0] {
+        let mut right = tendon.clone();
+        right.phalanges[0].stiffness = s;
+        right.phalanges[0].rest = t1;
+        let mut kinked = tendon.clone();
+        kinked.actuation = Actuation::Tables(vec![
+            TorqueTable {
+                points: vec![
+                    (t1 - 1.0, force * pulleys[0]),
+                    (t1, force * pulleys[0]),
+                    (t1 + 1.0, force * pulleys[0] + s),
+                ],
+            },
+            TorqueTable {
+                points: vec![
+                    (t2 - 1.0, force * pulleys[1]),
+                    (t2 + 1.0, force * pulleys[1]),
+                ],
+            },
+        ]);
+        let (l, r, k) = (
+            star.hessian.stability,
+            free(&right).hessian.stability,
+            free(&kinked),
+        );
+        assert!(
+            (k.angles[0] - t1).abs() < 1e-9 && (k.y - star.y).abs() < 1e-9,
+            "{k:?}"
+        );
+        let expected = if l == r { l } else { Stability::Neutral };
+        assert_eq!(
+            k.hessian.stability, expected,
+            "S = {s}: left {l:?}, right {r:?}"
+        );
+    }
+}

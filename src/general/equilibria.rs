@@ -1094,11 +1094,16 @@ fn reduced_stability(
         if limits.iter().any(|l| l.0 == j) {
             continue;
         }
-        let on_point = t.points.iter().any(|p| (p.0 - theta[j]).abs() < 1e-9);
-        if on_point {
-            let (_, left, right) = table_torque(t, theta[j]);
-            // The energy's second derivative used the segment ending at the point (the left).
-            alt[(j, j)] += right - left;
+        if let Some(&(point, _)) = t.points.iter().find(|p| (p.0 - theta[j]).abs() < 1e-9) {
+            let (_, left, right) = table_torque(t, point);
+            // The energy's second derivative used the segment the angle fell in: the one ending
+            // at the point when θ <= point, the one starting there otherwise.
+            let (used, other) = if theta[j] <= point {
+                (left, right)
+            } else {
+                (right, left)
+            };
+            alt[(j, j)] += other - used;
             kinked = true;
         }
     }
