@@ -174,6 +174,12 @@ fn errors_name_the_value_and_the_line() {
         &four.replace("branch = 1", "branch = 0.5"),
         &["fourbar.branch", "+1 or -1"],
     );
+    // Too many phalanges for the active-set enumeration.
+    let seven = format!(
+        "{PAPER}{}",
+        "[[phalanx]]\nlength = 10\npulley = 1\n".repeat(5)
+    );
+    refused(&seven, &["7 tables", "at most 6"]);
     // Malformed TOML.
     refused("L0 = = 4", &["f.toml:1", "malformed"]);
 }

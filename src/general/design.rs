@@ -418,6 +418,10 @@ pub enum Actuation {
     Tables(Vec<TorqueTable>),
 }
 
+/// The most phalanges a design may have: the equilibrium search enumerates every active set
+/// (2·3^M contact sets times the bound combinations).
+pub const MAX_PHALANGES: usize = 6;
+
 /// A checked general finger with its object.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GeneralDesign {
@@ -529,6 +533,20 @@ impl TryFrom<&RawGeneral> for GeneralDesign {
                 format!("{m} table(s)"),
                 &origin,
                 "a finger needs at least two [[phalanx]] tables (M >= 2)",
+            ));
+        }
+        if m > MAX_PHALANGES {
+            let origin = raw.phalanges[MAX_PHALANGES]
+                .origin
+                .clone()
+                .unwrap_or(Origin::Program);
+            return Err(invalid(
+                "phalanx",
+                format!("{m} tables"),
+                &origin,
+                &format!(
+                    "the equilibrium search enumerates 2·3^M contact sets: at most {MAX_PHALANGES} phalanges"
+                ),
             ));
         }
         let mut phalanges = Vec::with_capacity(m);
