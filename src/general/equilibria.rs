@@ -18,11 +18,15 @@
 //! - Several contacts: each eliminates a joint; the remaining joint angles and Y (unless the palm
 //!   fixes Y = Robj) parametrize the manifold, and equilibria are critical points of V on it.
 //!
-//! With one parameter left, the critical points are every root of V' found by the complete 1-D
-//! search of [`crate::numerics::roots`]. With two, the search is nested: on a grid of the first
-//! parameter, every root of ∂V/∂v in the second (complete in 1-D); the curves these roots trace
-//! are followed and a sign change of ∂V/∂u along them seeds a 2-D Newton step. Active sets that
-//! leave three or more parameters are not searched (M >= 4 with at most one bound active).
+//! Free joints above every contact enter no constraint, and V is separable: each sits at a root of
+//! its own torque, found alone (complete 1-D search) and then held. With one parameter left, the
+//! critical points are every root of V' found by the complete 1-D search of
+//! [`crate::numerics::roots`]. With two, the search is nested: on a grid of the first parameter,
+//! every root of ∂V/∂v in the second (complete in 1-D); the curves these roots trace are followed,
+//! a grid cell is halved wherever the root count or the sign of ∂V/∂v at the ends of v's range
+//! changes, and a sign change of ∂V/∂u along a curve seeds a 2-D Newton step. This 2-D search is
+//! not proven complete; the dense-scan tests check it on random three-phalanx fingers. Active sets
+//! that leave three or more parameters (M >= 4 with few bounds active) are not searched.
 //!
 //! Every candidate is then checked on the full KKT system: multipliers from ∇V = Jᵀλ, contact
 //! forces > 0, limit multipliers of the right sign, no penetration of any other profile, corner or
