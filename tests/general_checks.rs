@@ -470,9 +470,10 @@ proptest! {
             prop_assert!((t[2] - e.angles[2]).abs() < 1e-9 && (y - e.y).abs() < 1e-9, "{e:?}");
             prop_assert!(res[0].abs() < 1e-8 * (1.0 + r[0] * 10.0) && res[1].abs() < 1e-8 * (1.0 + r[1] * 10.0), "{e:?}: {res:?}");
         }
-        // Nothing missed: every equilibrium of the scan is one of the solver's.
+        // Nothing missed: every equilibrium of the scan with the object above the palm
+        // (Y > Robj, the physical domain) is one of the solver's.
         let found = scan(&g);
-        for (t, y) in &found {
+        for (t, y) in found.iter().filter(|(_, y)| *y > g.robj) {
             prop_assert!(
                 solver.iter().any(|e| (e.angles[0] - t[0]).abs() < 1e-6 && (e.angles[1] - t[1]).abs() < 1e-6 && (e.y - y).abs() < 1e-5),
                 "scan found θ = {t:?}, Y = {y} which the solver missed: {solver:#?}"
