@@ -46,8 +46,9 @@ fn compare(d: &Design) -> usize {
     let g = GeneralDesign::from_paper(d);
     let general = distal_only(&g, &find_general_equilibria(&g));
     // Beyond the tip the paper's solver can drop an equilibrium that the general solver finds
-    // (seen near θ1 = 0, where θ1 = acos(...) has an infinite slope on its Ψ grid, and at
-    // Ψ > π/2, far past the tip). Every such extra equilibrium must be genuine
+    // (seen near θ1 = 0, where θ1 = acos(...) has an infinite slope on its Ψ grid; at Ψ > π/2,
+    // far past the tip; and where its θ2 = Ψ + π/2 - θ1 leaves (-π, π] while the joint's angle
+    // wrapped into it balances). Every such extra equilibrium must be genuine
     // (the paper's own free-state torque balance, Eqs. 10-11, holds at it) and beyond the tip.
     let extra: Vec<&GeneralEquilibrium> = general
         .iter()
@@ -70,11 +71,19 @@ fn compare(d: &Design) -> usize {
             psi > lo && psi < hi,
             "{d:?}: extra {e:?} (Ψ {psi} in [{lo}, {hi}])"
         );
-        let point = curve_point(d, radius, psi).unwrap();
+        let mut point = curve_point(d, radius, psi).unwrap();
         assert!((point.theta1 - e.angles[0]).abs() < 1e-9, "{d:?}: {e:?}");
+        // The paper's curve may give θ2 outside (-π, π] (then it drops the point); the general
+        // model uses the joint's physical angle, which differs by 2π and changes the spring's
+        // torque.
+        let turns = (point.theta2 - e.angles[1]) / (2.0 * PI);
+        assert!((turns - turns.round()).abs() < 1e-9, "{d:?}: {e:?}");
+        point.theta2 = e.angles[1];
+        // (mm; 1e-7 relative: near θ1 = 0 the paper's θ1 = acos(...) is ill-conditioned.)
+        let residual = torque_residual(d, &point).abs();
         assert!(
-            torque_residual(d, &point).abs() < 1e-9 * (d.l1() + d.l2()),
-            "{d:?}: {e:?}"
+            residual < 1e-7 * (d.l1() + d.l2()),
+            "{d:?}: {e:?}: residual {residual}"
         );
     }
     assert_eq!(
