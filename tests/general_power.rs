@@ -95,9 +95,10 @@ fn scan(d: &Design) -> Vec<(f64, f64, f64)> {
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 60, ..ProptestConfig::default() })]
-    /// OPEN: this check fails on some random designs — the two-contact search misses
-    /// equilibria the scan finds (see `known_miss_two_contacts_next_to_a_gap_in_the_manifold`).
-    /// It is ignored so that the suite stays green; run it with `--ignored` while fixing.
+    /// OPEN: this check still fails on some random designs — the two-contact search misses
+    /// equilibria the scan finds (e.g. L0 = 20, L1 = 50, L2 = 50, r1 = 5, r2 = 2, d = 4.77e-5,
+    /// Rph = inf, K = 0, no limit, Robj = 10: Y = 46.98 with θ2 = 0.0007). It is ignored so that the suite stays green; run it with
+    /// `--ignored` while fixing.
     #[test]
     #[ignore]
     fn two_contact_equilibria_match_a_dense_scan(
@@ -143,14 +144,11 @@ proptest! {
     }
 }
 
-/// KNOWN MISS (open): on this design the general solver misses the two-contact equilibrium at
-/// Y = 58.286 mm, θ = (1.15523, 0.05528) that the scan finds (both gaps vanish there, the distal
-/// contact at Ψ = 0.0255 next to its joint). On that branch the manifold has a gap in Y (V is
-/// undefined for Y in about (54, 57.5)) and the root lies just past it; the 1-D search of the
-/// run that starts there does not report it. Run with `--ignored` to reproduce.
+/// A regression: on this design the manifold has a hole in Y (V undefined for Y in about
+/// (54, 57.5) on one branch) that fell between two samples of the definedness scan, and the
+/// two-contact equilibrium just past it (Y = 58.286 mm, θ = (1.15523, 0.05528)) was missed.
 #[test]
-#[ignore]
-fn known_miss_two_contacts_next_to_a_gap_in_the_manifold() {
+fn two_contacts_next_to_a_gap_in_the_manifold() {
     let sets = [
         "L0=36.650359506799916",
         "L1=66.10520353557645",

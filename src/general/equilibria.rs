@@ -431,6 +431,10 @@ fn y_top(f: &GeneralDesign) -> f64 {
 
 /// Sampling cells of each 1-D search; the dense-scan tests check this resolution.
 const CELLS: usize = 48;
+/// Cells of the (derivative-free) scan for where a reduced energy is defined: finer than
+/// [`CELLS`], since a hole in the manifold that no sample sees splits no run, and the root search
+/// across it fails.
+const DEFINED_CELLS: usize = 4 * CELLS;
 /// Grid lines of the outer parameter of a 2-D search.
 const OUTER: usize = 64;
 
@@ -486,7 +490,7 @@ fn roots_1d(
     hi: f64,
 ) -> Vec<f64> {
     let mut out = Vec::new();
-    for (a, b) in defined_runs(defined, lo, hi, CELLS) {
+    for (a, b) in defined_runs(defined, lo, hi, DEFINED_CELLS) {
         let pad = 1e-10 * (b - a).max(1e-12);
         let (a, b) = (a + pad, b - pad);
         if !(b > a) {
