@@ -257,6 +257,20 @@ pub enum Error {
         /// What the second output is.
         second: String,
     },
+    /// A value of a general finger design (GENERAL.md) that is readable but invalid: a bound
+    /// pair with min > max, an unsorted torque table, a linkage that does not assemble, fewer
+    /// than two phalanges, an object out of reach.
+    #[error("invalid design: {key} = {value} (from {origin}) {reason}")]
+    InvalidGeneral {
+        /// The value's path in the design file, e.g. `phalanx.2.max`.
+        key: Box<str>,
+        /// Its value, as a readable string.
+        value: Box<str>,
+        /// Where it came from.
+        origin: Origin,
+        /// What it must satisfy.
+        reason: String,
+    },
 }
 
 impl Error {
