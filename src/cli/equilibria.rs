@@ -1,8 +1,10 @@
 //! `stablegrasp equilibria`: every equilibrium of one design.
 
 use clap::Args;
+use stablegrasp::general::design::GeneralDesign;
+use stablegrasp::general::report::general_report;
 use stablegrasp::output::draw::finger_svg;
-use stablegrasp::output::reports::{EquilibriaReport, ObjectsReport};
+use stablegrasp::output::reports::{EquilibriaReport, GeneralEquilibriaReport, ObjectsReport};
 use stablegrasp::output::write::OutputSet;
 use stablegrasp::{Design, Origin, Param, Value, find_equilibria};
 
@@ -27,6 +29,11 @@ pub struct EquilibriaArgs {
 
 /// Run the command.
 pub fn run(args: &EquilibriaArgs) -> anyhow::Result<()> {
+    if let Some(path) = &args.design.design
+        && is_general(path)
+    {
+        return run_general(args, path);
+    }
     if args.objects.is_some() {
         return run_objects(args);
     }
@@ -75,4 +82,38 @@ fn run_objects(args: &EquilibriaArgs) -> anyhow::Result<()> {
             reason: "draws one design: give one object (or use `draw`)".into(),
         })
     })
+}
+
+/// Whether a design file is in the general form of docs/general-model.md (it lists its
+/// phalanges as `[[phalanx]]` tables) rather than the paper's flat parameters.
+fn is_general(path: &std::path::Path) -> bool {
+    std::fs::read_to_string(path).is_ok_and(|text| {
+        text.lines()
+            .any(|l| l.trim_start().starts_with("[[phalanx]]"))
+    })
+}
+
+/// A general finger: every symmetric equilibrium in the JSON shape of issue 9.
+fn run_general(args: &EquilibriaArgs, path: &std::path::Path) -> anyhow::Result<()> {
+    if args.objects.is_some() {
+        return Err(stablegrasp::Error::InvalidOption {
+            option: "--objects".into(),
+            value: args.objects.clone().unwrap_or_default(),
+            reason: "is not yet supported for a general design: use --set Robj=...".into(),
+        }
+        .into());
+    }
+    let design = GeneralDesign::from_sources(path, &args.design.sets)?;
+    let report = general_report(&design);
+    args.output.emit(
+        OutputSet::new(),
+        &GeneralEquilibriaReport { report: &report },
+        || {
+            Err(stablegrasp::Error::InvalidOption {
+                option: "--plot".into(),
+                value: path.display().to_string(),
+                reason: "drawing a general finger is not yet supported".into(),
+            })
+        },
+    )
 }

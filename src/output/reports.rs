@@ -181,6 +181,123 @@ impl Report for ObjectsReport<'_> {
     }
 }
 
+/// `equilibria` for a general finger (docs/general-model.md): every symmetric equilibrium with
+/// its contacts and active bounds, in the JSON shape of issue 9.
+#[derive(Debug, Clone, Copy)]
+pub struct GeneralEquilibriaReport<'a> {
+    /// The report, as [`crate::general::report::general_report`] builds it.
+    pub report: &'a crate::general::report::GeneralReport,
+}
+
+impl Report for GeneralEquilibriaReport<'_> {
+    fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
+        let r = self.report;
+        writeln!(w, "design: {}", r.design)?;
+        if r.equilibria.is_empty() {
+            return writeln!(w, "no equilibrium with the object on the line of symmetry");
+        }
+        writeln!(
+            w,
+            "{:>2}  {:>8}  {:<9}  {:<28}  {:<30}  {:<12}  {:<6}  valid",
+            "#",
+            "Y [mm]",
+            "grasp",
+            "angles [rad]",
+            "contacts (phalanx at mm: N)",
+            "limits",
+            "stable"
+        )?;
+        for (i, e) in r.equilibria.iter().enumerate() {
+            let angles: Vec<String> = e.angles.iter().map(|a| format!("{a:.4}")).collect();
+            let contacts: Vec<String> = e
+                .contacts
+                .iter()
+                .map(|c| format!("{} {} {:.1}: {:.3}", c.phalanx, c.at, c.position, c.force))
+                .collect();
+            let limits: Vec<String> = e
+                .limits
+                .iter()
+                .map(|l| format!("{} {}", l.joint, l.bound))
+                .collect();
+            let valid = if e.valid {
+                "yes".to_string()
+            } else {
+                format!("no ({})", e.violations.join(", "))
+            };
+            writeln!(
+                w,
+                "{:>2}  {:>8.2}  {:<9}  {:<28}  {:<30}  {:<12}  {:<6}  {valid}",
+                i + 1,
+                e.y,
+                e.grasp,
+                angles.join(" "),
+                contacts.join("; "),
+                if limits.is_empty() {
+                    "-".to_string()
+                } else {
+                    limits.join(", ")
+                },
+                if e.stable { "yes" } else { "no" },
+            )?;
+        }
+        let grasps: Vec<String> = r
+            .equilibria
+            .iter()
+            .filter(|e| e.stable && e.valid)
+            .map(|e| format!("{} grasp at Y = {:.1} mm", e.grasp, e.y))
+            .collect();
+        if grasps.is_empty() {
+            writeln!(w, "no stable grasp")
+        } else {
+            writeln!(w, "stable {}", grasps.join(" and "))
+        }
+    }
+
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+        json_pretty(w, self.report)
+    }
+
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
+        let mut c = csv_writer(w);
+        c.write_record([
+            "index",
+            "y",
+            "grasp",
+            "angles",
+            "contacts",
+            "limits",
+            "stable",
+            "valid",
+            "violations",
+        ])?;
+        for (i, e) in self.report.equilibria.iter().enumerate() {
+            let angles: Vec<String> = e.angles.iter().map(f64::to_string).collect();
+            let contacts: Vec<String> = e
+                .contacts
+                .iter()
+                .map(|c| format!("{}:{}:{}:{}", c.phalanx, c.at, c.position, c.force))
+                .collect();
+            let limits: Vec<String> = e
+                .limits
+                .iter()
+                .map(|l| format!("{}:{}", l.joint, l.bound))
+                .collect();
+            c.write_record([
+                (i + 1).to_string(),
+                e.y.to_string(),
+                e.grasp.to_string(),
+                angles.join(" "),
+                contacts.join(" "),
+                limits.join(" "),
+                e.stable.to_string(),
+                e.valid.to_string(),
+                e.violations.join(" "),
+            ])?;
+        }
+        c.flush()
+    }
+}
+
 /// One labelled pull-out run (Section II.D): the label is empty for the base design alone.
 #[derive(Debug, Clone)]
 pub struct PulloutSeries<'a> {
