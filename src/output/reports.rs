@@ -447,23 +447,10 @@ impl Report for LimitsReport<'_> {
             o.param.symbol()
         )?;
         for r in self.rows {
-            let iv: Vec<String> = r
-                .intervals
-                .iter()
-                .map(|i| {
-                    format!(
-                        "[{:.6} ({}), {:.6} ({})]",
-                        i.lower,
-                        i.lower_reason.name(),
-                        i.upper,
-                        i.upper_reason.name()
-                    )
-                })
-                .collect();
-            let iv = if iv.is_empty() {
+            let iv = if r.intervals.is_empty() {
                 format!("none ({})", reason_names(&r.reasons))
             } else {
-                iv.join(" ")
+                intervals_text(&r.intervals, 6)
             };
             writeln!(w, "{:>6}  {:>10.4}  {iv}", r.robj, r.over)?;
         }
@@ -542,6 +529,24 @@ impl Report for LimitsReport<'_> {
         }
         c.flush()
     }
+}
+
+/// Intervals for a table: `[0.4218 (leaves_limit), 1.2052 (beyond_tip)] ...` with `digits`
+/// decimals.
+fn intervals_text(intervals: &[crate::analyses::limits::Interval], digits: usize) -> String {
+    intervals
+        .iter()
+        .map(|i| {
+            format!(
+                "[{:.digits$} ({}), {:.digits$} ({})]",
+                i.lower,
+                i.lower_reason.name(),
+                i.upper,
+                i.upper_reason.name()
+            )
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// Reasons for "no grasp" joined for a table or CSV cell: `beyond_tip; leaves_limit`.
@@ -837,23 +842,10 @@ impl Report for SynthesisReport<'_> {
         writeln!(w, "objects: {:?} mm", self.objects)?;
         writeln!(w, "{px:>10}  {py} interval holding every object")?;
         for b in &s.bands {
-            let iv: Vec<String> = b
-                .intervals
-                .iter()
-                .map(|i| {
-                    format!(
-                        "[{:.4} ({}), {:.4} ({})]",
-                        i.lower,
-                        i.lower_reason.name(),
-                        i.upper,
-                        i.upper_reason.name()
-                    )
-                })
-                .collect();
-            let iv = if iv.is_empty() {
+            let iv = if b.intervals.is_empty() {
                 "none".to_string()
             } else {
-                iv.join(" ")
+                intervals_text(&b.intervals, 4)
             };
             writeln!(w, "{:>10.3}  {iv}", b.x)?;
         }
