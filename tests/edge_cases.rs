@@ -2,7 +2,8 @@
 //! every equilibrium of the documented domain is reported.
 
 use stablegrasp::finger::energy::{free_derivatives, limit_derivatives};
-use stablegrasp::finger::equilibrium::{Facing, JOINT_ANGLE, nearest_branch};
+use stablegrasp::finger::equilibrium::{Facing, JOINT_CONDITIONING, nearest_branch};
+use stablegrasp::finger::geometry::contact_conditioning;
 use stablegrasp::{Design, State, Violation, find_equilibria};
 
 fn design(sets: &[&str]) -> Design {
@@ -187,11 +188,7 @@ fn folded_and_away_facing_equilibria_are_reported_with_wrapped_angles() {
             }
             // Away from the degenerate designs the Design refuses, every Hessian is computed,
             // but where the contact sits at the joint (the (θ1, Y) chart is singular there).
-            let angle = e
-                .contact
-                .psi
-                .unwrap_or_else(|| (e.contact.along / (f.d() + f.robj())).atan());
-            if angle < JOINT_ANGLE {
+            if contact_conditioning(&f, e.theta1, e.y) > JOINT_CONDITIONING {
                 assert!(!e.hessian.determined() && !e.stable(), "{f:?} {e:?}");
                 continue;
             }

@@ -159,11 +159,110 @@ fn equilibria_takes_several_objects_and_keeps_every_one_with_its_verdict() {
         );
     }
     assert_eq!(objects[2]["verdict"]["reason"], "invalid_design");
-    assert!(objects[2]["error"].as_str().unwrap().contains("--objects"));
+    assert!(objects[2]["error"].as_str().unwrap().contains("Robj = 150"));
     let csv = common::run_ok(&["equilibria", "--objects", "20,150", "--csv"]);
     let last = csv.lines().last().unwrap();
     assert!(
         last.starts_with("150,0,") && last.ends_with(",invalid_design"),
         "{csv}"
     );
+}
+
+#[test]
+fn with_objects_an_error_of_the_design_itself_is_still_an_error() {
+    // Only what the object's radius makes invalid becomes a row; a bad K is the design's own.
+    rejects(
+        &["equilibria", "--objects", "20", "--set", "K=-1"],
+        &["K = -1"],
+    );
+    // ratio fixes r1 and r1 fixes ratio: neither can be scanned then.
+    rejects(
+        &[
+            "design",
+            "--set",
+            "ratio=0.3",
+            "--x",
+            "r1=6:20:3",
+            "--objects",
+            "20",
+        ],
+        &["--set ratio=0.3"],
+    );
+    rejects(
+        &[
+            "limits",
+            "--param",
+            "ratio",
+            "--over",
+            "Rph=80:200:3",
+            "--set",
+            "r1=10",
+            "--objects",
+            "20",
+        ],
+        &["--set r1=10"],
+    );
+    // --space spring clears the limit; with another pair it would not, so it is refused.
+    rejects(
+        &[
+            "design",
+            "--space",
+            "spring",
+            "--x",
+            "Rph=80:250:3",
+            "--objects",
+            "20",
+        ],
+        &["--space"],
+    );
+}
+
+#[test]
+fn a_flat_arc_keeps_its_verdict_and_an_undetermined_equilibrium_is_named() {
+    // Rph 1e7 mm is nearly straight: the same equilibria as Rph = inf (Fig. 6's spring),
+    // with determined Hessians (the contact near the joint in Ψ is far from it in mm).
+    let flat = json(&[
+        "equilibria",
+        "--set",
+        "Rph=1e7",
+        "--set",
+        "theta2_ml=none",
+        "--set",
+        "K=70",
+        "--set",
+        "theta2_0=0.4",
+        "--json",
+    ]);
+    let straight = json(&[
+        "equilibria",
+        "--set",
+        "Rph=inf",
+        "--set",
+        "theta2_ml=none",
+        "--set",
+        "K=70",
+        "--set",
+        "theta2_0=0.4",
+        "--json",
+    ]);
+    let (a, b) = (
+        flat["equilibria"].as_array().unwrap(),
+        straight["equilibria"].as_array().unwrap(),
+    );
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(b) {
+        assert!(
+            (x["y"].as_f64().unwrap() - y["y"].as_f64().unwrap()).abs() < 0.05,
+            "{x} {y}"
+        );
+        assert!(
+            !x["violations"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .any(|v| v == "undetermined"),
+            "{x}"
+        );
+    }
+    assert_eq!(flat["verdict"]["reason"], straight["verdict"]["reason"]);
 }

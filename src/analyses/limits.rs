@@ -330,7 +330,14 @@ pub fn grasp_margin(f: &Design, limit: Option<f64>, eqs: &[Equilibrium]) -> f64 
             if e.state == State::Free {
                 m = m.min(h[(0, 0)] / (f.fa() * f.r1()));
             }
-            m.min(e.hessian.stiffness / k_scale)
+            m = m.min(e.hessian.stiffness / k_scale);
+            // An equilibrium without a verdict (an undetermined Hessian, a NaN anywhere) holds
+            // nothing: `f64::min` would skip the NaN and count it as a margin.
+            if !e.hessian.determined() || m.is_nan() {
+                f64::NEG_INFINITY
+            } else {
+                m
+            }
         })
         .fold(f64::NEG_INFINITY, f64::max)
 }

@@ -84,6 +84,14 @@ pub fn run(args: &DesignCmdArgs) -> anyhow::Result<()> {
             y: y.unwrap_or(py0),
         },
     };
+    if matches!(space, Space::Pair { .. }) && matches!(preset, Space::Spring) {
+        return Err(stablegrasp::Error::InvalidOption {
+            option: "--space".into(),
+            value: "spring".into(),
+            reason: "scans K and θ20 without a limit; with --x/--y naming other parameters, leave it out (and give --set theta2_ml=none for no limit)".into(),
+        }
+        .into());
+    }
     let (px, py) = space.params();
     not_fixed(&raw, px, "--x")?;
     not_fixed(&raw, py, "--y")?;

@@ -65,15 +65,24 @@ fn run_objects(args: &EquilibriaArgs) -> anyhow::Result<()> {
                 arg: args.objects.clone().unwrap_or_default(),
             };
             raw.set(Param::Robj, Value::Number(r), origin);
-            let case = Design::try_from(&raw)
-                .map(|d| {
+            let case = match Design::try_from(&raw) {
+                Ok(d) => {
                     let eqs = find_equilibria(&d);
-                    (d, eqs)
-                })
-                .map_err(|e| e.to_string());
-            (r, case)
+                    Ok((d, eqs))
+                }
+                // Only what this object's radius makes invalid is a case; any other error is
+                // the design's own, and the command refuses it.
+                Err(stablegrasp::Error::InvalidDesign {
+                    param: Param::Robj,
+                    value,
+                    reason,
+                    ..
+                }) => Err(format!("Robj = {value} {reason}")),
+                Err(e) => return Err(e),
+            };
+            Ok((r, case))
         })
-        .collect();
+        .collect::<stablegrasp::Result<_>>()?;
     let report = ObjectsReport { cases: &cases };
     args.output.emit(OutputSet::new(), &report, || {
         Err(stablegrasp::Error::InvalidOption {

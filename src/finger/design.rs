@@ -251,11 +251,21 @@ impl RawDesign {
     /// Where the user set a parameter (a design file, `--set`, a flag), `None` where it keeps
     /// the default: what a command that scans or varies the parameter would override.
     pub fn explicit(&self, param: Param) -> Option<&Origin> {
+        let user = |o: &Origin| *o != Origin::Default && *o != Origin::Program;
         let origin = match param {
-            Param::Ratio => &self.ratio()?.origin,
+            // ratio sets r1, so each fixes the other.
+            Param::Ratio => self
+                .ratio()
+                .map(|r| &r.origin)
+                .or(Some(&self.get(Param::R1).origin))?,
+            Param::R1 => self
+                .ratio()
+                .map(|r| &r.origin)
+                .filter(|o| user(o))
+                .unwrap_or(&self.get(Param::R1).origin),
             p => &self.get(p).origin,
         };
-        (*origin != Origin::Default && *origin != Origin::Program).then_some(origin)
+        user(origin).then_some(origin)
     }
 
     /// The pulley ratio r2/r1 if one was set (it then fixes r1 = r2 / ratio).

@@ -33,7 +33,9 @@ use serde::Serialize;
 
 use crate::finger::design::{Design, Phalanx};
 use crate::finger::energy::{free_derivatives, limit_derivatives};
-use crate::finger::geometry::{ContactPoint, beyond_tip, theta1_at_limit, wrap};
+use crate::finger::geometry::{
+    ContactPoint, beyond_tip, contact_conditioning, theta1_at_limit, wrap,
+};
 use crate::finger::stability::{Hessian, Stability};
 use crate::numerics::roots::all_roots;
 
@@ -164,11 +166,13 @@ impl Facing {
     }
 }
 
-/// Free-state equilibria whose contact lies within this angle (rad) of the distal joint (Ψ, or
-/// atan(p / (d + Robj)) for a straight phalanx) are `undetermined`: there the contact's two
-/// mirror-image branches meet and the (θ1, Y) Hessian loses its digits as 1/Ψ² (a relative
-/// error of 1e-8 at this bound; 3e-6 was measured at Ψ = 4e-6).
-pub const JOINT_ANGLE: f64 = 1e-4;
+/// Free-state equilibria whose contact's closed form loses more than this (the relative rounding
+/// of the margin of contact, [`contact_conditioning`]) are `undetermined`: near the distal joint the
+/// contact's two mirror-image branches meet and the (θ1, Y) Hessian loses its digits (a
+/// gradient error of about 1e-2 of it was measured: 3e-6 at 2.5e-4, Ψ = 4e-6 on Rph 30 mm).
+/// It is about Ψ < 3e-5 on the paper's finger; a very flat arc (Rph 1e7 mm) passes it
+/// everywhere near the joint.
+pub const JOINT_CONDITIONING: f64 = 1e-6;
 
 /// Sampling cells of the equilibrium curve for the complete root search. The dense-scan tests
 /// check that this resolution misses no equilibrium on random designs.
@@ -327,8 +331,10 @@ fn free_curved(f: &Design, radius: f64, facing: Facing) -> Vec<Equilibrium> {
     let Some((lo, hi)) = curve_domain_facing(f, radius, facing) else {
         return Vec::new();
     };
-    // Stay a hair inside the open interval, where the curve's derivatives are finite.
-    let pad = 1e-10 * (hi - lo);
+    // Stay a hair inside the open interval, where the curve's derivatives are finite. The hair
+    // must be thinner than the closest equilibria come to θ1 = 0 (with r2 within 1e-5 of r1,
+    // θ1 ~ 1e-5 rad, i.e. Ψ within 1e-10 of the end), and θ1 ~ sqrt(end - Ψ) stays resolvable.
+    let pad = 1e-14 * (hi - lo).max(1.0);
     let (lo, hi) = (lo + pad, hi - pad);
     let scale = f.l1() + f.l2();
     // θ2 is wrapped into (-π, π], so where the unwrapped angle θ2u crosses ±π (the distal
@@ -461,12 +467,10 @@ fn classify_free(
         violations.push(Violation::ExceedsLimit);
     }
     // At the joint the two mirror-image branches of the contact (±Ψ) meet, and θ2(θ1, Y) has a
-    // square-root singularity: the Hessian in (θ1, Y) loses its digits as 1/Ψ², so within
-    // JOINT_ANGLE of the joint it earns no verdict.
-    let angle = contact
-        .psi
-        .unwrap_or_else(|| (contact.along / (f.d() + f.robj())).atan());
-    let hessian = if angle < JOINT_ANGLE && hessian.determined() {
+    // square-root singularity: the Hessian in (θ1, Y) loses its digits as the margin of contact
+    // ρ + c shrinks, so past JOINT_CONDITIONING it earns no verdict.
+    let hessian = if contact_conditioning(f, theta1, y) > JOINT_CONDITIONING && hessian.determined()
+    {
         Hessian::undetermined(hessian.matrix)
     } else {
         hessian
@@ -723,8 +727,9 @@ pub struct Verdict {
 impl Verdict {
     /// The verdict on a design's equilibria (as [`find_equilibria`] lists them). Without a
     /// stable grasp the reason is, in order: the first violation of the first stable but invalid
-    /// equilibrium; no equilibrium against an existing limit; no equilibrium at all; every
-    /// equilibrium unstable.
+    /// equilibrium; no equilibrium at all; an equilibrium without a verdict (`undetermined`:
+    /// it might be the grasp); no equilibrium against an existing limit; every equilibrium
+    /// unstable.
     pub fn of(f: &Design, equilibria: &[Equilibrium]) -> Verdict {
         if let Some(e) = equilibria.iter().find(|e| e.is_stable_grasp()) {
             return Verdict {
@@ -741,6 +746,9 @@ impl Verdict {
             Reason::Violation(*v)
         } else if equilibria.is_empty() {
             Reason::NoContact
+        } else if equilibria.iter().any(|e| !e.hessian.determined()) {
+            // Some equilibrium earned no verdict: it might be the grasp.
+            Reason::Violation(Violation::Undetermined)
         } else if f.limit().is_some() && !equilibria.iter().any(|e| e.state == State::Limit) {
             Reason::NoLimitEquilibrium
         } else {

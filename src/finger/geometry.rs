@@ -33,6 +33,79 @@ pub fn wrap<D: DualNum<Primitive = f64>>(angle: D) -> D {
     angle - shift
 }
 
+/// The terms of the contact condition with the object at (x, y) and the proximal phalanx at θ1:
+/// D = J - O, ρ = |D|, c (see [`theta2_from_contact`]) and ρ + c, the margin of contact
+/// (negative: the object cannot touch), factored so that it keeps its precision where it is
+/// small: near the edge of contact, and everywhere when the object nearly fits the arc
+/// (Rph - Robj small), where ρ² - c² would cancel.
+pub struct ContactTerms<D> {
+    /// Dx (mm).
+    pub dx: D,
+    /// Dy (mm).
+    pub dy: D,
+    /// ρ (mm).
+    pub rho: D,
+    /// c (mm).
+    pub c: D,
+    /// ρ + c (mm).
+    pub rho_plus_c: D,
+    /// The relative rounding error of ρ + c: ε ρ over the smaller of its factors
+    /// g ∓ (ρ - Rph - d) (curved) or over ρ + c itself (straight). Large only where the
+    /// contact's two mirror-image branches meet, at the joint.
+    pub rounding: f64,
+}
+
+/// [`ContactTerms`] at a configuration.
+pub fn contact_terms<D: DualNum<Primitive = f64>>(
+    f: &Design,
+    theta1: D,
+    x: D,
+    y: D,
+) -> ContactTerms<D> {
+    let (s1, c1) = theta1.sin_cos();
+    let dx = c1 * f.l1() - f.l0() - x;
+    let dy = s1 * f.l1() - y;
+    let rho2 = dx.clone() * dx.clone() + dy.clone() * dy.clone();
+    let rho = rho2.clone().sqrt();
+    let (c, rho_plus_c, rounding) = match f.phalanx() {
+        Phalanx::Straight => {
+            let c = -(f.d() + f.robj());
+            let margin = rho.clone() + c;
+            let rounding = f64::EPSILON * rho.re() / margin.re();
+            (D::from(c), margin, rounding)
+        }
+        Phalanx::Curved { radius } => {
+            // (Rph - Robj)² - (Rph + d)² = -(Robj + d)(2 Rph + d - Robj), written so that a very
+            // large Rph does not cancel catastrophically.
+            let k = (f.robj() + f.d()) * (2.0 * radius + f.d() - f.robj());
+            let c = -(rho2 + k) / (2.0 * (radius + f.d()));
+            // ρ + c = (g² - (ρ - Rph - d)²) / (2 (Rph + d)) with g = Rph - Robj.
+            let g = radius - f.robj();
+            let q = rho.clone() - (radius + f.d());
+            let factor = (g - q.re()).min(g + q.re());
+            let rounding = f64::EPSILON * rho.re() / factor;
+            let margin = (-q.clone() + g) * (q + g) / (2.0 * (radius + f.d()));
+            (c, margin, rounding)
+        }
+    };
+    ContactTerms {
+        dx,
+        dy,
+        rho,
+        c,
+        rho_plus_c,
+        rounding,
+    }
+}
+
+/// How many digits the contact's closed form loses at a configuration with the object at
+/// (0, y): [`ContactTerms::rounding`], the relative rounding of the margin of contact. It grows
+/// where the contact's two mirror-image branches (±Ψ) meet, at the joint, and θ2(θ1, Y) has a
+/// square-root singularity there.
+pub fn contact_conditioning(f: &Design, theta1: f64, y: f64) -> f64 {
+    contact_terms(f, theta1, 0.0, y).rounding
+}
+
 /// θ2 (rad) for which the distal phalanx touches the object at (x, y) when the proximal phalanx
 /// is at θ1: the closed form of MODEL.md. With D = J - O, ρ = |D|, β = atan2(Dy, Dx), the contact
 /// condition Dx sin φ - Dy cos φ = c gives φ = β + π - asin(c/ρ) for the physical branch (the
@@ -47,31 +120,14 @@ pub fn theta2_from_contact<D: DualNum<Primitive = f64>>(
     x: D,
     y: D,
 ) -> Option<D> {
-    let (s1, c1) = theta1.sin_cos();
-    let dx = c1 * f.l1() - f.l0() - x;
-    let dy = s1 * f.l1() - y;
-    let rho2 = dx.clone() * dx.clone() + dy.clone() * dy.clone();
-    let rho = rho2.clone().sqrt();
-    // ρ + c, the margin of contact (negative: the object cannot touch), factored so that it
-    // keeps its precision where it is small: near the edge of contact, and everywhere when the
-    // object nearly fits the arc (Rph - Robj small), where ρ² - c² would cancel.
-    let (c, rho_plus_c) = match f.phalanx() {
-        Phalanx::Straight => {
-            let c = -(f.d() + f.robj());
-            (D::from(c), rho.clone() + c)
-        }
-        Phalanx::Curved { radius } => {
-            // (Rph - Robj)² - (Rph + d)² = -(Robj + d)(2 Rph + d - Robj), written so that a very
-            // large Rph does not cancel catastrophically.
-            let k = (f.robj() + f.d()) * (2.0 * radius + f.d() - f.robj());
-            let c = -(rho2 + k) / (2.0 * (radius + f.d()));
-            // ρ + c = (g² - (ρ - Rph - d)²) / (2 (Rph + d)) with g = Rph - Robj.
-            let g = radius - f.robj();
-            let q = rho.clone() - (radius + f.d());
-            let margin = (-q.clone() + g) * (q + g) / (2.0 * (radius + f.d()));
-            (c, margin)
-        }
-    };
+    let ContactTerms {
+        dx,
+        dy,
+        rho,
+        c,
+        rho_plus_c,
+        ..
+    } = contact_terms(f, theta1.clone(), x, y);
     if !(rho_plus_c.re() >= 0.0) {
         return None;
     }

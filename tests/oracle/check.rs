@@ -155,7 +155,7 @@ pub fn substitute(
                 });
                 g[i].abs() <= 1e-9 * s[i] + ulps
             });
-            // Within `JOINT_ANGLE` of the joint the (θ1, Y) chart is singular (the ±Ψ branches
+            // Within 1e-3 rad of the joint the (θ1, Y) chart can be singular (the ±Ψ branches
             // meet): the solver must then refuse a verdict, and the contact condition checked
             // above locates the equilibrium.
             let at_joint = p
@@ -166,7 +166,7 @@ pub fn substitute(
                         .psi
                         .unwrap_or_else(|| (o.contact.along / (p.d + p.robj)).atan())
                 })
-                .is_some_and(|a| a < 2.0 * stablegrasp::finger::equilibrium::JOINT_ANGLE);
+                .is_some_and(|a| a < 1e-3);
             if !small && at_joint {
                 if e.stable() || !e.violations.iter().any(|v| v.name() == "undetermined") {
                     return fail(format!(
@@ -357,7 +357,9 @@ fn same(p: &Params, o: &OEq, e: &Equilibrium, loose: bool) -> bool {
     let tol = if loose { 1e-3 } else { 1e-6 };
     state
         && (o.theta1 - e.theta1).abs() <= tol
-        && (o.y - e.y).abs() <= tol * (p.l1 + p.l2)
+        // Relative beyond the finger's size: a nearly balanced straight finger (r2 ≈ r1) can
+        // put the object kilometres out, where f64 holds Y to ~1e-11 of itself.
+        && (o.y - e.y).abs() <= tol * (p.l1 + p.l2).max(1e-3 * o.y.abs())
         && wrap(o.theta2 - e.theta2).abs() <= tol
 }
 
