@@ -373,3 +373,24 @@ fn a_recommendation_on_the_edge_of_the_scan_is_flagged_and_widening_moves_it() {
         );
     }
 }
+
+#[test]
+fn a_design_band_without_interval_says_why() {
+    let v = json(&["design", "--objects", "5,100", "--json"]);
+    let bands = v["region"].as_array().unwrap();
+    for b in bands {
+        let empty = b["intervals"].as_array().unwrap().is_empty();
+        assert_eq!(empty, !b["reasons"].as_array().unwrap().is_empty(), "{b}");
+    }
+    // Robj 100 mm does not fit an arc of 80 mm: the design is invalid there (Robj < Rph).
+    let first = &bands[0];
+    assert_eq!(first["x"], 80.0);
+    assert!(
+        first["reasons"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|r| r == "Robj 100: invalid_design"),
+        "{first}"
+    );
+}

@@ -49,6 +49,10 @@ pub struct Band {
     pub x: f64,
     /// The ordinate intervals (rad) in which every object has a stable precision grasp.
     pub intervals: Vec<Interval>,
+    /// Why there is none (empty when there is an interval): per object without any interval,
+    /// `Robj 55: beyond_tip` with the reasons its scan met, or `no_common_interval` where every
+    /// object has one but they do not overlap.
+    pub reasons: Vec<String>,
 }
 
 /// The recommended design: the middle of the common interval with the largest margin.
@@ -158,15 +162,27 @@ pub fn try_synthesis(
         .into_iter()
         .map(|xv| {
             let mut common: Option<Vec<Interval>> = None;
+            let mut reasons = Vec::new();
             for r in rows.iter().filter(|r| r.over.to_bits() == xv.to_bits()) {
                 common = Some(match common {
                     None => r.intervals.clone(),
                     Some(c) => intersect(&c, &r.intervals),
                 });
+                if r.intervals.is_empty() {
+                    let names: Vec<&str> = r.reasons.iter().map(|x| x.name()).collect();
+                    reasons.push(format!("Robj {}: {}", r.robj, names.join(", ")));
+                }
+            }
+            let intervals = common.unwrap_or_default();
+            if !intervals.is_empty() {
+                reasons.clear();
+            } else if reasons.is_empty() {
+                reasons.push("no_common_interval".to_string());
             }
             Band {
                 x: xv,
-                intervals: common.unwrap_or_default(),
+                intervals,
+                reasons,
             }
         })
         .collect();

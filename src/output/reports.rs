@@ -843,7 +843,7 @@ impl Report for SynthesisReport<'_> {
         writeln!(w, "{px:>10}  {py} interval holding every object")?;
         for b in &s.bands {
             let iv = if b.intervals.is_empty() {
-                "none".to_string()
+                format!("none ({})", b.reasons.join("; "))
             } else {
                 intervals_text(&b.intervals, 4)
             };
@@ -899,8 +899,21 @@ impl Report for SynthesisReport<'_> {
             "lower_reason",
             &format!("{py}_upper"),
             "upper_reason",
+            "reason",
         ])?;
         for b in &self.synthesis.bands {
+            // A band without interval is kept, with why.
+            if b.intervals.is_empty() {
+                c.write_record([
+                    b.x.to_string(),
+                    "0".to_string(),
+                    String::new(),
+                    String::new(),
+                    String::new(),
+                    String::new(),
+                    b.reasons.join("; "),
+                ])?;
+            }
             for (k, i) in b.intervals.iter().enumerate() {
                 c.write_record([
                     b.x.to_string(),
@@ -909,6 +922,7 @@ impl Report for SynthesisReport<'_> {
                     i.lower_reason.name().to_string(),
                     i.upper.to_string(),
                     i.upper_reason.name().to_string(),
+                    String::new(),
                 ])?;
             }
         }
