@@ -266,3 +266,19 @@ fn a_flat_arc_keeps_its_verdict_and_an_undetermined_equilibrium_is_named() {
     }
     assert_eq!(flat["verdict"]["reason"], straight["verdict"]["reason"]);
 }
+
+#[test]
+fn an_empty_item_in_a_list_is_a_typo() {
+    rejects(
+        &[
+            "limits",
+            "--param",
+            "theta2_ml",
+            "--over",
+            "Rph=80:200:2",
+            "--objects",
+            "20,,40",
+        ],
+        &["--objects", "empty item"],
+    );
+}

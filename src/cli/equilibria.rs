@@ -88,7 +88,8 @@ fn run_objects(args: &EquilibriaArgs) -> anyhow::Result<()> {
         Err(stablegrasp::Error::InvalidOption {
             option: "--plot".into(),
             value: "with --objects".into(),
-            reason: "draws one design: give one object (or use `draw`)".into(),
+            reason: "draws one design: leave out --objects (set the object with --set Robj=...)"
+                .into(),
         })
     })
 }

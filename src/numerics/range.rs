@@ -157,15 +157,25 @@ pub fn parse_list(option: &str, text: &str, default_points: usize) -> Result<Vec
     if text.contains(':') {
         return Ok(GridRange::parse(option, text, default_points)?.values());
     }
-    let values: Vec<f64> = text
+    // A trailing comma is forgiven; an empty item between two values is a typo.
+    let items: Vec<&str> = text
+        .trim()
+        .trim_end_matches(',')
         .split(',')
         .map(str::trim)
-        .filter(|s| !s.is_empty())
+        .collect();
+    let values: Vec<f64> = items
+        .iter()
+        .filter(|s| !(items.len() == 1 && s.is_empty()))
         .map(|s| {
             s.parse::<f64>().map_err(|_| Error::InvalidOption {
                 option: option.to_string(),
                 value: text.to_string(),
-                reason: format!("`{s}` is not a number"),
+                reason: if s.is_empty() {
+                    "has an empty item".to_string()
+                } else {
+                    format!("`{s}` is not a number")
+                },
             })
         })
         .collect::<Result<_>>()?;
