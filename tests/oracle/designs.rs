@@ -73,27 +73,7 @@ pub fn random<R: RngExt>(rng: &mut R) -> Sets {
         (uniform(rng, 0.0, 300.0), uniform(rng, -1.5, 1.5))
     };
     let fa = uniform(rng, 1.0, 50.0);
-    let num = |x: f64| {
-        if x.is_infinite() {
-            "inf".to_string()
-        } else {
-            format!("{x:?}")
-        }
-    };
-    vec![
-        format!("L0={}", num(l0)),
-        format!("L1={}", num(l1)),
-        format!("L2={}", num(l2)),
-        format!("r1={}", num(r1)),
-        format!("r2={}", num(r2)),
-        format!("d={}", num(d)),
-        format!("Rph={}", num(rph)),
-        format!("theta2_ml={}", ml.map_or("none".to_string(), num)),
-        format!("K={}", num(k)),
-        format!("theta2_0={}", num(t20)),
-        format!("Fa={}", num(fa)),
-        format!("Robj={}", num(robj)),
-    ]
+    settings([l0, l1, l2, r1, r2, d, rph], ml, [k, t20, fa, robj])
 }
 
 /// A random design near the paper's (Table I, Figs. 4-6, Table III): L0 = 40, L1 = 80,
@@ -126,6 +106,16 @@ pub fn paperlike<R: RngExt>(rng: &mut R) -> Sets {
     } else {
         (uniform(rng, 0.0, 150.0), uniform(rng, -0.6, 0.6))
     };
+    settings([l0, l1, l2, r1, r2, d, rph], ml, [k, t20, fa, robj])
+}
+
+/// The `--set` arguments of a design, every number exactly (`{:?}`), `inf` for a straight
+/// phalanx and `none` without a limit.
+fn settings(
+    [l0, l1, l2, r1, r2, d, rph]: [f64; 7],
+    ml: Option<f64>,
+    [k, t20, fa, robj]: [f64; 4],
+) -> Sets {
     let num = |x: f64| {
         if x.is_infinite() {
             "inf".to_string()
