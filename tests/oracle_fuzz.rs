@@ -16,7 +16,7 @@ use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
 use stablegrasp::find_equilibria;
 
-use oracle::check::{Known, compare};
+use oracle::check::{Known, compare, show, show_known};
 use oracle::designs;
 
 /// Designs per run unless `STABLEGRASP_FUZZ_DESIGNS` says otherwise: 10^5 take about 25 s
@@ -65,35 +65,14 @@ fn run(n: usize, seed: u64) -> Tally {
             continue;
         };
         t.equilibria += eqs.len();
-        let o = compare(&f, &eqs);
-        let tag = |v: Vec<String>| {
-            v.into_iter()
-                .map(|w| format!("{w}\n    {cmd}"))
-                .collect::<Vec<_>>()
-        };
-        t.unverified.extend(tag(o.unverified));
-        t.missed.extend(tag(o.missed));
-        t.spurious.extend(tag(o.spurious));
-        t.known.extend(
-            o.known
-                .into_iter()
-                .map(|(k, w)| (k, format!("{w}\n    {cmd}"))),
-        );
+        let o = compare(&f, &eqs).tagged(&cmd);
+        t.unverified.extend(o.unverified);
+        t.missed.extend(o.missed);
+        t.spurious.extend(o.spurious);
+        t.known.extend(o.known);
         t.undecided += o.undecided;
     }
     t
-}
-
-fn show(name: &str, v: &[String]) -> String {
-    let mut s = format!("{name}: {}\n", v.len());
-    let n = std::env::var("ORACLE_SHOW")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(5);
-    for w in v.iter().take(n) {
-        s.push_str(&format!("  {w}\n"));
-    }
-    s
 }
 
 fn report(t: &Tally) -> String {
@@ -105,15 +84,7 @@ fn report(t: &Tally) -> String {
     s += &show("unverified", &t.unverified);
     s += &show("missed", &t.missed);
     s += &show("spurious", &t.spurious);
-    for k in Known::ALL {
-        let v: Vec<String> = t
-            .known
-            .iter()
-            .filter(|(x, _)| *x == k)
-            .map(|(_, w)| w.clone())
-            .collect();
-        s += &show(&format!("known defect {k:?}"), &v);
-    }
+    s += &show_known(&t.known);
     s
 }
 

@@ -10,7 +10,7 @@ use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
 use stablegrasp::{Equilibrium, State, find_equilibria};
 
-use oracle::check::{Known, compare_with};
+use oracle::check::{Known, compare_with, show, show_known};
 use oracle::{Params, designs};
 
 /// The scanned region's upper end in Y: the object's centre is at most |J - C| + |C - O| =
@@ -109,30 +109,13 @@ fn run(n: usize, seed: u64) -> ScanTally {
                     State::Limit => true,
                 }
         };
-        let o = compare_with(&f, &solver, &scanned, in_region);
-        let tag = |v: Vec<String>| {
-            v.into_iter()
-                .map(|w| format!("{w}\n    {cmd}"))
-                .collect::<Vec<_>>()
-        };
-        t.missed.extend(tag(o.missed));
-        t.spurious.extend(tag(o.spurious));
-        t.unverified.extend(tag(o.unverified));
-        t.known.extend(
-            o.known
-                .into_iter()
-                .map(|(k, w)| (k, format!("{w}\n    {cmd}"))),
-        );
+        let o = compare_with(&f, &solver, &scanned, in_region).tagged(&cmd);
+        t.missed.extend(o.missed);
+        t.spurious.extend(o.spurious);
+        t.unverified.extend(o.unverified);
+        t.known.extend(o.known);
     }
     t
-}
-
-fn show(name: &str, v: &[String]) -> String {
-    let mut s = format!("{name}: {}\n", v.len());
-    for w in v.iter().take(5) {
-        s.push_str(&format!("  {w}\n"));
-    }
-    s
 }
 
 #[test]
@@ -146,15 +129,7 @@ fn a_dense_scan_finds_what_the_solver_finds_and_nothing_else() {
         "scanned but not found by the fuzz's 1-D search",
         &t.fast_missed,
     );
-    for k in Known::ALL {
-        let v: Vec<String> = t
-            .known
-            .iter()
-            .filter(|(x, _)| *x == k)
-            .map(|(_, w)| w.clone())
-            .collect();
-        text += &show(&format!("known defect {k:?}"), &v);
-    }
+    text += &show_known(&t.known);
     eprintln!("{text}");
     assert!(t.scanned > 60, "{text}");
     assert!(

@@ -72,6 +72,53 @@ impl Outcome {
     pub fn clean(&self) -> bool {
         self.unverified.is_empty() && self.missed.is_empty() && self.spurious.is_empty()
     }
+
+    /// The same findings, each followed by the command line that reproduces it.
+    pub fn tagged(self, cmd: &str) -> Outcome {
+        let tag = |v: Vec<String>| -> Vec<String> {
+            v.into_iter().map(|w| format!("{w}\n    {cmd}")).collect()
+        };
+        Outcome {
+            unverified: tag(self.unverified),
+            missed: tag(self.missed),
+            spurious: tag(self.spurious),
+            known: self
+                .known
+                .into_iter()
+                .map(|(k, w)| (k, format!("{w}\n    {cmd}")))
+                .collect(),
+            ..self
+        }
+    }
+}
+
+/// One list of findings for a test's report: its name, its length and its first few entries
+/// (`ORACLE_SHOW=N` shows N, default 5).
+pub fn show(name: &str, v: &[String]) -> String {
+    let mut s = format!("{name}: {}\n", v.len());
+    let n = std::env::var("ORACLE_SHOW")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(5);
+    for w in v.iter().take(n) {
+        s.push_str(&format!("  {w}\n"));
+    }
+    s
+}
+
+/// [`show`] for every kind of known defect, each with its count (0 included).
+pub fn show_known(known: &[(Known, String)]) -> String {
+    Known::ALL
+        .into_iter()
+        .map(|k| {
+            let v: Vec<String> = known
+                .iter()
+                .filter(|(x, _)| *x == k)
+                .map(|(_, w)| w.clone())
+                .collect();
+            show(&format!("known defect {k:?}"), &v)
+        })
+        .collect()
 }
 
 /// The violation names, without the solver's `undetermined` (which only says its Hessian
