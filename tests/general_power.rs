@@ -1,5 +1,4 @@
-//! Completeness of the power-grasp search (issue 9, item 2; OPEN, the checks are ignored until the
-//! misses they show are fixed): on the paper's finger with both
+//! Completeness of the power-grasp search (issue 9, item 2): on the paper's finger with both
 //! phalanges touching the object, a dense scan of an independent formulation — the paper's own
 //! closed-form geometry (`finger::geometry::theta2_from_contact`) along Y, θ1 from the proximal
 //! line's contact — finds exactly the equilibria the general solver reports for that active set.
@@ -95,12 +94,12 @@ fn scan(d: &Design) -> Vec<(f64, f64, f64)> {
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 60, ..ProptestConfig::default() })]
-    /// OPEN: this check still fails on some random designs — the two-contact search misses
-    /// equilibria the scan finds (e.g. L0 = 20, L1 = 50, L2 = 50, r1 = 5, r2 = 2, d = 4.77e-5,
-    /// Rph = inf, K = 0, no limit, Robj = 10: Y = 46.98 with θ2 = 0.0007). It is ignored so that the suite stays green; run it with
-    /// `--ignored` while fixing.
+    /// Every two-contact equilibrium of a dense scan is found, and nothing else. A regression:
+    /// L0 = 20, L1 = 50, L2 = 50, r1 = 5, r2 = 2, d = 4.77e-5, Rph = inf, K = 0, no limit,
+    /// Robj = 10 has one at Y = 46.98 with θ2 = 0.0007, next to a hole in the manifold about
+    /// 1e-5 mm wide (the distal tangent from J2 exists only where |J2 - O| >= Robj + d) that a
+    /// sampled definedness scan stepped over.
     #[test]
-    #[ignore]
     fn two_contact_equilibria_match_a_dense_scan(
         l0 in 20.0..60.0f64, l1 in 50.0..110.0f64, l2 in 50.0..110.0f64,
         r1 in 5.0..20.0f64, r2 in 2.0..10.0f64, dd in 0.0..10.0f64,

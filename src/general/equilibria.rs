@@ -37,16 +37,16 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 use num_dual::{
-    Dual2DVec64, Dual2SVec64, DualNum, first_derivative, hessian, second_derivative,
+    Dual2_64, Dual2DVec64, Dual2SVec64, DualNum, first_derivative, hessian, second_derivative,
     third_derivative,
 };
 
 use crate::finger::geometry::wrap;
 use crate::finger::stability::{Hessian, Stability};
-use crate::general::design::{GeneralDesign, Profile};
+use crate::general::design::{Actuation, GeneralDesign, Profile};
 use crate::general::model::{
-    Candidate, P2, atan2, chain, corner_point, energy, gap, joint_domain, joint_energy,
-    profile_distance, profile_position, rot, table_torque,
+    Candidate, P2, assembly_margin, atan2, chain, corner_point, energy, gap, joint_domain,
+    joint_energy, profile_distance, profile_position, rot, table_torque,
 };
 use crate::numerics::roots::all_roots;
 
@@ -253,9 +253,17 @@ fn plan(f: &GeneralDesign, set: &ActiveSet) -> Option<Plan> {
 }
 
 /// φ with A cos φ + B sin φ = k on branch `s` (±1): φ = atan2(B, A) + s acos(k / |(A, B)|).
-fn solve_rotation<D: DualNum<Primitive = f64>>(a: D, b: D, k: D, s: f64) -> Option<D> {
-    let r = (a.clone() * a.clone() + b.clone() * b.clone()).sqrt();
-    let ratio = k / r;
+/// The condition's margin A² + B² - k² (>= 0 where it has a solution) is pushed to `margins`.
+fn solve_rotation<D: DualNum<Primitive = f64>>(
+    a: D,
+    b: D,
+    k: D,
+    s: f64,
+    margins: &mut Vec<D>,
+) -> Option<D> {
+    let r2 = a.clone() * a.clone() + b.clone() * b.clone();
+    margins.push(r2.clone() - k.clone() * k.clone());
+    let ratio = k / r2.sqrt();
     if !(ratio.re().abs() <= 1.0) {
         return None;
     }
@@ -311,6 +319,20 @@ fn configure<D: DualNum<Primitive = f64>>(
     params: &[D],
     branches: u32,
 ) -> Option<(Vec<D>, Option<D>)> {
+    configure_with_margins(f, plan, params, branches, &mut Vec::new())
+}
+
+/// [`configure`], pushing to `margins` the margin of each condition in turn (each elimination's
+/// A² + B² - k², then the linkage's [`assembly_margin`]), up to the first that fails. Each is a
+/// smooth function of the parameters where the ones before it hold: the manifold exists where all
+/// are >= 0 (see [`defined_runs`]).
+fn configure_with_margins<D: DualNum<Primitive = f64>>(
+    f: &GeneralDesign,
+    plan: &Plan,
+    params: &[D],
+    branches: u32,
+    margins: &mut Vec<D>,
+) -> Option<(Vec<D>, Option<D>)> {
     let m = f.m();
     let mut theta: Vec<Option<D>> = plan.fixed.iter().map(|x| x.map(D::from)).collect();
     for (k, &j) in plan.joints.iter().enumerate() {
@@ -329,7 +351,7 @@ fn configure<D: DualNum<Primitive = f64>>(
                 _ => -f.robj,
             };
             let k = -jj[0].clone() + target;
-            let phi = solve_rotation(D::from(p[0]), D::from(-p[1]), k, sign(0))?;
+            let phi = solve_rotation(D::from(p[0]), D::from(-p[1]), k, sign(0), margins)?;
             let y = jj[1].clone() + rot(&phi, p)[1].clone();
             theta[*j] = Some(wrap(phi - phi_prev));
             Some(y)
@@ -339,7 +361,7 @@ fn configure<D: DualNum<Primitive = f64>>(
             let (jj, phi_prev) = partial(f, &known(&theta, j)?);
             let k = -jj[0].clone() - f.robj - f.phalanges[*i].thickness;
             let l = f.phalanges[j].length;
-            let phi = solve_rotation(D::from(l), D::from(0.0), k, sign(0))?;
+            let phi = solve_rotation(D::from(l), D::from(0.0), k, sign(0), margins)?;
             theta[*i] = Some(wrap(-phi.clone() + FRAC_PI_2));
             theta[j] = Some(wrap(phi - phi_prev));
             None
@@ -388,7 +410,7 @@ fn configure<D: DualNum<Primitive = f64>>(
                         (a, b, k)
                     }
                 };
-                let phi = solve_rotation(a, b, k, sign(bit))?;
+                let phi = solve_rotation(a, b, k, sign(bit), margins)?;
                 theta[j] = Some(wrap(phi - phi_prev));
             }
             Some(y)
@@ -396,7 +418,41 @@ fn configure<D: DualNum<Primitive = f64>>(
     };
     let theta: Vec<D> = theta.into_iter().collect::<Option<Vec<D>>>()?;
     debug_assert_eq!(theta.len(), m);
+    if let Actuation::FourBar(fb) = &f.actuation {
+        let margin = assembly_margin(f.phalanges[0].length, fb, &theta[1]);
+        let fails = !(margin.re() >= 0.0);
+        margins.push(margin);
+        if fails {
+            return None;
+        }
+    }
     Some((theta, y))
+}
+
+/// How many margins [`configure_with_margins`] checks for `plan`.
+fn margin_count(f: &GeneralDesign, plan: &Plan) -> usize {
+    plan.elims + usize::from(matches!(f.actuation, Actuation::FourBar(_)))
+}
+
+/// Margin `k` of the manifold at the parameters `at(x)` (a line through parameter space), with
+/// its first two derivatives in x; `None` where a margin before it already fails.
+fn margin_along(
+    f: &GeneralDesign,
+    plan: &Plan,
+    branches: u32,
+    k: usize,
+    at: impl Fn(Dual2_64) -> Vec<Dual2_64>,
+    x: f64,
+) -> Option<[f64; 3]> {
+    let (m, d1, d2) = second_derivative(
+        |x| {
+            let mut margins = Vec::new();
+            let _ = configure_with_margins(f, plan, &at(x), branches, &mut margins);
+            margins.get(k).cloned()
+        },
+        x,
+    )?;
+    Some([m, d1, d2])
 }
 
 /// V on the manifold at `params`.
@@ -431,66 +487,76 @@ fn y_top(f: &GeneralDesign) -> f64 {
 
 /// Sampling cells of each 1-D search; the dense-scan tests check this resolution.
 const CELLS: usize = 48;
-/// Cells of the (derivative-free) scan for where a reduced energy is defined: finer than
-/// [`CELLS`], since a hole in the manifold that no sample sees splits no run, and the root search
-/// across it fails.
-const DEFINED_CELLS: usize = 4 * CELLS;
 /// Grid lines of the outer parameter of a 2-D search.
 const OUTER: usize = 64;
 
-/// The sub-intervals of [lo, hi] where `defined` holds, found on `n` cells and their edges
-/// refined by bisection.
-fn defined_runs(defined: impl Fn(f64) -> bool, lo: f64, hi: f64, n: usize) -> Vec<(f64, f64)> {
-    let xs: Vec<f64> = (0..=n)
-        .map(|i| lo + (hi - lo) * i as f64 / n as f64)
-        .collect();
-    let ok: Vec<bool> = xs.iter().map(|&x| defined(x)).collect();
-    let edge = |mut inside: f64, mut outside: f64| {
-        for _ in 0..45 {
-            let mid = 0.5 * (inside + outside);
-            if defined(mid) {
-                inside = mid;
-            } else {
-                outside = mid;
-            }
-        }
-        inside
-    };
-    let mut runs = Vec::new();
-    let mut k = 0;
-    while k <= n {
-        if !ok[k] {
-            k += 1;
-            continue;
-        }
-        let start = k;
-        while k < n && ok[k + 1] {
-            k += 1;
-        }
-        let a = if start > 0 {
-            edge(xs[start], xs[start - 1])
-        } else {
-            xs[0]
-        };
-        let b = if k < n { edge(xs[k], xs[k + 1]) } else { xs[n] };
-        if b > a {
-            runs.push((a, b));
-        }
-        k += 1;
-    }
-    runs
+/// The sub-intervals of [lo, hi] where every margin is >= 0, the margins taken in turn: the
+/// roots of margin k (a smooth function where the margins before it hold) are found by the
+/// complete 1-D search, so a hole in the manifold, however narrow, is never stepped over.
+/// `margin(k, x)` gives margin k and its first two derivatives at x.
+fn defined_runs(
+    margin: &impl Fn(usize, f64) -> Option<[f64; 3]>,
+    count: usize,
+    lo: f64,
+    hi: f64,
+) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    positive_runs(margin, 0, count, lo, hi, &mut out);
+    out
 }
 
-/// Every root of g on [lo, hi] where `defined` holds (a cheap test without derivatives);
-/// `eval` gives [g, g', g''].
+fn positive_runs(
+    margin: &impl Fn(usize, f64) -> Option<[f64; 3]>,
+    k: usize,
+    count: usize,
+    lo: f64,
+    hi: f64,
+    out: &mut Vec<(f64, f64)>,
+) {
+    if k == count {
+        out.push((lo, hi));
+        return;
+    }
+    // The margins before k vanish at the ends of [lo, hi] (or it is the whole domain): keep
+    // clear of them by a rounding-sized pad.
+    let pad = 1e-12 * (hi - lo).max(1e-12);
+    let (a, b) = (lo + pad, hi - pad);
+    if !(b > a) {
+        return;
+    }
+    let eval = |x: f64| margin(k, x).unwrap_or([f64::NAN; 3]);
+    let scale = [a, 0.5 * (a + b), b]
+        .into_iter()
+        .map(eval)
+        .filter(|v| v[0].is_finite())
+        .map(|v| v[0].abs() + v[1].abs() * (b - a))
+        .fold(1e-300, f64::max);
+    let mut cuts = vec![a];
+    cuts.extend(
+        all_roots(eval, a, b, CELLS, 1e-14 * (1.0 + a.abs()), 1e-14 * scale)
+            .into_iter()
+            .map(|r| r.x),
+    );
+    cuts.push(b);
+    for w in cuts.windows(2) {
+        let mid = 0.5 * (w[0] + w[1]);
+        if eval(mid)[0] > 0.0 {
+            positive_runs(margin, k + 1, count, w[0], w[1], out);
+        }
+    }
+}
+
+/// Every root of g on [lo, hi] where the margins hold (see [`defined_runs`]); `eval` gives
+/// [g, g', g''].
 fn roots_1d(
-    defined: impl Fn(f64) -> bool,
+    margin: impl Fn(usize, f64) -> Option<[f64; 3]>,
+    count: usize,
     eval: impl Fn(f64) -> Option<[f64; 3]>,
     lo: f64,
     hi: f64,
 ) -> Vec<f64> {
     let mut out = Vec::new();
-    for (a, b) in defined_runs(defined, lo, hi, DEFINED_CELLS) {
+    for (a, b) in defined_runs(&margin, count, lo, hi) {
         let pad = 1e-10 * (b - a).max(1e-12);
         let (a, b) = (a + pad, b - pad);
         if !(b > a) {
@@ -528,8 +594,8 @@ fn critical_points(f: &GeneralDesign, plan: &Plan, branches: u32) -> Vec<Vec<f64
                     third_derivative(|x| reduced_energy(f, plan, &[x], branches), x)?;
                 Some([d1, d2, d3])
             };
-            let defined = |x: f64| configure::<f64>(f, plan, &[x], branches).is_some();
-            roots_1d(defined, eval, lo, hi)
+            let margin = |k, x| margin_along(f, plan, branches, k, |x| vec![x], x);
+            roots_1d(margin, margin_count(f, plan), eval, lo, hi)
                 .into_iter()
                 .map(|x| vec![x])
                 .collect()
@@ -561,8 +627,8 @@ fn critical_points_2d(f: &GeneralDesign, plan: &Plan, branches: u32) -> Vec<Vec<
             )?;
             Some([d1, d2, d3])
         };
-        let defined = |v: f64| configure::<f64>(f, plan, &[u, v], branches).is_some();
-        let roots = roots_1d(defined, eval, vlo, vhi)
+        let margin = |k, v| margin_along(f, plan, branches, k, |v| vec![Dual2_64::from(u), v], v);
+        let roots = roots_1d(margin, margin_count(f, plan), eval, vlo, vhi)
             .into_iter()
             .filter_map(|v| {
                 let (_, gu) = first_derivative(
@@ -758,8 +824,18 @@ pub fn equilibria_of(f: &GeneralDesign, set: &ActiveSet) -> Vec<GeneralEquilibri
             let (_, d1, d2, d3) = third_derivative(|t| joint_energy(f, j, &t), x)?;
             Some([d1, d2, d3])
         };
-        let defined = |x: f64| joint_energy(f, j, &x).is_some();
-        let roots = roots_1d(defined, eval, lo, hi);
+        // Only the four-bar's distal joint has a condition of its own: the linkage assembles.
+        let (margin_fn, count) = match &f.actuation {
+            Actuation::FourBar(fb) if j == 1 => (Some(fb), 1),
+            _ => (None, 0),
+        };
+        let margin = |_, x: f64| {
+            let fb = margin_fn?;
+            let (m, d1, d2) =
+                second_derivative(|t| Some(assembly_margin(f.phalanges[0].length, fb, &t)), x)?;
+            Some([m, d1, d2])
+        };
+        let roots = roots_1d(margin, count, eval, lo, hi);
         plans = plans
             .into_iter()
             .flat_map(|p| {

@@ -192,6 +192,19 @@ pub fn coupler_span(l1: f64, f: &FourBar, theta2: f64) -> f64 {
     (l1 + f.c * g.cos()).hypot(f.c * g.sin())
 }
 
+/// How far the four-bar at distal angle θ2 is from coming apart (mm⁴): (2 a |q|)² - (|q|² + a² - b²)²
+/// with q as in [`coupler_span`]; the linkage assembles where it is >= 0 (|cos(θa - θ1 - β)| <= 1
+/// in [`input_offset`]). Smooth in θ2, so the complete root search finds where it assembles.
+pub fn assembly_margin<D: DualNum<Primitive = f64>>(l1: f64, f: &FourBar, theta2: &D) -> D {
+    let g = theta2.clone() + f.psi;
+    let (s, c) = g.sin_cos();
+    let qx = c * f.c + l1;
+    let qy = s * f.c;
+    let q2 = qx.clone() * qx + qy.clone() * qy;
+    let e = q2.clone() + (f.a * f.a - f.b * f.b);
+    q2 * (4.0 * f.a * f.a) - e.clone() * e
+}
+
 /// θa - θ1 (rad) for the four-bar at distal angle θ2: the loop closure |A - P| = b on the
 /// chosen branch. With q as in [`coupler_span`] and β = arg q, A - J1 = a e(θa) gives
 /// cos(θa - θ1 - β) = (a² + |q|² - b²) / (2 a |q|); branch +1 takes the positive angle, which
