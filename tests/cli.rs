@@ -39,12 +39,16 @@ fn default_design_json_has_the_documented_shape() {
     }
     assert_eq!(design.len(), 12);
     assert!((design["theta2_ml"].as_f64().unwrap() - std::f64::consts::FRAC_PI_4).abs() < 1e-15);
-    let eqs = obj["equilibria"].as_array().unwrap();
+    let all = obj["equilibria"].as_array().unwrap();
+    let eqs = closed_form(all);
     assert_eq!(eqs.len(), 2);
     let keys = [
+        "angles",
         "contact",
         "contact_force",
+        "contacts",
         "eigenvalues",
+        "grasp",
         "psi",
         "stable",
         "state",
@@ -54,7 +58,7 @@ fn default_design_json_has_the_documented_shape() {
         "violations",
         "y",
     ];
-    for e in eqs {
+    for e in all {
         let mut k: Vec<&str> = e.as_object().unwrap().keys().map(String::as_str).collect();
         k.sort();
         assert_eq!(k, keys);
@@ -88,7 +92,7 @@ fn json_agrees_with_the_library() {
     let f = stablegrasp::Design::from_sources(None, &["K=70", "theta2_0=0.4", "theta2_ml=none"])
         .unwrap();
     let lib = stablegrasp::find_equilibria(&f);
-    let eqs = v["equilibria"].as_array().unwrap();
+    let eqs = closed_form(v["equilibria"].as_array().unwrap());
     assert_eq!(eqs.len(), lib.len());
     for (j, e) in eqs.iter().zip(&lib) {
         assert_eq!(j["y"].as_f64().unwrap(), e.y);
@@ -102,7 +106,7 @@ fn json_agrees_with_the_library() {
 fn straight_phalanx_prints_inf_and_null_psi() {
     let v = json(&["equilibria", "--json", "--set", "Rph=inf"]);
     assert_eq!(v["design"]["Rph"], "inf");
-    let eqs = v["equilibria"].as_array().unwrap();
+    let eqs = closed_form(v["equilibria"].as_array().unwrap());
     assert_eq!(eqs.len(), 1);
     assert_eq!(eqs[0]["psi"], Value::Null);
 }
@@ -149,7 +153,7 @@ fn violations_use_the_documented_names() {
 fn no_contact_is_not_an_error() {
     // A palm so wide that the phalanx cannot reach the object on the line of symmetry.
     let v = json(&["equilibria", "--json", "--set", "L0=300"]);
-    assert_eq!(v["equilibria"].as_array().unwrap().len(), 0);
+    assert_eq!(closed_form(v["equilibria"].as_array().unwrap()).len(), 0);
     let out = stablegrasp()
         .args(["equilibria", "--set", "L0=300"])
         .output()
@@ -175,10 +179,8 @@ fn design_file_with_descriptive_names_and_symbols() {
     let path = file.0.to_str().unwrap().to_string();
     let v = json(&["equilibria", "--json", "--design", &path]);
     assert_eq!(v["design"]["Rph"], 90.0);
-    let grasp: Vec<&Value> = v["equilibria"]
-        .as_array()
-        .unwrap()
-        .iter()
+    let grasp: Vec<&Value> = closed_form(v["equilibria"].as_array().unwrap())
+        .into_iter()
         .filter(|e| e["stable"] == true && e["valid"] == true)
         .collect();
     assert!((grasp[0]["y"].as_f64().unwrap() - 138.4).abs() < 0.5);
@@ -277,4 +279,89 @@ fn bad_files_are_named_with_line_and_exit_code_2() {
     writeln!(f.1, "L0 = [1, 2]").unwrap();
     let p = f.0.to_str().unwrap().to_string();
     rejects(&["equilibria", "--design", &p], &[&format!("{p}:1"), "L0"]);
+}
+
+/// The equilibria of the paper's closed form (the distal profile the only contact: `free` or
+/// `limit`), without those the general model adds (`corner`, `power`).
+fn closed_form(all: &[Value]) -> Vec<&Value> {
+    all.iter()
+        .filter(|e| e["state"] == "free" || e["state"] == "limit")
+        .collect()
+}
+
+/// Issue 9, item 5: the paper's finger also gets its end-corner and power equilibria, in both
+/// vocabularies. For Rph 140, Robj 20, θ2ML π/4 an independent physics engine puts an unstable
+/// end-corner equilibrium at about 168.7 mm (issue 9); here it is also checked against the
+/// corner's own geometry: the object's balance along y makes the normal horizontal, so the corner
+/// lies at x = -Robj and Y is its height, with θ2 at its limit.
+#[test]
+fn paper_form_lists_the_end_corner_and_power_equilibria() {
+    let v = json(&["equilibria", "--json"]);
+    let all = v["equilibria"].as_array().unwrap();
+    // Sorted by Y, and every equilibrium carries the general keys consistently.
+    let ys: Vec<f64> = all.iter().map(|e| e["y"].as_f64().unwrap()).collect();
+    assert!(ys.windows(2).all(|w| w[0] <= w[1]), "{ys:?}");
+    for e in all {
+        let angles = e["angles"].as_array().unwrap();
+        assert_eq!(angles[0], e["theta1"]);
+        assert_eq!(angles[1], e["theta2"]);
+        let contacts = e["contacts"].as_array().unwrap();
+        let distal_only = contacts.len() == 1 && contacts[0]["phalanx"] == 2;
+        assert_eq!(e["grasp"] == "precision", distal_only, "{e}");
+        match e["state"].as_str().unwrap() {
+            "free" | "limit" => assert_eq!(contacts[0]["at"], "profile"),
+            "corner" => assert!(distal_only && contacts[0]["at"] == "corner", "{e}"),
+            "power" => assert!(!distal_only, "{e}"),
+            other => panic!("unknown state {other}"),
+        }
+    }
+    let corner: Vec<&Value> = all
+        .iter()
+        .filter(|e| {
+            e["state"] == "corner"
+                && e["valid"] == true
+                && (e["theta2"].as_f64().unwrap() - std::f64::consts::FRAC_PI_4).abs() < 1e-12
+        })
+        .collect();
+    assert_eq!(corner.len(), 1, "{all:?}");
+    let e = corner[0];
+    let y = e["y"].as_f64().unwrap();
+    assert!((y - 168.7).abs() < 0.1, "{y}");
+    assert_eq!(e["stable"], false);
+    // Independent geometry: the corner of the distal phalanx (L2 = 85 along it, at the depth
+    // d + R (1 - cos Ψend) below its line, sin Ψend = L2 / R) at x = -Robj, by bisection on θ1.
+    let (l0, l1, l2, d, r, robj) = (40.0f64, 80.0f64, 85.0f64, 8.5f64, 140.0f64, 20.0f64);
+    let theta2 = std::f64::consts::FRAC_PI_4;
+    let depth = d + r * (1.0 - (1.0 - (l2 / r).powi(2)).sqrt());
+    let corner_at = |t1: f64| {
+        let phi = t1 + theta2;
+        let (ux, uy) = (phi.cos(), phi.sin());
+        let (nx, ny) = (uy, -ux);
+        (
+            -l0 + l1 * t1.cos() + l2 * ux + depth * nx,
+            l1 * t1.sin() + l2 * uy + depth * ny,
+        )
+    };
+    let t1 = e["theta1"].as_f64().unwrap();
+    let (mut lo, mut hi) = (t1 - 0.05, t1 + 0.05);
+    let f = |t: f64| corner_at(t).0 + robj;
+    assert!(f(lo) * f(hi) < 0.0);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if f(lo) * f(mid) <= 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    assert!((lo - t1).abs() < 1e-9, "θ1 {lo} vs {t1}");
+    assert!(
+        (corner_at(lo).1 - y).abs() < 1e-9,
+        "Y {} vs {y}",
+        corner_at(lo).1
+    );
+    // The contact sits at the corner, L2 along the phalanx, and pushes.
+    let c = &e["contacts"][0];
+    assert_eq!(c["position"].as_f64().unwrap(), l2);
+    assert!(c["force"].as_f64().unwrap() > 0.0);
 }

@@ -605,6 +605,7 @@ fn analyze_writes_json_csv_and_svg() {
         .as_array()
         .unwrap()
         .iter()
+        .filter(|e| e["grasp"] == "precision" && e["contacts"][0]["at"] == "profile")
         .map(|e| e["y"].as_f64().unwrap())
         .collect();
     assert_eq!(rows.len(), model.len());

@@ -207,3 +207,35 @@ proptest! {
         compare(&design(&sets));
     }
 }
+
+/// The paper form's report (issue 9, item 5) loses nothing the general model finds: every
+/// general equilibrium of the paper's finger is in the merged list (the closed form's, and
+/// `beyond_closed_form` for the other active sets), on Fig. 5-6's designs.
+#[test]
+fn the_paper_forms_report_holds_every_general_equilibrium() {
+    use stablegrasp::general::equilibria::beyond_closed_form;
+    use stablegrasp::output::report::merged_json;
+    for sets in [
+        vec![],
+        vec!["Robj=40".to_string(), "theta2_ml=0.78".to_string()],
+        vec![
+            "theta2_ml=none".to_string(),
+            "K=70".to_string(),
+            "theta2_0=0.4".to_string(),
+        ],
+    ] {
+        let d = design(&sets);
+        let merged = merged_json(&d, &find_equilibria(&d), &beyond_closed_form(&d));
+        let g = GeneralDesign::from_paper(&d);
+        let all = find_general_equilibria(&g);
+        assert!(all.len() > 2, "{sets:?}");
+        for e in &all {
+            assert!(
+                merged.iter().any(|j| (j.y - e.y).abs() < ytol(e.y)
+                    && (j.theta1 - e.angles[0]).abs() < 1e-9
+                    && (j.theta2 - e.angles[1]).abs() < 1e-9),
+                "{sets:?}: {e:?} is missing"
+            );
+        }
+    }
+}

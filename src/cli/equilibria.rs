@@ -2,6 +2,7 @@
 
 use clap::Args;
 use stablegrasp::general::design::GeneralDesign;
+use stablegrasp::general::equilibria::beyond_closed_form;
 use stablegrasp::general::report::general_report;
 use stablegrasp::output::draw::finger_svg;
 use stablegrasp::output::reports::{EquilibriaReport, GeneralEquilibriaReport, ObjectsReport};
@@ -39,9 +40,11 @@ pub fn run(args: &EquilibriaArgs) -> anyhow::Result<()> {
     }
     let design = args.design.load()?;
     let equilibria = find_equilibria(&design);
+    let beyond = beyond_closed_form(&design);
     let report = EquilibriaReport {
         design: &design,
         equilibria: &equilibria,
+        beyond: &beyond,
     };
     args.output.emit(OutputSet::new(), &report, || {
         let pose = super::draw::equilibrium_pose(&equilibria, None)?;
@@ -68,7 +71,8 @@ fn run_objects(args: &EquilibriaArgs) -> anyhow::Result<()> {
             let case = match Design::try_from(&raw) {
                 Ok(d) => {
                     let eqs = find_equilibria(&d);
-                    Ok((d, eqs))
+                    let beyond = beyond_closed_form(&d);
+                    Ok((d, eqs, beyond))
                 }
                 // Only what this object's radius makes invalid is a case; any other error is
                 // the design's own, and the command refuses it.

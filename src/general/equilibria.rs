@@ -808,6 +808,33 @@ pub fn find_general_equilibria(f: &GeneralDesign) -> Vec<GeneralEquilibrium> {
     out
 }
 
+/// Whether the paper's closed form ([`crate::finger::equilibrium::find_equilibria`]) covers an
+/// active set of the paper's finger: the distal profile the only contact, θ2 free or at θ2ML.
+/// `tests/general_paper.rs` proves the two equal on those sets.
+pub fn closed_form_covers(f: &GeneralDesign, set: &ActiveSet) -> bool {
+    let distal = f.m() - 1;
+    set.contacts == [Candidate::Profile(distal)]
+        && set.limits.iter().all(|&l| l == (distal, BoundKind::Max))
+}
+
+/// The equilibria of the paper's finger `d` beyond its closed form (issue 9, item 5): every
+/// active set [`closed_form_covers`] leaves out — the distal end corner, the proximal phalanx, the
+/// palm, several contacts — by increasing Y.
+pub fn beyond_closed_form(d: &crate::finger::design::Design) -> Vec<GeneralEquilibrium> {
+    use rayon::prelude::*;
+    let f = GeneralDesign::from_paper(d);
+    let sets: Vec<ActiveSet> = active_sets(&f)
+        .into_iter()
+        .filter(|s| !closed_form_covers(&f, s))
+        .collect();
+    let mut out: Vec<GeneralEquilibrium> = sets
+        .par_iter()
+        .flat_map_iter(|set| equilibria_of(&f, set))
+        .collect();
+    out.sort_by(|a, b| a.y.total_cmp(&b.y));
+    out
+}
+
 /// The equilibria of one active set.
 pub fn equilibria_of(f: &GeneralDesign, set: &ActiveSet) -> Vec<GeneralEquilibrium> {
     let Some(plan) = plan(f, set) else {
@@ -991,7 +1018,7 @@ fn classify(
                     (Some(psi), Some(end)) => psi > end,
                     _ => s > p.length,
                 };
-                if beyond {
+                if beyond && !violations.iter().any(|v| v == "beyond_tip") {
                     violations.push("beyond_tip".to_string());
                 }
                 s

@@ -4,10 +4,15 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
-use crate::finger::design::{Design, DesignJson};
-use crate::finger::equilibrium::{Equilibrium, Reason, State, Verdict, Violation};
+use crate::finger::design::{Design, DesignJson, Phalanx};
+use crate::finger::equilibrium::{Equilibrium, Reason, Verdict};
+use crate::general::equilibria::GeneralEquilibrium;
+use crate::general::model::Candidate;
+use crate::general::report::{ContactJson, EquilibriumJson as GeneralJson};
 
-/// One equilibrium as the `equilibria` command prints it in JSON.
+/// One equilibrium as the `equilibria` command prints it in JSON. The paper's keys come first
+/// (`y` .. `violations`); the general model's keys (`angles`, `contacts`, `grasp`; issue 9,
+/// item 5) follow, so that every equilibrium reads the same in both vocabularies.
 #[derive(Debug, Clone, Serialize)]
 pub struct EquilibriumJson {
     /// Yobj (mm).
@@ -16,22 +21,33 @@ pub struct EquilibriumJson {
     pub theta1: f64,
     /// θ2 (rad).
     pub theta2: f64,
-    /// Ψ (rad), `null` for a straight phalanx.
+    /// Ψ (rad) of the distal contact on the arc; `null` for a straight phalanx or where the
+    /// distal phalanx's profile does not touch.
     pub psi: Option<f64>,
-    /// Contact position along the distal phalanx from its joint (mm).
-    pub contact: f64,
-    /// Contact force F2 (N).
-    pub contact_force: f64,
-    /// `free` or `limit`.
-    pub state: State,
+    /// Contact position along the distal phalanx from its joint (mm); `null` where the distal
+    /// phalanx does not touch.
+    pub contact: Option<f64>,
+    /// Contact force on the distal phalanx F2 (N); `null` where it does not touch.
+    pub contact_force: Option<f64>,
+    /// `free` or `limit` (the distal profile the only contact, Eqs. 10-13); `corner` (the
+    /// distal end corner the only contact) or `power` (any other contact set) from the general
+    /// model.
+    pub state: &'static str,
     /// Whether the Hessian is positive definite.
     pub stable: bool,
     /// The Hessian's eigenvalues, ascending.
     pub eigenvalues: Vec<f64>,
     /// Whether `violations` is empty.
     pub valid: bool,
-    /// Why it is not a valid precision grasp.
-    pub violations: Vec<Violation>,
+    /// Why it is not a valid grasp.
+    pub violations: Vec<String>,
+    /// θ1, θ2 (rad).
+    pub angles: Vec<f64>,
+    /// The touching contacts: phalanx (1 proximal, 2 distal, 0 the palm), `profile` |
+    /// `corner` | `palm`, position (mm along the phalanx from its joint), force (N).
+    pub contacts: Vec<ContactJson>,
+    /// `precision` (the distal phalanx the only contact) or `power`.
+    pub grasp: &'static str,
 }
 
 impl From<&Equilibrium> for EquilibriumJson {
@@ -41,14 +57,53 @@ impl From<&Equilibrium> for EquilibriumJson {
             theta1: e.theta1,
             theta2: e.theta2,
             psi: e.contact.psi,
-            contact: e.contact.along,
-            contact_force: e.contact_force,
-            state: e.state,
+            contact: Some(e.contact.along),
+            contact_force: Some(e.contact_force),
+            state: e.state.name(),
             stable: e.stable(),
             eigenvalues: e.hessian.eigenvalues.clone(),
             valid: e.valid(),
-            violations: e.violations.clone(),
+            violations: e.violations.iter().map(|v| v.name().to_string()).collect(),
+            angles: vec![e.theta1, e.theta2],
+            contacts: vec![ContactJson {
+                phalanx: 2,
+                at: "profile",
+                position: e.contact.along,
+                force: e.contact_force,
+            }],
+            grasp: "precision",
         }
+    }
+}
+
+/// An equilibrium of the paper's finger beyond its closed form (from the general model,
+/// [`crate::general::equilibria::beyond_closed_form`]), in the paper's vocabulary.
+pub fn beyond_closed_form_json(design: &Design, e: &GeneralEquilibrium) -> EquilibriumJson {
+    let general = GeneralJson::from(e);
+    let distal = e
+        .contacts
+        .iter()
+        .find(|c| matches!(c.candidate, Candidate::Profile(1) | Candidate::Corner(1)));
+    let psi = distal.and_then(|c| match design.phalanx() {
+        Phalanx::Curved { radius } => Some((c.position / radius).clamp(-1.0, 1.0).asin()),
+        Phalanx::Straight => None,
+    });
+    let corner = matches!(e.contacts.as_slice(), [c] if c.candidate == Candidate::Corner(1));
+    EquilibriumJson {
+        y: e.y,
+        theta1: e.angles[0],
+        theta2: e.angles[1],
+        psi,
+        contact: distal.map(|c| c.position),
+        contact_force: distal.map(|c| c.force),
+        state: if corner { "corner" } else { "power" },
+        stable: general.stable,
+        eigenvalues: general.eigenvalues,
+        valid: general.valid,
+        violations: general.violations,
+        angles: general.angles,
+        contacts: general.contacts,
+        grasp: general.grasp,
     }
 }
 
@@ -57,29 +112,115 @@ impl From<&Equilibrium> for EquilibriumJson {
 pub struct EquilibriaJson {
     /// Every design parameter by its symbol.
     pub design: DesignJson,
-    /// Every equilibrium, by increasing y.
+    /// Every equilibrium, by increasing y: the closed form's and the general model's others.
     pub equilibria: Vec<EquilibriumJson>,
     /// Whether there is a stable precision grasp: where, or why not.
     pub verdict: Verdict,
 }
 
 impl EquilibriaJson {
-    /// Build the report of a design's equilibria.
-    pub fn new(design: &Design, equilibria: &[Equilibrium]) -> Self {
+    /// Build the report of a design's equilibria: those of the closed form and those beyond it
+    /// (`beyond`, from [`crate::general::equilibria::beyond_closed_form`]), merged by Y.
+    pub fn new(design: &Design, equilibria: &[Equilibrium], beyond: &[GeneralEquilibrium]) -> Self {
         EquilibriaJson {
             design: design.into(),
-            equilibria: equilibria.iter().map(EquilibriumJson::from).collect(),
+            equilibria: merged_json(design, equilibria, beyond),
             verdict: Verdict::of(design, equilibria),
         }
     }
+}
+
+/// Both lists as JSON, by increasing Y.
+pub fn merged_json(
+    design: &Design,
+    equilibria: &[Equilibrium],
+    beyond: &[GeneralEquilibrium],
+) -> Vec<EquilibriumJson> {
+    let mut all: Vec<EquilibriumJson> = equilibria.iter().map(EquilibriumJson::from).collect();
+    all.extend(beyond.iter().map(|e| beyond_closed_form_json(design, e)));
+    all.sort_by(|a, b| a.y.total_cmp(&b.y));
+    all
 }
 
 fn yes_no(b: bool) -> &'static str {
     if b { "yes" } else { "no" }
 }
 
-/// A human-readable table of a design's equilibria.
-pub fn equilibria_table(design: &Design, equilibria: &[Equilibrium]) -> String {
+/// A human-readable table of a design's equilibria: the closed form's (the distal profile the only
+/// contact), then those beyond it (`beyond`, from the general model).
+pub fn equilibria_table(
+    design: &Design,
+    equilibria: &[Equilibrium],
+    beyond: &[GeneralEquilibrium],
+) -> String {
+    let mut s = precision_table(design, equilibria);
+    // The table keeps to the valid ones (the JSON and CSV list them all): most other active sets
+    // give configurations that penetrate the finger or pull on a contact.
+    let valid: Vec<&GeneralEquilibrium> = beyond.iter().filter(|e| e.valid()).collect();
+    let left_out = beyond.len() - valid.len();
+    if !valid.is_empty() {
+        let _ = writeln!(
+            s,
+            "\nother contacts (end corner, proximal phalanx, palm; general model):"
+        );
+        let rows: Vec<(EquilibriumJson, String)> = valid
+            .iter()
+            .map(|e| {
+                let j = beyond_closed_form_json(design, e);
+                let contacts = j
+                    .contacts
+                    .iter()
+                    .map(|c| format!("{} {} {:.2}: {:.3}", c.phalanx, c.at, c.position, c.force))
+                    .collect::<Vec<_>>()
+                    .join("; ");
+                (j, contacts)
+            })
+            .collect();
+        let header = "contacts (phalanx at position [mm]: force [N])";
+        let width = rows
+            .iter()
+            .map(|r| r.1.chars().count())
+            .chain([header.chars().count()])
+            .max()
+            .unwrap_or(0);
+        let _ = writeln!(
+            s,
+            "{:>2}  {:<6}  {:>8}  {:>8}  {:>8}  {:<width$}  {:<21}  {:<6}  valid",
+            "#", "state", "Y [mm]", "θ1 [rad]", "θ2 [rad]", header, "eigenvalues", "stable",
+        );
+        for (i, (j, contacts)) in rows.iter().enumerate() {
+            let eig = j
+                .eigenvalues
+                .iter()
+                .map(|v| format!("{v:.3e}"))
+                .collect::<Vec<_>>()
+                .join(", ");
+            let eig = if eig.is_empty() { "-".to_string() } else { eig };
+            let _ = writeln!(
+                s,
+                "{:>2}  {:<6}  {:>8.2}  {:>8.4}  {:>8.4}  {:<width$}  {:<21}  {:<6}  yes",
+                i + 1,
+                j.state,
+                j.y,
+                j.theta1,
+                j.theta2,
+                contacts,
+                eig,
+                yes_no(j.stable),
+            );
+        }
+    }
+    if left_out > 0 {
+        let _ = writeln!(
+            s,
+            "({left_out} invalid equilibria with other contacts left out; --json or --csv lists them)"
+        );
+    }
+    s
+}
+
+/// The closed form's equilibria and the verdict.
+fn precision_table(design: &Design, equilibria: &[Equilibrium]) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "design: {}", design.summary());
     if equilibria.is_empty() {

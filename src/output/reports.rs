@@ -6,7 +6,7 @@ use std::io::{self, Write};
 
 use serde::Serialize;
 
-use super::report::{EquilibriaJson, EquilibriumJson, equilibria_table};
+use super::report::{EquilibriaJson, EquilibriumJson, equilibria_table, merged_json};
 use super::write::{Report, csv_writer, json_compact, json_pretty};
 use crate::Param;
 use crate::analyses::landscape::Landscape;
@@ -17,6 +17,7 @@ use crate::analyses::sweep::SweepRow;
 use crate::analyses::synthesis::Synthesis;
 use crate::finger::design::{Design, DesignJson};
 use crate::finger::equilibrium::{Equilibrium, Reason, Verdict};
+use crate::general::equilibria::GeneralEquilibrium;
 use crate::gripper::Gripper;
 use crate::gripper::equilibrium::GripperEquilibrium;
 use crate::gripper::pullout::Pullout as GripperPullout;
@@ -32,17 +33,22 @@ fn opt(v: Option<f64>) -> String {
 pub struct EquilibriaReport<'a> {
     /// The design.
     pub design: &'a Design,
-    /// Its equilibria, by increasing Y.
+    /// Its equilibria on the distal profile (the closed form), by increasing Y.
     pub equilibria: &'a [Equilibrium],
+    /// Its other equilibria (end corner, proximal phalanx, palm) from the general model.
+    pub beyond: &'a [GeneralEquilibrium],
 }
 
 impl Report for EquilibriaReport<'_> {
     fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
-        w.write_all(equilibria_table(self.design, self.equilibria).as_bytes())
+        w.write_all(equilibria_table(self.design, self.equilibria, self.beyond).as_bytes())
     }
 
     fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
-        json_pretty(w, &EquilibriaJson::new(self.design, self.equilibria))
+        json_pretty(
+            w,
+            &EquilibriaJson::new(self.design, self.equilibria, self.beyond),
+        )
     }
 
     fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
@@ -60,24 +66,34 @@ impl Report for EquilibriaReport<'_> {
             "stable",
             "valid",
             "violations",
+            "grasp",
+            "contacts",
         ])?;
-        for (i, e) in self.equilibria.iter().enumerate() {
-            let j = EquilibriumJson::from(e);
+        for (i, j) in merged_json(self.design, self.equilibria, self.beyond)
+            .iter()
+            .enumerate()
+        {
             let eig: Vec<String> = j.eigenvalues.iter().map(f64::to_string).collect();
-            let violations: Vec<&str> = e.violations.iter().map(|v| v.name()).collect();
+            let contacts: Vec<String> = j
+                .contacts
+                .iter()
+                .map(|c| format!("{}:{}:{}:{}", c.phalanx, c.at, c.position, c.force))
+                .collect();
             c.write_record([
                 (i + 1).to_string(),
-                e.state.name().to_string(),
+                j.state.to_string(),
                 j.y.to_string(),
                 j.theta1.to_string(),
                 j.theta2.to_string(),
                 opt(j.psi),
-                j.contact.to_string(),
-                j.contact_force.to_string(),
+                opt(j.contact),
+                opt(j.contact_force),
                 eig.join(" "),
                 j.stable.to_string(),
                 j.valid.to_string(),
-                violations.join(" "),
+                j.violations.join(" "),
+                j.grasp.to_string(),
+                contacts.join(" "),
             ])?;
         }
         c.flush()
@@ -86,7 +102,10 @@ impl Report for EquilibriaReport<'_> {
 
 /// One object of `equilibria --objects`: its radius (mm) and the design with its equilibria, or
 /// why the design is invalid (the message).
-pub type ObjectCase = (f64, Result<(Design, Vec<Equilibrium>), String>);
+pub type ObjectCase = (
+    f64,
+    Result<(Design, Vec<Equilibrium>, Vec<GeneralEquilibrium>), String>,
+);
 
 /// `equilibria --objects`: the equilibria of one design for each of several objects, each with
 /// its verdict; an object the design cannot take (e.g. Robj >= Rph) keeps its place with the
@@ -104,7 +123,7 @@ impl Report for ObjectsReport<'_> {
                 writeln!(w)?;
             }
             match case {
-                Ok((d, eqs)) => w.write_all(equilibria_table(d, eqs).as_bytes())?,
+                Ok((d, eqs, beyond)) => w.write_all(equilibria_table(d, eqs, beyond).as_bytes())?,
                 Err(msg) => writeln!(w, "Robj = {robj} mm: invalid design: {msg}")?,
             }
         }
@@ -116,7 +135,7 @@ impl Report for ObjectsReport<'_> {
             .cases
             .iter()
             .map(|(robj, case)| match case {
-                Ok((d, eqs)) => serde_json::to_value(EquilibriaJson::new(d, eqs))
+                Ok((d, eqs, beyond)) => serde_json::to_value(EquilibriaJson::new(d, eqs, beyond))
                     .unwrap_or(serde_json::Value::Null),
                 Err(msg) => serde_json::json!({
                     "Robj": robj,
@@ -147,8 +166,8 @@ impl Report for ObjectsReport<'_> {
         ])?;
         for (robj, case) in self.cases {
             let (eqs, reason) = match case {
-                Ok((d, eqs)) => (eqs.as_slice(), Verdict::of(d, eqs).reason),
-                Err(_) => (&[][..], Some(Reason::InvalidDesign)),
+                Ok((d, eqs, beyond)) => (merged_json(d, eqs, beyond), Verdict::of(d, eqs).reason),
+                Err(_) => (Vec::new(), Some(Reason::InvalidDesign)),
             };
             let reason = reason.map_or(String::new(), |r| r.name().to_string());
             // An object without equilibria keeps its row, with the reason.
@@ -159,20 +178,19 @@ impl Report for ObjectsReport<'_> {
                 c.write_record(&row)?;
             }
             for (i, e) in eqs.iter().enumerate() {
-                let violations: Vec<&str> = e.violations.iter().map(|v| v.name()).collect();
                 c.write_record([
                     robj.to_string(),
                     (i + 1).to_string(),
-                    e.state.name().to_string(),
+                    e.state.to_string(),
                     e.y.to_string(),
                     e.theta1.to_string(),
                     e.theta2.to_string(),
-                    opt(e.contact.psi),
-                    e.contact.along.to_string(),
-                    e.contact_force.to_string(),
-                    e.stable().to_string(),
-                    e.valid().to_string(),
-                    violations.join(" "),
+                    opt(e.psi),
+                    opt(e.contact),
+                    opt(e.contact_force),
+                    e.stable.to_string(),
+                    e.valid.to_string(),
+                    e.violations.join(" "),
                     reason.clone(),
                 ])?;
             }
