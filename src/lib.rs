@@ -13,7 +13,8 @@
 //! - [`experiment`]: measured and simulated pull-out data (Section II.D, Table II);
 //! - [`output`]: JSON, tables, charts and drawings;
 //! - [`paper`]: the paper's published numbers, with their table or figure;
-//! - [`reproduce`]: the paper's tables and figures, computed.
+//! - [`reproduce`]: the paper's tables and figures, computed;
+//! - [`serve`]: the browser explorer's server and API.
 //!
 //! Units: mm, N, rad; energy N·mm; stiffness K N·mm/rad.
 
@@ -31,6 +32,7 @@ pub mod numerics;
 pub mod output;
 pub mod paper;
 pub mod reproduce;
+pub mod serve;
 
 pub use error::{Error, Origin, Result};
 pub use finger::design::{Design, Param, RawDesign, Value};

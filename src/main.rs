@@ -47,6 +47,9 @@ enum Command {
     /// The two-finger gripper: equilibria with the object free in x and y, the Section II.A
     /// sweep, the pull-out curve.
     Gripper(cli::gripper::GripperArgs),
+    /// The browser explorer: a local web page with sliders for the design, showing the
+    /// equilibria, the drawing, the force curve, the landscape and the design map.
+    Serve(cli::serve::ServeArgs),
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
@@ -63,6 +66,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Analyze(args) => cli::analyze::run(&args),
         Command::SimulateExperiment(args) => cli::simulate::run(&args),
         Command::Gripper(args) => cli::gripper::run(&args),
+        Command::Serve(args) => cli::serve::run(&args),
     }
 }
 

@@ -5,9 +5,9 @@ use std::path::PathBuf;
 use anyhow::{Context as _, bail};
 use clap::Args;
 use stablegrasp::analyses::pullout::{PathState, relaxed_at};
-use stablegrasp::output::draw::{Pose, finger_svg};
+use stablegrasp::output::draw::{Pose, equilibrium_pose, finger_svg};
 use stablegrasp::output::write::write_atomic;
-use stablegrasp::{Equilibrium, Error, find_equilibria};
+use stablegrasp::{Error, find_equilibria};
 
 use super::DesignArgs;
 
@@ -71,54 +71,6 @@ pub fn run(args: &DrawArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The pose of the `n`-th equilibrium (1 = lowest Y; default the first stable precision grasp,
-/// else the first equilibrium), captioned.
-pub fn equilibrium_pose(eqs: &[Equilibrium], n: Option<usize>) -> stablegrasp::Result<Pose> {
-    if eqs.is_empty() {
-        return Err(invalid(
-            "--equilibrium",
-            "-".into(),
-            "the design has no equilibrium; use --at Y",
-        ));
-    }
-    let index = match n {
-        Some(n) if n >= 1 && n <= eqs.len() => n - 1,
-        Some(n) => {
-            let reason = format!(
-                "must be between 1 and {} (the design's equilibria)",
-                eqs.len()
-            );
-            return Err(invalid("--equilibrium", n.to_string(), &reason));
-        }
-        None => eqs.iter().position(|e| e.is_stable_grasp()).unwrap_or(0),
-    };
-    let e = &eqs[index];
-    let kind = if e.stable() { "stable" } else { "unstable" };
-    let valid = if e.valid() {
-        "valid".to_string()
-    } else {
-        format!(
-            "invalid: {}",
-            e.violations
-                .iter()
-                .map(|v| v.name())
-                .collect::<Vec<_>>()
-                .join(", ")
-        )
-    };
-    Ok(Pose {
-        theta1: e.theta1,
-        theta2: e.theta2,
-        y: e.y,
-        contact_force: Some(e.contact_force),
-        caption: format!(
-            "equilibrium {} ({}, {kind}, {valid}) at Y = {:.1} mm",
-            index + 1,
-            e.state.name(),
-            e.y
-        ),
-    })
-}
 fn invalid(option: &str, value: String, reason: &str) -> Error {
     Error::InvalidOption {
         option: option.to_string(),

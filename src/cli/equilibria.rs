@@ -44,7 +44,7 @@ pub fn run(args: &EquilibriaArgs) -> anyhow::Result<()> {
         equilibria: &equilibria,
     };
     args.output.emit(OutputSet::new(), &report, || {
-        let pose = super::draw::equilibrium_pose(&equilibria, None)?;
+        let pose = stablegrasp::output::draw::equilibrium_pose(&equilibria, None)?;
         finger_svg(&design, &pose)
     })
 }

@@ -1,11 +1,10 @@
 //! `stablegrasp map`: a design map over two parameters.
 
 use clap::Args;
-use plotters::style::RGBColor;
-use stablegrasp::analyses::map::{CellClass, MapOptions, try_map};
+use stablegrasp::analyses::map::{MapOptions, try_map};
 use stablegrasp::numerics::range::parse_sweep;
-use stablegrasp::output::figures::axis_label;
-use stablegrasp::output::plot::{ClassMap, class_map_svg};
+use stablegrasp::output::figures::map_chart;
+use stablegrasp::output::plot::class_map_svg;
 use stablegrasp::output::reports::MapReport;
 use stablegrasp::output::write::OutputSet;
 
@@ -30,15 +29,6 @@ pub struct MapArgs {
     #[command(flatten)]
     size: SizeArgs,
 }
-
-/// The colours of the classes, in [`CellClass::ALL`] order.
-pub const CLASS_COLORS: [RGBColor; 5] = [
-    RGBColor(0, 150, 60),
-    RGBColor(230, 140, 0),
-    RGBColor(150, 60, 170),
-    RGBColor(200, 200, 200),
-    RGBColor(60, 60, 60),
-];
 
 /// Run the command.
 pub fn run(args: &MapArgs) -> anyhow::Result<()> {
@@ -68,19 +58,6 @@ pub fn run(args: &MapArgs) -> anyhow::Result<()> {
         cells: &cells,
     };
     args.output.emit(OutputSet::new(), &report, || {
-        let index = |c: CellClass| CellClass::ALL.iter().position(|k| *k == c).unwrap_or(0);
-        class_map_svg(&ClassMap {
-            title: "Design map: precision grasp of the object".to_string(),
-            x_label: axis_label(opts.x.0),
-            y_label: axis_label(opts.y.0),
-            xs: opts.x.1.values(),
-            ys: opts.y.1.values(),
-            classes: cells.iter().map(|c| index(c.class)).collect(),
-            legend: CellClass::ALL
-                .iter()
-                .zip(CLASS_COLORS)
-                .map(|(c, col)| (c.name().replace('_', " "), col))
-                .collect(),
-        })
+        class_map_svg(&map_chart(&opts, &cells))
     })
 }

@@ -11,6 +11,7 @@ pub mod limits;
 pub mod map;
 pub mod pullout;
 pub mod reproduce;
+pub mod serve;
 pub mod simulate;
 pub mod sweep;
 
@@ -183,14 +184,7 @@ impl ObjectsArgs {
 /// Refuse to scan a parameter that the design fixes: `flag` (e.g. `--over`) would override
 /// the value the user set, so the two contradict each other.
 pub fn not_fixed(raw: &RawDesign, param: Param, flag: &str) -> stablegrasp::Result<()> {
-    match raw.explicit(param) {
-        Some(origin) => Err(stablegrasp::Error::InvalidOption {
-            option: flag.to_string(),
-            value: param.symbol().to_string(),
-            reason: format!("scans {param}, which {origin} fixes: drop one of them"),
-        }),
-        None => Ok(()),
-    }
+    raw.not_fixed(param, flag)
 }
 
 /// A line on standard error for people (a note beside the data); never fails.

@@ -268,6 +268,19 @@ impl RawDesign {
         user(origin).then_some(origin)
     }
 
+    /// Refuse to scan a parameter that the design fixes: `flag` (e.g. `--over`) would override
+    /// the value the user set, so the two contradict each other.
+    pub fn not_fixed(&self, param: Param, flag: &str) -> Result<()> {
+        match self.explicit(param) {
+            Some(origin) => Err(Error::InvalidOption {
+                option: flag.to_string(),
+                value: param.symbol().to_string(),
+                reason: format!("scans {param}, which {origin} fixes: drop one of them"),
+            }),
+            None => Ok(()),
+        }
+    }
+
     /// The pulley ratio r2/r1 if one was set (it then fixes r1 = r2 / ratio).
     pub fn ratio(&self) -> Option<&RawValue> {
         self.values.get(&Param::Ratio)

@@ -9,6 +9,7 @@ use plotters::prelude::*;
 
 use crate::error::{Error, Result};
 use crate::finger::design::{Design, Phalanx};
+use crate::finger::equilibrium::Equilibrium;
 use crate::finger::geometry::{contact_point, tip_angle};
 use crate::output::plot::layer::{Dash, Entry, Frame, Layer, Swatch, legend_size};
 use crate::output::plot::{finish_svg, render_svg};
@@ -26,6 +27,64 @@ pub struct Pose {
     pub contact_force: Option<f64>,
     /// A caption (state, stability).
     pub caption: String,
+}
+
+/// The pose of the `n`-th equilibrium (1 = lowest Y; default the first stable precision grasp,
+/// else the first equilibrium), captioned.
+pub fn equilibrium_pose(eqs: &[Equilibrium], n: Option<usize>) -> Result<Pose> {
+    if eqs.is_empty() {
+        return Err(invalid_pose(
+            "--equilibrium",
+            "-".into(),
+            "the design has no equilibrium; use --at Y",
+        ));
+    }
+    let index = match n {
+        Some(n) if n >= 1 && n <= eqs.len() => n - 1,
+        Some(n) => {
+            let reason = format!(
+                "must be between 1 and {} (the design's equilibria)",
+                eqs.len()
+            );
+            return Err(invalid_pose("--equilibrium", n.to_string(), &reason));
+        }
+        None => eqs.iter().position(|e| e.is_stable_grasp()).unwrap_or(0),
+    };
+    let e = &eqs[index];
+    let kind = if e.stable() { "stable" } else { "unstable" };
+    let valid = if e.valid() {
+        "valid".to_string()
+    } else {
+        format!(
+            "invalid: {}",
+            e.violations
+                .iter()
+                .map(|v| v.name())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    };
+    Ok(Pose {
+        theta1: e.theta1,
+        theta2: e.theta2,
+        y: e.y,
+        contact_force: Some(e.contact_force),
+        caption: format!(
+            "equilibrium {} ({}, {kind}, {valid}) at Y = {:.1} mm",
+            index + 1,
+            e.state.name(),
+            e.y
+        ),
+    })
+}
+
+/// An option error of a pose request.
+fn invalid_pose(option: &str, value: String, reason: &str) -> Error {
+    Error::InvalidOption {
+        option: option.to_string(),
+        value,
+        reason: reason.to_string(),
+    }
 }
 
 /// One finger of a scene, in its own frame (the left finger's; the right one is mirrored).

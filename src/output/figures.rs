@@ -3,11 +3,13 @@
 
 use crate::analyses::landscape::{Landscape, LandscapeOptions};
 use crate::analyses::limits::{EndReason, Interval};
+use crate::analyses::map::{Cell, CellClass, MapOptions};
 use crate::analyses::pullout::Pullout;
 use crate::finger::design::{Design, Param};
 use crate::output::plot::{
-    ContourChart, LineChart, Marker, Series, Stroke, SurfaceChart, nice_levels,
+    ClassMap, ContourChart, LineChart, Marker, Series, Stroke, SurfaceChart, nice_levels,
 };
+use plotters::style::RGBColor;
 
 /// The parameters a figure's title names, each as (name, value with unit): Rph, θ2ML (or "no
 /// limit"), the spring K and θ20 when K > 0, r2/r1 and Robj.
@@ -532,5 +534,34 @@ pub fn synthesis_chart(
         marker_note: s
             .recommended
             .map(|_| "recommended design (largest margin)".to_string()),
+    }
+}
+
+/// The colours of a design map's classes, in [`CellClass::ALL`] order: stable precision grasp
+/// green, unstable only orange, no valid equilibrium purple, no equilibrium light grey, invalid
+/// design dark grey.
+pub const CLASS_COLORS: [RGBColor; 5] = [
+    RGBColor(0, 150, 60),
+    RGBColor(230, 140, 0),
+    RGBColor(150, 60, 170),
+    RGBColor(200, 200, 200),
+    RGBColor(60, 60, 60),
+];
+
+/// The design map of `map --plot`: every cell of the grid of `opts` coloured by its class.
+pub fn map_chart(opts: &MapOptions, cells: &[Cell]) -> ClassMap {
+    let index = |c: CellClass| CellClass::ALL.iter().position(|k| *k == c).unwrap_or(0);
+    ClassMap {
+        title: "Design map: precision grasp of the object".to_string(),
+        x_label: axis_label(opts.x.0),
+        y_label: axis_label(opts.y.0),
+        xs: opts.x.1.values(),
+        ys: opts.y.1.values(),
+        classes: cells.iter().map(|c| index(c.class)).collect(),
+        legend: CellClass::ALL
+            .iter()
+            .zip(CLASS_COLORS)
+            .map(|(c, col)| (c.name().replace('_', " "), col))
+            .collect(),
     }
 }
