@@ -92,6 +92,7 @@ function buildControls() {
   }
   $("#equilibrium-select").addEventListener("change", (e) => {
     state.equilibrium = e.target.value ? Number(e.target.value) : null;
+    markDrawn();
     changed(true);
   });
   $("#reset").addEventListener("click", () => {
@@ -265,18 +266,21 @@ async function update(drawingOnly) {
         }),
       ),
     );
-    tasks.push(
-      guard(
-        api("figure/landscape", q, signal).then((svg) => {
-          if (!current()) return;
-          inlineSvg("landscape", svg);
-          stamp("landscape");
-        }),
-      ),
-    );
   }
   await Promise.all(tasks);
   if (!current()) return;
+  // The landscape (a grid of 201 × 201 energies) after the three that must be quick, so that
+  // it does not take the server's cores from them.
+  if (!drawingOnly && !errors.length) {
+    await guard(
+      api("figure/landscape", q, signal).then((svg) => {
+        if (!current()) return;
+        inlineSvg("landscape", svg);
+        stamp("landscape");
+      }),
+    );
+    if (!current()) return;
+  }
   showError(errors[0]);
   if (!drawingOnly) scheduleMap(errors.length > 0);
   window.explorerTimings.push(timing);
@@ -323,14 +327,25 @@ function fmt(x, digits) {
   return x === null || x === undefined ? "–" : Number(x).toFixed(digits);
 }
 
+// The row of the equilibrium drawn: the selected one, else what `draw` draws by default (the
+// first stable precision grasp, stable and valid, else the first equilibrium).
+function drawnIndex() {
+  const eqs = state.equilibria;
+  if (state.equilibrium) return state.equilibrium;
+  const first = eqs.findIndex((e) => e.stable && e.valid);
+  return eqs.length ? (first >= 0 ? first : 0) + 1 : null;
+}
+
+function markDrawn() {
+  const drawn = drawnIndex();
+  $("#equilibria tbody").querySelectorAll("tr[data-y]").forEach((tr, i) => tr.classList.toggle("drawn", drawn === i + 1));
+}
+
 function showEquilibria(report) {
   const eqs = report.equilibria;
   state.equilibria = eqs;
   if (state.equilibrium && state.equilibrium > eqs.length) state.equilibrium = null;
-  // What `draw` draws by default: the first stable precision grasp (stable and valid), else
-  // the first equilibrium.
-  const first = eqs.findIndex((e) => e.stable && e.valid);
-  const drawn = state.equilibrium ?? (eqs.length ? (first >= 0 ? first : 0) + 1 : null);
+  const drawn = drawnIndex();
   const body = $("#equilibria tbody");
   body.replaceChildren();
   eqs.forEach((e, i) => {
@@ -344,7 +359,7 @@ function showEquilibria(report) {
     tr.addEventListener("click", () => {
       state.equilibrium = i + 1;
       $("#equilibrium-select").value = String(i + 1);
-      for (const r of body.children) r.classList.toggle("drawn", r === tr);
+      markDrawn();
       changed(true);
     });
     body.appendChild(tr);
@@ -413,11 +428,13 @@ function scheduleMap(designError) {
   q.set("x", axisText("x"));
   q.set("y", axisText("y"));
   const key = q.toString();
+  const status = $("#map-status");
   if (key === state.mapKey || designError) {
+    status.classList.remove("busy");
+    if (designError) status.textContent = "";
     placeMarker();
     return;
   }
-  const status = $("#map-status");
   const cells = axes[0].n * axes[1].n;
   status.textContent = cells > MAP_MAX_CELLS ? "" : "computing…";
   status.classList.add("busy");
