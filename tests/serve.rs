@@ -267,13 +267,16 @@ fn the_design_toml_reads_back_through_the_cli() {
     assert_eq!(from_file, cli(&args(&["equilibria", "--json"], &design)));
 }
 
+/// A bad request: the endpoint, its query, and the CLI's arguments for the same input.
+type BadCase = (&'static str, Vec<(&'static str, &'static str)>, Vec<String>);
+
 #[test]
 fn bad_input_gets_400_with_the_clis_message() {
     let server = Server::start(&[]);
     let client = reqwest::Client::new();
     runtime().block_on(async {
         // (endpoint, query, the CLI's arguments for the same input)
-        let cases: Vec<(&str, Vec<(&str, &str)>, Vec<String>)> = vec![
+        let cases: Vec<BadCase> = vec![
             (
                 "equilibria",
                 vec![("Rph", "abc")],
