@@ -329,23 +329,37 @@ function fmt(x, digits) {
 
 // The row of the equilibrium drawn: the selected one, else what `draw` draws by default (the
 // first stable precision grasp, stable and valid, else the first equilibrium).
+// `draw` numbers the closed form's equilibria (state free or limit) only; the general model's
+// others (corner, power) are listed but not drawn.
+function closedForm() {
+  return state.equilibria.filter((e) => e.state === "free" || e.state === "limit");
+}
+
 function drawnIndex() {
-  const eqs = state.equilibria;
+  const eqs = closedForm();
   if (state.equilibrium) return state.equilibrium;
   const first = eqs.findIndex((e) => e.stable && e.valid);
   return eqs.length ? (first >= 0 ? first : 0) + 1 : null;
 }
 
+// The `draw` number of each row of the table (null for rows `draw` does not number).
+function drawNumbers() {
+  let k = 0;
+  return state.equilibria.map((e) => (e.state === "free" || e.state === "limit" ? ++k : null));
+}
+
 function markDrawn() {
   const drawn = drawnIndex();
-  $("#equilibria tbody").querySelectorAll("tr[data-y]").forEach((tr, i) => tr.classList.toggle("drawn", drawn === i + 1));
+  const numbers = drawNumbers();
+  $("#equilibria tbody").querySelectorAll("tr[data-y]").forEach((tr, i) => tr.classList.toggle("drawn", numbers[i] !== null && drawn === numbers[i]));
 }
 
 function showEquilibria(report) {
   const eqs = report.equilibria;
   state.equilibria = eqs;
-  if (state.equilibrium && state.equilibrium > eqs.length) state.equilibrium = null;
+  if (state.equilibrium && state.equilibrium > closedForm().length) state.equilibrium = null;
   const drawn = drawnIndex();
+  const numbers = drawNumbers();
   const body = $("#equilibria tbody");
   body.replaceChildren();
   eqs.forEach((e, i) => {
@@ -353,15 +367,21 @@ function showEquilibria(report) {
     tr.dataset.y = String(e.y);
     tr.dataset.stable = String(e.stable);
     tr.dataset.valid = String(e.valid);
-    tr.classList.toggle("drawn", drawn === i + 1);
+    tr.dataset.state = e.state;
+    tr.classList.toggle("drawn", numbers[i] !== null && drawn === numbers[i]);
     tr.classList.add(e.stable && e.valid ? "grasp" : e.stable ? "stable" : "unstable");
     tr.innerHTML = `<td>${i + 1}</td><td>${fmt(e.y, 2)}</td><td>${fmt(e.theta1, 4)}</td><td>${fmt(e.theta2, 4)}</td><td>${e.state}</td><td>${e.stable ? "yes" : "no"}</td><td>${e.valid ? "yes" : "no"}</td><td>${e.violations.join(", ") || "–"}</td>`;
-    tr.addEventListener("click", () => {
-      state.equilibrium = i + 1;
-      $("#equilibrium-select").value = String(i + 1);
-      markDrawn();
-      changed(true);
-    });
+    if (numbers[i] !== null) {
+      tr.addEventListener("click", () => {
+        state.equilibrium = numbers[i];
+        $("#equilibrium-select").value = String(numbers[i]);
+        markDrawn();
+        changed(true);
+      });
+    } else {
+      tr.classList.add("other");
+      tr.title = "another contact (end corner, proximal phalanx, palm): listed, not drawn";
+    }
     body.appendChild(tr);
   });
   if (!eqs.length) {
@@ -372,7 +392,7 @@ function showEquilibria(report) {
   }
   const select = $("#equilibrium-select");
   select.replaceChildren(new Option("default (first stable grasp)", ""));
-  eqs.forEach((e, i) => select.add(new Option(`${i + 1}: Y = ${fmt(e.y, 1)} mm, ${e.state}, ${e.stable ? "stable" : "unstable"}`, String(i + 1))));
+  closedForm().forEach((e, i) => select.add(new Option(`${i + 1}: Y = ${fmt(e.y, 1)} mm, ${e.state}, ${e.stable ? "stable" : "unstable"}`, String(i + 1))));
   select.value = state.equilibrium ? String(state.equilibrium) : "";
   const v = report.verdict;
   const verdict = $("#verdict");

@@ -25,6 +25,7 @@ use crate::analyses::pullout::{Pullout, PulloutOptions, try_pullout};
 use crate::error::{Error, Result};
 use crate::finger::design::{Design, Param, RawDesign, Value};
 use crate::finger::equilibrium::find_equilibria;
+use crate::general::equilibria::beyond_closed_form;
 use crate::numerics::range::{GridRange, parse_named, parse_sweep};
 use crate::output::draw::{equilibrium_pose, finger_svg};
 use crate::output::figures::{
@@ -203,10 +204,12 @@ impl Request {
         let format = self.format()?;
         let design = self.design()?;
         let equilibria = find_equilibria(&design);
+        let beyond = beyond_closed_form(&design);
         report(
             &EquilibriaReport {
                 design: &design,
                 equilibria: &equilibria,
+                beyond: &beyond,
             },
             format,
         )

@@ -264,7 +264,13 @@ test("choosing an equilibrium draws it as `draw --equilibrium N` does", async ()
   assert.equal(new URL(page.url()).searchParams.get("equilibrium"), "1");
   const caption = await page.$eval("svg#drawing", (s) => s.textContent);
   assert.match(caption, /equilibrium 1 \(/);
-  const drawn = await page.$$eval("#equilibria tbody tr", (trs) => trs.findIndex((tr) => tr.classList.contains("drawn")));
-  assert.equal(drawn, 0);
+  // `draw` numbers the closed form's equilibria (free, limit); the table also lists the general
+  // model's others (corner, power), which it does not number.
+  const [drawn, first] = await page.$$eval("#equilibria tbody tr", (trs) => [
+    trs.findIndex((tr) => tr.classList.contains("drawn")),
+    trs.findIndex((tr) => tr.dataset.state === "free" || tr.dataset.state === "limit"),
+  ]);
+  assert.ok(first >= 0);
+  assert.equal(drawn, first);
   await page.close();
 });
