@@ -30,6 +30,9 @@ enum Command {
     Landscape(cli::landscape::LandscapeArgs),
     /// A to-scale drawing of the finger and the object (the paper's Fig. 2).
     Draw(cli::draw::DrawArgs),
+    /// Workshop files: every phalanx's outline, the joints and the linkage, 1:1 in mm, as DXF
+    /// or SVG.
+    Export(cli::export::ExportArgs),
     /// Bounds of one parameter for a stable grasp against another (Figs. 11, 12).
     Limits(cli::limits::LimitsArgs),
     /// A design map over two parameters, each cell classified with its margins.
@@ -56,6 +59,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Pullout(args) => cli::pullout::run(&args),
         Command::Landscape(args) => cli::landscape::run(&args),
         Command::Draw(args) => cli::draw::run(&args),
+        Command::Export(args) => cli::export::run(&args),
         Command::Limits(args) => cli::limits::run(&args),
         Command::Map(args) => cli::map::run(&args),
         Command::Sweep(args) => cli::sweep::run(&args),

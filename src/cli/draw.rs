@@ -5,7 +5,9 @@ use std::path::PathBuf;
 use anyhow::{Context as _, bail};
 use clap::Args;
 use stablegrasp::analyses::pullout::{PathState, relaxed_at};
-use stablegrasp::output::draw::{Pose, finger_svg};
+use stablegrasp::general::design::GeneralDesign;
+use stablegrasp::general::equilibria::{GeneralEquilibrium, Grasp, find_general_equilibria};
+use stablegrasp::output::draw::{Pose, finger_svg, general_caption, general_equilibrium_svg};
 use stablegrasp::output::write::write_atomic;
 use stablegrasp::{Equilibrium, Error, find_equilibria};
 
@@ -35,6 +37,12 @@ pub struct DrawArgs {
 
 /// Run the command.
 pub fn run(args: &DrawArgs) -> anyhow::Result<()> {
+    if let Some(path) = &args.design.design
+        && super::equilibria::is_general(path)
+    {
+        let design = GeneralDesign::from_sources(path, &args.design.sets)?;
+        return run_general(args, &design);
+    }
     let design = args.design.load()?;
     let pose = if let Some(y) = args.at {
         if !y.is_finite() {
@@ -69,6 +77,58 @@ pub fn run(args: &DrawArgs) -> anyhow::Result<()> {
         .with_context(|| format!("--output {}", args.output.display()))?;
     write_atomic(&args.output, |w| w.write_all(svg.as_bytes()))?;
     Ok(())
+}
+
+/// A general finger (GENERAL.md) at one of its equilibria.
+fn run_general(args: &DrawArgs, design: &GeneralDesign) -> anyhow::Result<()> {
+    if let Some(y) = args.at {
+        return Err(invalid(
+            "--at",
+            y.to_string(),
+            "draws the paper's finger relaxed; for a general design choose --equilibrium N",
+        )
+        .into());
+    }
+    let eqs = find_general_equilibria(design);
+    let index = general_equilibrium_index(&eqs, args.equilibrium)?;
+    let svg = general_equilibrium_svg(design, &eqs[index], &general_caption(index, &eqs[index]))
+        .with_context(|| format!("--output {}", args.output.display()))?;
+    write_atomic(&args.output, |w| w.write_all(svg.as_bytes()))?;
+    Ok(())
+}
+
+/// The index of the `n`-th general equilibrium (1 = lowest Y; default the first valid stable
+/// precision grasp, else the first valid stable grasp, else the first equilibrium).
+pub fn general_equilibrium_index(
+    eqs: &[GeneralEquilibrium],
+    n: Option<usize>,
+) -> stablegrasp::Result<usize> {
+    if eqs.is_empty() {
+        return Err(invalid(
+            "--equilibrium",
+            "-".into(),
+            "the design has no equilibrium",
+        ));
+    }
+    match n {
+        Some(n) if n >= 1 && n <= eqs.len() => Ok(n - 1),
+        Some(n) => Err(invalid(
+            "--equilibrium",
+            n.to_string(),
+            &format!(
+                "must be between 1 and {} (the design's equilibria)",
+                eqs.len()
+            ),
+        )),
+        None => {
+            let good = |e: &&GeneralEquilibrium| e.valid() && e.stable();
+            Ok(eqs
+                .iter()
+                .position(|e| good(&e) && e.grasp == Grasp::Precision)
+                .or_else(|| eqs.iter().position(|e| good(&e)))
+                .unwrap_or(0))
+        }
+    }
 }
 
 /// The pose of the `n`-th equilibrium (1 = lowest Y; default the first stable precision grasp,

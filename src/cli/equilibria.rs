@@ -96,7 +96,7 @@ fn run_objects(args: &EquilibriaArgs) -> anyhow::Result<()> {
 
 /// Whether a design file is in the general form of docs/general-model.md (it lists its
 /// phalanges as `[[phalanx]]` tables) rather than the paper's flat parameters.
-fn is_general(path: &std::path::Path) -> bool {
+pub(super) fn is_general(path: &std::path::Path) -> bool {
     std::fs::read_to_string(path).is_ok_and(|text| {
         text.lines()
             .any(|l| l.trim_start().starts_with("[[phalanx]]"))

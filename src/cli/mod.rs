@@ -5,6 +5,7 @@ pub mod analyze;
 pub mod design;
 pub mod draw;
 pub mod equilibria;
+pub mod export;
 pub mod gripper;
 pub mod landscape;
 pub mod limits;

@@ -1,15 +1,24 @@
 //! Drawings of the fingers and their object at one configuration (the paper's Fig. 2), to scale
-//! in mm: the palm, both phalanges with their true shapes (the concave arc with its thickness
-//! offset), the pulleys, the mechanical limit, the object, the contact point and the contact
-//! force. One finger (the modelled left one) or a gripper (the right finger mirrored in x = 0).
+//! in mm: the palm, every phalanx with its true shape (its contact profile, straight or a concave
+//! arc with its thickness offset, and its back), the joints, the pulleys or the four-bar linkage,
+//! the joint bounds, the object, the contacts and the contact forces. One finger (the modelled
+//! left one) or a gripper (the right finger mirrored in x = 0).
+//!
+//! Every finger is drawn in the general form (GENERAL.md): the paper's finger is mapped onto it
+//! ([`GeneralDesign::from_paper`]) and only its legend keeps the paper's names (L1, Rph, θ2ML,
+//! F2). The phalanges' outlines are the workshop file's ([`crate::output::export`]).
 
+use std::borrow::Cow;
 use std::f64::consts::PI;
 
 use plotters::prelude::*;
 
 use crate::error::{Error, Result};
-use crate::finger::design::{Design, Phalanx};
-use crate::finger::geometry::{contact_point, tip_angle};
+use crate::finger::design::{Design, Phalanx as PaperPhalanx};
+use crate::general::design::{Actuation, GeneralDesign, Profile};
+use crate::general::equilibria::{GeneralEquilibrium, Grasp};
+use crate::general::model::{Candidate, P2, chain, corner_point, local, rot};
+use crate::output::export::{Linkage, workshop};
 use crate::output::plot::layer::{Dash, Entry, Frame, Layer, Swatch, legend_size};
 use crate::output::plot::{finish_svg, render_svg};
 
@@ -43,35 +52,66 @@ pub struct FingerPose<'a> {
     pub mirrored: bool,
 }
 
-/// Points of the distal phalanx's outline in the phalanx frame (along u, along n) from the
-/// joint: the contact surface from the joint to the tip (radius Rph about the arc's centre
-/// C = (0, Rph + d), Eq. 6), then the back, a constant thickness t = max(d, 3 mm) behind it,
-/// from the tip back to the joint.
-fn distal_outline(f: &Design) -> Vec<(f64, f64)> {
-    let t = f.d().max(3.0);
-    match (f.phalanx(), tip_angle(f)) {
-        (Phalanx::Curved { radius }, Some(tip)) => {
-            let c = radius + f.d();
-            let n = 60;
-            let angles: Vec<f64> = (0..=n).map(|k| tip * k as f64 / n as f64).collect();
-            let surface = angles
-                .iter()
-                .map(|&p| (radius * p.sin(), c - radius * p.cos()));
-            let back = angles
-                .iter()
-                .rev()
-                .map(|&p| ((radius + t) * p.sin(), c - (radius + t) * p.cos()));
-            surface.chain(back).collect()
+/// A contact to mark: which candidate touches the object (the point follows from the
+/// configuration and the object), and its force (N) if known, drawn as an arrow of 10 mm per N.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactMark {
+    /// The touching profile, end corner or the palm.
+    pub candidate: Candidate,
+    /// The contact force (N), if known.
+    pub force: Option<f64>,
+}
+
+/// One general finger of a scene (GENERAL.md), in its own frame (the left finger's; the right
+/// one is mirrored).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeneralFingerPose<'a> {
+    /// The finger's design.
+    pub design: &'a GeneralDesign,
+    /// θ1..θM (rad) in the finger's own frame.
+    pub angles: Vec<f64>,
+    /// The contacts to mark.
+    pub contacts: Vec<ContactMark>,
+    /// Whether this is the right finger (drawn mirrored in x = 0).
+    pub mirrored: bool,
+}
+
+/// A finger as the drawing sees it: the general form, and the paper's design when the legend
+/// should use the paper's names.
+struct Finger<'a> {
+    general: Cow<'a, GeneralDesign>,
+    paper: Option<&'a Design>,
+    angles: Vec<f64>,
+    contacts: Vec<ContactMark>,
+    mirrored: bool,
+}
+
+impl<'a> Finger<'a> {
+    fn paper(p: &FingerPose<'a>) -> Finger<'a> {
+        Finger {
+            general: Cow::Owned(GeneralDesign::from_paper(p.design)),
+            paper: Some(p.design),
+            angles: vec![p.theta1, p.theta2],
+            contacts: vec![ContactMark {
+                candidate: Candidate::Profile(1),
+                force: p.contact_force,
+            }],
+            mirrored: p.mirrored,
         }
-        _ => vec![
-            (0.0, f.d()),
-            (f.l2(), f.d()),
-            (f.l2(), f.d() - t),
-            (0.0, f.d() - t),
-        ],
+    }
+
+    fn general(p: &GeneralFingerPose<'a>) -> Finger<'a> {
+        Finger {
+            general: Cow::Borrowed(p.design),
+            paper: None,
+            angles: p.angles.clone(),
+            contacts: p.contacts.clone(),
+            mirrored: p.mirrored,
+        }
     }
 }
 
+/// Points of a circle (mm).
 fn circle_points(c: (f64, f64), r: f64) -> Vec<(f64, f64)> {
     (0..=72)
         .map(|k| {
@@ -81,61 +121,143 @@ fn circle_points(c: (f64, f64), r: f64) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// A finger's drawn geometry in world coordinates.
-struct Shape {
-    p0: (f64, f64),
-    j: (f64, f64),
-    outline: Vec<(f64, f64)>,
-    limit: Option<[(f64, f64); 2]>,
-    contact: (f64, f64),
-    along: f64,
+/// Length (mm) of the dashed line that shows a joint bound: the direction the phalanx would
+/// have against it.
+const BOUND_LINE: f64 = 30.0;
+
+/// A joint bound as drawn: the joint (0-based), max or min, its value (rad) and its line.
+struct BoundLine {
+    joint: usize,
+    max: bool,
+    value: f64,
+    line: [(f64, f64); 2],
 }
 
-fn shape(p: &FingerPose, object: (f64, f64)) -> Shape {
-    let f = p.design;
-    let sx = if p.mirrored { -1.0 } else { 1.0 };
-    let world = |(x, y): (f64, f64)| (sx * x, y);
-    // Everything in the finger's own (left) frame, mirrored at the end.
-    let own_x = sx * object.0;
-    let j = (-f.l0() + f.l1() * p.theta1.cos(), f.l1() * p.theta1.sin());
-    let phi = p.theta1 + p.theta2;
-    // u = (cos φ, sin φ), n = (sin φ, -cos φ).
-    let frame = |(a, b): (f64, f64)| {
-        (
-            j.0 + a * phi.cos() + b * phi.sin(),
-            j.1 + a * phi.sin() - b * phi.cos(),
-        )
+/// A contact as drawn: what touches, where (world, mm), how far from the phalanx's joint (mm;
+/// from J1 along the palm for the palm) and the force (N).
+struct Marked {
+    candidate: Candidate,
+    at: (f64, f64),
+    position: f64,
+    force: Option<f64>,
+}
+
+/// A finger's drawn geometry in world coordinates (mm).
+struct Shape {
+    joints: Vec<(f64, f64)>,
+    outlines: Vec<Vec<(f64, f64)>>,
+    pulleys: Vec<((f64, f64), f64)>,
+    bounds: Vec<BoundLine>,
+    linkage: Option<Linkage>,
+    contacts: Vec<Marked>,
+}
+
+/// Where `candidate` touches the object centred at `o` (the finger's own frame, mm): the point
+/// of the profile's line or circle nearest the object, the end corner, or the palm below the
+/// object; and its distance from the phalanx's joint along the phalanx (R sin Ψ on an arc).
+fn contact_at(
+    f: &GeneralDesign,
+    candidate: Candidate,
+    joints: &[P2<f64>],
+    phis: &[f64],
+    o: P2<f64>,
+) -> (P2<f64>, f64) {
+    let world = |i: usize, p: P2<f64>| {
+        let w = rot(&phis[i], p);
+        [joints[i][0] + w[0], joints[i][1] + w[1]]
     };
-    let outline = distal_outline(f)
-        .into_iter()
-        .map(|q| world(frame(q)))
-        .collect();
-    let limit = f.limit().map(|ml| {
-        let a = p.theta1 + ml;
-        [
-            world(j),
-            world((j.0 + 30.0 * a.cos(), j.1 + 30.0 * a.sin())),
-        ]
-    });
-    let cp = contact_point(f, p.theta1, p.theta2, own_x, object.1);
-    let contact = match (f.phalanx(), cp.psi) {
-        (Phalanx::Curved { radius }, Some(psi)) => {
-            frame((radius * psi.sin(), f.d() + radius * (1.0 - psi.cos())))
+    match candidate {
+        Candidate::Palm => ([o[0], 0.0], o[0] + f.l0),
+        Candidate::Corner(i) => {
+            let p = &f.phalanges[i];
+            (corner_point(p, &joints[i], &phis[i]), p.corner().0)
         }
-        // The contact lies Robj from the object's centre against n.
-        _ => (
-            own_x - f.robj() * phi.sin(),
-            object.1 + f.robj() * phi.cos(),
-        ),
-    };
-    Shape {
-        p0: world((-f.l0(), 0.0)),
-        j: world(j),
-        outline,
-        limit,
-        contact: world(contact),
-        along: cp.along,
+        Candidate::Profile(i) => {
+            let p = &f.phalanges[i];
+            let q = local(joints[i], phis[i], o);
+            match p.profile {
+                Profile::Straight => (world(i, [q[0], -p.thickness]), q[0]),
+                Profile::Arc { radius } => {
+                    let c = -(radius + p.thickness);
+                    let (dx, dy) = (q[0], q[1] - c);
+                    let r = dx.hypot(dy).max(1e-12);
+                    let (ux, uy) = (dx / r, dy / r);
+                    (world(i, [radius * ux, c + radius * uy]), radius * ux)
+                }
+            }
+        }
     }
+}
+
+fn shape(p: &Finger, object: (f64, f64)) -> Result<Shape> {
+    let f = p.general.as_ref();
+    let sx = if p.mirrored { -1.0 } else { 1.0 };
+    let world = |q: P2<f64>| (sx * q[0], q[1]);
+    // Everything in the finger's own (left) frame, mirrored at the end.
+    let own = [sx * object.0, object.1];
+    let parts = workshop(f, &p.angles)?;
+    let (joints, phis) = chain(f, &p.angles);
+    let outlines = parts
+        .phalanges
+        .iter()
+        .map(|o| o.points().into_iter().map(world).collect())
+        .collect();
+    let pulleys = match &f.actuation {
+        Actuation::Tendon { pulleys, .. } => joints
+            .iter()
+            .zip(pulleys)
+            .filter(|(_, r)| **r > 0.0)
+            .map(|(j, r)| (world(*j), *r))
+            .collect(),
+        _ => Vec::new(),
+    };
+    let mut bounds = Vec::new();
+    for (i, ph) in f.phalanges.iter().enumerate() {
+        let before = if i == 0 { 0.0 } else { phis[i - 1] };
+        for (max, value) in [(true, ph.max), (false, ph.min)] {
+            if let Some(value) = value {
+                let a = before + value;
+                let j = joints[i];
+                bounds.push(BoundLine {
+                    joint: i,
+                    max,
+                    value,
+                    line: [
+                        world(j),
+                        world([j[0] + BOUND_LINE * a.cos(), j[1] + BOUND_LINE * a.sin()]),
+                    ],
+                });
+            }
+        }
+    }
+    let linkage = parts.linkage.map(|l| Linkage {
+        j1: [sx * l.j1[0], l.j1[1]],
+        a: [sx * l.a[0], l.a[1]],
+        p: [sx * l.p[0], l.p[1]],
+        j2: [sx * l.j2[0], l.j2[1]],
+        theta_a: l.theta_a,
+    });
+    let contacts = p
+        .contacts
+        .iter()
+        .map(|c| {
+            let (at, position) = contact_at(f, c.candidate, &joints, &phis, own);
+            Marked {
+                candidate: c.candidate,
+                at: world(at),
+                position,
+                force: c.force,
+            }
+        })
+        .collect();
+    Ok(Shape {
+        joints: parts.joints.into_iter().map(world).collect(),
+        outlines,
+        pulleys,
+        bounds,
+        linkage,
+        contacts,
+    })
 }
 
 /// Draw one finger and its object at `pose` as an SVG document.
@@ -157,7 +279,82 @@ pub fn scene_svg(
     object: (f64, f64),
     robj: f64,
 ) -> Result<String> {
-    let view = View::new(fingers, object, robj);
+    let fingers: Vec<Finger> = fingers.iter().map(Finger::paper).collect();
+    draw_scene(caption, &fingers, object, robj)
+}
+
+/// Draw general fingers and an object of radius `robj` centred at `object` (mm) as an SVG
+/// document.
+pub fn general_scene_svg(
+    caption: &str,
+    fingers: &[GeneralFingerPose],
+    object: (f64, f64),
+    robj: f64,
+) -> Result<String> {
+    let fingers: Vec<Finger> = fingers.iter().map(Finger::general).collect();
+    draw_scene(caption, &fingers, object, robj)
+}
+
+/// Draw one general finger at one of its equilibria (GENERAL.md; the object at (0, Y)), with
+/// its contacts and their forces, as an SVG document.
+pub fn general_equilibrium_svg(
+    f: &GeneralDesign,
+    e: &GeneralEquilibrium,
+    caption: &str,
+) -> Result<String> {
+    let finger = GeneralFingerPose {
+        design: f,
+        angles: e.angles.clone(),
+        contacts: e
+            .contacts
+            .iter()
+            .map(|c| ContactMark {
+                candidate: c.candidate,
+                force: Some(c.force),
+            })
+            .collect(),
+        mirrored: false,
+    };
+    general_scene_svg(caption, &[finger], (0.0, e.y), f.robj)
+}
+
+/// A caption for equilibrium `index` (0-based) of a general finger: its number, grasp,
+/// stability, validity and Y.
+pub fn general_caption(index: usize, e: &GeneralEquilibrium) -> String {
+    let grasp = match e.grasp {
+        Grasp::Precision => "precision",
+        Grasp::Power => "power",
+    };
+    let kind = if e.stable() { "stable" } else { "unstable" };
+    let valid = if e.valid() {
+        "valid".to_string()
+    } else {
+        format!("invalid: {}", e.violations.join(", "))
+    };
+    format!(
+        "equilibrium {} ({grasp}, {kind}, {valid}) at Y = {:.1} mm",
+        index + 1,
+        e.y
+    )
+}
+
+fn draw_scene(caption: &str, fingers: &[Finger], object: (f64, f64), robj: f64) -> Result<String> {
+    let shapes: Vec<Shape> = fingers
+        .iter()
+        .map(|p| shape(p, object))
+        .collect::<Result<_>>()?;
+    // The legend's width first (drawn against a stand-in frame), so the room kept for it fits.
+    let probe = Frame {
+        left: 0.0,
+        right: 1.0,
+        top: 0.0,
+        bottom: 1.0,
+        x: (0.0, 1.0),
+        y: (0.0, 1.0),
+    };
+    let (_, legend) = scene_layer(&probe, fingers, &shapes, object, robj);
+    let room = LEGEND_WIDTH.max(legend_size(&legend).0 + 24.0);
+    let view = View::new(&shapes, object, robj, room);
     let mut drawn = None;
     let svg = render_svg(view.canvas, |root| {
         drawn = Some(frame(root, &view, caption)?);
@@ -166,7 +363,7 @@ pub fn scene_svg(
     let frame = drawn.ok_or_else(|| Error::Plot {
         message: "the drawing's frame was not drawn".to_string(),
     })?;
-    let (layer, legend) = scene_layer(&frame, &view, fingers, object, robj);
+    let (layer, legend) = scene_layer(&frame, fingers, &shapes, object, robj);
     // The legend in the room kept right of the scene.
     let (w, _) = legend_size(&legend);
     let at = (frame.right - w - 8.0, frame.top + 8.0);
@@ -185,13 +382,14 @@ const MARGIN: f64 = 14.0;
 const X_LABELS: f64 = 40.0;
 const Y_LABELS: f64 = 50.0;
 const CAPTION: f64 = 30.0;
-/// Height of the plotting area (px) and the width kept right of the scene for the legend (px).
+/// Height of the plotting area (px) and the least width kept right of the scene for the legend
+/// (px; more when the legend is wider).
 const PLOT_HEIGHT: f64 = 640.0;
 const LEGEND_WIDTH: f64 = 480.0;
 
 /// What a drawing shows: the scene's extent in mm (the fingers, the palm and the object with a
 /// 10 mm margin) and the canvas that holds it at equal scales in x and y, with room for the
-/// legend on the right.
+/// legend (`legend` px wide) on the right.
 struct View {
     x: (f64, f64),
     y: (f64, f64),
@@ -199,23 +397,30 @@ struct View {
 }
 
 impl View {
-    fn new(fingers: &[FingerPose], object: (f64, f64), robj: f64) -> View {
-        let shapes: Vec<Shape> = fingers.iter().map(|p| shape(p, object)).collect();
-        let pts = shapes
-            .iter()
-            .flat_map(|s| s.outline.iter().copied().chain([s.p0, s.j]));
-        let pulleys = fingers.iter().zip(&shapes).flat_map(|(p, s)| {
-            let r = p.design.r1();
-            [(s.p0.0 - r, s.p0.1 - r), (s.p0.0 + r, s.p0.1 + r)]
+    fn new(shapes: &[Shape], object: (f64, f64), robj: f64, legend: f64) -> View {
+        let pts = shapes.iter().flat_map(|s| {
+            let outline = s.outlines.iter().flatten().copied();
+            let pulleys = s
+                .pulleys
+                .iter()
+                .flat_map(|&(c, r)| [(c.0 - r, c.1 - r), (c.0 + r, c.1 + r)]);
+            let links = s
+                .linkage
+                .iter()
+                .flat_map(|l| [l.a, l.p].map(|q| (q[0], q[1])));
+            outline
+                .chain(s.joints.iter().copied())
+                .chain(pulleys)
+                .chain(links)
         });
         let extra = [
             (object.0 - robj, object.1 - robj),
             (object.0 + robj, object.1 + robj),
             (0.0, -12.0),
         ];
-        let (x, y) = extent(pts.chain(pulleys).chain(extra), 10.0);
+        let (x, y) = extent(pts.chain(extra), 10.0);
         let scale = PLOT_HEIGHT / (y.1 - y.0);
-        let x = (x.0, x.1 + LEGEND_WIDTH / scale);
+        let x = (x.0, x.1 + legend / scale);
         let width = (x.1 - x.0) * scale + Y_LABELS + 2.0 * MARGIN;
         let height = PLOT_HEIGHT + X_LABELS + CAPTION + 2.0 * MARGIN;
         View {
@@ -288,11 +493,104 @@ fn line(color: RGBColor, width: f64, dash: Dash) -> Swatch {
     }
 }
 
-/// The scene as SVG elements with sub-pixel coordinates, and its legend.
+/// The legend's names for one finger: the paper's (L1, Rph, θ2ML, F2) for a finger given in the
+/// paper's form, the general ones (phalanx i, joint i) otherwise. `side` prefixes every entry
+/// of a gripper's finger.
+struct Names<'a> {
+    paper: Option<&'a Design>,
+    side: &'a str,
+}
+
+impl Names<'_> {
+    fn phalanx(&self, f: &GeneralDesign, i: usize) -> String {
+        let side = self.side;
+        if let Some(d) = self.paper {
+            return match (i, d.phalanx()) {
+                (0, _) => "proximal phalanx (L1)".to_string(),
+                (_, PaperPhalanx::Curved { radius }) => {
+                    format!("{side}distal phalanx (Rph = {radius} mm, d = {} mm)", d.d())
+                }
+                (_, PaperPhalanx::Straight) => {
+                    format!("{side}distal phalanx (straight, d = {} mm)", d.d())
+                }
+            };
+        }
+        let p = &f.phalanges[i];
+        let profile = match p.profile {
+            Profile::Straight => "straight".to_string(),
+            Profile::Arc { radius } => format!("arc R = {radius} mm"),
+        };
+        format!(
+            "{side}phalanx {}: L = {} mm, {profile}, d = {} mm",
+            i + 1,
+            p.length,
+            p.thickness
+        )
+    }
+
+    fn pulleys(&self, f: &GeneralDesign) -> Option<String> {
+        let Actuation::Tendon { pulleys, .. } = &f.actuation else {
+            return None;
+        };
+        let list: Vec<String> = pulleys
+            .iter()
+            .enumerate()
+            .map(|(i, r)| format!("r{} = {r} mm", i + 1))
+            .collect();
+        Some(format!("{}pulleys {}", self.side, list.join(", ")))
+    }
+
+    fn bounds(&self, bounds: &[BoundLine]) -> String {
+        let side = self.side;
+        if self.paper.is_some() {
+            let ml = bounds.first().map_or(f64::NAN, |b| b.value);
+            return format!("{side}mechanical limit θ2ML = {ml:.3} rad");
+        }
+        let list: Vec<String> = bounds
+            .iter()
+            .map(|b| {
+                let op = if b.max { "<=" } else { ">=" };
+                format!("θ{} {op} {:.3}", b.joint + 1, b.value)
+            })
+            .collect();
+        format!("{side}joint bounds {} rad", list.join(", "))
+    }
+
+    fn contact(&self, c: &Marked) -> String {
+        let side = self.side;
+        if self.paper.is_some() {
+            return format!("{side}contact, {:.1} mm from the joint", c.position);
+        }
+        let force = c.force.map_or(String::new(), |v| format!(", {v:.2} N"));
+        match c.candidate {
+            Candidate::Palm => format!("{side}contact on the palm{force}"),
+            Candidate::Profile(i) => format!(
+                "{side}contact on phalanx {}, {:.1} mm from its joint{force}",
+                i + 1,
+                c.position
+            ),
+            Candidate::Corner(i) => {
+                format!("{side}contact at phalanx {}'s end corner{force}", i + 1)
+            }
+        }
+    }
+
+    fn force(&self, force: f64) -> String {
+        if self.paper.is_some() {
+            format!("{}contact force F2 = {force:.2} N (10 mm/N)", self.side)
+        } else {
+            format!("{}contact forces (10 mm/N)", self.side)
+        }
+    }
+}
+
+/// The scene as SVG elements with sub-pixel coordinates, and its legend. Each phalanx is a
+/// group of class `phalanx`, each joint's marker a group of class `joint`, the linkage a group
+/// of class `linkage`.
 fn scene_layer(
     frame: &Frame,
-    view: &View,
-    fingers: &[FingerPose],
+    fingers: &[Finger],
+    shapes: &[Shape],
     object: (f64, f64),
     robj: f64,
 ) -> (Layer, Vec<Entry>) {
@@ -300,13 +598,13 @@ fn scene_layer(
     let mut legend = Vec::new();
     let mut entry = |label: String, swatch: Swatch| legend.push(Entry { label, swatch });
     let px = |pts: &[(f64, f64)]| pts.iter().map(|p| frame.px(*p)).collect::<Vec<_>>();
-    let shapes: Vec<Shape> = fingers.iter().map(|p| shape(p, object)).collect();
+    let pt = |p: P2<f64>| (p[0], p[1]);
     // Palm (between the proximal joints, or from the one joint to the line of symmetry's other
     // side) and the line of symmetry.
     let (px0, px1) = shapes
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), s| {
-            (a.min(s.p0.0), b.max(s.p0.0))
+            (a.min(s.joints[0].0), b.max(s.joints[0].0))
         });
     let (px0, px1) = if shapes.len() == 1 {
         (px0, -px0)
@@ -322,83 +620,93 @@ fn scene_layer(
     layer.shape_px(&px(&palm), GREY, 1.0, None);
     entry("palm".into(), Swatch::Patch(GREY));
     layer.polyline_px(
-        &px(&[(0.0, view.y.0), (0.0, view.y.1)]),
+        &px(&[(0.0, frame.y.0), (0.0, frame.y.1)]),
         DARK,
         1.0,
         Dash::Dashed,
         false,
     );
     entry("line of symmetry".into(), line(DARK, 1.0, Dash::Dashed));
-    let identical = fingers.windows(2).all(|w| w[0].design == w[1].design);
-    for (k, (p, s)) in fingers.iter().zip(&shapes).enumerate() {
-        let f = p.design;
+    let identical = fingers.windows(2).all(|w| w[0].general == w[1].general);
+    for (k, (p, s)) in fingers.iter().zip(shapes).enumerate() {
+        let f = p.general.as_ref();
         let side = match (fingers.len(), p.mirrored) {
-            (1, _) => String::new(),
-            _ if identical => "each finger: ".to_string(),
-            (_, false) => "left ".to_string(),
-            (_, true) => "right ".to_string(),
+            (1, _) => "",
+            _ if identical => "each finger: ",
+            (_, false) => "left ",
+            (_, true) => "right ",
+        };
+        let names = Names {
+            paper: p.paper,
+            side,
         };
         // Legend entries once per distinct design.
         let named = k == 0 || !identical;
-        layer.polyline_px(&px(&[s.p0, s.j]), BLUE, 9.0, Dash::Solid, true);
-        if k == 0 {
-            entry("proximal phalanx (L1)".into(), line(BLUE, 6.0, Dash::Solid));
-        }
-        layer.polyline_px(
-            &px(&circle_points(s.p0, f.r1())),
-            DARK,
-            2.0,
-            Dash::Solid,
-            true,
-        );
-        layer.polyline_px(
-            &px(&circle_points(s.j, f.r2())),
-            DARK,
-            2.0,
-            Dash::Solid,
-            true,
-        );
-        if named {
-            entry(
-                format!("{side}pulleys r1 = {} mm, r2 = {} mm", f.r1(), f.r2()),
-                Swatch::Ring(DARK),
-            );
-        }
-        layer.shape_px(&px(&s.outline), GREEN, 0.45, Some((GREEN, 2.0)));
-        if named {
-            let label = match f.phalanx() {
-                Phalanx::Curved { radius } => {
-                    format!("{side}distal phalanx (Rph = {radius} mm, d = {} mm)", f.d())
-                }
-                Phalanx::Straight => format!("{side}distal phalanx (straight, d = {} mm)", f.d()),
+        let m = s.outlines.len();
+        for (i, outline) in s.outlines.iter().enumerate() {
+            let (fill, light) = if i + 1 == m {
+                (GREEN, RGBColor(140, 205, 165))
+            } else {
+                (BLUE, RGBColor(140, 180, 225))
             };
-            entry(label, Swatch::Patch(RGBColor(140, 205, 165)));
+            layer.svg.push_str("<g class=\"phalanx\">\n");
+            layer.shape_px(&px(outline), fill, 0.45, Some((fill, 2.0)));
+            layer.svg.push_str("</g>\n");
+            // The paper's proximal phalanx is named once, without a side.
+            if named && !(p.paper.is_some() && i == 0 && k > 0) {
+                entry(names.phalanx(f, i), Swatch::Patch(light));
+            }
         }
-        if let (Some(seg), Some(ml)) = (s.limit, f.limit()) {
-            layer.polyline_px(&px(&seg), RED, 2.0, Dash::Dashed, true);
+        for &(c, r) in &s.pulleys {
+            layer.polyline_px(&px(&circle_points(c, r)), DARK, 2.0, Dash::Solid, true);
+        }
+        if named && let Some(label) = names.pulleys(f) {
+            entry(label, Swatch::Ring(DARK));
+        }
+        for &j in &s.joints {
+            layer.svg.push_str("<g class=\"joint\">\n");
+            layer.circle_px(frame.px(j), 3.5, DARK, false);
+            layer.svg.push_str("</g>\n");
+        }
+        for b in &s.bounds {
+            layer.polyline_px(&px(&b.line), RED, 2.0, Dash::Dashed, true);
+        }
+        if named && !s.bounds.is_empty() {
+            entry(names.bounds(&s.bounds), line(RED, 2.0, Dash::Dashed));
+        }
+        if let (Some(l), Actuation::FourBar(fb)) = (&s.linkage, &f.actuation) {
+            layer.svg.push_str("<g class=\"linkage\">\n");
+            let (j1, a, pin) = (pt(l.j1), pt(l.a), pt(l.p));
+            layer.polyline_px(&px(&[j1, a]), DARK, 5.0, Dash::Solid, true);
+            layer.polyline_px(&px(&[pt(l.j2), pin]), GREEN, 4.0, Dash::Solid, true);
+            layer.polyline_px(&px(&[a, pin]), PURPLE, 3.0, Dash::Solid, true);
+            layer.circle_px(frame.px(a), 3.5, PURPLE, false);
+            layer.circle_px(frame.px(pin), 3.5, PURPLE, false);
+            layer.svg.push_str("</g>\n");
             if named {
                 entry(
-                    format!("{side}mechanical limit θ2ML = {ml:.3} rad"),
-                    line(RED, 2.0, Dash::Dashed),
+                    format!(
+                        "{side}four-bar: input link a = {} mm at θa = {:.3} rad, coupler b = {} mm, lever c = {} mm at ψ = {} rad",
+                        fb.a, l.theta_a, fb.b, fb.c, fb.psi
+                    ),
+                    line(PURPLE, 3.0, Dash::Solid),
                 );
             }
         }
-        layer.circle_px(frame.px(s.contact), 5.0, ORANGE, true);
-        if named {
-            entry(
-                format!("{side}contact, {:.1} mm from the joint", s.along),
-                Swatch::Dot(ORANGE),
-            );
-        }
-        if let Some(force) = p.contact_force.filter(|v| v.is_finite()) {
-            let a = arrow(s.contact, object, force);
-            layer.polyline_px(&px(&a.shaft), ORANGE, 3.0, Dash::Solid, true);
-            layer.shape_px(&px(&a.head), ORANGE, 1.0, None);
+        let mut forces = false;
+        for c in &s.contacts {
+            layer.circle_px(frame.px(c.at), 5.0, ORANGE, true);
             if named {
-                entry(
-                    format!("{side}contact force F2 = {force:.2} N (10 mm/N)"),
-                    line(ORANGE, 3.0, Dash::Solid),
-                );
+                entry(names.contact(c), Swatch::Dot(ORANGE));
+            }
+            if let Some(force) = c.force.filter(|v| v.is_finite()) {
+                let a = arrow(c.at, object, force);
+                layer.polyline_px(&px(&a.shaft), ORANGE, 3.0, Dash::Solid, true);
+                layer.shape_px(&px(&a.head), ORANGE, 1.0, None);
+                if named && !forces {
+                    entry(names.force(force), line(ORANGE, 3.0, Dash::Solid));
+                }
+                forces = true;
             }
         }
     }

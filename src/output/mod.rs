@@ -3,6 +3,7 @@
 //! written to standard output or atomically to files ([`write`](mod@write)).
 
 pub mod draw;
+pub mod export;
 pub mod figures;
 pub mod plot;
 pub mod report;
