@@ -414,7 +414,7 @@ pub fn write_dxf(w: &Workshop, out: &mut dyn io::Write) -> io::Result<()> {
         .map_err(|e| io::Error::other(e.to_string()))
 }
 
-/// The SVG margin around the parts (mm).
+/// The SVG margin around the parts (mm), before rounding the sheet out to whole mm.
 const SVG_MARGIN: f64 = 5.0;
 
 /// The workshop drawing as an SVG document at 1:1: `width` and `height` in mm and a `viewBox`
@@ -439,8 +439,9 @@ pub fn to_svg(w: &Workshop) -> String {
         ),
         |(a, b, c, d), p| (a.min(p[0]), b.max(p[0]), c.min(-p[1]), d.max(-p[1])),
     );
-    let (x0, y0) = (x0 - grow, y0 - grow);
-    let (width, height) = (x1 - x0 + grow, y1 - y0 + grow);
+    // Whole millimetres outward, so the sheet's size reads plainly.
+    let (x0, y0) = ((x0 - grow).floor(), (y0 - grow).floor());
+    let (width, height) = ((x1 + grow).ceil() - x0, (y1 + grow).ceil() - y0);
     let mut s = String::new();
     let _ = writeln!(
         s,
