@@ -615,3 +615,88 @@ fn bad_input_exits_2_naming_the_value() {
         &["/nonexistent/dir/x.svg"],
     );
 }
+
+/// `equilibria --plot` draws a general design as `draw` does (its default equilibrium).
+#[test]
+fn equilibria_plot_draws_a_general_design() {
+    let dir = temp_dir("export-plot");
+    let a = dir.join("plot.svg");
+    let b = dir.join("draw.svg");
+    common::json(&[
+        "equilibria",
+        "--design",
+        EXAMPLES[1],
+        "--json",
+        "--plot",
+        a.to_str().unwrap(),
+    ]);
+    run_ok(&["draw", "--design", EXAMPLES[1], "-o", b.to_str().unwrap()]);
+    assert_eq!(svg_doc(&a), svg_doc(&b));
+    let text = svg_doc(&a);
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    assert_eq!(count_class(&doc, "phalanx"), 3);
+}
+
+/// Every combination of designs, angle lists (good, wrong, garbage), formats and paths: never
+/// a panic, exit 0 with the file written or exit 2 with a message and no file.
+#[test]
+fn export_command_lines_never_panic() {
+    let dir = temp_dir("export-combos");
+    let designs = [
+        None,
+        Some(EXAMPLES[1]),
+        Some(EXAMPLES[2]),
+        Some("examples/table3-rph90.toml"),
+        Some("/nonexistent.toml"),
+    ];
+    let angles = [
+        None,
+        Some("0.5,0.2"),
+        Some("0.5,0.2,0.1"),
+        Some("-3,3"),
+        Some("nan,0"),
+        Some("inf,0"),
+        Some(",0"),
+        Some("0:1:2"),
+        Some("1e308,0"),
+        Some("0.5,0.2,"),
+    ];
+    let outputs = ["a.dxf", "b.svg", "c.DXF", "d.txt", "no/such/e.dxf", ""];
+    let formats = [None, Some("dxf"), Some("svg"), Some("pdf")];
+    let mut runs = 0;
+    for d in designs {
+        for a in angles {
+            for (k, o) in outputs.iter().enumerate() {
+                let format = formats[(runs + k) % formats.len()];
+                runs += 1;
+                let path = dir.join(o);
+                let _ = std::fs::remove_file(&path);
+                let mut args = vec!["export".to_string(), "-o".into()];
+                args.push(path.to_str().unwrap().into());
+                if let Some(d) = d {
+                    args.extend(["--design".into(), d.into()]);
+                }
+                if let Some(a) = a {
+                    args.extend(["--angles".into(), a.into()]);
+                }
+                if let Some(f) = format {
+                    args.extend(["--format".into(), f.into()]);
+                }
+                let out = common::stablegrasp().args(&args).output().unwrap();
+                let err = String::from_utf8_lossy(&out.stderr);
+                assert!(!err.contains("panicked"), "{args:?}: {err}");
+                match out.status.code() {
+                    Some(0) => assert!(path.is_file(), "{args:?}: no file"),
+                    Some(2) => {
+                        assert!(err.starts_with("error: "), "{args:?}: {err}");
+                        assert!(
+                            !path.is_file() || o.is_empty(),
+                            "{args:?}: a file on refusal"
+                        );
+                    }
+                    other => panic!("{args:?}: exit {other:?}: {err}"),
+                }
+            }
+        }
+    }
+}

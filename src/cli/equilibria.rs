@@ -119,11 +119,10 @@ fn run_general(args: &EquilibriaArgs, path: &std::path::Path) -> anyhow::Result<
         OutputSet::new(),
         &GeneralEquilibriaReport { report: &report },
         || {
-            Err(stablegrasp::Error::InvalidOption {
-                option: "--plot".into(),
-                value: path.display().to_string(),
-                reason: "drawing a general finger is not yet supported".into(),
-            })
+            let eqs = stablegrasp::general::find_general_equilibria(&design);
+            let index = super::draw::general_equilibrium_index(&eqs, None)?;
+            let caption = stablegrasp::output::draw::general_caption(index, &eqs[index]);
+            stablegrasp::output::draw::general_equilibrium_svg(&design, &eqs[index], &caption)
         },
     )
 }

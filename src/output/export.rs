@@ -200,8 +200,8 @@ fn bad_angles(value: &str, reason: String) -> Error {
     }
 }
 
-/// Check joint angles given by `option` text `value` against the design: one finite angle per
-/// joint, each within its bounds (rad).
+/// Check joint angles (rad), given as the `--angles` text `value`, against the design: one
+/// finite angle per joint, each within its bounds.
 pub fn check_angles(f: &GeneralDesign, angles: &[f64], value: &str) -> Result<()> {
     let m = f.m();
     if angles.len() != m {
@@ -267,9 +267,11 @@ pub fn linkage(f: &GeneralDesign, angles: &[f64]) -> Result<Option<Linkage>> {
     }))
 }
 
-/// The finger at joint angles θ (rad; checked by [`check_angles`] first): outlines, joints and
-/// linkage in mm.
+/// The finger at joint angles θ (rad; one per joint, within the bounds: see [`check_angles`]):
+/// outlines, joints and linkage in mm.
 pub fn workshop(f: &GeneralDesign, angles: &[f64]) -> Result<Workshop> {
+    let text: Vec<String> = angles.iter().map(f64::to_string).collect();
+    check_angles(f, angles, &text.join(","))?;
     let (joints, phis) = chain(f, angles);
     let phalanges = f
         .phalanges
