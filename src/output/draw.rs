@@ -761,3 +761,67 @@ fn arrow(c: (f64, f64), object: (f64, f64), force: f64) -> Arrow {
         head,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::general::find_general_equilibria;
+
+    fn example(name: &str) -> GeneralDesign {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("examples")
+            .join(name);
+        GeneralDesign::from_sources::<&str>(&path, &[]).unwrap()
+    }
+
+    /// The marked contacts of every equilibrium of the example designs lie Robj from the object's
+    /// centre, and a profile contact sits where the equilibrium search puts it (its `position`,
+    /// computed there by `model::profile_position`).
+    #[test]
+    fn contacts_are_where_the_equilibria_put_them() {
+        for name in ["paper-fig5.toml", "three-phalanx.toml", "fourbar.toml"] {
+            let f = example(name);
+            for e in find_general_equilibria(&f) {
+                let (joints, phis) = chain(&f, &e.angles);
+                for c in &e.contacts {
+                    let (at, position) = contact_at(&f, c.candidate, &joints, &phis, [0.0, e.y]);
+                    let gap = at[0].hypot(at[1] - e.y) - f.robj;
+                    assert!(gap.abs() < 1e-6, "{name} Y = {}: {c:?} off by {gap}", e.y);
+                    assert!(
+                        (position - c.position).abs() < 1e-6,
+                        "{name} Y = {}: {c:?} drawn at {position}",
+                        e.y
+                    );
+                }
+            }
+        }
+    }
+
+    /// A right finger is the left one mirrored in x = 0.
+    #[test]
+    fn the_right_finger_is_the_left_one_mirrored() {
+        let f = example("three-phalanx.toml");
+        let pose = |mirrored| Finger {
+            general: Cow::Borrowed(&f),
+            paper: None,
+            angles: vec![1.2, -0.3, 0.5],
+            contacts: vec![ContactMark {
+                candidate: Candidate::Profile(2),
+                force: Some(1.0),
+            }],
+            mirrored,
+        };
+        let left = shape(&pose(false), (0.0, 90.0)).unwrap();
+        let right = shape(&pose(true), (0.0, 90.0)).unwrap();
+        for (a, b) in left
+            .outlines
+            .iter()
+            .flatten()
+            .zip(right.outlines.iter().flatten())
+        {
+            assert!((a.0 + b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-12);
+        }
+        let (a, b) = (left.contacts[0].at, right.contacts[0].at);
+        assert!((a.0 + b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-12);
+    }
+}
