@@ -1,4 +1,6 @@
-//! `stablegrasp draw`: a to-scale drawing of finger and object (the paper's Fig. 2).
+//! `stablegrasp draw`: a to-scale drawing of finger and object (the paper's Fig. 2), for the
+//! paper's finger or any general finger (a `[[phalanx]]` design file, drawn at one of its
+//! general equilibria).
 
 use std::path::PathBuf;
 
@@ -19,7 +21,8 @@ use super::DesignArgs;
 pub struct DrawArgs {
     #[command(flatten)]
     design: DesignArgs,
-    /// Draw the finger relaxed (closing from open) with the object at this Y [mm].
+    /// Draw the finger relaxed (closing from open) with the object at this Y [mm] (the paper's
+    /// parameter form only).
     #[arg(
         long,
         value_name = "Y",
