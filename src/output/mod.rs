@@ -1,5 +1,6 @@
 //! Everything the analyses produce, written for people and programs: JSON shapes and tables
-//! ([`report`], [`reports`]), charts ([`plot`], [`figures`]) and to-scale drawings ([`draw`]),
+//! ([`report`], [`reports`]), charts ([`plot`], [`figures`]), to-scale drawings ([`draw`]) and
+//! workshop files ([`export`]: DXF and SVG at 1:1),
 //! written to standard output or atomically to files ([`write`](mod@write)).
 
 pub mod draw;
