@@ -100,7 +100,7 @@ fn run_objects(args: &EquilibriaArgs) -> anyhow::Result<()> {
 
 /// Whether a design file is in the general form of docs/general-model.md (it lists its
 /// phalanges as `[[phalanx]]` tables) rather than the paper's flat parameters.
-fn is_general(path: &std::path::Path) -> bool {
+pub(super) fn is_general(path: &std::path::Path) -> bool {
     std::fs::read_to_string(path).is_ok_and(|text| {
         text.lines()
             .any(|l| l.trim_start().starts_with("[[phalanx]]"))
@@ -123,11 +123,10 @@ fn run_general(args: &EquilibriaArgs, path: &std::path::Path) -> anyhow::Result<
         OutputSet::new(),
         &GeneralEquilibriaReport { report: &report },
         || {
-            Err(stablegrasp::Error::InvalidOption {
-                option: "--plot".into(),
-                value: path.display().to_string(),
-                reason: "drawing a general finger is not yet supported".into(),
-            })
+            let eqs = stablegrasp::general::find_general_equilibria(&design);
+            let index = super::draw::general_equilibrium_index(&eqs, None)?;
+            let caption = stablegrasp::output::draw::general_caption(index, &eqs[index]);
+            stablegrasp::output::draw::general_equilibrium_svg(&design, &eqs[index], &caption)
         },
     )
 }

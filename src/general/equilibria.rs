@@ -119,7 +119,7 @@ pub struct GeneralEquilibrium {
     pub hessian: Hessian,
     /// Why this is not a valid grasp (empty when it is one): `beyond_tip`, `tensile_contact`,
     /// `leaves_limit`, `exceeds_limit`, `penetrates_palm`, `penetrates_profile_N`,
-    /// `penetrates_corner_N`.
+    /// `penetrates_corner_N`, `finger_below_palm` (a joint or an end corner below y = 0).
     pub violations: Vec<String>,
 }
 
@@ -1092,6 +1092,13 @@ fn classify(
     }
     // No penetration elsewhere.
     let tol = 1e-7 * (1.0 + f.robj);
+    // The finger stays above the palm: no joint and no end corner below y = 0 (θ1 in (0, π)
+    // keeps the proximal phalanx there; a curled distal chain can pass below).
+    let below = joints.iter().skip(1).any(|j| j[1] < -tol)
+        || (0..m).any(|i| corner_point(&f.phalanges[i], &joints[i], &phis[i])[1] < -tol);
+    if below {
+        violations.push("finger_below_palm".to_string());
+    }
     if !set.contacts.contains(&Candidate::Palm) && y < f.robj - tol {
         violations.push("penetrates_palm".to_string());
     }
