@@ -3,8 +3,9 @@
 
 use rayon::prelude::*;
 
-use crate::finger::design::{Param, Value};
-use crate::finger::equilibrium::{Equilibrium, find_equilibria};
+use crate::error::Origin;
+use crate::finger::design::{Design, Param, Value};
+use crate::finger::equilibrium::{Equilibrium, Reason, Verdict, find_equilibria};
 use crate::finger::variants::Variant;
 use crate::numerics::range::GridRange;
 
@@ -60,6 +61,78 @@ pub fn sweep(
                 over: x,
                 equilibria: design.ok().map(|d| find_equilibria(&d)),
             }
+        })
+        .collect()
+}
+
+/// What a sweep of arbitrary designs reports for one design: how many equilibria it has, where
+/// its stable precision grasp is and how stiff, or why it has none (the vocabulary of
+/// [`Reason::name`], as in `equilibria --json`'s verdict).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DesignOutcome {
+    /// Number of equilibria in the physical domain ([`find_equilibria`]); 0 for an invalid
+    /// design.
+    pub count: usize,
+    /// The stable precision grasp's object position Yobj (mm): the first by Y, as in
+    /// [`Verdict::of`].
+    pub stable_y: Option<f64>,
+    /// Its stiffness along Y with the finger relaxed, 1 / (H⁻¹)_YY (N/mm; d²V/dY² against the
+    /// limit, Eq. 8): the slope of the pull-out force there.
+    pub stiffness: Option<f64>,
+    /// Why there is no stable precision grasp ([`Verdict::of`]; `invalid_design` for values
+    /// that make no design); `None` when there is one.
+    pub reason: Option<Reason>,
+}
+
+impl DesignOutcome {
+    /// The outcome of one design, or of values that made none (`None`).
+    pub fn of(design: Option<&Design>) -> DesignOutcome {
+        let Some(f) = design else {
+            return DesignOutcome {
+                count: 0,
+                stable_y: None,
+                stiffness: None,
+                reason: Some(Reason::InvalidDesign),
+            };
+        };
+        let eqs = find_equilibria(f);
+        let verdict = Verdict::of(f, &eqs);
+        let grasp = eqs.iter().find(|e| e.is_stable_grasp());
+        DesignOutcome {
+            count: eqs.len(),
+            stable_y: verdict.y,
+            stiffness: grasp.map(|e| e.hessian.stiffness),
+            reason: verdict.reason,
+        }
+    }
+}
+
+/// Design `i` of a sweep: `base` with each column's `i`-th value set. `None` where the values
+/// make an invalid design. `i` must be below every column's length.
+pub fn design_at(base: &Design, columns: &[(Param, Vec<f64>)], i: usize) -> Option<Design> {
+    let mut raw = base.raw().clone();
+    for (param, values) in columns {
+        raw.set(*param, Value::Number(values[i]), Origin::Program);
+    }
+    Design::try_from(&raw).ok()
+}
+
+/// The outcome of every design of a sweep over arbitrary values, in parallel and in order:
+/// design `i` is `base` with each column's `i`-th value set ([`design_at`]). Every column has
+/// the same length, the number of designs (a shorter one ends the sweep). `progress` is called
+/// once per finished design.
+pub fn outcomes(
+    base: &Design,
+    columns: &[(Param, Vec<f64>)],
+    progress: &(dyn Fn() + Sync),
+) -> Vec<DesignOutcome> {
+    let n = columns.iter().map(|(_, v)| v.len()).min().unwrap_or(0);
+    (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let outcome = DesignOutcome::of(design_at(base, columns, i).as_ref());
+            progress();
+            outcome
         })
         .collect()
 }
