@@ -1082,6 +1082,20 @@ fn _sweep<'py>(
     ))
 }
 
+/// Benchmark helper: the mean time of one [`find_equilibria`] call on `design` in Rust
+/// (seconds), over `repeats` calls, for `python/bench.py` to subtract from `equilibria()`'s.
+#[pyfunction]
+fn _rust_equilibria_seconds(py: Python<'_>, design: &Design, repeats: usize) -> f64 {
+    let f = &design.inner;
+    py.detach(|| {
+        let start = std::time::Instant::now();
+        for _ in 0..repeats {
+            std::hint::black_box(find_equilibria(std::hint::black_box(f)));
+        }
+        start.elapsed().as_secs_f64() / repeats.max(1) as f64
+    })
+}
+
 /// The native module.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -1092,5 +1106,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Pullout>()?;
     m.add_function(wrap_pyfunction!(sweep_reasons, m)?)?;
     m.add_function(wrap_pyfunction!(_sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(_rust_equilibria_seconds, m)?)?;
     Ok(())
 }
