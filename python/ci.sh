@@ -8,7 +8,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 venv="${STABLEGRASP_VENV:-target/py-venv}"
 if [ ! -x "$venv/bin/python" ]; then
-  "${PYTHON:-python3}" -m venv "$venv"
+  py="${PYTHON:-python3}"
+  # The standard library's venv, or virtualenv where the distribution leaves out ensurepip.
+  "$py" -m venv "$venv" || { "$py" -m pip install --quiet virtualenv && "$py" -m virtualenv "$venv"; }
   "$venv/bin/python" -m pip install --quiet --upgrade pip
 fi
 # A local directory is always rebuilt and reinstalled: the extension is this checkout's.

@@ -136,3 +136,51 @@ pub fn outcomes(
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analyses::pullout::{PulloutOptions, try_pullout};
+    use crate::paper::FIG5;
+
+    #[test]
+    fn fig5_outcome_is_the_captions_grasp_with_the_pullout_slope_as_stiffness() {
+        let f = Design::default(); // the finger of Fig. 5
+        let o = DesignOutcome::of(Some(&f));
+        // Fig. 5's caption: an unstable free-state equilibrium and the stable one at the limit.
+        assert_eq!((o.count, o.reason), (2, None));
+        let y = o.stable_y.expect("Fig. 5 has a stable grasp");
+        assert!((y - FIG5.stable_y.unwrap()).abs() <= 0.1, "{y}");
+        // The stiffness is the slope of the pull-out force through the grasp (central difference).
+        let h = 0.01;
+        let run = try_pullout(
+            &f,
+            &PulloutOptions {
+                from: y - h,
+                to: y + h,
+                step: h,
+                reverse: false,
+            },
+        )
+        .unwrap();
+        let slope = (run.samples[2].force - run.samples[0].force) / (2.0 * h);
+        let k = o.stiffness.unwrap();
+        assert!(
+            (slope - k).abs() <= 1e-3 * k.abs(),
+            "slope {slope}, stiffness {k}"
+        );
+    }
+
+    #[test]
+    fn outcomes_keep_the_order_and_mark_invalid_designs() {
+        let base = Design::default();
+        let columns = vec![(Param::Robj, vec![20.0, 150.0, 20.0])];
+        let out = outcomes(&base, &columns, &|| {});
+        assert_eq!(out.len(), 3);
+        assert_eq!(out[0], out[2]);
+        assert_eq!(out[0], DesignOutcome::of(Some(&base)));
+        // Robj 150 mm does not fit the arc of Rph 140 mm: no design.
+        assert_eq!(out[1].reason, Some(Reason::InvalidDesign));
+        assert_eq!((out[1].count, out[1].stable_y), (0, None));
+    }
+}
