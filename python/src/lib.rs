@@ -14,10 +14,11 @@
 
 use std::path::{Path, PathBuf};
 
+use pyo3::basic::CompareOp;
 use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::{PyBytes, PyDict, PyList, PyString, PyTuple};
+use pyo3::types::{PyBool, PyByteArray, PyBytes, PyDict, PyFloat, PyList, PyString, PyTuple};
 
 use stablegrasp::analyses::landscape::{LandscapeOptions, try_landscape};
 use stablegrasp::analyses::limits::{LimitsOptions, default_scan, try_limits};
@@ -86,7 +87,7 @@ fn read_value(
     if obj.is_none() {
         return Ok(Value::None);
     }
-    if obj.is_instance_of::<pyo3::types::PyBool>() {
+    if obj.is_instance_of::<PyBool>() {
         return Err(bad("expected a number, `inf` or `none`, not a bool"));
     }
     if let Ok(text) = obj.cast::<PyString>() {
@@ -136,9 +137,7 @@ fn apply_keywords(raw: &mut RawDesign, params: Option<&Bound<'_, PyDict>>) -> Py
 /// `None` for an absent mechanical limit.
 fn value_object<'py>(py: Python<'py>, v: Value) -> Bound<'py, PyAny> {
     match v {
-        Value::Number(x) => x
-            .into_pyobject(py)
-            .map_or_else(|_| py.None().into_bound(py), |o| o.into_any()),
+        Value::Number(x) => PyFloat::new(py, x).into_any(),
         Value::None => py.None().into_bound(py),
     }
 }
@@ -150,7 +149,7 @@ fn value_object<'py>(py: Python<'py>, v: Value) -> Bound<'py, PyAny> {
 /// A numpy float64 array holding `values` (writable, owning its memory), reshaped to `shape`.
 fn array_f64<'py>(py: Python<'py>, values: &[f64], shape: &[usize]) -> PyResult<Bound<'py, PyAny>> {
     let bytes: Vec<u8> = values.iter().flat_map(|x| x.to_ne_bytes()).collect();
-    let buffer = pyo3::types::PyByteArray::new(py, &bytes);
+    let buffer = PyByteArray::new(py, &bytes);
     let np = py.import("numpy")?;
     let array = np.call_method1("frombuffer", (buffer, "float64"))?;
     array.call_method1("reshape", (PyTuple::new(py, shape)?,))
@@ -865,19 +864,15 @@ impl Design {
         format!("Design({})", items.join(", "))
     }
 
-    fn __richcmp__(&self, other: &Bound<'_, PyAny>, op: pyo3::basic::CompareOp) -> Py<PyAny> {
+    fn __richcmp__(&self, other: &Bound<'_, PyAny>, op: CompareOp) -> Py<PyAny> {
         let py = other.py();
         let Ok(other) = other.cast::<Design>() else {
             return py.NotImplemented();
         };
         let same = self.values_key() == other.get().values_key();
         match op {
-            pyo3::basic::CompareOp::Eq => same
-                .into_pyobject(py)
-                .map_or_else(|_| py.None(), |b| b.to_owned().into_any().unbind()),
-            pyo3::basic::CompareOp::Ne => (!same)
-                .into_pyobject(py)
-                .map_or_else(|_| py.None(), |b| b.to_owned().into_any().unbind()),
+            CompareOp::Eq => PyBool::new(py, same).to_owned().into_any().unbind(),
+            CompareOp::Ne => PyBool::new(py, !same).to_owned().into_any().unbind(),
             _ => py.NotImplemented(),
         }
     }
