@@ -67,10 +67,11 @@ def sweep(
     """:func:`stablegrasp.sweep` on a Ray cluster, chunk by chunk; the same result.
 
     ``designs`` and ``base`` are as for :func:`stablegrasp.sweep`. The designs are cut into
-    chunks of ``chunk_size`` (the last may be shorter), each sent to a Ray task. ``address``
-    is that of a running cluster (``"auto"`` finds the one this machine belongs to, as after
-    ``ray start --head``); ``None`` connects to the cluster Ray is already initialised with, or
-    starts a local one. ``progress`` shows a progress bar over chunks (with tqdm installed).
+    chunks of ``chunk_size`` (the last may be shorter), each sent to a Ray task. If Ray is not
+    initialised yet, ``ray.init(address=address)`` connects: ``"auto"`` finds the cluster this
+    machine belongs to (as after ``ray start --head``), ``None`` starts a local one; if it is,
+    the sweep runs where it is connected. ``progress`` shows a progress bar over chunks (with
+    tqdm installed).
     """
     ray = _ray()
     if not (isinstance(chunk_size, (int, np.integer)) and chunk_size > 0):
