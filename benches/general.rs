@@ -6,6 +6,8 @@ use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use stablegrasp::Design;
+use stablegrasp::analyses::pullout::PulloutOptions;
+use stablegrasp::general::pullout::general_pullout;
 use stablegrasp::general::{GeneralDesign, RawGeneral, find_general_equilibria};
 
 fn example(name: &str) -> GeneralDesign {
@@ -25,6 +27,16 @@ fn bench(c: &mut Criterion) {
     });
     c.bench_function("general/paper_fig5", |b| {
         b.iter(|| find_general_equilibria(black_box(&paper)))
+    });
+    // 1000 samples from 25 to 200 mm (the target: under 20 ms).
+    let opts = PulloutOptions {
+        from: 25.0,
+        to: 200.0,
+        step: 0.175,
+        reverse: false,
+    };
+    c.bench_function("general/pullout_three_phalanx_1000", |b| {
+        b.iter(|| general_pullout(black_box(&three), black_box(&opts)))
     });
 }
 

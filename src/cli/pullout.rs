@@ -2,6 +2,9 @@
 
 use clap::Args;
 use stablegrasp::analyses::pullout::{Pullout, PulloutOptions, try_pullout};
+use stablegrasp::general::design::GeneralDesign;
+use stablegrasp::general::pullout::general_pullout;
+use stablegrasp::general::report::GeneralPulloutReport;
 use stablegrasp::output::figures::{figure_title, pullout_chart};
 use stablegrasp::output::plot::line_chart_svg;
 use stablegrasp::output::reports::{PulloutReport, PulloutSeries};
@@ -48,6 +51,11 @@ pub fn run(args: &PulloutArgs) -> anyhow::Result<()> {
         step: args.step,
         reverse: args.reverse,
     };
+    if let Some(path) = &args.design.design
+        && super::equilibria::is_general(path)
+    {
+        return run_general(args, path, &opts);
+    }
     let variants = args.variants.expand(&args.design)?;
     let samples = (opts.to - opts.from) / opts.step;
     if samples.is_finite() && samples > 0.0 {
@@ -94,5 +102,41 @@ pub fn run(args: &PulloutArgs) -> anyhow::Result<()> {
         let designs: Vec<&stablegrasp::Design> = variants.iter().map(|v| &v.design).collect();
         let title = figure_title(what, &designs, &[]);
         line_chart_svg(&pullout_chart(&title, &labelled))
+    })
+}
+
+/// A general finger (docs/general-model.md): one run with the contact switching between
+/// profiles, end corners and bounds.
+fn run_general(
+    args: &PulloutArgs,
+    path: &std::path::Path,
+    opts: &PulloutOptions,
+) -> anyhow::Result<()> {
+    if !args.variants.series.is_empty() || args.variants.vary.is_some() {
+        return Err(stablegrasp::Error::InvalidOption {
+            option: "--vary/--series".into(),
+            value: path.display().to_string(),
+            reason: "is not yet supported for a general design: run one design per file".into(),
+        }
+        .into());
+    }
+    let design = GeneralDesign::from_sources(path, &args.design.sets)?;
+    let samples = (opts.to - opts.from) / opts.step;
+    if samples.is_finite() && samples > 0.0 {
+        args.size
+            .check("the pull-out run", "samples", &[samples.floor() as u64 + 1])?;
+    }
+    let run = general_pullout(&design, opts)?;
+    let report = GeneralPulloutReport {
+        design: &design,
+        run: &run,
+    };
+    args.output.emit(OutputSet::new(), &report, || {
+        Err(stablegrasp::Error::InvalidOption {
+            option: "--plot".into(),
+            value: path.display().to_string(),
+            reason: "is not yet supported for a general design's pull-out: use --csv or --json"
+                .into(),
+        })
     })
 }

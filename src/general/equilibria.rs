@@ -913,7 +913,7 @@ fn same(a: &GeneralEquilibrium, b: &GeneralEquilibrium) -> bool {
 }
 
 /// ∂V/∂θ (N·mm) and ∂²V/∂θ² at θ: V is separable, so its Hessian is diagonal.
-fn torques(f: &GeneralDesign, theta: &[f64]) -> Option<(DVector<f64>, DVector<f64>)> {
+pub(crate) fn torques(f: &GeneralDesign, theta: &[f64]) -> Option<(DVector<f64>, DVector<f64>)> {
     let m = theta.len();
     let mut g = DVector::zeros(m);
     let mut h = DVector::zeros(m);
@@ -927,7 +927,7 @@ fn torques(f: &GeneralDesign, theta: &[f64]) -> Option<(DVector<f64>, DVector<f6
 
 /// Gradient and Hessian of candidate `c`'s gap in z = (θ, Y), with fixed-size dual numbers for
 /// the usual sizes.
-fn gap_derivatives(
+pub(crate) fn gap_derivatives(
     f: &GeneralDesign,
     c: Candidate,
     z: &[f64],

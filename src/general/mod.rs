@@ -4,11 +4,13 @@
 //!
 //! Data flows one way: [`design`] (the TOML file, overrides, checks) → [`model`] (geometry and
 //! energy, generic over num-dual) → [`equilibria`] (every equilibrium with the object on the line
-//! of symmetry, its validity and stability) → [`report`] (the JSON shape of issue 9).
+//! of symmetry, its validity and stability) → [`pullout`] (the quasi-static pull-out run, the
+//! contact switching on the way) → [`report`] (the JSON shape of issue 9).
 
 pub mod design;
 pub mod equilibria;
 pub mod model;
+pub mod pullout;
 pub mod report;
 
 pub use design::{GeneralDesign, RawGeneral};

@@ -3,10 +3,14 @@
 //! "force"}], "limits": [{"joint", "bound"}], "grasp", "stable", "eigenvalues", "valid",
 //! "violations"}]}`. Phalanx and joint numbers count from 1; 0 is the palm.
 
+use std::io::{self, Write};
+
 use serde::Serialize;
 
 use crate::general::design::GeneralDesign;
 use crate::general::equilibria::{GeneralEquilibrium, Grasp, find_general_equilibria};
+use crate::general::pullout::{GeneralPullout, GeneralSample, SampleState};
+use crate::output::write::{Report, csv_writer, json_compact};
 
 /// One contact: phalanx number (0 = palm), `profile` | `corner` | `palm`, position along the
 /// phalanx from its joint (mm), force (N).
@@ -106,5 +110,187 @@ pub fn general_report(f: &GeneralDesign) -> GeneralReport {
             .iter()
             .map(EquilibriumJson::from)
             .collect(),
+    }
+}
+
+/// One sample of a general pull-out run in JSON: `{"y", "force", "angles", "contacts",
+/// "limits", "state", "valid", "violations"}`.
+#[derive(Debug, Clone, Serialize)]
+pub struct PulloutSampleJson {
+    /// Y (mm).
+    pub y: f64,
+    /// dV*/dY (N): positive when the finger pulls the object back toward the palm.
+    pub force: f64,
+    /// θ1..θM (rad).
+    pub angles: Vec<f64>,
+    /// The touching contacts.
+    pub contacts: Vec<ContactJson>,
+    /// The joints on a bound.
+    pub limits: Vec<LimitJson>,
+    /// `profile` (the distal profile alone), `corner` (the distal end corner alone), `power`
+    /// (any other contacts) or `no_contact`.
+    pub state: SampleState,
+    /// No violation: the model describes the sample.
+    pub valid: bool,
+    /// Why not (`not_converged`, `penetrates_profile_N`, `penetrates_corner_N`).
+    pub violations: Vec<String>,
+}
+
+impl PulloutSampleJson {
+    /// The JSON of one sample of `f`'s run.
+    pub fn new(f: &GeneralDesign, s: &GeneralSample) -> Self {
+        PulloutSampleJson {
+            y: s.y,
+            force: s.relaxed.force,
+            angles: s.relaxed.angles.clone(),
+            contacts: s
+                .contacts(f)
+                .into_iter()
+                .map(|(c, position, force)| ContactJson {
+                    phalanx: c.phalanx_number(),
+                    at: c.at(),
+                    position,
+                    force,
+                })
+                .collect(),
+            limits: s
+                .limits()
+                .into_iter()
+                .map(|(joint, bound)| LimitJson {
+                    joint: joint + 1,
+                    bound: bound.name(),
+                })
+                .collect(),
+            state: s.state,
+            valid: s.violations.is_empty(),
+            violations: s.violations.clone(),
+        }
+    }
+}
+
+/// `pullout` for a general finger: `{"design", "samples", "crossings", "snaps"}`, a table, or
+/// CSV (one row per sample).
+#[derive(Debug, Clone, Copy)]
+pub struct GeneralPulloutReport<'a> {
+    /// The design.
+    pub design: &'a GeneralDesign,
+    /// Its run.
+    pub run: &'a GeneralPullout,
+}
+
+impl GeneralPulloutReport<'_> {
+    fn samples(&self) -> Vec<PulloutSampleJson> {
+        self.run
+            .samples
+            .iter()
+            .map(|s| PulloutSampleJson::new(self.design, s))
+            .collect()
+    }
+}
+
+fn contacts_text(contacts: &[ContactJson]) -> String {
+    contacts
+        .iter()
+        .map(|c| format!("{}:{}:{}:{}", c.phalanx, c.at, c.position, c.force))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+impl Report for GeneralPulloutReport<'_> {
+    fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
+        writeln!(
+            w,
+            "{:>8}  {:>9}  {:<28}  {:<10}  contacts (phalanx at position [mm]: force [N])",
+            "Y [mm]", "force [N]", "angles [rad]", "state"
+        )?;
+        for s in self.samples() {
+            let angles = s
+                .angles
+                .iter()
+                .map(|a| format!("{a:.4}"))
+                .collect::<Vec<_>>()
+                .join(" ");
+            let contacts = s
+                .contacts
+                .iter()
+                .map(|c| format!("{} {} {:.2}: {:.3}", c.phalanx, c.at, c.position, c.force))
+                .collect::<Vec<_>>()
+                .join("; ");
+            let note = if s.valid {
+                String::new()
+            } else {
+                format!("  ({})", s.violations.join(", "))
+            };
+            writeln!(
+                w,
+                "{:>8.2}  {:>9.4}  {:<28}  {:<10}  {contacts}{note}",
+                s.y,
+                s.force,
+                angles,
+                state_name(s.state),
+            )?;
+        }
+        for c in &self.run.crossings {
+            let kind = if c.stable { "stable" } else { "unstable" };
+            writeln!(w, "equilibrium at Y = {:.2} mm ({kind})", c.y)?;
+        }
+        for s in &self.run.snaps {
+            writeln!(w, "snap at Y = {:.2} mm", s.y)?;
+        }
+        Ok(())
+    }
+
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+        json_compact(
+            w,
+            &serde_json::json!({
+                "design": self.design.to_json(),
+                "samples": self.samples(),
+                "crossings": self.run.crossings,
+                "snaps": self.run.snaps,
+            }),
+        )
+    }
+
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
+        let mut c = csv_writer(w);
+        c.write_record([
+            "y",
+            "force",
+            "angles",
+            "state",
+            "contacts",
+            "limits",
+            "valid",
+            "violations",
+        ])?;
+        for s in self.samples() {
+            let angles: Vec<String> = s.angles.iter().map(f64::to_string).collect();
+            let limits: Vec<String> = s
+                .limits
+                .iter()
+                .map(|l| format!("{}:{}", l.joint, l.bound))
+                .collect();
+            c.write_record([
+                s.y.to_string(),
+                s.force.to_string(),
+                angles.join(" "),
+                state_name(s.state).to_string(),
+                contacts_text(&s.contacts),
+                limits.join(" "),
+                s.valid.to_string(),
+                s.violations.join(" "),
+            ])?;
+        }
+        c.flush()
+    }
+}
+
+fn state_name(s: SampleState) -> &'static str {
+    match s {
+        SampleState::Profile => "profile",
+        SampleState::Corner => "corner",
+        SampleState::Power => "power",
+        SampleState::NoContact => "no_contact",
     }
 }
