@@ -26,6 +26,8 @@ enum Command {
     Equilibria(cli::equilibria::EquilibriaArgs),
     /// Pull-out force curve: move the object along Y, the finger relaxing (Figs. 7-9).
     Pullout(cli::pullout::PulloutArgs),
+    /// Close the finger on an object held at Y0, release it: grasp, ejected or escaped.
+    Close(cli::close::CloseArgs),
     /// Energy landscape V(Y, θ1): contour plot, 3-D surface, grid as CSV (Figs. 4-6).
     Landscape(cli::landscape::LandscapeArgs),
     /// A to-scale drawing of the finger and the object (the paper's Fig. 2).
@@ -54,6 +56,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Reproduce(args) => cli::reproduce::run(&args),
         Command::Equilibria(args) => cli::equilibria::run(&args),
         Command::Pullout(args) => cli::pullout::run(&args),
+        Command::Close(args) => cli::close::run(&args),
         Command::Landscape(args) => cli::landscape::run(&args),
         Command::Draw(args) => cli::draw::run(&args),
         Command::Limits(args) => cli::limits::run(&args),

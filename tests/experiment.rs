@@ -364,7 +364,9 @@ fn the_protocol_positions_start_noise_and_seed() {
         },
     )
     .unwrap();
-    for (r, m) in k.readings[0].iter().zip(&k.model.samples) {
+    // (Once the object has escaped over the tip the finger no longer touches it: 0 N.)
+    let touching = k.model.samples.iter().filter(|m| m.state.touches());
+    for (r, m) in k.readings[0].iter().zip(touching) {
         let want = m.force + 0.05 * (12.8 * 15.5 - m.force * 40.0) / m.y;
         assert!((r - want).abs() < 1e-12);
     }
@@ -412,7 +414,32 @@ fn agrees_with_model(f: &Design, s: &SimulatedExperiment, a: &Analysis, tol: f64
         let at_snap = !m.stable && s.model.snaps.iter().any(|n| (n.y - m.y_mean).abs() <= tol);
         assert!(near || at_snap, "{f:?}: {m:?} vs {eqs:#?}");
     }
-    for c in s.model.crossings.iter().filter(|c| inside(c.y)) {
+    // A crossing can be confirmed only if the force leaves the hysteresis band on both sides
+    // before the neighbouring crossing: the end corner can end a branch with a tiny excursion
+    // (Rph 200, Robj 20: 0.031 N between the grasp at 157.9 mm and the escape at 163.5 mm).
+    let ys: Vec<f64> = s.model.crossings.iter().map(|c| c.y).collect();
+    let excursion = |a: f64, b: f64| {
+        s.model
+            .samples
+            .iter()
+            .filter(|m| m.y > a && m.y < b)
+            .map(|m| m.force.abs())
+            .fold(0.0, f64::max)
+    };
+    let resolvable = |c: &&stablegrasp::analyses::pullout::Crossing| {
+        let k = ys.iter().position(|y| *y == c.y).unwrap();
+        let before = if k == 0 { f64::NEG_INFINITY } else { ys[k - 1] };
+        let after = ys.get(k + 1).copied().unwrap_or(f64::INFINITY);
+        let band = 2.0 * stablegrasp::experiment::analysis::DEFAULT_PRECISION;
+        excursion(before, c.y) > band && excursion(c.y, after) > band
+    };
+    for c in s
+        .model
+        .crossings
+        .iter()
+        .filter(|c| inside(c.y))
+        .filter(resolvable)
+    {
         assert!(
             a.equilibria
                 .iter()

@@ -98,7 +98,7 @@ fn pullout_json_has_the_documented_shape() {
         .iter()
         .map(|s| s["state"].as_str().unwrap())
         .collect();
-    for s in ["free", "limit", "beyond_tip"] {
+    for s in ["free", "limit", "corner"] {
         assert!(states.contains(&s), "{s}");
     }
     // The force's zero crossings are the oracle's equilibria (the saddle at 112.6 mm and the

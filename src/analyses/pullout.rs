@@ -3,8 +3,12 @@
 //! force Fobj,y = ∂V/∂Y is what the paper's sensor measures (Figs. 7-9); its zero crossings
 //! with positive slope are the stable equilibria.
 //!
-//! At a fixed Y the finger has one degree of freedom, θ1 (θ2 follows from the contact), and the
-//! mechanical limit confines it to θ2(θ1, Y) <= θ2ML. The finger relaxes by a safeguarded
+//! At a fixed Y the finger has one degree of freedom, θ1: θ2 follows from the contact, on the
+//! distal profile where that contact lies on the phalanx (Eq. 12) and at the phalanx's end corner
+//! beyond it (GENERAL.md: the corner is a point, so the contact normal is along O - tip and
+//! |O - tip| = Robj fixes θ2). The two contact curves θ2(θ1) meet tangentially where the profile's
+//! contact reaches the tip, so V stays smooth across the switch. The mechanical limit confines
+//! the finger to θ2(θ1, Y) <= θ2ML. The finger relaxes by a safeguarded
 //! Newton descent on V(θ1; Y) inside that set; when the descent runs into the limit and the
 //! energy still falls beyond it, the finger rests against the limit (the Karush-Kuhn-Tucker form
 //! of Eq. 13). By the envelope theorem the force along the path is the partial derivative
@@ -12,14 +16,20 @@
 
 use serde::Serialize;
 
-use num_dual::{Dual2_64, Dual64, first_derivative, second_derivative};
+use nalgebra::SVector;
+use num_dual::{
+    Dual2_64, Dual64, DualNum, DualSVec64, first_derivative, gradient, hessian, second_derivative,
+};
 
 use crate::error::{Error, Result};
 use crate::finger::design::Design;
-use crate::finger::energy::free_energy;
+use crate::finger::energy::potential;
 use crate::finger::geometry::{
     ContactPoint, beyond_tip, contact_point, pinches, theta1_at_limit, theta2_from_contact,
+    tip_angle, wrap,
 };
+use crate::general::design::GeneralDesign;
+use crate::general::model::atan2;
 
 /// Where the finger is at one sample of the path.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -29,9 +39,10 @@ pub enum PathState {
     Free,
     /// The distal phalanx rests against its mechanical limit.
     Limit,
-    /// The relaxed contact would lie beyond the phalanx's tip (Eq. 12): the model no longer
-    /// describes the real finger, whose tip corner touches the object.
-    BeyondTip,
+    /// The object touches the distal phalanx's end corner (the tip of its profile, GENERAL.md),
+    /// free or against the limit: past the tip, where the profile's contact would leave the
+    /// phalanx (Eq. 12).
+    Corner,
     /// The finger cannot touch the object at this Y (or closes past it): no contact force.
     NoContact,
 }
@@ -42,14 +53,19 @@ impl PathState {
         match self {
             PathState::Free => "free",
             PathState::Limit => "limit",
-            PathState::BeyondTip => "beyond_tip",
+            PathState::Corner => "corner",
             PathState::NoContact => "no_contact",
         }
     }
 
-    /// Whether the contact lies on the modelled phalanx (free or limit).
+    /// Whether the contact lies on the distal phalanx's profile (free or limit).
     pub fn on_phalanx(self) -> bool {
         matches!(self, PathState::Free | PathState::Limit)
+    }
+
+    /// Whether the finger touches the object (on its profile or at its end corner).
+    pub fn touches(self) -> bool {
+        self != PathState::NoContact
     }
 }
 
@@ -69,7 +85,7 @@ pub struct Sample {
     pub psi: Option<f64>,
     /// Contact position along the distal phalanx from its joint (mm), `None` without contact.
     pub contact: Option<f64>,
-    /// Free, limit, beyond the tip, or no contact.
+    /// Free, limit (on the profile), corner, or no contact.
     pub state: PathState,
     /// V at the relaxed finger (N·mm), `None` without contact.
     #[serde(skip)]
@@ -187,6 +203,109 @@ impl PulloutOptions {
     }
 }
 
+/// The paper's finger together with the end corner of its distal phalanx, placed as the general
+/// model places it ([`crate::general::design::Phalanx::corner`]: the profile's far end).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Finger<'a> {
+    pub(crate) f: &'a Design,
+    /// The end corner in the distal phalanx's frame (mm): the corner is J + Rot(φ) `corner`.
+    corner: [f64; 2],
+}
+
+impl<'a> Finger<'a> {
+    pub(crate) fn new(f: &'a Design) -> Finger<'a> {
+        let (a, b) = GeneralDesign::from_paper(f).phalanges[1].corner();
+        Finger { f, corner: [a, -b] }
+    }
+}
+
+/// Which part of the distal phalanx touches the object.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Touch {
+    /// Its profile (arc or straight), within the phalanx (Eq. 12).
+    Profile,
+    /// Its end corner, a point.
+    Corner,
+}
+
+/// A φ with A cos φ + B sin φ = k at the upper end of the interval where A cos φ + B sin φ < k:
+/// φ = atan2(B, A) - acos(k / |(A, B)|). `None` where |k| > |(A, B)|.
+fn upper_rotation<D: DualNum<Primitive = f64>>(a: D, b: D, k: D) -> Option<D> {
+    let r = (a.clone() * a.clone() + b.clone() * b.clone()).sqrt();
+    let ratio = k / r;
+    if !(ratio.re().abs() <= 1.0) {
+        return None;
+    }
+    Some(atan2(b, a) - ratio.acos())
+}
+
+/// θ2 (rad) at which the end corner touches the object at (0, y) with the proximal phalanx at
+/// θ1. With q = J - O and p the corner in the distal frame, |q + Rot(φ) p| = Robj reads
+/// A cos φ + B sin φ = k, A = q·p, B = q × p, k = (Robj² - |p|² - |q|²)/2, and the corner lies
+/// inside the object where A cos φ + B sin φ < k. The finger closes onto the object from open
+/// (φ falling), so it meets the object at the upper end of that interval ([`upper_rotation`]).
+fn corner_theta2<D: DualNum<Primitive = f64>>(fc: &Finger, theta1: D, y: D) -> Option<D> {
+    let f = fc.f;
+    let (s1, c1) = theta1.sin_cos();
+    let qx = c1 * f.l1() - f.l0();
+    let qy = s1 * f.l1() - y;
+    let [px, py] = fc.corner;
+    let a = qx.clone() * px + qy.clone() * py;
+    let b = qy.clone() * px - qx.clone() * py;
+    let k =
+        (-(qx.clone() * qx + qy.clone() * qy) + (f.robj() * f.robj() - px * px - py * py)) * 0.5;
+    let phi = upper_rotation(a, b, k)?;
+    Some(wrap(phi - theta1))
+}
+
+/// θ1 (rad) at which the end corner touches the object at (0, y) with the distal joint held at
+/// θ2 = `theta2` (the limit): the corner J1 + Rot(θ1) w with w = (L1, 0) + Rot(θ2) p turns
+/// rigidly about J1, |J1 - O + Rot(θ1) w| = Robj. Both roots.
+fn corner_theta1_at_limit(fc: &Finger, theta2: f64, y: f64) -> [Option<f64>; 2] {
+    let f = fc.f;
+    let [px, py] = fc.corner;
+    let (s, c) = theta2.sin_cos();
+    let w = [f.l1() + c * px - s * py, s * px + c * py];
+    let q = [-f.l0(), -y];
+    let a = q[0] * w[0] + q[1] * w[1];
+    let b = q[1] * w[0] - q[0] * w[1];
+    let k = 0.5 * (f.robj() * f.robj() - (w[0] * w[0] + w[1] * w[1]) - (q[0] * q[0] + q[1] * q[1]));
+    let r = a.hypot(b);
+    if !((k / r).abs() <= 1.0) {
+        return [None, None];
+    }
+    let (base, delta) = (b.atan2(a), (k / r).acos());
+    [Some(wrap(base + delta)), Some(wrap(base - delta))]
+}
+
+/// θ2 (rad) where the distal phalanx, closing from open with the proximal phalanx at θ1, first
+/// touches the object at (0, y), and what touches: the profile where its contact lies on the
+/// phalanx ([`theta2_from_contact`], Eq. 12), the end corner beyond. `None` without contact.
+pub(crate) fn touching_theta2<D: DualNum<Primitive = f64>>(
+    fc: &Finger,
+    theta1: D,
+    y: D,
+) -> Option<(D, Touch)> {
+    let f = fc.f;
+    if let Some(t2) = theta2_from_contact(f, theta1.clone(), D::from(0.0), y.clone()) {
+        let cp = contact_point(f, theta1.re(), t2.re(), 0.0, y.re());
+        if !beyond_tip(f, &cp) {
+            return Some((t2, Touch::Profile));
+        }
+    }
+    corner_theta2(fc, theta1, y).map(|t2| (t2, Touch::Corner))
+}
+
+/// V(θ1, Y) (N·mm) with θ2 from the contact ([`touching_theta2`]) and Eq. 15's potential.
+pub(crate) fn contact_energy<D: DualNum<Primitive = f64>>(
+    fc: &Finger,
+    theta1: D,
+    y: D,
+) -> Option<D> {
+    let (theta2, _) = touching_theta2(fc, theta1.clone(), y)?;
+    Some(potential(fc.f, theta1, theta2))
+}
+
 /// V(θ1; Y) and its first two θ1-derivatives at fixed Y, with θ2 and dθ2/dθ1.
 #[derive(Debug, Clone, Copy)]
 struct Probe {
@@ -197,17 +316,17 @@ struct Probe {
     dtheta2: f64,
 }
 
-fn probe(f: &Design, y: f64, theta1: f64) -> Option<Probe> {
+fn probe(fc: &Finger, y: f64, theta1: f64) -> Option<Probe> {
     // The physical domain: the proximal phalanx above the palm.
     if !(theta1 > 0.0 && theta1 < std::f64::consts::PI) {
         return None;
     }
     let (v, dv, d2v) = second_derivative(
-        |t: Dual2_64| free_energy(f, t, Dual2_64::from(0.0), Dual2_64::from(y)),
+        |t: Dual2_64| contact_energy(fc, t, Dual2_64::from(y)),
         theta1,
     )?;
     let (theta2, dtheta2) = first_derivative(
-        |t: Dual64| theta2_from_contact(f, t, Dual64::from(0.0), Dual64::from(y)),
+        |t: Dual64| touching_theta2(fc, t, Dual64::from(y)).map(|r| r.0),
         theta1,
     )?;
     Some(Probe {
@@ -221,25 +340,37 @@ fn probe(f: &Design, y: f64, theta1: f64) -> Option<Probe> {
 
 /// Where the finger relaxed to at one Y.
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum Relaxed {
+pub(crate) enum Relaxed {
     Free(f64),
     Limit(f64),
     NoContact,
+}
+
+impl Relaxed {
+    /// θ1 (rad) where the finger touches.
+    pub(crate) fn theta1(self) -> Option<f64> {
+        match self {
+            Relaxed::Free(t) | Relaxed::Limit(t) => Some(t),
+            Relaxed::NoContact => None,
+        }
+    }
 }
 
 fn exceeds(f: &Design, theta2: f64) -> bool {
     f.limit().is_some_and(|ml| theta2 > ml)
 }
 
-/// The θ1 at which θ2(θ1, Y) = θ2ML nearest to `near` (both roots of the contact condition at
-/// the limit are candidates).
-fn limit_theta1(f: &Design, y: f64, near: f64) -> Option<f64> {
+/// The θ1 at which θ2(θ1, Y) = θ2ML nearest to `near`: the roots of the contact condition at
+/// the limit, on the profile and at the corner, that [`touching_theta2`] confirms.
+fn limit_theta1(fc: &Finger, y: f64, near: f64) -> Option<f64> {
+    let f = fc.f;
     let ml = f.limit()?;
     theta1_at_limit(f, ml, 0.0, y)
         .into_iter()
+        .chain(corner_theta1_at_limit(fc, ml, y))
         .flatten()
         .filter(|t| *t > 0.0 && *t < std::f64::consts::PI)
-        .filter(|t| probe(f, y, *t).is_some_and(|p| (p.theta2 - ml).abs() < 1e-7))
+        .filter(|t| probe(fc, y, *t).is_some_and(|p| (p.theta2 - ml).abs() < 1e-7))
         .min_by(|a, b| (a - near).abs().total_cmp(&(b - near).abs()))
 }
 
@@ -254,17 +385,18 @@ fn limit_holds(p: &Probe) -> (bool, f64) {
 const MAX_STEP: f64 = 0.05;
 
 /// Relax the finger at object position `y`, starting from θ1 = `start`.
-fn relax(f: &Design, y: f64, start: f64) -> Relaxed {
+pub(crate) fn relax(fc: &Finger, y: f64, start: f64) -> Relaxed {
+    let f = fc.f;
     let gtol = 1e-11 * f.fa() * f.r1();
     let mut t = start;
-    let mut p = match probe(f, y, t) {
+    let mut p = match probe(fc, y, t) {
         Some(p) if !exceeds(f, p.theta2) => p,
         Some(_) => {
             // The start lies beyond the limit: begin on the limit.
-            let Some(tb) = limit_theta1(f, y, t) else {
+            let Some(tb) = limit_theta1(fc, y, t) else {
                 return Relaxed::NoContact;
             };
-            let Some(pb) = probe(f, y, tb) else {
+            let Some(pb) = probe(fc, y, tb) else {
                 return Relaxed::NoContact;
             };
             let (holds, inward) = limit_holds(&pb);
@@ -272,7 +404,7 @@ fn relax(f: &Design, y: f64, start: f64) -> Relaxed {
                 return Relaxed::Limit(tb);
             }
             t = tb + 1e-9 * inward;
-            match probe(f, y, t) {
+            match probe(fc, y, t) {
                 Some(p) => p,
                 None => return Relaxed::NoContact,
             }
@@ -296,11 +428,11 @@ fn relax(f: &Design, y: f64, start: f64) -> Relaxed {
         let mut accepted = None;
         for _ in 0..60 {
             let tn = t + step;
-            match probe(f, y, tn) {
+            match probe(fc, y, tn) {
                 None => step *= 0.5,
                 Some(q) if exceeds(f, q.theta2) => {
                     // The descent runs into the limit between t and tn.
-                    let Some(tb) = limit_theta1(f, y, t) else {
+                    let Some(tb) = limit_theta1(fc, y, t) else {
                         step *= 0.5;
                         continue;
                     };
@@ -308,7 +440,7 @@ fn relax(f: &Design, y: f64, start: f64) -> Relaxed {
                         step *= 0.5;
                         continue;
                     }
-                    let Some(pb) = probe(f, y, tb) else {
+                    let Some(pb) = probe(fc, y, tb) else {
                         step *= 0.5;
                         continue;
                     };
@@ -348,115 +480,137 @@ fn relax(f: &Design, y: f64, start: f64) -> Relaxed {
     Relaxed::Free(t)
 }
 
-/// The most open θ1 at which the finger touches the object at `y` without exceeding the limit:
-/// where the finger first meets the object when it closes from open.
-fn first_touch(f: &Design, y: f64) -> Option<f64> {
+/// The most open θ1 at which the finger touches the object at `y` without exceeding the limit
+/// and closing further lowers V (dV/dθ1 > 0): where the finger first meets the object when it
+/// closes from open. (Where the contact only grazes the object, as the end corner does at the
+/// edge of its reach, V falls the other way: the finger slides off there, not onto the object.)
+pub(crate) fn first_touch(fc: &Finger, y: f64) -> Option<f64> {
     let n = 400;
-    (1..n)
-        .rev()
-        .map(|i| std::f64::consts::PI * i as f64 / n as f64)
-        .find(|&t| probe(f, y, t).is_some_and(|p| !exceeds(f, p.theta2)))
-        .or_else(|| limit_theta1(f, y, std::f64::consts::FRAC_PI_2))
+    let grid = || {
+        (1..n)
+            .rev()
+            .map(|i| std::f64::consts::PI * i as f64 / n as f64)
+    };
+    let touches = |t: f64| probe(fc, y, t).filter(|p| !exceeds(fc.f, p.theta2));
+    grid()
+        .find(|&t| touches(t).is_some_and(|p| p.dv > 0.0))
+        .or_else(|| grid().find(|&t| touches(t).is_some()))
+        .or_else(|| limit_theta1(fc, y, std::f64::consts::FRAC_PI_2))
+}
+
+/// Whether the end corner's push on the object, along O - corner, points toward the line of
+/// symmetry (+x): the corner lies left of the object's centre.
+fn corner_pinches(fc: &Finger, theta1: f64, theta2: f64) -> bool {
+    let f = fc.f;
+    let phi = theta1 + theta2;
+    let [px, py] = fc.corner;
+    let ex = -f.l0() + f.l1() * theta1.cos() + phi.cos() * px - phi.sin() * py;
+    ex < 0.0
 }
 
 /// The sample at a relaxed configuration, with dθ1/dY along the path for snap detection.
-fn sample(f: &Design, y: f64, r: Relaxed) -> (Sample, f64) {
-    let (theta1, theta2, state) = match r {
-        Relaxed::NoContact => {
-            let s = Sample {
-                y,
-                force: 0.0,
-                theta1: None,
-                theta2: None,
-                psi: None,
-                contact: None,
-                state: PathState::NoContact,
-                energy: None,
-                modelled: false,
-            };
-            return (s, 0.0);
-        }
-        Relaxed::Free(t) => (
-            t,
-            theta2_from_contact(f, t, 0.0, y).unwrap_or(f64::NAN),
-            PathState::Free,
-        ),
-        Relaxed::Limit(t) => (t, f.limit().unwrap_or(f64::NAN), PathState::Limit),
+pub(crate) fn sample(fc: &Finger, y: f64, r: Relaxed) -> (Sample, f64) {
+    let f = fc.f;
+    let no_contact = Sample {
+        y,
+        force: 0.0,
+        theta1: None,
+        theta2: None,
+        psi: None,
+        contact: None,
+        state: PathState::NoContact,
+        energy: None,
+        modelled: false,
     };
-    let (energy, force, slope) = match state {
-        PathState::Limit => {
-            // V(Y) = Fa r1 θ1(Y) + const on the branch through θ1 (Section II.B.2).
-            let ml = theta2;
-            let branch = theta1_at_limit(f, ml, 0.0, y)
-                .iter()
-                .enumerate()
-                .filter_map(|(i, r)| r.map(|r| (i, (r - theta1).abs())))
-                .min_by(|a, b| a.1.total_cmp(&b.1))
-                .map_or(0, |(i, _)| i);
-            let dtheta1 = first_derivative(
-                |yy: Dual64| theta1_at_limit(f, ml, Dual64::from(0.0), yy)[branch],
-                y,
-            )
-            .map_or(f64::NAN, |(_, d)| d);
-            let v = crate::finger::energy::potential(f, theta1, ml);
-            (v, f.fa() * f.r1() * dtheta1, dtheta1)
+    let Some(theta1) = r.theta1() else {
+        return (no_contact, 0.0);
+    };
+    let Some((theta2, touch)) = touching_theta2(fc, theta1, y) else {
+        return (no_contact, 0.0);
+    };
+    let (theta2, energy, force, slope) = match (r, f.limit()) {
+        (Relaxed::Limit(_), Some(ml)) => {
+            // θ1(Y) from θ2(θ1, Y) = θ2ML: dθ1/dY = -(∂θ2/∂Y)/(∂θ2/∂θ1), and V = Fa r1 θ1(Y)
+            // + const (Section II.B.2), so the force is Fa r1 dθ1/dY.
+            let q = SVector::from([theta1, y]);
+            let g = gradient(
+                |v: SVector<DualSVec64<2>, 2>| touching_theta2(fc, v[0], v[1]).map(|t| t.0),
+                &q,
+            );
+            let dtheta1 = g.map_or(f64::NAN, |(_, g)| -g[1] / g[0]);
+            let v = potential(f, theta1, ml);
+            (ml, v, f.fa() * f.r1() * dtheta1, dtheta1)
         }
         _ => {
-            let d = crate::finger::energy::free_derivatives(f, theta1, 0.0, y);
-            match d {
-                Some(d) => {
-                    let slope = -d.hessian[(0, 1)] / d.hessian[(0, 0)];
-                    (d.value, d.gradient[1], slope)
-                }
-                None => (f64::NAN, f64::NAN, f64::NAN),
+            let q = SVector::from([theta1, y]);
+            match hessian(|v: SVector<_, 2>| contact_energy(fc, v[0], v[1]), &q) {
+                Some((v, g, h)) => (theta2, v, g[1], -h[(0, 1)] / h[(0, 0)]),
+                None => (theta2, f64::NAN, f64::NAN, f64::NAN),
             }
         }
     };
     // A free finger must sit where dV/dθ1 vanishes; one stopped at the edge of the domain
     // (θ1 = 0: flat on the palm) is held by a constraint the model does not describe.
     let stationary = match r {
-        Relaxed::Free(t) => probe(f, y, t).is_some_and(|p| p.dv.abs() <= 1e-6 * f.fa() * f.r1()),
+        Relaxed::Free(t) => probe(fc, y, t).is_some_and(|p| p.dv.abs() <= 1e-6 * f.fa() * f.r1()),
         _ => true,
     };
-    let cp: ContactPoint = contact_point(f, theta1, theta2, 0.0, y);
-    let state = if beyond_tip(f, &cp) {
-        PathState::BeyondTip
-    } else {
-        state
+    let (state, psi, contact, pinch) = match touch {
+        Touch::Profile => {
+            let cp: ContactPoint = contact_point(f, theta1, theta2, 0.0, y);
+            let state = if matches!(r, Relaxed::Limit(_)) {
+                PathState::Limit
+            } else {
+                PathState::Free
+            };
+            (state, cp.psi, cp.along, pinches(f, theta1, theta2, 0.0))
+        }
+        Touch::Corner => (
+            PathState::Corner,
+            tip_angle(f),
+            fc.corner[0],
+            corner_pinches(fc, theta1, theta2),
+        ),
     };
     let s = Sample {
         y,
         force,
         theta1: Some(theta1),
         theta2: Some(theta2),
-        psi: cp.psi,
-        contact: Some(cp.along),
+        psi,
+        contact: Some(contact),
         state,
         energy: Some(energy),
-        modelled: pinches(f, theta1, theta2, 0.0) && stationary,
+        modelled: pinch && stationary,
     };
     (s, slope)
+}
+
+/// Move the finger to object position `y`: relax from where it was (`at`), or close onto the
+/// object from open when it had no contact or no longer touches it (a long step).
+pub(crate) fn step_to(fc: &Finger, at: Option<Relaxed>, y: f64) -> Relaxed {
+    let from_open =
+        |fc: &Finger| first_touch(fc, y).map_or(Relaxed::NoContact, |t| relax(fc, y, t));
+    match at.and_then(Relaxed::theta1) {
+        Some(t) => match relax(fc, y, t) {
+            Relaxed::NoContact => from_open(fc),
+            r => r,
+        },
+        None => from_open(fc),
+    }
 }
 
 /// Run the pull-out experiment on a design.
 pub fn try_pullout(f: &Design, opts: &PulloutOptions) -> Result<Pullout> {
     opts.validate()?;
+    let fc = Finger::new(f);
     let ys = opts.positions();
     let mut samples = Vec::with_capacity(ys.len());
     let mut slopes = Vec::with_capacity(ys.len());
     let mut at: Option<Relaxed> = None;
     for &y in &ys {
-        let start = match at {
-            Some(Relaxed::Free(t)) | Some(Relaxed::Limit(t)) => Some(t),
-            _ => first_touch(f, y),
-        };
-        let mut r = start.map_or(Relaxed::NoContact, |t| relax(f, y, t));
-        if r == Relaxed::NoContact && matches!(at, Some(Relaxed::Free(_) | Relaxed::Limit(_))) {
-            // The previous configuration no longer touches the object (a long step): the
-            // finger closes onto it again from open.
-            r = first_touch(f, y).map_or(Relaxed::NoContact, |t| relax(f, y, t));
-        }
-        let (s, slope) = sample(f, y, r);
+        let r = step_to(&fc, at, y);
+        let (s, slope) = sample(&fc, y, r);
         samples.push(s);
         slopes.push(slope);
         at = Some(r);
@@ -497,13 +651,14 @@ fn find_snaps(samples: &[Sample], slopes: &[f64], step: f64) -> Vec<Snap> {
     snaps
 }
 
-/// Zero crossings of the force between neighbouring samples on the phalanx in configurations
-/// the equilibrium model covers ([`Sample::modelled`]), not across a snap.
+/// Zero crossings of the force between neighbouring samples that touch the object (profile or
+/// end corner) in configurations the equilibrium model covers ([`Sample::modelled`]), not
+/// across a snap.
 fn find_crossings(samples: &[Sample], snaps: &[Snap]) -> Vec<Crossing> {
     let mut out = Vec::new();
     for w in samples.windows(2) {
         let (a, b) = (&w[0], &w[1]);
-        if !(a.state.on_phalanx() && b.state.on_phalanx() && a.modelled && b.modelled) {
+        if !(a.state.touches() && b.state.touches() && a.modelled && b.modelled) {
             continue;
         }
         if snaps.iter().any(|s| s.y == b.y) {
@@ -522,17 +677,18 @@ fn find_crossings(samples: &[Sample], snaps: &[Snap]) -> Vec<Crossing> {
 /// distal phalanx onto the limit (Eq. 13, in its energy form: V rises into the free side).
 /// `None` where the object cannot touch the phalanx there.
 pub fn presses_limit(f: &Design, y: f64, theta1: f64) -> Option<bool> {
-    probe(f, y, theta1).map(|p| limit_holds(&p).0)
+    probe(&Finger::new(f), y, theta1).map(|p| limit_holds(&p).0)
 }
 
 /// The lowest θ1 the mechanical limit allows at object position `y` (Fig. 5's lower bound):
 /// the root of θ2(θ1, Y) = θ2ML nearest to `near`.
 pub fn limit_bound(f: &Design, y: f64, near: f64) -> Option<f64> {
-    limit_theta1(f, y, near)
+    limit_theta1(&Finger::new(f), y, near)
 }
 
 /// Relax the finger at one object position from the open hand (as at the first sample).
 pub fn relaxed_at(f: &Design, y: f64) -> Option<Sample> {
-    let start = first_touch(f, y)?;
-    Some(sample(f, y, relax(f, y, start)).0)
+    let fc = Finger::new(f);
+    let start = first_touch(&fc, y)?;
+    Some(sample(&fc, y, relax(&fc, y, start)).0)
 }

@@ -2,6 +2,7 @@
 //! output. Errors go back to `main`, which maps them to exit codes.
 
 pub mod analyze;
+pub mod close;
 pub mod design;
 pub mod draw;
 pub mod equilibria;

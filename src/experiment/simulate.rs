@@ -5,8 +5,8 @@
 //! sensor's cross-talk k Fobj,x (Eq. 17) and Gaussian noise from a seeded generator.
 //!
 //! Positions are Y0 + v t at t = i / rate. Recording starts at the first sample where the
-//! finger touches the object. Beyond the phalanx's tip the model's arc is extended (the real
-//! finger touches with its tip corner there; see [`PathState::BeyondTip`]); after the object
+//! finger touches the object. Beyond the phalanx's tip the finger touches with its end corner
+//! ([`PathState::Corner`]); after the object
 //! has left the finger (the pull-out path's `no_contact`, e.g. without a mechanical limit once
 //! the finger closes past the object) the sensor reads zero (plus noise).
 

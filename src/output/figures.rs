@@ -97,7 +97,8 @@ fn pieces<T>(
 }
 
 /// Pull-out force against object position, one line per run (Figs. 7-9): solid where the
-/// contact is on the phalanx, thin dashed beyond its tip; equilibria marked (filled = stable).
+/// contact is on the profile, thin dashed where the end corner touches; equilibria marked
+/// (filled = stable).
 pub fn pullout_chart(title: &str, runs: &[(String, &Pullout)]) -> LineChart {
     let mut series = Vec::new();
     let mut markers = Vec::new();
@@ -105,7 +106,7 @@ pub fn pullout_chart(title: &str, runs: &[(String, &Pullout)]) -> LineChart {
         let on = pieces(&run.samples, |s| s.state.on_phalanx(), |s| (s.y, s.force));
         let off = pieces(
             &run.samples,
-            |s| s.state == crate::analyses::pullout::PathState::BeyondTip,
+            |s| s.state == crate::analyses::pullout::PathState::Corner,
             |s| (s.y, s.force),
         );
         let label = if label.is_empty() {

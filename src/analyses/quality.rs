@@ -1,0 +1,830 @@
+//! How good a grasp is, not only whether it is stable (issue 12): what happens when the finger
+//! closes on an object held at Y0 and the object is then released ([`close`]), from how far away
+//! the object still ends in the grasp (the basin of attraction, [`basin`]), how hard it can be
+//! pulled or pushed before it escapes ([`holding_force`]), how deep the energy well is
+//! ([`barrier`]) and how stiff the grasp is ([`stiffness`]).
+//!
+//! Everything follows the quasi-static path of the pull-out experiment (Section II.D,
+//! [`crate::analyses::pullout`]): at each object position the finger relaxes to the local minimum
+//! of V it is in, and the force on the object is Fobj,y = ∂V/∂Y (envelope theorem). A released
+//! object moves in the direction of the force, -sign(F) along Y, until the force vanishes with
+//! positive slope (a stable grasp), the object reaches the palm (`ejected`) or the finger no
+//! longer touches it (`escaped`, over the tip).
+
+use std::f64::consts::PI;
+
+use serde::Serialize;
+
+use crate::analyses::pullout::{
+    Finger, PathState, Relaxed, Sample, contact_energy, relax, sample, step_to, touching_theta2,
+};
+use crate::error::{Error, Result};
+use crate::finger::design::Design;
+use crate::finger::equilibrium::{Equilibrium, State, find_equilibria};
+use crate::general::design::GeneralDesign;
+use crate::general::model::{chain, profile_distance};
+
+/// Step of the object along Y when it is released or pulled (mm). Zero crossings and the ends of
+/// a branch are refined by bisection below it.
+pub const PATH_STEP: f64 = 0.1;
+
+/// Tolerance of the basin's ends (mm): the bisection on the outcome stops below it.
+pub const BASIN_TOL: f64 = 0.01;
+
+/// Farthest the released object is followed from where it started (mm): the finger's reach.
+fn y_max(f: &Design) -> f64 {
+    f.l1() + f.l2() + f.d() + f.robj() + f.l0()
+}
+
+// ---- closing and release ---------------------------------------------------------------------
+
+/// The finger's start configuration before it closes: (θ1, θ2) in rad.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Start {
+    /// θ1 (rad), in (0, π).
+    pub theta1: f64,
+    /// θ2 (rad), in (-π, θ2ML].
+    pub theta2: f64,
+}
+
+impl Start {
+    /// The open hand: the proximal phalanx upright (θ1 = π/2: it has neither a bound nor a
+    /// spring), the distal joint at its upper bound θ2ML, or at the spring's rest angle θ20
+    /// without a limit.
+    pub fn open(f: &Design) -> Start {
+        Start {
+            theta1: PI / 2.0,
+            theta2: f.limit().unwrap_or(f.theta2_0()),
+        }
+    }
+}
+
+/// How a released object ends.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Outcome {
+    /// It settles in a stable equilibrium at this Y (mm).
+    Grasp(f64),
+    /// It is pushed into the palm (Y reaches Robj).
+    Ejected,
+    /// The finger loses it: the contact slides off (over the tip), or closing never touches it.
+    Escaped,
+}
+
+impl Outcome {
+    /// The JSON name: `grasp`, `ejected` or `escaped`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Outcome::Grasp(_) => "grasp",
+            Outcome::Ejected => "ejected",
+            Outcome::Escaped => "escaped",
+        }
+    }
+
+    /// Where the object stops (mm): the grasp's Y, `None` otherwise.
+    pub fn y(self) -> Option<f64> {
+        match self {
+            Outcome::Grasp(y) => Some(y),
+            _ => None,
+        }
+    }
+}
+
+/// The result of [`close`]: the path of the released object and how it ends.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Closing {
+    /// Where the object was held while the finger closed (mm).
+    pub y0: f64,
+    /// The relaxed finger at each position of the released object, from Y0 on.
+    pub path: Vec<Sample>,
+    /// How it ends.
+    pub outcome: Outcome,
+}
+
+fn bad(option: &str, value: impl std::fmt::Display, reason: &str) -> Error {
+    Error::InvalidOption {
+        option: option.into(),
+        value: value.to_string(),
+        reason: reason.into(),
+    }
+}
+
+/// Check that the object at Y0 and the finger at `start` do not overlap and that `start` lies
+/// within the joints' bounds.
+fn check_close(f: &Design, y0: f64, start: &Start) -> Result<()> {
+    if !y0.is_finite() {
+        return Err(bad("--y0", y0, "must be a finite number"));
+    }
+    if y0 <= f.robj() {
+        let reason = format!(
+            "puts the object inside the palm (Y0 must exceed Robj = {})",
+            f.robj()
+        );
+        return Err(bad("--y0", y0, &reason));
+    }
+    let (t1, t2) = (start.theta1, start.theta2);
+    let text = format!("{t1},{t2}");
+    if !(t1.is_finite() && t1 > 0.0 && t1 < PI) {
+        return Err(bad(
+            "--start",
+            text,
+            "θ1 must lie in (0, π) rad: the proximal phalanx above the palm",
+        ));
+    }
+    if !(t2.is_finite() && t2 > -PI && t2 <= PI) {
+        return Err(bad("--start", text, "θ2 must lie in (-π, π] rad"));
+    }
+    if let Some(ml) = f.limit().filter(|ml| t2 > ml + 1e-12) {
+        let reason = format!("θ2 exceeds the mechanical limit θ2ML = {ml} rad");
+        return Err(bad("--start", text, &reason));
+    }
+    // The object must not overlap a phalanx (the general model's profiles: the proximal
+    // phalanx's axis, the distal phalanx's arc or line).
+    let g = GeneralDesign::from_paper(f);
+    let (joints, phis) = chain(&g, &[t1, t2]);
+    for i in 0..2 {
+        if profile_distance(&g, i, joints[i], phis[i], y0) < f.robj() - 1e-9 {
+            let reason = format!(
+                "puts the object inside the finger at the start configuration θ = ({t1}, {t2}) rad (it overlaps phalanx {})",
+                i + 1
+            );
+            return Err(bad("--y0", y0, &reason));
+        }
+    }
+    Ok(())
+}
+
+/// θ2 - θ2c(θ1, Y): how far the distal phalanx is from touching the object (rad, positive when
+/// open), `None` where it cannot touch it at this θ1.
+fn opening(fc: &Finger, theta1: f64, theta2: f64, y: f64) -> Option<f64> {
+    touching_theta2(fc, theta1, y).map(|(t2, _)| theta2 - t2)
+}
+
+/// Whether the object at (0, y) overlaps the proximal phalanx at θ1 (the general model's
+/// profile of phalanx 1).
+fn touches_proximal(g: &GeneralDesign, theta1: f64, theta2: f64, y: f64) -> bool {
+    let (joints, phis) = chain(g, &[theta1, theta2]);
+    profile_distance(g, 0, joints[0], phis[0], y) < g.robj
+}
+
+/// Close the finger from `start` with the object held at `y0`: the joints move down the
+/// gradient of V (the tendon and spring torques) until the distal phalanx touches the object,
+/// then the finger relaxes on the contact to the local minimum of V it reaches. `Ok(None)` if
+/// it closes without touching; an error if the proximal phalanx reaches the object first (a
+/// power grasp, which the paper finger's model does not describe).
+fn closed_at(fc: &Finger, y0: f64, start: &Start) -> Result<Option<Relaxed>> {
+    let g = GeneralDesign::from_paper(fc.f);
+    let found = sweep(fc, y0, start, &|t1, t2| touches_proximal(&g, t1, t2, y0));
+    match found {
+        Sweep::Distal(r) => Ok(Some(r)),
+        Sweep::Nothing => Ok(None),
+        Sweep::Proximal(t1, t2) => {
+            let reason = format!(
+                "the proximal phalanx reaches the object first as the finger closes (at θ = ({t1:.4}, {t2:.4}) rad): a power grasp, which the paper finger's model (contact on the distal phalanx) does not describe"
+            );
+            Err(bad("--y0", y0, &reason))
+        }
+    }
+}
+
+enum Sweep {
+    Distal(Relaxed),
+    Proximal(f64, f64),
+    Nothing,
+}
+
+fn sweep(fc: &Finger, y0: f64, start: &Start, proximal: &dyn Fn(f64, f64) -> bool) -> Sweep {
+    let f = fc.f;
+    let h = 2e-3;
+    let (mut t1, mut t2) = (start.theta1, start.theta2);
+    let mut gap = opening(fc, t1, t2, y0);
+    for _ in 0..20_000 {
+        // The joint torques ∂V/∂θ (Eq. 15); the limit holds θ2 <= θ2ML.
+        let g1 = f.fa() * f.r1();
+        let g2 = f.fa() * f.r2() + f.k() * (t2 - f.theta2_0());
+        let mut d2 = -g2;
+        if f.limit().is_some_and(|ml| t2 >= ml - 1e-12) && d2 > 0.0 {
+            d2 = 0.0;
+        }
+        let norm = g1.hypot(d2);
+        if !(norm > 0.0) {
+            return Sweep::Nothing;
+        }
+        let (n1, n2) = (t1 - h * g1 / norm, t2 + h * d2 / norm);
+        let n2 = f.limit().map_or(n2, |ml| n2.min(ml));
+        if n1 <= 0.0 || n2 <= -PI {
+            return Sweep::Nothing;
+        }
+        if proximal(n1, n2) {
+            return Sweep::Proximal(n1, n2);
+        }
+        let next = opening(fc, n1, n2, y0);
+        if let (Some(a), Some(b)) = (gap, next)
+            && a > 0.0
+            && b <= 0.0
+        {
+            // Touch between the two configurations: bisect on the opening.
+            let (mut lo, mut hi) = (0.0, 1.0);
+            for _ in 0..50 {
+                let m = 0.5 * (lo + hi);
+                let (m1, m2) = (t1 + m * (n1 - t1), t2 + m * (n2 - t2));
+                if opening(fc, m1, m2, y0).is_some_and(|o| o > 0.0) {
+                    lo = m;
+                } else {
+                    hi = m;
+                }
+            }
+            let touch = t1 + hi * (n1 - t1);
+            return match relax(fc, y0, touch) {
+                Relaxed::NoContact => Sweep::Nothing,
+                r => Sweep::Distal(r),
+            };
+        }
+        (t1, t2, gap) = (n1, n2, next);
+    }
+    Sweep::Nothing
+}
+
+/// Follow the released object from the relaxed finger `at` at `y0`: it moves in the direction of
+/// the force until the force changes sign (a grasp, refined by bisection), it reaches the palm,
+/// or the finger no longer touches it.
+fn release(fc: &Finger, y0: f64, at: Relaxed) -> (Vec<Sample>, Outcome) {
+    let f = fc.f;
+    let (first, _) = sample(fc, y0, at);
+    let mut path = vec![first];
+    if !first.state.touches() {
+        return (path, Outcome::Escaped);
+    }
+    let dir = if first.force > 0.0 { -1.0 } else { 1.0 };
+    let (mut y, mut r, mut s) = (y0, at, first);
+    let top = y0.max(y_max(f));
+    loop {
+        let yn = y + dir * PATH_STEP;
+        if yn <= f.robj() {
+            return (path, Outcome::Ejected);
+        }
+        if yn > top {
+            return (path, Outcome::Escaped);
+        }
+        let rn = step_to(fc, Some(r), yn);
+        let (sn, _) = sample(fc, yn, rn);
+        // Only the contact matters for the object's motion along Y: a finger curled so far
+        // that its contact no longer pinches ([`Sample::modelled`]) still pushes it by ∂V/∂Y.
+        if !sn.state.touches() {
+            path.push(sn);
+            return (path, Outcome::Escaped);
+        }
+        if sn.theta1.is_some_and(|t| t <= 1e-9) {
+            // The proximal phalanx has folded flat onto the palm: the finger collapses onto
+            // the palm with the object, which is pushed into it.
+            path.push(sn);
+            return (path, Outcome::Ejected);
+        }
+        if sn.force * s.force <= 0.0 {
+            // The force changes sign between y and yn: the object stops where it vanishes.
+            let stop = settle(fc, (y, r, s.force), (yn, sn.force));
+            path.push(sn);
+            return (path, Outcome::Grasp(stop));
+        }
+        path.push(sn);
+        (y, r, s) = (yn, rn, sn);
+    }
+}
+
+/// Where the force vanishes between `a` (y, the finger there, its force) and `b` (y, force), on
+/// the branch followed from `a`: bisection to 1e-6 mm (linear interpolation where the finger
+/// snaps in between, and the force jumps).
+fn settle(fc: &Finger, a: (f64, Relaxed, f64), b: (f64, f64)) -> f64 {
+    let (mut ya, ra, fa) = a;
+    let (mut yb, _) = b;
+    let mut r = ra;
+    for _ in 0..40 {
+        if (yb - ya).abs() < 1e-6 {
+            break;
+        }
+        let ym = 0.5 * (ya + yb);
+        let rm = step_to(fc, Some(r), ym);
+        let (sm, _) = sample(fc, ym, rm);
+        if !sm.state.touches() {
+            break;
+        }
+        if sm.force * fa > 0.0 {
+            (ya, r) = (ym, rm);
+        } else {
+            yb = ym;
+        }
+    }
+    0.5 * (ya + yb)
+}
+
+/// Close the finger on the object held at `y0` (from `start`, default [`Start::open`]), then
+/// release the object and follow it (issue 12, item 1). Errors name the value: Y0 inside the palm
+/// or the finger, a start outside the joints' bounds.
+pub fn close(f: &Design, y0: f64, start: Option<Start>) -> Result<Closing> {
+    let start = start.unwrap_or_else(|| Start::open(f));
+    check_close(f, y0, &start)?;
+    let fc = Finger::new(f);
+    let Some(at) = closed_at(&fc, y0, &start)? else {
+        return Ok(Closing {
+            y0,
+            path: Vec::new(),
+            outcome: Outcome::Escaped,
+        });
+    };
+    let (path, outcome) = release(&fc, y0, at);
+    Ok(Closing { y0, path, outcome })
+}
+
+// ---- walking away from a grasp ----------------------------------------------------------------
+
+/// Which way the object is moved from the grasp.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Direction {
+    /// Pulled out, away from the palm (+Y).
+    Out,
+    /// Pushed in, toward the palm (-Y).
+    In,
+}
+
+impl Direction {
+    fn sign(self) -> f64 {
+        match self {
+            Direction::Out => 1.0,
+            Direction::In => -1.0,
+        }
+    }
+}
+
+/// Why a walk from the grasp stopped: the end of the grasp's branch of the path.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Stop {
+    /// The force vanished again on the profile: an unstable free or limit equilibrium.
+    UnstableEquilibrium,
+    /// The force vanished with the end corner touching: the end-corner equilibrium.
+    CornerEquilibrium,
+    /// The finger's local minimum disappeared and it snapped to another state.
+    Snap,
+    /// The finger lost the object (the contact slid off, or it no longer pinches).
+    LostContact,
+    /// The object reached the palm.
+    Palm,
+}
+
+impl Stop {
+    /// The JSON name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Stop::UnstableEquilibrium => "unstable_equilibrium",
+            Stop::CornerEquilibrium => "corner_equilibrium",
+            Stop::Snap => "snap",
+            Stop::LostContact => "lost_contact",
+            Stop::Palm => "palm",
+        }
+    }
+}
+
+/// The grasp's branch of the quasi-static path in one direction: from the grasp to where the
+/// object escapes (the force vanishes again) or the branch ends.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Walk {
+    /// The direction.
+    pub direction: Direction,
+    /// The samples, from the grasp on, every [`PATH_STEP`] mm, and the end point last.
+    pub samples: Vec<Sample>,
+    /// Where and why it ended (mm).
+    pub end: f64,
+    /// Why.
+    pub stop: Stop,
+}
+
+/// The finger at a grasp, in the state the paper solver found it in.
+fn at_grasp(fc: &Finger, grasp: &Equilibrium) -> Relaxed {
+    match grasp.state {
+        State::Limit => Relaxed::Limit(grasp.theta1),
+        State::Free => match relax(fc, grasp.y, grasp.theta1) {
+            Relaxed::NoContact => Relaxed::Free(grasp.theta1),
+            r => r,
+        },
+    }
+}
+
+/// Whether θ1 jumps between neighbouring samples more than the smooth path allows (the
+/// pull-out's snap rule: 0.01 rad plus three times the slope's prediction over the step).
+fn jumps(a: &Sample, b: &Sample, slope: f64, step: f64) -> bool {
+    match (a.theta1, b.theta1) {
+        (Some(t0), Some(t1)) => {
+            let smooth = if slope.is_finite() {
+                3.0 * slope.abs() * step
+            } else {
+                0.0
+            };
+            (t1 - t0).abs() > 0.01 + smooth
+        }
+        _ => false,
+    }
+}
+
+/// Walk from the grasp in one direction along its branch of the path, until the force (in that
+/// direction's sense: F out, -F in) vanishes, the finger snaps, the object reaches the palm or
+/// the contact is lost.
+pub fn walk(f: &Design, grasp: &Equilibrium, direction: Direction) -> Walk {
+    let fc = Finger::new(f);
+    let sign = direction.sign();
+    let mut r = at_grasp(&fc, grasp);
+    let (mut s, mut slope) = sample(&fc, grasp.y, r);
+    let mut samples = vec![s];
+    let mut y = grasp.y;
+    let limit = y_max(f);
+    let resisting = |s: &Sample| sign * s.force;
+    // Leave the equilibrium first: the resisting force is zero there.
+    let mut left = false;
+    loop {
+        let yn = y + sign * PATH_STEP;
+        if yn <= f.robj() {
+            return finish(samples, direction, f.robj(), Stop::Palm);
+        }
+        if yn > limit {
+            return finish(samples, direction, y, Stop::LostContact);
+        }
+        let rn = step_to(&fc, Some(r), yn);
+        let (sn, sl) = sample(&fc, yn, rn);
+        if !sn.state.touches() || !sn.modelled {
+            let past = |s: &Sample| !s.state.touches() || !s.modelled;
+            let end = branch_end(&fc, (y, r), yn, &past, &mut samples);
+            return finish(samples, direction, end, Stop::LostContact);
+        }
+        if jumps(&s, &sn, slope.abs().min(sl.abs()), PATH_STEP) {
+            let jump = 0.01 + 3.0 * slope.abs() * PATH_STEP;
+            let past = |t: &Sample| {
+                t.theta1
+                    .is_some_and(|t1| (t1 - s.theta1.unwrap_or(t1)).abs() > jump)
+            };
+            let end = branch_end(&fc, (y, r), yn, &past, &mut samples);
+            return finish(samples, direction, end, Stop::Snap);
+        }
+        if left && resisting(&sn) <= 0.0 {
+            let end = settle(&fc, (y, r, s.force), (yn, sn.force));
+            let (se, _) = sample(&fc, end, step_to(&fc, Some(r), end));
+            samples.push(se);
+            let stop = if se.state == PathState::Corner {
+                Stop::CornerEquilibrium
+            } else {
+                Stop::UnstableEquilibrium
+            };
+            return Walk {
+                direction,
+                samples,
+                end,
+                stop,
+            };
+        }
+        left = left || resisting(&sn) > 0.0;
+        samples.push(sn);
+        (y, r, s, slope) = (yn, rn, sn, sl);
+    }
+}
+
+/// Bisect between the last sample of the branch (`a`) and the first past its end (`yb`) for the
+/// end of the branch, to 1e-4 mm: `past` tells a sample beyond it. The sample at the end is
+/// added to `samples`.
+fn branch_end(
+    fc: &Finger,
+    a: (f64, Relaxed),
+    yb: f64,
+    past: &dyn Fn(&Sample) -> bool,
+    samples: &mut Vec<Sample>,
+) -> f64 {
+    let (mut ya, mut r) = a;
+    let mut yb = yb;
+    for _ in 0..30 {
+        if (yb - ya).abs() < 1e-4 {
+            break;
+        }
+        let ym = 0.5 * (ya + yb);
+        let rm = step_to(fc, Some(r), ym);
+        let (sm, _) = sample(fc, ym, rm);
+        if past(&sm) {
+            yb = ym;
+        } else {
+            (ya, r) = (ym, rm);
+        }
+    }
+    if ya != a.0 {
+        samples.push(sample(fc, ya, r).0);
+    }
+    ya
+}
+
+fn finish(samples: Vec<Sample>, direction: Direction, end: f64, stop: Stop) -> Walk {
+    Walk {
+        direction,
+        samples,
+        end,
+        stop,
+    }
+}
+
+// ---- the quantities ---------------------------------------------------------------------------
+
+/// The largest force the grasp resists in one direction (N), where it peaks (mm), and where and
+/// why the branch ends.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Peak {
+    /// The force (N): F pulled out, -F pushed in; positive.
+    pub force: f64,
+    /// Where it peaks (mm).
+    pub y: f64,
+    /// Where the branch ends (mm).
+    pub end: f64,
+    /// Why it ends.
+    pub stop: Stop,
+}
+
+/// Holding force out and in (issue 12, item 3).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Holding {
+    /// Pulled out (toward the basin's upper end).
+    pub out: Peak,
+    /// Pushed in (toward its lower end).
+    #[serde(rename = "in")]
+    pub inward: Peak,
+}
+
+/// The largest resisting force along a walk: the best sample, refined by a golden-section
+/// search between its neighbours on the same branch (the force may peak at a kink, where the
+/// contact passes from the profile to the corner).
+fn peak(f: &Design, w: &Walk) -> Peak {
+    let sign = w.direction.sign();
+    let fc = Finger::new(f);
+    let k = (0..w.samples.len())
+        .max_by(|&a, &b| (sign * w.samples[a].force).total_cmp(&(sign * w.samples[b].force)));
+    let Some(k) = k else {
+        return Peak {
+            force: 0.0,
+            y: w.end,
+            end: w.end,
+            stop: w.stop,
+        };
+    };
+    let best = w.samples[k];
+    let (mut force, mut y) = (sign * best.force, best.y);
+    if k > 0 && k + 1 < w.samples.len() {
+        let from = w.samples[k - 1];
+        let at = |yy: f64| {
+            let r = step_to(&fc, Some(resume(&from)), yy);
+            let (s, _) = sample(&fc, yy, r);
+            if s.state.touches() {
+                sign * s.force
+            } else {
+                f64::NEG_INFINITY
+            }
+        };
+        let (mut a, mut b) = (from.y, w.samples[k + 1].y);
+        let phi = 0.5 * (5f64.sqrt() - 1.0);
+        for _ in 0..40 {
+            let c = b - phi * (b - a);
+            let d = a + phi * (b - a);
+            if at(c) >= at(d) {
+                b = d;
+            } else {
+                a = c;
+            }
+        }
+        let m = 0.5 * (a + b);
+        let fm = at(m);
+        if fm > force {
+            (force, y) = (fm, m);
+        }
+    }
+    Peak {
+        force: force.max(0.0),
+        y,
+        end: w.end,
+        stop: w.stop,
+    }
+}
+
+/// The finger of a sample, to continue the path from it ([`step_to`] relaxes from its θ1).
+fn resume(s: &Sample) -> Relaxed {
+    s.theta1.map_or(Relaxed::NoContact, Relaxed::Free)
+}
+
+/// The holding force of a stable grasp: along the relaxed path from the grasp, the largest force
+/// the grasp resists outward (F, pulled out) and inward (-F, pushed in), N, with the Y where it
+/// peaks.
+pub fn holding_force(f: &Design, grasp: &Equilibrium) -> Holding {
+    Holding {
+        out: peak(f, &walk(f, grasp, Direction::Out)),
+        inward: peak(f, &walk(f, grasp, Direction::In)),
+    }
+}
+
+/// The rise of V from the grasp to the highest point of its branch in one direction (N·mm),
+/// where that is (mm), and why the branch ends.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Rise {
+    /// V(there) - V(grasp) (N·mm), >= 0.
+    pub energy: f64,
+    /// Where V is highest (mm): the escape point.
+    pub y: f64,
+    /// Why the branch ends.
+    pub stop: Stop,
+}
+
+/// Energy barrier out and in (issue 12, item 3).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Barrier {
+    /// Toward the basin's upper end.
+    pub out: Rise,
+    /// Toward its lower end.
+    #[serde(rename = "in")]
+    pub inward: Rise,
+}
+
+fn rise(w: &Walk) -> Rise {
+    let v0 = w.samples.first().and_then(|s| s.energy).unwrap_or(f64::NAN);
+    let best = w
+        .samples
+        .iter()
+        .filter_map(|s| s.energy.map(|e| (e, s.y)))
+        .max_by(|a, b| a.0.total_cmp(&b.0));
+    let (e, y) = best.unwrap_or((v0, w.end));
+    Rise {
+        energy: (e - v0).max(0.0),
+        y,
+        stop: w.stop,
+    }
+}
+
+/// The energy barrier of a stable grasp: the rise of V along the relaxed path from the grasp to
+/// the lowest escape point in each direction (N·mm), the integral of the force F dY.
+pub fn barrier(f: &Design, grasp: &Equilibrium) -> Barrier {
+    Barrier {
+        out: rise(&walk(f, grasp, Direction::Out)),
+        inward: rise(&walk(f, grasp, Direction::In)),
+    }
+}
+
+/// The stiffness of a grasp, dF/dY at the grasp (N/mm): d²V/dY² along the relaxed path. Free
+/// finger: the Hessian of V(θ1, Y) reduced on θ1 (its Schur complement, V_YY - V_θY²/V_θθ).
+/// Against the limit: V = Fa r1 θ1(Y) + const with θ1(Y) from θ2(θ1, Y) = θ2ML, so
+/// dF/dY = Fa r1 θ1''(Y), θ1'' by implicit differentiation.
+pub fn stiffness(f: &Design, grasp: &Equilibrium) -> f64 {
+    let fc = Finger::new(f);
+    let y = grasp.y;
+    match at_grasp(&fc, grasp) {
+        Relaxed::Free(t) => {
+            let q = nalgebra::SVector::from([t, y]);
+            num_dual::hessian(
+                |v: nalgebra::SVector<_, 2>| contact_energy(&fc, v[0], v[1]),
+                &q,
+            )
+            .map_or(f64::NAN, |(_, _, h)| {
+                h[(1, 1)] - h[(0, 1)] * h[(0, 1)] / h[(0, 0)]
+            })
+        }
+        Relaxed::Limit(t) => {
+            let q = nalgebra::SVector::from([t, y]);
+            num_dual::hessian(
+                |v: nalgebra::SVector<_, 2>| touching_theta2(&fc, v[0], v[1]).map(|r| r.0),
+                &q,
+            )
+            .map_or(f64::NAN, |(_, g, h)| {
+                let d1 = -g[1] / g[0];
+                let d2 = -(h[(1, 1)] + 2.0 * h[(0, 1)] * d1 + h[(0, 0)] * d1 * d1) / g[0];
+                // ∂V/∂θ1 at fixed θ2 is Fa r1 (Eq. 15).
+                f.fa() * f.r1() * d2
+            })
+        }
+        Relaxed::NoContact => f64::NAN,
+    }
+}
+
+/// One end of a basin of attraction.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct BasinEnd {
+    /// The last Y0 (mm) whose release ends in the grasp, to [`BASIN_TOL`].
+    pub y: f64,
+    /// What bounds it: an unstable equilibrium, the end-corner equilibrium, a snap between finger
+    /// states, or the search range.
+    pub mechanism: &'static str,
+}
+
+/// The basin of attraction of a grasp: the interval of Y0 from which closing and release end in
+/// it (issue 12, item 2).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Basin {
+    /// The lower end.
+    pub lo: BasinEnd,
+    /// The upper end.
+    pub hi: BasinEnd,
+}
+
+/// Whether closing at `y0` from the open hand and releasing ends in the grasp at `y` (within
+/// 1e-3 mm).
+fn ends_in(f: &Design, y0: f64, y: f64) -> bool {
+    close(f, y0, None).is_ok_and(|c| c.outcome.y().is_some_and(|g| (g - y).abs() < 1e-3))
+}
+
+/// One end of the basin: step away from the grasp by 1 mm until the outcome changes, then bisect
+/// to [`BASIN_TOL`]. The mechanism is read off the grasp's branch: the end of the walk in that
+/// direction when the basin's end lies on it (within 0.05 mm), a snap between finger states
+/// otherwise (closing puts the finger in another state there).
+fn basin_end(f: &Design, grasp: &Equilibrium, direction: Direction) -> BasinEnd {
+    let sign = direction.sign();
+    let (lo_y, hi_y) = (f.robj() + 1e-6, y_max(f));
+    let mut inside = grasp.y;
+    let step = 1.0;
+    let mut out = grasp.y;
+    loop {
+        out += sign * step;
+        if out <= lo_y || out >= hi_y {
+            let edge = out.clamp(lo_y, hi_y);
+            if ends_in(f, edge, grasp.y) {
+                return BasinEnd {
+                    y: edge,
+                    mechanism: "range_end",
+                };
+            }
+            out = edge;
+            break;
+        }
+        if !ends_in(f, out, grasp.y) {
+            break;
+        }
+        inside = out;
+    }
+    while (out - inside).abs() > BASIN_TOL {
+        let m = 0.5 * (inside + out);
+        if ends_in(f, m, grasp.y) {
+            inside = m;
+        } else {
+            out = m;
+        }
+    }
+    let w = walk(f, grasp, direction);
+    let mechanism = if (w.end - inside).abs() <= 0.05 {
+        w.stop.name()
+    } else {
+        "snap"
+    };
+    BasinEnd {
+        y: inside,
+        mechanism,
+    }
+}
+
+/// The basin of attraction of a stable grasp: the interval of Y0 from which the object, held
+/// while the finger closes from open ([`Start::open`]) and then released, ends in this grasp; its
+/// ends found to [`BASIN_TOL`] by bisection on the outcome of [`close`].
+pub fn basin(f: &Design, grasp: &Equilibrium) -> Basin {
+    Basin {
+        lo: basin_end(f, grasp, Direction::In),
+        hi: basin_end(f, grasp, Direction::Out),
+    }
+}
+
+/// All four quantities of one stable grasp.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Quality {
+    /// The basin of attraction.
+    pub basin: Basin,
+    /// The holding force.
+    pub holding_force: Holding,
+    /// The energy barrier.
+    pub barrier: Barrier,
+    /// The stiffness dF/dY (N/mm).
+    pub stiffness: f64,
+}
+
+/// The basin, holding force, barrier and stiffness of a stable grasp.
+pub fn quality(f: &Design, grasp: &Equilibrium) -> Quality {
+    let out = walk(f, grasp, Direction::Out);
+    let inward = walk(f, grasp, Direction::In);
+    Quality {
+        basin: basin(f, grasp),
+        holding_force: Holding {
+            out: peak(f, &out),
+            inward: peak(f, &inward),
+        },
+        barrier: Barrier {
+            out: rise(&out),
+            inward: rise(&inward),
+        },
+        stiffness: stiffness(f, grasp),
+    }
+}
+
+/// The stable valid grasps of a design with their quality.
+pub fn grasp_qualities(f: &Design) -> Vec<(Equilibrium, Quality)> {
+    find_equilibria(f)
+        .into_iter()
+        .filter(Equilibrium::is_stable_grasp)
+        .map(|e| {
+            let q = quality(f, &e);
+            (e, q)
+        })
+        .collect()
+}

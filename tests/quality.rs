@@ -1,0 +1,382 @@
+//! How good a grasp is (issue 12): closing and release, basin of attraction, holding force,
+//! energy barrier and stiffness, each checked against an independent source: an independent
+//! physics engine's numbers (issue 12), the paper finger's equilibrium solver, the general
+//! model's KKT solver, finely sampled pull-out curves, their numerical integral and slope, and a
+//! brute-force scan of the outcome.
+
+use stablegrasp::analyses::pullout::{PathState, Pullout, PulloutOptions, try_pullout};
+use stablegrasp::analyses::quality::{
+    Direction, Outcome, Start, Stop, barrier, basin, close, holding_force, stiffness, walk,
+};
+use stablegrasp::finger::energy::free_derivatives;
+use stablegrasp::general::model::Candidate;
+use stablegrasp::general::{GeneralDesign, find_general_equilibria};
+use stablegrasp::{Design, Equilibrium, find_equilibria};
+
+fn design(sets: &[&str]) -> Design {
+    Design::from_sources(None, sets).unwrap()
+}
+
+/// The paper's Fig. 5 finger: Rph 140, Robj 20, θ2ML = π/4.
+fn fig5() -> Design {
+    design(&["theta2_ml=0.7853981633974483"])
+}
+
+fn grasp(f: &Design) -> Equilibrium {
+    find_equilibria(f)
+        .into_iter()
+        .find(Equilibrium::is_stable_grasp)
+        .expect("a stable grasp")
+}
+
+fn fine(f: &Design, from: f64, to: f64, reverse: bool) -> Pullout {
+    try_pullout(
+        f,
+        &PulloutOptions {
+            from,
+            to,
+            step: 0.01,
+            reverse,
+        },
+    )
+    .unwrap()
+}
+
+#[test]
+fn releases_match_the_physics_engine() {
+    // The independent physics simulation of issue 12: released objects between about 113 and
+    // 168 mm settle at 140.2, below they are ejected toward the palm, above about 168.7 mm
+    // they escape over the tip. The engine's figures are given to 0.1 mm; the thresholds are
+    // tested 1 mm away from them, where the engine's stiff-penalty contact and the two
+    // coexisting finger states (111.4-113.1 mm) no longer matter.
+    let f = fig5();
+    for y0 in [114.0, 120.0, 130.0, 140.0, 150.0, 160.0, 167.5] {
+        let c = close(&f, y0, None).unwrap();
+        let Outcome::Grasp(y) = c.outcome else {
+            panic!("Y0 = {y0}: {:?}", c.outcome)
+        };
+        assert!((y - 140.2).abs() <= 0.05, "Y0 = {y0}: grasp at {y}");
+    }
+    for y0 in [100.0, 105.0, 110.0] {
+        assert_eq!(
+            close(&f, y0, None).unwrap().outcome,
+            Outcome::Ejected,
+            "Y0 = {y0}"
+        );
+    }
+    for y0 in [169.7, 175.0, 185.0] {
+        assert_eq!(
+            close(&f, y0, None).unwrap().outcome,
+            Outcome::Escaped,
+            "Y0 = {y0}"
+        );
+    }
+}
+
+#[test]
+fn the_release_path_is_the_pullout_branch() {
+    // Released at 150 mm the object is pulled down along the limit branch: every sample's force
+    // equals the reverse pull-out curve's at the same Y (an independent run of the path).
+    let f = fig5();
+    let c = close(&f, 150.0, None).unwrap();
+    let p = fine(&f, 100.0, 150.0, true);
+    assert!(c.path.len() > 50);
+    for s in &c.path {
+        let q = p
+            .samples
+            .iter()
+            .min_by(|a, b| (a.y - s.y).abs().total_cmp(&(b.y - s.y).abs()))
+            .unwrap();
+        assert!((q.y - s.y).abs() < 1e-6, "{} vs {}", q.y, s.y);
+        assert!(
+            (q.force - s.force).abs() < 1e-9,
+            "Y={}: {} vs {}",
+            s.y,
+            s.force,
+            q.force
+        );
+        assert_eq!(s.state, PathState::Limit);
+    }
+}
+
+#[test]
+fn basin_ends_are_the_equilibria_that_bound_it() {
+    let f = fig5();
+    let g = grasp(&f);
+    let b = basin(&f, &g);
+    // Upper end: the end-corner equilibrium, where the general model's KKT solver puts it
+    // (168.656 mm; the physics engine: about 168.7), to the bisection's 0.01 mm.
+    let corner = find_general_equilibria(&GeneralDesign::from_paper(&f))
+        .into_iter()
+        .find(|e| {
+            e.valid()
+                && !e.stable()
+                && e.contacts.len() == 1
+                && e.contacts[0].candidate == Candidate::Corner(1)
+                && !e.limits.is_empty()
+        })
+        .unwrap();
+    assert_eq!(b.hi.mechanism, "corner_equilibrium");
+    assert!(
+        (b.hi.y - corner.y).abs() <= 0.011,
+        "{:?} vs {}",
+        b.hi,
+        corner.y
+    );
+    assert!((b.hi.y - 168.7).abs() <= 0.5);
+    // Lower end: the forward and reverse pull-out runs bound the range where the free and the
+    // limit states coexist (their snaps; the physics engine: about 111.4-113.1 mm). There the
+    // open hand closes onto one or the other: the basin ends where it switches from the free
+    // state (F > 0: ejected) to the limit state (a snap between finger states), or else at the
+    // saddle of the free state (112.64 mm, the paper solver).
+    let saddle = find_equilibria(&f)
+        .into_iter()
+        .find(|e| !e.stable() && e.valid())
+        .unwrap();
+    let forward = fine(&f, 100.0, 140.0, false).snaps[0].y;
+    let reverse = fine(&f, 100.0, 140.0, true).snaps[0].y;
+    assert!(
+        b.lo.y >= reverse - 0.02 && b.lo.y <= forward + 0.02,
+        "{:?}",
+        b.lo
+    );
+    match b.lo.mechanism {
+        "snap" => {
+            let state = |y0: f64| close(&f, y0, None).unwrap().path[0].state;
+            assert_eq!(state(b.lo.y - 0.02), PathState::Free);
+            assert_eq!(state(b.lo.y + 0.02), PathState::Limit);
+        }
+        "unstable_equilibrium" => assert!((b.lo.y - saddle.y).abs() <= 0.011, "{:?}", b.lo),
+        other => panic!("{other}"),
+    }
+}
+
+/// The largest value of `sign · F` over the samples between `a` and `b`, and where.
+fn max_force(p: &Pullout, a: f64, b: f64, sign: f64) -> (f64, f64) {
+    p.samples
+        .iter()
+        .filter(|s| s.y >= a.min(b) && s.y <= a.max(b) && s.state.touches())
+        .map(|s| (sign * s.force, s.y))
+        .fold(
+            (f64::NEG_INFINITY, 0.0),
+            |m, x| if x.0 > m.0 { x } else { m },
+        )
+}
+
+#[test]
+fn holding_force_is_the_largest_force_of_the_pullout_curve() {
+    for f in [
+        fig5(),
+        design(&["theta2_ml=0.78", "Robj=40"]),
+        design(&["theta2_ml=0.78", "Rph=90"]),
+    ] {
+        let g = grasp(&f);
+        let h = holding_force(&f, &g);
+        // Out: the forward curve from the grasp to the branch's end, sampled every 0.01 mm.
+        let p = fine(&f, g.y - 1.0, h.out.end + 0.5, false);
+        let (m, y) = max_force(&p, g.y, h.out.end, 1.0);
+        assert!(
+            (h.out.force - m).abs() <= 1e-3 * m.max(0.01),
+            "{f:?}: {:?} vs {m} at {y}",
+            h.out
+        );
+        assert!((h.out.y - y).abs() <= 0.2, "{:?} vs {y}", h.out);
+        // In: the reverse curve from the grasp down to the branch's end.
+        let p = fine(&f, h.inward.end - 0.5, g.y, true);
+        let (m, y) = max_force(&p, g.y, h.inward.end, -1.0);
+        assert!(
+            (h.inward.force - m).abs() <= 1e-3 * m.max(0.01),
+            "{f:?}: {:?} vs {m} at {y}",
+            h.inward
+        );
+    }
+}
+
+/// ∫ F dY by the trapezoid rule over the samples between `a` and `b`, in the direction a → b.
+fn integral(p: &Pullout, a: f64, b: f64) -> f64 {
+    let s: Vec<_> = p
+        .samples
+        .iter()
+        .filter(|s| s.y >= a.min(b) - 1e-9 && s.y <= a.max(b) + 1e-9)
+        .collect();
+    s.windows(2)
+        .map(|w| 0.5 * (w[0].force + w[1].force) * (w[1].y - w[0].y))
+        .sum()
+}
+
+#[test]
+fn barrier_is_the_integral_of_the_force() {
+    for f in [fig5(), design(&["theta2_ml=0.78", "Robj=40"])] {
+        let g = grasp(&f);
+        let b = barrier(&f, &g);
+        let p = fine(&f, g.y - 1.0, b.out.y + 1.0, false);
+        let want = integral(&p, g.y, b.out.y);
+        assert!(
+            (b.out.energy - want).abs() <= 2e-3 * want.abs() + 1e-4,
+            "{f:?}: {:?} vs ∫F dY = {want}",
+            b.out
+        );
+        let p = fine(&f, b.inward.y - 1.0, g.y, true);
+        let want = integral(&p, g.y, b.inward.y);
+        assert!(
+            (b.inward.energy - want).abs() <= 2e-3 * want.abs() + 1e-4,
+            "{f:?}: {:?} vs ∫F dY = {want}",
+            b.inward
+        );
+        assert!(b.out.energy > 0.0 && b.inward.energy > 0.0);
+    }
+}
+
+#[test]
+fn stiffness_is_the_slope_of_the_curve_and_the_reduced_hessian() {
+    // Against the limit (Fig. 5, Table III cells): the curve's central difference, and the
+    // paper solver's d²V/dY² on the limit branch (its one eigenvalue, Section II.B.2).
+    for f in [
+        fig5(),
+        design(&["theta2_ml=0.78", "Robj=40"]),
+        design(&["theta2_ml=0.78", "Rph=90"]),
+    ] {
+        let g = grasp(&f);
+        let k = stiffness(&f, &g);
+        let p = fine(&f, g.y - 0.05, g.y + 0.05, false);
+        let n = p.samples.len();
+        let (a, b) = (&p.samples[0], &p.samples[n - 1]);
+        let slope = (b.force - a.force) / (b.y - a.y);
+        assert!(
+            (k - slope).abs() <= 1e-3 * k.abs(),
+            "{f:?}: {k} vs slope {slope}"
+        );
+        let eig = g.hessian.eigenvalues[0];
+        assert!((k - eig).abs() <= 1e-6 * k.abs(), "{k} vs {eig}");
+    }
+    // Free (Fig. 6's spring finger, no limit): the Schur complement of the paper's closed-form
+    // Hessian of V(θ1, Y) on θ1.
+    let f = design(&["theta2_ml=none", "K=70", "theta2_0=0.40"]);
+    let g = grasp(&f);
+    let k = stiffness(&f, &g);
+    let h = free_derivatives(&f, g.theta1, 0.0, g.y).unwrap().hessian;
+    let schur = h[(1, 1)] - h[(0, 1)] * h[(0, 1)] / h[(0, 0)];
+    assert!((k - schur).abs() <= 1e-6 * schur.abs(), "{k} vs {schur}");
+    let p = fine(&f, g.y - 0.05, g.y + 0.05, false);
+    let n = p.samples.len();
+    let slope =
+        (p.samples[n - 1].force - p.samples[0].force) / (p.samples[n - 1].y - p.samples[0].y);
+    assert!((k - slope).abs() <= 1e-3 * k.abs(), "{k} vs slope {slope}");
+}
+
+#[test]
+fn walks_stop_at_the_branch_ends() {
+    let f = fig5();
+    let g = grasp(&f);
+    let out = walk(&f, &g, Direction::Out);
+    assert_eq!(out.stop, Stop::CornerEquilibrium);
+    let inward = walk(&f, &g, Direction::In);
+    assert!(
+        matches!(inward.stop, Stop::Snap | Stop::UnstableEquilibrium),
+        "{:?}",
+        inward.stop
+    );
+}
+
+/// A small deterministic generator (xorshift) for random designs.
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+#[test]
+fn a_brute_force_scan_of_the_outcome_agrees_with_the_bisected_basin() {
+    // Random designs around Table III's: on a 0.1 mm grid of Y0 the releases that end in the
+    // grasp form the basin [lo, hi], to the grid (plus the bisection's 0.01 mm).
+    let mut rng = Rng(0x5eed_1234_abcd);
+    let mut checked = 0;
+    while checked < 3 {
+        let rph = 80.0 + 120.0 * rng.next();
+        let robj = 15.0 + 30.0 * rng.next();
+        let ml = 0.7 + 0.15 * rng.next();
+        let sets = [
+            format!("Rph={rph}"),
+            format!("Robj={robj}"),
+            format!("theta2_ml={ml}"),
+        ];
+        let Ok(f) = Design::from_sources(None, &sets) else {
+            continue;
+        };
+        let Some(g) = find_equilibria(&f)
+            .into_iter()
+            .find(Equilibrium::is_stable_grasp)
+        else {
+            continue;
+        };
+        let b = basin(&f, &g);
+        let ends_in = |y0: f64| {
+            close(&f, y0, None)
+                .unwrap()
+                .outcome
+                .y()
+                .is_some_and(|y| (y - g.y).abs() < 1e-3)
+        };
+        // 0.1 mm steps within 2 mm of each end, 1 mm steps in between.
+        let mut grid: Vec<f64> = (0..=40).map(|i| b.lo.y - 2.0 + 0.1 * i as f64).collect();
+        grid.extend((0..=40).map(|i| b.hi.y - 2.0 + 0.1 * i as f64));
+        let mut y = b.lo.y + 2.0;
+        while y < b.hi.y - 2.0 {
+            grid.push(y);
+            y += 1.0;
+        }
+        for y0 in grid {
+            if y0 <= f.robj() {
+                continue;
+            }
+            let inside = y0 >= b.lo.y - 0.011 && y0 <= b.hi.y + 0.011;
+            let margin = (y0 - b.lo.y).abs().min((y0 - b.hi.y).abs());
+            if margin <= 0.011 {
+                continue;
+            }
+            assert_eq!(ends_in(y0), inside, "{f:?}: Y0 = {y0}, basin {b:?}");
+        }
+        checked += 1;
+    }
+}
+
+#[test]
+fn a_given_start_closes_from_there() {
+    let f = fig5();
+    let c = close(
+        &f,
+        130.0,
+        Some(Start {
+            theta1: 1.4,
+            theta2: 0.5,
+        }),
+    )
+    .unwrap();
+    assert!(
+        matches!(c.outcome, Outcome::Grasp(y) if (y - 140.19).abs() < 0.05),
+        "{:?}",
+        c.outcome
+    );
+}
+
+#[test]
+fn bad_input_is_an_error_naming_the_value() {
+    let f = fig5();
+    for (y0, start, needle) in [
+        (10.0, None, "palm"),
+        (f64::NAN, None, "finite"),
+        (130.0, Some((3.5, 0.0)), "θ1"),
+        (130.0, Some((1.2, 1.0)), "limit"),
+        (130.0, Some((1.2, -4.0)), "θ2"),
+        // The object at (0, 60) overlaps the proximal phalanx lying nearly flat toward it.
+        (25.0, Some((0.3, 0.0)), "inside the finger"),
+    ] {
+        let start = start.map(|(theta1, theta2)| Start { theta1, theta2 });
+        let e = close(&f, y0, start).unwrap_err().to_string();
+        assert!(e.contains(needle), "{y0} {start:?}: {e}");
+    }
+}
