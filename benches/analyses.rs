@@ -1,4 +1,5 @@
-//! Pull-out curves and energy landscapes (targets: 1,000 samples < 5 ms; 500 × 500 grid < 50 ms).
+//! Pull-out curves, energy landscapes and grasp quality (targets: 1,000 samples < 5 ms;
+//! 500 × 500 grid < 50 ms; basin + holding force + barrier + stiffness of one grasp < 2 ms).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use stablegrasp::Design;
@@ -26,6 +27,28 @@ fn bench(c: &mut Criterion) {
     group.sample_size(20);
     group.bench_function("500 x 500 grid (default design, rayon)", |b| {
         b.iter(|| try_landscape(std::hint::black_box(&f), &grid, &|_| {}).unwrap())
+    });
+    group.finish();
+    let f5 = Design::from_sources(None, &["theta2_ml=0.7853981633974483"]).unwrap();
+    let grasp = stablegrasp::find_equilibria(&f5)
+        .into_iter()
+        .find(|e| e.is_stable_grasp())
+        .unwrap();
+    let mut group = c.benchmark_group("quality");
+    group.sample_size(10);
+    group.bench_function(
+        "basin + holding force + barrier + stiffness (Fig. 5)",
+        |b| b.iter(|| stablegrasp::analyses::quality::quality(std::hint::black_box(&f5), &grasp)),
+    );
+    group.bench_function("holding force + barrier + stiffness (Fig. 5)", |b| {
+        b.iter(|| {
+            let f = std::hint::black_box(&f5);
+            (
+                stablegrasp::analyses::quality::holding_force(f, &grasp),
+                stablegrasp::analyses::quality::barrier(f, &grasp),
+                stablegrasp::analyses::quality::stiffness(f, &grasp),
+            )
+        })
     });
     group.finish();
 }

@@ -24,9 +24,12 @@ use crate::finger::equilibrium::{Equilibrium, State, find_equilibria};
 use crate::general::design::GeneralDesign;
 use crate::general::model::{chain, profile_distance};
 
-/// Step of the object along Y when it is released or pulled (mm). Zero crossings and the ends of
-/// a branch are refined by bisection below it.
+/// Step of the object along Y when it is released (mm), as `close` prints the path.
 pub const PATH_STEP: f64 = 0.1;
+
+/// Step along a grasp's branch (mm) for the quality measures: zero crossings, the ends of the
+/// branch and the force's peak are refined below it (bisection, golden-section search).
+pub const WALK_STEP: f64 = 0.5;
 
 /// Tolerance of the basin's ends (mm): the bisection on the outcome stops below it.
 pub const BASIN_TOL: f64 = 0.01;
@@ -249,6 +252,18 @@ fn sweep(fc: &Finger, y0: f64, start: &Start, proximal: &dyn Fn(f64, f64) -> boo
 /// the force until the force changes sign (a grasp, refined by bisection), it reaches the palm,
 /// or the finger no longer touches it.
 fn release(fc: &Finger, y0: f64, at: Relaxed) -> (Vec<Sample>, Outcome) {
+    release_until(fc, y0, at, PATH_STEP, &|_| false)
+}
+
+/// [`release`] with steps of `step` mm, stopped early as a grasp at Y0 = NaN as soon as a
+/// sample satisfies `arrived` (it lies on a branch known to lead to a grasp).
+fn release_until(
+    fc: &Finger,
+    y0: f64,
+    at: Relaxed,
+    step: f64,
+    arrived: &dyn Fn(&Sample) -> bool,
+) -> (Vec<Sample>, Outcome) {
     let f = fc.f;
     let (first, _) = sample(fc, y0, at);
     let mut path = vec![first];
@@ -259,7 +274,7 @@ fn release(fc: &Finger, y0: f64, at: Relaxed) -> (Vec<Sample>, Outcome) {
     let (mut y, mut r, mut s) = (y0, at, first);
     let top = y0.max(y_max(f));
     loop {
-        let yn = y + dir * PATH_STEP;
+        let yn = y + dir * step;
         if yn <= f.robj() {
             return (path, Outcome::Ejected);
         }
@@ -279,6 +294,10 @@ fn release(fc: &Finger, y0: f64, at: Relaxed) -> (Vec<Sample>, Outcome) {
             // the palm with the object, which is pushed into it.
             path.push(sn);
             return (path, Outcome::Ejected);
+        }
+        if arrived(&sn) {
+            path.push(sn);
+            return (path, Outcome::Grasp(f64::NAN));
         }
         if sn.force * s.force <= 0.0 {
             // The force changes sign between y and yn: the object stops where it vanishes.
@@ -391,7 +410,7 @@ impl Stop {
 pub struct Walk {
     /// The direction.
     pub direction: Direction,
-    /// The samples, from the grasp on, every [`PATH_STEP`] mm, and the end point last.
+    /// The samples, from the grasp on, every [`WALK_STEP`] mm, and the end point last.
     pub samples: Vec<Sample>,
     /// Where and why it ended (mm).
     pub end: f64,
@@ -441,7 +460,7 @@ pub fn walk(f: &Design, grasp: &Equilibrium, direction: Direction) -> Walk {
     // Leave the equilibrium first: the resisting force is zero there.
     let mut left = false;
     loop {
-        let yn = y + sign * PATH_STEP;
+        let yn = y + sign * WALK_STEP;
         if yn <= f.robj() {
             return finish(samples, direction, f.robj(), Stop::Palm);
         }
@@ -455,8 +474,8 @@ pub fn walk(f: &Design, grasp: &Equilibrium, direction: Direction) -> Walk {
             let end = branch_end(&fc, (y, r), yn, &past, &mut samples);
             return finish(samples, direction, end, Stop::LostContact);
         }
-        if jumps(&s, &sn, slope.abs().min(sl.abs()), PATH_STEP) {
-            let jump = 0.01 + 3.0 * slope.abs() * PATH_STEP;
+        if jumps(&s, &sn, slope.abs().min(sl.abs()), WALK_STEP) {
+            let jump = 0.01 + 3.0 * slope.abs() * WALK_STEP;
             let past = |t: &Sample| {
                 t.theta1
                     .is_some_and(|t1| (t1 - s.theta1.unwrap_or(t1)).abs() > jump)
@@ -722,19 +741,64 @@ pub struct Basin {
     pub hi: BasinEnd,
 }
 
+/// The grasp's branch of the path in both directions, by increasing Y: (Y, θ1) of its samples.
+struct Branch(Vec<(f64, f64)>);
+
+impl Branch {
+    fn of(walks: [&Walk; 2]) -> Branch {
+        let mut pts: Vec<(f64, f64)> = walks
+            .iter()
+            .flat_map(|w| w.samples.iter())
+            .filter_map(|s| s.theta1.map(|t| (s.y, t)))
+            .collect();
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        pts.dedup_by(|a, b| (a.0 - b.0).abs() < 1e-12);
+        Branch(pts)
+    }
+
+    /// Whether the finger at (y, θ1) lies on the branch: θ1 within 1e-3 rad of the branch's,
+    /// interpolated linearly (a snap jumps by more than 0.01 rad).
+    fn holds(&self, y: f64, theta1: f64) -> bool {
+        let k = self.0.partition_point(|p| p.0 < y);
+        if k == 0 || k >= self.0.len() {
+            return false;
+        }
+        let ((y0, t0), (y1, t1)) = (self.0[k - 1], self.0[k]);
+        let t = t0 + (t1 - t0) * (y - y0) / (y1 - y0);
+        (theta1 - t).abs() < 1e-3
+    }
+}
+
 /// Whether closing at `y0` from the open hand and releasing ends in the grasp at `y` (within
-/// 1e-3 mm).
-fn ends_in(f: &Design, y0: f64, y: f64) -> bool {
-    close(f, y0, None).is_ok_and(|c| c.outcome.y().is_some_and(|g| (g - y).abs() < 1e-3))
+/// 1e-3 mm). The release stops early once the finger is on the grasp's branch (which leads to
+/// the grasp by construction: the force points toward it all along).
+fn ends_in(fc: &Finger, branch: &Branch, y0: f64, y: f64) -> bool {
+    let f = fc.f;
+    if y0 <= f.robj() {
+        return false;
+    }
+    let Ok(Some(at)) = closed_at(fc, y0, &Start::open(f)) else {
+        return false;
+    };
+    if at.theta1().is_some_and(|t| branch.holds(y0, t)) {
+        return true;
+    }
+    let arrived = |s: &Sample| s.theta1.is_some_and(|t| branch.holds(s.y, t));
+    match release_until(fc, y0, at, WALK_STEP, &arrived).1 {
+        Outcome::Grasp(g) => g.is_nan() || (g - y).abs() < 1e-3,
+        _ => false,
+    }
 }
 
 /// One end of the basin: step away from the grasp by 1 mm until the outcome changes, then bisect
 /// to [`BASIN_TOL`]. The mechanism is read off the grasp's branch: the end of the walk in that
 /// direction when the basin's end lies on it (within 0.05 mm), a snap between finger states
 /// otherwise (closing puts the finger in another state there).
-fn basin_end(f: &Design, grasp: &Equilibrium, direction: Direction) -> BasinEnd {
-    let sign = direction.sign();
+fn basin_end(fc: &Finger, grasp: &Equilibrium, branch: &Branch, w: &Walk) -> BasinEnd {
+    let f = fc.f;
+    let sign = w.direction.sign();
     let (lo_y, hi_y) = (f.robj() + 1e-6, y_max(f));
+    let inn = |y0: f64| ends_in(fc, branch, y0, grasp.y);
     let mut inside = grasp.y;
     let step = 1.0;
     let mut out = grasp.y;
@@ -742,7 +806,7 @@ fn basin_end(f: &Design, grasp: &Equilibrium, direction: Direction) -> BasinEnd 
         out += sign * step;
         if out <= lo_y || out >= hi_y {
             let edge = out.clamp(lo_y, hi_y);
-            if ends_in(f, edge, grasp.y) {
+            if inn(edge) {
                 return BasinEnd {
                     y: edge,
                     mechanism: "range_end",
@@ -751,20 +815,19 @@ fn basin_end(f: &Design, grasp: &Equilibrium, direction: Direction) -> BasinEnd 
             out = edge;
             break;
         }
-        if !ends_in(f, out, grasp.y) {
+        if !inn(out) {
             break;
         }
         inside = out;
     }
     while (out - inside).abs() > BASIN_TOL {
         let m = 0.5 * (inside + out);
-        if ends_in(f, m, grasp.y) {
+        if inn(m) {
             inside = m;
         } else {
             out = m;
         }
     }
-    let w = walk(f, grasp, direction);
     let mechanism = if (w.end - inside).abs() <= 0.05 {
         w.stop.name()
     } else {
@@ -776,14 +839,22 @@ fn basin_end(f: &Design, grasp: &Equilibrium, direction: Direction) -> BasinEnd 
     }
 }
 
+fn basin_of(f: &Design, grasp: &Equilibrium, out: &Walk, inward: &Walk) -> Basin {
+    let fc = Finger::new(f);
+    let branch = Branch::of([out, inward]);
+    Basin {
+        lo: basin_end(&fc, grasp, &branch, inward),
+        hi: basin_end(&fc, grasp, &branch, out),
+    }
+}
+
 /// The basin of attraction of a stable grasp: the interval of Y0 from which the object, held
 /// while the finger closes from open ([`Start::open`]) and then released, ends in this grasp; its
 /// ends found to [`BASIN_TOL`] by bisection on the outcome of [`close`].
 pub fn basin(f: &Design, grasp: &Equilibrium) -> Basin {
-    Basin {
-        lo: basin_end(f, grasp, Direction::In),
-        hi: basin_end(f, grasp, Direction::Out),
-    }
+    let out = walk(f, grasp, Direction::Out);
+    let inward = walk(f, grasp, Direction::In);
+    basin_of(f, grasp, &out, &inward)
 }
 
 /// All four quantities of one stable grasp.
@@ -804,7 +875,7 @@ pub fn quality(f: &Design, grasp: &Equilibrium) -> Quality {
     let out = walk(f, grasp, Direction::Out);
     let inward = walk(f, grasp, Direction::In);
     Quality {
-        basin: basin(f, grasp),
+        basin: basin_of(f, grasp, &out, &inward),
         holding_force: Holding {
             out: peak(f, &out),
             inward: peak(f, &inward),
