@@ -42,12 +42,16 @@ fn default_design_json_has_the_documented_shape() {
     let eqs = obj["equilibria"].as_array().unwrap();
     assert_eq!(eqs.len(), 2);
     let keys = [
+        "barrier",
+        "basin",
         "contact",
         "contact_force",
         "eigenvalues",
+        "holding_force",
         "psi",
         "stable",
         "state",
+        "stiffness",
         "theta1",
         "theta2",
         "valid",
@@ -71,6 +75,15 @@ fn default_design_json_has_the_documented_shape() {
     assert_eq!(eqs[1]["stable"], true);
     assert!((eqs[1]["y"].as_f64().unwrap() - 140.2).abs() < 0.3);
     assert_eq!(eqs[1]["eigenvalues"].as_array().unwrap().len(), 1);
+    // Issue 12's quality fields: null except at the stable grasp.
+    assert!(eqs[0]["basin"].is_null() && eqs[0]["stiffness"].is_null());
+    let basin = eqs[1]["basin"].as_array().unwrap();
+    assert!(basin[0].as_f64().unwrap() < 140.2 && basin[1].as_f64().unwrap() > 140.2);
+    assert!(eqs[1]["holding_force"]["out"].as_f64().unwrap() > 0.0);
+    assert!(eqs[1]["holding_force"]["in"].as_f64().unwrap() > 0.0);
+    assert!(eqs[1]["barrier"]["out"].as_f64().unwrap() > 0.0);
+    let k = eqs[1]["stiffness"].as_f64().unwrap();
+    assert!((k - eqs[1]["eigenvalues"][0].as_f64().unwrap()).abs() < 1e-6 * k);
 }
 
 #[test]

@@ -71,6 +71,93 @@ pub struct Cell {
     pub contact_force: Option<f64>,
     /// θ2ML - θ2 (rad) for a free-state grasp with a limit; `None` otherwise.
     pub limit_clearance: Option<f64>,
+    /// The grasp's [`Metric`] when the map is coloured by one (absent from the JSON otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub metric: Option<f64>,
+}
+
+/// How good a stable grasp is, to colour a map by (issue 12, [`crate::analyses::quality`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Metric {
+    /// The smaller of the holding forces out and in (N): the disturbance the grasp withstands in
+    /// its weaker direction.
+    HoldingForce,
+    /// The width of the basin of attraction, hi - lo (mm).
+    Basin,
+    /// The smaller of the energy barriers out and in (N·mm).
+    Barrier,
+    /// The stiffness dF/dY at the grasp (N/mm).
+    Stiffness,
+}
+
+impl Metric {
+    /// Every metric.
+    pub const ALL: [Metric; 4] = [
+        Metric::HoldingForce,
+        Metric::Basin,
+        Metric::Barrier,
+        Metric::Stiffness,
+    ];
+
+    /// The command-line and JSON name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Metric::HoldingForce => "holding_force",
+            Metric::Basin => "basin",
+            Metric::Barrier => "barrier",
+            Metric::Stiffness => "stiffness",
+        }
+    }
+
+    /// The unit.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Metric::HoldingForce => "N",
+            Metric::Basin => "mm",
+            Metric::Barrier => "N·mm",
+            Metric::Stiffness => "N/mm",
+        }
+    }
+
+    /// Parse a name given to `option`.
+    pub fn parse(option: &str, text: &str) -> Result<Metric> {
+        Metric::ALL
+            .into_iter()
+            .find(|m| m.name() == text)
+            .ok_or_else(|| Error::InvalidOption {
+                option: option.into(),
+                value: text.into(),
+                reason: "unknown metric (known: holding_force, basin, barrier, stiffness)".into(),
+            })
+    }
+
+    /// The metric of a stable grasp of design `f`.
+    pub fn of(self, f: &Design, grasp: &Equilibrium) -> f64 {
+        use crate::analyses::quality::{Direction, barrier_of, holding_of, walk};
+        match self {
+            Metric::Stiffness => crate::analyses::quality::stiffness(f, grasp),
+            Metric::Basin => {
+                let b = crate::analyses::quality::basin(f, grasp);
+                b.hi.y - b.lo.y
+            }
+            Metric::HoldingForce => {
+                let h = holding_of(
+                    f,
+                    &walk(f, grasp, Direction::Out),
+                    &walk(f, grasp, Direction::In),
+                );
+                h.out.force.min(h.inward.force)
+            }
+            Metric::Barrier => {
+                let b = barrier_of(
+                    &walk(f, grasp, Direction::Out),
+                    &walk(f, grasp, Direction::In),
+                );
+                b.out.energy.min(b.inward.energy)
+            }
+        }
+    }
 }
 
 /// The class of a design from its equilibria, with its stable grasp if it has one.
@@ -87,7 +174,7 @@ pub fn classify(eqs: &[Equilibrium]) -> (CellClass, Option<&Equilibrium>) {
     }
 }
 
-fn cell(f: &Design, x: f64, y: f64, eqs: &[Equilibrium]) -> Cell {
+fn cell(f: &Design, x: f64, y: f64, eqs: &[Equilibrium], metric: Option<Metric>) -> Cell {
     let (class, g) = classify(eqs);
     // The tip lies min(L2, Rph) along a curved phalanx (an arc shorter than L2 ends at the
     // quarter circle), L2 along a straight one.
@@ -109,6 +196,7 @@ fn cell(f: &Design, x: f64, y: f64, eqs: &[Equilibrium]) -> Cell {
             (State::Free, Some(ml)) => Some(ml - e.theta2),
             _ => None,
         }),
+        metric: metric.zip(g).map(|(m, e)| m.of(f, e)),
     }
 }
 
@@ -126,6 +214,16 @@ pub struct MapOptions {
 pub fn try_map(
     base: &Design,
     opts: &MapOptions,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<Cell>> {
+    try_map_metric(base, opts, None, progress)
+}
+
+/// [`try_map`] with each stable grasp's `metric` (the map coloured by it).
+pub fn try_map_metric(
+    base: &Design,
+    opts: &MapOptions,
+    metric: Option<Metric>,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<Cell>> {
     let ((px, rx), (py, ry)) = (&opts.x, &opts.y);
@@ -177,6 +275,7 @@ pub fn try_map(
                             limit_margin: None,
                             contact_force: None,
                             limit_clearance: None,
+                            metric: None,
                         },
                         Some(d) => {
                             let mut eqs = match &shared {
@@ -184,7 +283,7 @@ pub fn try_map(
                                 None => free_equilibria(&d),
                             };
                             eqs.extend(limit_equilibria(&d));
-                            cell(&d, x, y, &eqs)
+                            cell(&d, x, y, &eqs, metric)
                         }
                     };
                     (i, j, c)

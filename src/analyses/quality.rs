@@ -634,9 +634,18 @@ fn resume(s: &Sample) -> Relaxed {
 /// the grasp resists outward (F, pulled out) and inward (-F, pushed in), N, with the Y where it
 /// peaks.
 pub fn holding_force(f: &Design, grasp: &Equilibrium) -> Holding {
+    holding_of(
+        f,
+        &walk(f, grasp, Direction::Out),
+        &walk(f, grasp, Direction::In),
+    )
+}
+
+/// [`holding_force`] from the walks out and in.
+pub fn holding_of(f: &Design, out: &Walk, inward: &Walk) -> Holding {
     Holding {
-        out: peak(f, &walk(f, grasp, Direction::Out)),
-        inward: peak(f, &walk(f, grasp, Direction::In)),
+        out: peak(f, out),
+        inward: peak(f, inward),
     }
 }
 
@@ -680,9 +689,17 @@ fn rise(w: &Walk) -> Rise {
 /// The energy barrier of a stable grasp: the rise of V along the relaxed path from the grasp to
 /// the lowest escape point in each direction (N·mm), the integral of the force F dY.
 pub fn barrier(f: &Design, grasp: &Equilibrium) -> Barrier {
+    barrier_of(
+        &walk(f, grasp, Direction::Out),
+        &walk(f, grasp, Direction::In),
+    )
+}
+
+/// [`barrier`] from the walks out and in.
+pub fn barrier_of(out: &Walk, inward: &Walk) -> Barrier {
     Barrier {
-        out: rise(&walk(f, grasp, Direction::Out)),
-        inward: rise(&walk(f, grasp, Direction::In)),
+        out: rise(out),
+        inward: rise(inward),
     }
 }
 
@@ -876,14 +893,8 @@ pub fn quality(f: &Design, grasp: &Equilibrium) -> Quality {
     let inward = walk(f, grasp, Direction::In);
     Quality {
         basin: basin_of(f, grasp, &out, &inward),
-        holding_force: Holding {
-            out: peak(f, &out),
-            inward: peak(f, &inward),
-        },
-        barrier: Barrier {
-            out: rise(&out),
-            inward: rise(&inward),
-        },
+        holding_force: holding_of(f, &out, &inward),
+        barrier: barrier_of(&out, &inward),
         stiffness: stiffness(f, grasp),
     }
 }

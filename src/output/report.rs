@@ -32,6 +32,61 @@ pub struct EquilibriumJson {
     pub valid: bool,
     /// Why it is not a valid precision grasp.
     pub violations: Vec<Violation>,
+    /// How good the grasp is (issue 12): present in the `equilibria` command's JSON, with values
+    /// for each stable valid grasp and `null` for the other equilibria.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub quality: Option<QualityJson>,
+}
+
+/// An out/in pair: toward the basin's upper end (the object pulled out) and its lower end.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct OutIn {
+    /// Pulled out.
+    pub out: f64,
+    /// Pushed in.
+    #[serde(rename = "in")]
+    pub inward: f64,
+}
+
+/// The quality fields of one equilibrium ([`crate::analyses::quality`]); `None` (JSON `null`)
+/// unless it is a stable valid grasp.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct QualityJson {
+    /// The basin of attraction [lo, hi] (mm).
+    pub basin: Option<[f64; 2]>,
+    /// The holding force out and in (N).
+    pub holding_force: Option<OutIn>,
+    /// The energy barrier out and in (N·mm).
+    pub barrier: Option<OutIn>,
+    /// The stiffness dF/dY at the grasp (N/mm).
+    pub stiffness: Option<f64>,
+}
+
+impl QualityJson {
+    /// The fields of equilibrium `e` of design `f`: computed for a stable valid grasp.
+    pub fn of(f: &Design, e: &Equilibrium) -> QualityJson {
+        if !e.is_stable_grasp() {
+            return QualityJson {
+                basin: None,
+                holding_force: None,
+                barrier: None,
+                stiffness: None,
+            };
+        }
+        let q = crate::analyses::quality::quality(f, e);
+        QualityJson {
+            basin: Some([q.basin.lo.y, q.basin.hi.y]),
+            holding_force: Some(OutIn {
+                out: q.holding_force.out.force,
+                inward: q.holding_force.inward.force,
+            }),
+            barrier: Some(OutIn {
+                out: q.barrier.out.energy,
+                inward: q.barrier.inward.energy,
+            }),
+            stiffness: Some(q.stiffness),
+        }
+    }
 }
 
 impl From<&Equilibrium> for EquilibriumJson {
@@ -48,6 +103,7 @@ impl From<&Equilibrium> for EquilibriumJson {
             eigenvalues: e.hessian.eigenvalues.clone(),
             valid: e.valid(),
             violations: e.violations.clone(),
+            quality: None,
         }
     }
 }
@@ -68,7 +124,13 @@ impl EquilibriaJson {
     pub fn new(design: &Design, equilibria: &[Equilibrium]) -> Self {
         EquilibriaJson {
             design: design.into(),
-            equilibria: equilibria.iter().map(EquilibriumJson::from).collect(),
+            equilibria: equilibria
+                .iter()
+                .map(|e| EquilibriumJson {
+                    quality: Some(QualityJson::of(design, e)),
+                    ..EquilibriumJson::from(e)
+                })
+                .collect(),
             verdict: Verdict::of(design, equilibria),
         }
     }

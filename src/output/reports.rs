@@ -606,7 +606,9 @@ impl Report for MapReport<'_> {
 
     fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
         let mut c = csv_writer(w);
-        c.write_record([
+        // A map coloured by a metric (`--metric`) has one more column, `metric`.
+        let metric = self.cells.iter().any(|c| c.metric.is_some());
+        let mut header = vec![
             self.options.x.0.symbol(),
             self.options.y.0.symbol(),
             "class",
@@ -616,9 +618,13 @@ impl Report for MapReport<'_> {
             "limit_margin",
             "contact_force",
             "limit_clearance",
-        ])?;
+        ];
+        if metric {
+            header.push("metric");
+        }
+        c.write_record(header)?;
         for cell in self.cells {
-            c.write_record([
+            let mut row = vec![
                 cell.x.to_string(),
                 cell.y.to_string(),
                 cell.class.name().to_string(),
@@ -628,7 +634,11 @@ impl Report for MapReport<'_> {
                 opt(cell.limit_margin),
                 opt(cell.contact_force),
                 opt(cell.limit_clearance),
-            ])?;
+            ];
+            if metric {
+                row.push(opt(cell.metric));
+            }
+            c.write_record(row)?;
         }
         c.flush()
     }
