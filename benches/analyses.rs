@@ -1,5 +1,6 @@
 //! Pull-out curves, energy landscapes and grasp quality (targets: 1,000 samples < 5 ms;
-//! 500 × 500 grid < 50 ms; basin + holding force + barrier + stiffness of one grasp < 2 ms).
+//! 500 × 500 grid < 50 ms; basin + holding force + barrier + stiffness of one grasp < 2 ms; a
+//! 200 × 200 map coloured by holding force < 10 s).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use stablegrasp::Design;
@@ -48,6 +49,35 @@ fn bench(c: &mut Criterion) {
                 stablegrasp::analyses::quality::barrier(f, &grasp),
                 stablegrasp::analyses::quality::stiffness(f, &grasp),
             )
+        })
+    });
+    let map = stablegrasp::analyses::map::MapOptions {
+        x: (
+            stablegrasp::Param::Rph,
+            stablegrasp::numerics::range::GridRange {
+                from: 80.0,
+                to: 250.0,
+                points: 200,
+            },
+        ),
+        y: (
+            stablegrasp::Param::Theta2Ml,
+            stablegrasp::numerics::range::GridRange {
+                from: 0.4,
+                to: 1.2,
+                points: 200,
+            },
+        ),
+    };
+    group.bench_function("200 x 200 map coloured by holding force (rayon)", |b| {
+        b.iter(|| {
+            stablegrasp::analyses::map::try_map_metric(
+                std::hint::black_box(&f),
+                &map,
+                Some(stablegrasp::analyses::map::Metric::HoldingForce),
+                &|| {},
+            )
+            .unwrap()
         })
     });
     group.finish();

@@ -17,9 +17,7 @@
 use serde::Serialize;
 
 use nalgebra::SVector;
-use num_dual::{
-    Dual2_64, Dual64, DualNum, DualSVec64, first_derivative, gradient, hessian, second_derivative,
-};
+use num_dual::{Dual2_64, DualNum, DualSVec64, gradient, hessian};
 
 use crate::error::{Error, Result};
 use crate::finger::design::Design;
@@ -321,14 +319,12 @@ fn probe(fc: &Finger, y: f64, theta1: f64) -> Option<Probe> {
     if !(theta1 > 0.0 && theta1 < std::f64::consts::PI) {
         return None;
     }
-    let (v, dv, d2v) = second_derivative(
-        |t: Dual2_64| contact_energy(fc, t, Dual2_64::from(y)),
-        theta1,
-    )?;
-    let (theta2, dtheta2) = first_derivative(
-        |t: Dual64| touching_theta2(fc, t, Dual64::from(y)).map(|r| r.0),
-        theta1,
-    )?;
+    // One second-order evaluation gives V's and θ2's derivatives along θ1 together.
+    let t = Dual2_64::from_re(theta1).derivative();
+    let (t2, _) = touching_theta2(fc, t, Dual2_64::from(y))?;
+    let e = potential(fc.f, t, t2);
+    let (v, dv, d2v) = (e.re, e.v1, e.v2);
+    let (theta2, dtheta2) = (t2.re, t2.v1);
     Some(Probe {
         v,
         dv,

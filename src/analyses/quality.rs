@@ -311,14 +311,14 @@ fn release_until(
 }
 
 /// Where the force vanishes between `a` (y, the finger there, its force) and `b` (y, force), on
-/// the branch followed from `a`: bisection to 1e-6 mm (linear interpolation where the finger
+/// the branch followed from `a`: bisection to 1e-5 mm (linear interpolation where the finger
 /// snaps in between, and the force jumps).
 fn settle(fc: &Finger, a: (f64, Relaxed, f64), b: (f64, f64)) -> f64 {
     let (mut ya, ra, fa) = a;
     let (mut yb, _) = b;
     let mut r = ra;
     for _ in 0..40 {
-        if (yb - ya).abs() < 1e-6 {
+        if (yb - ya).abs() < 1e-5 {
             break;
         }
         let ym = 0.5 * (ya + yb);
@@ -602,13 +602,17 @@ fn peak(f: &Design, w: &Walk) -> Peak {
         };
         let (mut a, mut b) = (from.y, w.samples[k + 1].y);
         let phi = 0.5 * (5f64.sqrt() - 1.0);
-        for _ in 0..40 {
-            let c = b - phi * (b - a);
-            let d = a + phi * (b - a);
-            if at(c) >= at(d) {
-                b = d;
+        let (mut c, mut d) = (b - phi * (b - a), a + phi * (b - a));
+        let (mut fc_, mut fd) = (at(c), at(d));
+        while (b - a).abs() > 1e-5 {
+            if fc_ >= fd {
+                (b, d, fd) = (d, c, fc_);
+                c = b - phi * (b - a);
+                fc_ = at(c);
             } else {
-                a = c;
+                (a, c, fc_) = (c, d, fd);
+                d = a + phi * (b - a);
+                fd = at(d);
             }
         }
         let m = 0.5 * (a + b);
