@@ -104,7 +104,25 @@ fn pullout_json_has_the_documented_shape() {
     // The force's zero crossings are the oracle's equilibria (the saddle at 112.6 mm and the
     // grasp against the limit, 140.2 mm in the paper), within the 0.5 mm sampling step, with
     // the same stability.
-    let crossings = v["crossings"].as_array().unwrap();
+    // (The end corner's crossing past the tip, state `corner`, is the general model's: see
+    // tests/pullout.rs.)
+    let samples_all = v["samples"].as_array().unwrap();
+    let state_at = |y: f64| {
+        samples_all
+            .iter()
+            .min_by(|a, b| {
+                let d = |s: &serde_json::Value| (s["y"].as_f64().unwrap() - y).abs();
+                d(a).total_cmp(&d(b))
+            })
+            .map(|s| s["state"].as_str().unwrap().to_string())
+            .unwrap()
+    };
+    let crossings: Vec<&serde_json::Value> = v["crossings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|c| state_at(c["y"].as_f64().unwrap()) != "corner")
+        .collect();
     let design = stablegrasp::Design::from_sources(None, &["theta2_ml=0.78"]).unwrap();
     let oracle: Vec<OEq> = Params::of(&design)
         .equilibria()

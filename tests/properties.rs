@@ -228,7 +228,23 @@ proptest! {
         let p = try_pullout(&f, &opts).unwrap();
         prop_assert!(p.samples.iter().all(|s| s.force.is_finite()), "{:?}", p.samples.iter().find(|s| !s.force.is_finite()));
         let eqs = find_equilibria(&f);
+        let g = stablegrasp::general::GeneralDesign::from_paper(&f);
         for c in &p.crossings {
+            let near = p
+                .samples
+                .iter()
+                .min_by(|a, b| (a.y - c.y).abs().total_cmp(&(b.y - c.y).abs()))
+                .unwrap();
+            if near.state == stablegrasp::analyses::pullout::PathState::Corner {
+                // At the end corner the equilibrium condition is geometric: the contact normal
+                // O - corner is horizontal, so the corner sits at (-Robj, Y) (GENERAL.md).
+                let theta = [near.theta1.unwrap(), near.theta2.unwrap()];
+                let (joints, phis) = stablegrasp::general::model::chain(&g, &theta);
+                let e = stablegrasp::general::model::corner_point(&g.phalanges[1], &joints[1], &phis[1]);
+                prop_assert!((e[1] - c.y).abs() <= 0.5 && (e[0] + f.robj()).abs() <= 0.5,
+                    "corner crossing {c:?}: corner at {e:?}");
+                continue;
+            }
             let hit = eqs.iter().any(|e| (e.y - c.y).abs() <= 0.5 && e.stable() == c.stable);
             prop_assert!(hit, "crossing {c:?} is no equilibrium of {eqs:#?}");
         }
