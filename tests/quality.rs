@@ -380,3 +380,40 @@ fn bad_input_is_an_error_naming_the_value() {
         assert!(e.contains(needle), "{y0} {start:?}: {e}");
     }
 }
+
+#[test]
+fn close_on_the_command_line() {
+    let run = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_stablegrasp"))
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let ml = "theta2_ml=0.7853981633974483";
+    let out = run(&["close", "--set", ml, "--y0", "150", "--json"]);
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["outcome"], "grasp");
+    assert!((v["y"].as_f64().unwrap() - 140.19).abs() < 0.01);
+    assert!(v["path"].as_array().unwrap().len() > 50);
+    let out = run(&["close", "--set", ml, "--y0", "175", "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["outcome"], "escaped");
+    assert!(v["y"].is_null());
+    for (args, needle) in [
+        (vec!["--y0", "10"], "--y0 = 10"),
+        (
+            vec!["--y0", "130", "--start", "1.2,1.0"],
+            "--start = 1.2,1.0",
+        ),
+        (vec!["--y0", "130", "--start", "1.2"], "--start = 1.2"),
+        (vec!["--y0", "130", "--start", "a,b"], "--start = a,b"),
+    ] {
+        let mut all = vec!["close", "--set", ml];
+        all.extend(args.iter().copied());
+        let out = run(&all);
+        assert_eq!(out.status.code(), Some(2), "{all:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(needle), "{all:?}: {err}");
+    }
+}

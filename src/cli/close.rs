@@ -111,7 +111,19 @@ impl Report for CloseReport<'_> {
 pub fn run(args: &CloseArgs) -> anyhow::Result<()> {
     let design = args.design.load()?;
     let start = args.start.as_deref().map(parse_start).transpose()?;
-    let closing = close(&design, args.y0, start)?;
+    // Name the start as it was typed.
+    let closing = close(&design, args.y0, start).map_err(|e| match (e, &args.start) {
+        (stablegrasp::Error::InvalidOption { option, reason, .. }, Some(text))
+            if option == "--start" =>
+        {
+            stablegrasp::Error::InvalidOption {
+                option,
+                value: text.clone(),
+                reason,
+            }
+        }
+        (e, _) => e,
+    })?;
     args.output
         .emit(OutputSet::new(), &CloseReport(&closing), || {
             Err(stablegrasp::Error::InvalidOption {
