@@ -417,3 +417,74 @@ fn close_on_the_command_line() {
         assert!(err.contains(needle), "{all:?}: {err}");
     }
 }
+
+#[test]
+fn limits_and_map_metrics_are_the_grasps_quality() {
+    let run = |args: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_stablegrasp"))
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
+    };
+    let v = run(&[
+        "limits",
+        "--param",
+        "theta2_ml",
+        "--over",
+        "Rph=140:160:2",
+        "--objects",
+        "20",
+        "--metric",
+        "holding_force",
+        "--json",
+    ]);
+    assert_eq!(v["metric"], "holding_force");
+    let row = &v["rows"][0];
+    let iv = &row["intervals"][0];
+    let mid = 0.5 * (iv["lower"].as_f64().unwrap() + iv["upper"].as_f64().unwrap());
+    // The same grasp through `equilibria`: the smaller holding force, out or in.
+    let set = format!("theta2_ml={mid}");
+    let e = run(&["equilibria", "--set", "Rph=140", "--set", &set, "--json"]);
+    let g = e["equilibria"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|e| e["stable"] == true && e["valid"] == true)
+        .unwrap();
+    let h = g["holding_force"]["out"]
+        .as_f64()
+        .unwrap()
+        .min(g["holding_force"]["in"].as_f64().unwrap());
+    assert!(
+        (row["metric"][0].as_f64().unwrap() - h).abs() < 1e-9,
+        "{row} vs {h}"
+    );
+    // A map cell coloured by stiffness carries the grasp's stiffness (the map's own column).
+    let m = run(&[
+        "map",
+        "--x",
+        "Rph=120:160:3",
+        "--y",
+        "theta2_ml=0.7:0.8:2",
+        "--metric",
+        "stiffness",
+        "--json",
+    ]);
+    for c in m["cells"].as_array().unwrap() {
+        if c["class"] == "stable" {
+            let (a, b) = (
+                c["metric"].as_f64().unwrap(),
+                c["stiffness"].as_f64().unwrap(),
+            );
+            assert!((a - b).abs() <= 1e-6 * b.abs(), "{c}");
+        } else {
+            assert!(c["metric"].is_null(), "{c}");
+        }
+    }
+}

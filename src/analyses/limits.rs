@@ -489,3 +489,29 @@ mod tests {
         );
     }
 }
+
+/// The [`crate::analyses::map::Metric`] of the stable grasp at the midpoint of each interval of a
+/// row (`None` where the midpoint design has none): how good the grasps inside the feasible
+/// interval are.
+pub fn interval_metrics(
+    base: &Design,
+    opts: &LimitsOptions,
+    row: &Row,
+    metric: crate::analyses::map::Metric,
+) -> Vec<Option<f64>> {
+    row.intervals
+        .iter()
+        .map(|i| {
+            let mid = 0.5 * (i.lower + i.upper);
+            let d = base
+                .with(Param::Robj, Value::Number(row.robj))
+                .and_then(|d| d.with(opts.over, Value::Number(row.over)))
+                .and_then(|d| d.with(opts.param, Value::Number(mid)))
+                .ok()?;
+            let g = crate::finger::equilibrium::find_equilibria(&d)
+                .into_iter()
+                .find(Equilibrium::is_stable_grasp)?;
+            Some(metric.of(&d, &g))
+        })
+        .collect()
+}

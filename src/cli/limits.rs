@@ -2,7 +2,8 @@
 //! function of another, for several objects (Figs. 11, 12).
 
 use clap::Args;
-use stablegrasp::analyses::limits::{LimitsOptions, default_scan, try_limits};
+use stablegrasp::analyses::limits::{LimitsOptions, default_scan, interval_metrics, try_limits};
+use stablegrasp::analyses::map::Metric;
 use stablegrasp::numerics::range::{parse_named, parse_sweep};
 use stablegrasp::output::figures::{axis_label, figure_title, limits_chart};
 use stablegrasp::output::plot::line_chart_svg;
@@ -30,6 +31,10 @@ pub struct LimitsArgs {
     /// --param (default: Table I's range, 64 points).
     #[arg(long, value_name = "FROM:TO:N", allow_hyphen_values = true)]
     range: Option<String>,
+    /// Grade each interval by how good its grasp is at the interval's midpoint: holding_force,
+    /// basin, barrier or stiffness (as `map --metric`).
+    #[arg(long, value_name = "NAME")]
+    metric: Option<String>,
     /// Precision of each end, in --param's unit.
     #[arg(long, default_value_t = 1e-6, allow_negative_numbers = true)]
     tolerance: f64,
@@ -87,9 +92,22 @@ pub fn run(args: &LimitsArgs) -> anyhow::Result<()> {
     );
     let rows = try_limits(&design, &opts, &|| bar.inc(1))?;
     bar.finish_and_clear();
+    let metric = args
+        .metric
+        .as_deref()
+        .map(|m| Metric::parse("--metric", m))
+        .transpose()?;
+    let values: Vec<Vec<Option<f64>>> = match metric {
+        Some(m) => rows
+            .iter()
+            .map(|r| interval_metrics(&design, &opts, r, m))
+            .collect(),
+        None => Vec::new(),
+    };
     let report = LimitsReport {
         options: &opts,
         rows: &rows,
+        metric: metric.map(|m| (m.name(), values.as_slice())),
     };
     args.output.emit(OutputSet::new(), &report, || {
         let what = format!(

@@ -434,6 +434,8 @@ pub struct LimitsReport<'a> {
     pub options: &'a LimitsOptions,
     /// One row per object and abscissa.
     pub rows: &'a [Row],
+    /// With `--metric`: its name and, per row, its value at each interval's midpoint.
+    pub metric: Option<(&'a str, &'a [Vec<Option<f64>>])>,
 }
 
 impl Report for LimitsReport<'_> {
@@ -452,7 +454,19 @@ impl Report for LimitsReport<'_> {
             } else {
                 intervals_text(&r.intervals, 6)
             };
-            writeln!(w, "{:>6}  {:>10.4}  {iv}", r.robj, r.over)?;
+            let metric = match self.metric {
+                Some((name, values)) if !r.intervals.is_empty() => {
+                    let k = self
+                        .rows
+                        .iter()
+                        .position(|x| std::ptr::eq(x, r))
+                        .unwrap_or(0);
+                    let v: Vec<String> = values[k].iter().map(|v| opt(*v)).collect();
+                    format!("  {name} at the midpoints: {}", v.join(", "))
+                }
+                _ => String::new(),
+            };
+            writeln!(w, "{:>6}  {:>10.4}  {iv}{metric}", r.robj, r.over)?;
         }
         Ok(())
     }
@@ -462,10 +476,17 @@ impl Report for LimitsReport<'_> {
         let rows: Vec<serde_json::Value> = self
             .rows
             .iter()
-            .map(|r| {
+            .enumerate()
+            .map(|(k, r)| {
                 let mut m = serde_json::Map::new();
                 m.insert("Robj".into(), r.robj.into());
                 m.insert(o.over.symbol().into(), r.over.into());
+                if let Some((_, values)) = self.metric {
+                    m.insert(
+                        "metric".into(),
+                        serde_json::to_value(&values[k]).unwrap_or_default(),
+                    );
+                }
                 m.insert(
                     "intervals".into(),
                     serde_json::to_value(&r.intervals).unwrap_or_default(),
@@ -481,10 +502,12 @@ impl Report for LimitsReport<'_> {
                 serde_json::Value::Object(m)
             })
             .collect();
-        json_pretty(
-            w,
-            &serde_json::json!({ "param": o.param.symbol(), "over": o.over.symbol(), "rows": rows }),
-        )
+        let mut top = serde_json::json!({ "param": o.param.symbol(), "over": o.over.symbol() });
+        if let Some((name, _)) = self.metric {
+            top["metric"] = name.into();
+        }
+        top["rows"] = rows.into();
+        json_pretty(w, &top)
     }
 
     fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
