@@ -236,13 +236,38 @@ proptest! {
                 .min_by(|a, b| (a.y - c.y).abs().total_cmp(&(b.y - c.y).abs()))
                 .unwrap();
             if near.state == stablegrasp::analyses::pullout::PathState::Corner {
-                // At the end corner the equilibrium condition is geometric: the contact normal
-                // O - corner is horizontal, so the corner sits at (-Robj, Y) (GENERAL.md).
-                let theta = [near.theta1.unwrap(), near.theta2.unwrap()];
-                let (joints, phis) = stablegrasp::general::model::chain(&g, &theta);
-                let e = stablegrasp::general::model::corner_point(&g.phalanges[1], &joints[1], &phis[1]);
-                prop_assert!((e[1] - c.y).abs() <= 0.5 && (e[0] + f.robj()).abs() <= 0.5,
-                    "corner crossing {c:?}: corner at {e:?}");
+                // At the end corner the force follows from the geometry: the contact pushes the
+                // object along O - corner, so F = ∂V/∂Y has the sign of (corner height - Y),
+                // and a crossing of F is one of that height difference (GENERAL.md).
+                use stablegrasp::analyses::pullout::PathState;
+                let k = p.samples.iter().position(|s| std::ptr::eq(s, near)).unwrap();
+                let other = if (p.samples[k].y - c.y) * (if reverse { -1.0 } else { 1.0 }) > 0.0 { k.saturating_sub(1) } else { (k + 1).min(p.samples.len() - 1) };
+                let pair = [&p.samples[k], &p.samples[other]];
+                if pair.iter().any(|s| s.state != PathState::Corner) {
+                    continue; // the crossing lies at the switch from the profile to the corner
+                }
+                // Against the limit the contact force follows from the proximal balance instead;
+                // those corner equilibria are checked against the general model on the paper's
+                // designs (tests/pullout.rs).
+                let at_limit = |s: &&stablegrasp::analyses::pullout::Sample| {
+                    f.limit().is_some_and(|ml| (s.theta2.unwrap() - ml).abs() < 1e-9)
+                };
+                if pair.iter().any(at_limit) {
+                    continue;
+                }
+                let lift = |s: &stablegrasp::analyses::pullout::Sample| {
+                    let theta = [s.theta1.unwrap(), s.theta2.unwrap()];
+                    let (joints, phis) = stablegrasp::general::model::chain(&g, &theta);
+                    stablegrasp::general::model::corner_point(&g.phalanges[1], &joints[1], &phis[1])[1] - s.y
+                };
+                // The contact force is proportional to the distal joint's closing torque
+                // Fa r2 + K (θ2 - θ20) (Eqs. 9-11, 16): F = press · lift up to a positive factor.
+                let press = |s: &stablegrasp::analyses::pullout::Sample| {
+                    f.fa() * f.r2() + f.k() * (s.theta2.unwrap() - f.theta2_0())
+                };
+                let (la, lb) = (lift(pair[0]) * press(pair[0]), lift(pair[1]) * press(pair[1]));
+                prop_assert!(la * lb <= 0.0 || la.abs().min(lb.abs()) < 1e-6,
+                    "corner crossing {c:?}: press x height above Y {la}, {lb}");
                 continue;
             }
             let hit = eqs.iter().any(|e| (e.y - c.y).abs() <= 0.5 && e.stable() == c.stable);

@@ -467,29 +467,6 @@ pub fn try_limits(
         .collect())
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn fig11_interval_at_rph_140() {
-        let f = Design::default();
-        let iv = intervals(
-            &f,
-            Param::Theta2Ml,
-            &default_scan(Param::Theta2Ml, &f),
-            1e-6,
-        );
-        assert_eq!(iv.len(), 1, "{iv:?}");
-        assert_eq!(iv[0].lower_reason, EndReason::LeavesLimit);
-        assert_eq!(iv[0].upper_reason, EndReason::BeyondTip);
-        // The default θ2ML = π/4 lies inside.
-        assert!(
-            iv[0].lower < std::f64::consts::FRAC_PI_4 && std::f64::consts::FRAC_PI_4 < iv[0].upper
-        );
-    }
-}
-
 /// The [`crate::analyses::map::Metric`] of the stable grasp at the midpoint of each interval of a
 /// row (`None` where the midpoint design has none): how good the grasps inside the feasible
 /// interval are.
@@ -514,4 +491,27 @@ pub fn interval_metrics(
             Some(metric.of(&d, &g))
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fig11_interval_at_rph_140() {
+        let f = Design::default();
+        let iv = intervals(
+            &f,
+            Param::Theta2Ml,
+            &default_scan(Param::Theta2Ml, &f),
+            1e-6,
+        );
+        assert_eq!(iv.len(), 1, "{iv:?}");
+        assert_eq!(iv[0].lower_reason, EndReason::LeavesLimit);
+        assert_eq!(iv[0].upper_reason, EndReason::BeyondTip);
+        // The default θ2ML = π/4 lies inside.
+        assert!(
+            iv[0].lower < std::f64::consts::FRAC_PI_4 && std::f64::consts::FRAC_PI_4 < iv[0].upper
+        );
+    }
 }
