@@ -228,7 +228,59 @@ proptest! {
         let p = try_pullout(&f, &opts).unwrap();
         prop_assert!(p.samples.iter().all(|s| s.force.is_finite()), "{:?}", p.samples.iter().find(|s| !s.force.is_finite()));
         let eqs = find_equilibria(&f);
+        let g = stablegrasp::general::GeneralDesign::from_paper(&f);
         for c in &p.crossings {
+            let near = p
+                .samples
+                .iter()
+                .min_by(|a, b| (a.y - c.y).abs().total_cmp(&(b.y - c.y).abs()))
+                .unwrap();
+            // The two samples the crossing lies between.
+            let bracket: Vec<_> = p
+                .samples
+                .windows(2)
+                .filter(|w| (w[0].y - c.y) * (w[1].y - c.y) <= 0.0)
+                .flatten()
+                .collect();
+            let corner = stablegrasp::analyses::pullout::PathState::Corner;
+            if near.state != corner && bracket.iter().any(|s| s.state == corner) {
+                continue; // the crossing lies at the switch from the profile to the corner
+            }
+            if near.state == corner {
+                // At the end corner the force follows from the geometry: the contact pushes the
+                // object along O - corner, so F = ∂V/∂Y has the sign of (corner height - Y),
+                // and a crossing of F is one of that height difference (GENERAL.md).
+                use stablegrasp::analyses::pullout::PathState;
+                let k = p.samples.iter().position(|s| std::ptr::eq(s, near)).unwrap();
+                let other = if (p.samples[k].y - c.y) * (if reverse { -1.0 } else { 1.0 }) > 0.0 { k.saturating_sub(1) } else { (k + 1).min(p.samples.len() - 1) };
+                let pair = [&p.samples[k], &p.samples[other]];
+                if pair.iter().any(|s| s.state != PathState::Corner) {
+                    continue; // the crossing lies at the switch from the profile to the corner
+                }
+                // Against the limit the contact force follows from the proximal balance instead;
+                // those corner equilibria are checked against the general model on the paper's
+                // designs (tests/pullout.rs).
+                let at_limit = |s: &&stablegrasp::analyses::pullout::Sample| {
+                    f.limit().is_some_and(|ml| (s.theta2.unwrap() - ml).abs() < 1e-9)
+                };
+                if pair.iter().any(at_limit) {
+                    continue;
+                }
+                let lift = |s: &stablegrasp::analyses::pullout::Sample| {
+                    let theta = [s.theta1.unwrap(), s.theta2.unwrap()];
+                    let (joints, phis) = stablegrasp::general::model::chain(&g, &theta);
+                    stablegrasp::general::model::corner_point(&g.phalanges[1], &joints[1], &phis[1])[1] - s.y
+                };
+                // The contact force is proportional to the distal joint's closing torque
+                // Fa r2 + K (θ2 - θ20) (Eqs. 9-11, 16): F = press · lift up to a positive factor.
+                let press = |s: &stablegrasp::analyses::pullout::Sample| {
+                    f.fa() * f.r2() + f.k() * (s.theta2.unwrap() - f.theta2_0())
+                };
+                let (la, lb) = (lift(pair[0]) * press(pair[0]), lift(pair[1]) * press(pair[1]));
+                prop_assert!(la * lb <= 0.0 || la.abs().min(lb.abs()) < 1e-6,
+                    "corner crossing {c:?}: press x height above Y {la}, {lb}");
+                continue;
+            }
             let hit = eqs.iter().any(|e| (e.y - c.y).abs() <= 0.5 && e.stable() == c.stable);
             prop_assert!(hit, "crossing {c:?} is no equilibrium of {eqs:#?}");
         }

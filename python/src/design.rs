@@ -383,6 +383,7 @@ impl Design {
         LimitsReport {
             options: &opts,
             rows: &rows,
+            metric: None,
         }
         .write_json(&mut out)
         .map_err(|e| PyValueError::new_err(e.to_string()))?;

@@ -30,7 +30,7 @@ pub(crate) struct Pullout {
     /// Contact position along the distal phalanx (mm), NaN without contact.
     #[pyo3(get)]
     contact: Py<PyAny>,
-    /// `free`, `limit`, `beyond_tip` or `no_contact` per sample.
+    /// `free`, `limit`, `corner` or `no_contact` per sample.
     #[pyo3(get)]
     state: Py<PyAny>,
     /// Zero crossings of the force on the phalanx: dicts `{"y", "stable"}`.

@@ -53,7 +53,7 @@ def test_to_toml_reads_back_here_and_in_the_cli(tmp_path, cli_json):
     assert sg.Design.from_toml(str(path)) == d
     out = cli_json("equilibria", "--design", str(path))
     assert {k: (math.inf if v == "inf" else v) for k, v in out["design"].items()} == d.to_dict()
-    assert [e.to_dict() for e in d.equilibria()] == out["equilibria"]
+    assert [e.to_dict() for e in d.equilibria()] == [without_quality(e) for e in out["equilibria"]]
 
 
 def test_from_toml_reads_the_repository_examples(cli_json):
@@ -94,7 +94,7 @@ def test_numpy_dtypes_and_shapes():
         a = getattr(run, name)
         assert isinstance(a, np.ndarray) and a.dtype == np.float64 and a.shape == (n,)
     assert run.state.dtype.kind == "U" and run.state.shape == (n,)
-    assert set(run.state) <= {"free", "limit", "beyond_tip", "no_contact"}
+    assert set(run.state) <= {"free", "limit", "corner", "no_contact"}
     assert np.all(np.isnan(run.theta1[run.state == "no_contact"]))
     np.testing.assert_allclose(run.y, np.arange(40.0, 200.01, 0.5), rtol=0, atol=1e-9)
     assert run.crossings == d.pullout(start=40, stop=200, step=0.5).crossings
@@ -176,3 +176,12 @@ def test_bad_options_raise_design_error():
         sg.sweep({"Robj": [[20.0]]})
     with pytest.raises(sg.DesignError, match=r"from keyword argument Robj=150\)"):
         d.replace(Robj=150)
+
+
+QUALITY_KEYS = ("basin", "holding_force", "barrier", "stiffness")
+
+
+def without_quality(e):
+    """The CLI's equilibrium without issue 12's quality fields, which `Equilibrium.to_dict()`
+    does not carry (they take a basin bisection per grasp)."""
+    return {k: v for k, v in e.items() if k not in QUALITY_KEYS}

@@ -77,5 +77,7 @@ def test_table_iii_row_equals_the_cli_json(cli_json, rph, ratio, r1, row):
         # The same Rust code behind both interfaces, and JSON floats round-trip exactly: the
         # values are identical, not merely close.
         assert d.to_dict() == cli_design(obj["design"])
-        assert [e.to_dict() for e in d.equilibria()] == obj["equilibria"]
+        quality = ("basin", "holding_force", "barrier", "stiffness")
+        cli = [{k: v for k, v in e.items() if k not in quality} for e in obj["equilibria"]]
+        assert [e.to_dict() for e in d.equilibria()] == cli
         assert d.verdict() == obj["verdict"]

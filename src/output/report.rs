@@ -48,6 +48,66 @@ pub struct EquilibriumJson {
     pub contacts: Vec<ContactJson>,
     /// `precision` (the distal phalanx the only contact) or `power`.
     pub grasp: &'static str,
+    /// How good the grasp is (issue 12): present in the `equilibria` command's JSON, with values
+    /// for each stable valid grasp and `null` for the other equilibria.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub quality: Option<QualityJson>,
+}
+
+/// An out/in pair: toward the basin's upper end (the object pulled out) and its lower end.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct OutIn {
+    /// Pulled out.
+    pub out: f64,
+    /// Pushed in.
+    #[serde(rename = "in")]
+    pub inward: f64,
+}
+
+/// The quality fields of one equilibrium ([`crate::analyses::quality`]); `None` (JSON `null`)
+/// unless it is a stable valid grasp.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct QualityJson {
+    /// The basin of attraction [lo, hi] (mm).
+    pub basin: Option<[f64; 2]>,
+    /// The holding force out and in (N).
+    pub holding_force: Option<OutIn>,
+    /// The energy barrier out and in (N·mm).
+    pub barrier: Option<OutIn>,
+    /// The stiffness dF/dY at the grasp (N/mm).
+    pub stiffness: Option<f64>,
+}
+
+impl QualityJson {
+    /// All `null`: an equilibrium that is not a stable valid grasp.
+    pub fn none() -> QualityJson {
+        QualityJson {
+            basin: None,
+            holding_force: None,
+            barrier: None,
+            stiffness: None,
+        }
+    }
+
+    /// The fields of equilibrium `e` of design `f`: computed for a stable valid grasp.
+    pub fn of(f: &Design, e: &Equilibrium) -> QualityJson {
+        if !e.is_stable_grasp() {
+            return QualityJson::none();
+        }
+        let q = crate::analyses::quality::quality(f, e);
+        QualityJson {
+            basin: Some([q.basin.lo.y, q.basin.hi.y]),
+            holding_force: Some(OutIn {
+                out: q.holding_force.out.force,
+                inward: q.holding_force.inward.force,
+            }),
+            barrier: Some(OutIn {
+                out: q.barrier.out.energy,
+                inward: q.barrier.inward.energy,
+            }),
+            stiffness: Some(q.stiffness),
+        }
+    }
 }
 
 impl From<&Equilibrium> for EquilibriumJson {
@@ -72,6 +132,7 @@ impl From<&Equilibrium> for EquilibriumJson {
                 force: e.contact_force,
             }],
             grasp: "precision",
+            quality: None,
         }
     }
 }
@@ -104,6 +165,7 @@ pub fn beyond_closed_form_json(design: &Design, e: &GeneralEquilibrium) -> Equil
         angles: general.angles,
         contacts: general.contacts,
         grasp: general.grasp,
+        quality: None,
     }
 }
 
@@ -124,7 +186,7 @@ impl EquilibriaJson {
     pub fn new(design: &Design, equilibria: &[Equilibrium], beyond: &[GeneralEquilibrium]) -> Self {
         EquilibriaJson {
             design: design.into(),
-            equilibria: merged_json(design, equilibria, beyond),
+            equilibria: merged_json_with_quality(design, equilibria, beyond),
             verdict: Verdict::of(design, equilibria),
         }
     }
@@ -138,6 +200,28 @@ pub fn merged_json(
 ) -> Vec<EquilibriumJson> {
     let mut all: Vec<EquilibriumJson> = equilibria.iter().map(EquilibriumJson::from).collect();
     all.extend(beyond.iter().map(|e| beyond_closed_form_json(design, e)));
+    all.sort_by(|a, b| a.y.total_cmp(&b.y));
+    all
+}
+
+/// [`merged_json`] with the quality fields of issue 12 (`basin`, `holding_force`, `barrier`,
+/// `stiffness`): computed for each stable valid grasp of the closed form, `null` elsewhere.
+pub fn merged_json_with_quality(
+    design: &Design,
+    equilibria: &[Equilibrium],
+    beyond: &[GeneralEquilibrium],
+) -> Vec<EquilibriumJson> {
+    let mut all: Vec<EquilibriumJson> = equilibria
+        .iter()
+        .map(|e| EquilibriumJson {
+            quality: Some(QualityJson::of(design, e)),
+            ..EquilibriumJson::from(e)
+        })
+        .collect();
+    all.extend(beyond.iter().map(|e| EquilibriumJson {
+        quality: Some(QualityJson::none()),
+        ..beyond_closed_form_json(design, e)
+    }));
     all.sort_by(|a, b| a.y.total_cmp(&b.y));
     all
 }
