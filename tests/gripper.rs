@@ -16,7 +16,7 @@ use stablegrasp::gripper::energy::{
     FingerMode, Modes, gripper_derivatives, gripper_derivatives_joint, gripper_energy,
 };
 use stablegrasp::gripper::{Gripper, GripperEquilibrium, Side, find_gripper_equilibria};
-use stablegrasp::{Design, State, find_equilibria};
+use stablegrasp::{Design, State, Violation, find_equilibria};
 
 fn design(sets: &[&str]) -> Design {
     Design::from_sources(None, sets).expect("valid design")
@@ -80,15 +80,20 @@ fn check_equilibrium(g: &Gripper, e: &GripperEquilibrium) {
     let n = q.len();
     for i in 0..n {
         let size = if i + 2 >= n { m / l } else { m };
-        // Beyond 1e-9 of the terms' size, the gradient is as small as the coordinates' rounding
-        // allows (a few ulps times the Hessian's row).
+        // Beyond 1e-9 of the terms' size, the gradient is as small as the solver's precision in
+        // the coordinates allows, times the Hessian's row: the pairing search stops at 1e-15 in
+        // its curve parameter, about 1e-14 (1 + |q|) in the coordinates (seen: a right finger
+        // touching 0.03 mm from its distal joint, Rph 60, a Hessian row of 1.7e8 and a gradient
+        // of 2e-6, 12 ulps of θ1).
         let ulps: f64 = (0..n)
-            .map(|j| joint.hessian[(i, j)].abs() * q[j].abs())
-            .sum::<f64>()
-            * 8.0
-            * f64::EPSILON;
+            .map(|j| joint.hessian[(i, j)].abs() * 1e-14 * (1.0 + q[j].abs()))
+            .sum::<f64>();
+        // A contact at the distal joint loses the closed form's digits: such an equilibrium is
+        // `undetermined` (no verdict), and its gradient is only as small as that allows.
+        let undetermined = e.violations().contains(&Violation::Undetermined);
+        let tol = if undetermined { 1e-6 } else { 1e-9 };
         assert!(
-            joint.gradient[i].abs() <= 1e-9 * size + ulps,
+            joint.gradient[i].abs() <= tol * size + ulps,
             "∂V/∂{} = {} at {e:#?}",
             e.coordinates()[i],
             joint.gradient[i]

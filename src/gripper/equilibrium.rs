@@ -28,8 +28,8 @@ use super::curves::{CurveKind, CurvePoint, Piece, eval, pieces};
 use super::energy::{FingerMode, GripperDerivatives, Modes, gripper_hessian, inertia};
 use super::{Gripper, Side};
 use crate::finger::design::{Design, Phalanx};
-use crate::finger::equilibrium::{State, Violation};
-use crate::finger::geometry::{ContactPoint, beyond_tip, theta1_at_limit};
+use crate::finger::equilibrium::{JOINT_CONDITIONING, State, Violation};
+use crate::finger::geometry::{ContactPoint, beyond_tip, contact_terms, theta1_at_limit};
 use crate::finger::stability::{Hessian, Stability};
 use crate::numerics::roots::all_roots;
 
@@ -284,8 +284,19 @@ fn build(g: &Gripper, a: &Piece, b: &Piece, mu: f64, s: f64) -> Option<GripperEq
     if !(y > g.robj()) {
         return None;
     }
-    let left = finger_at(fl, Side::Left, a.kind, &cl, eta, g.moment(Side::Left))?;
-    let right = finger_at(fr, Side::Right, b.kind, &cr, -eta, g.moment(Side::Right))?;
+    let mut left = finger_at(fl, Side::Left, a.kind, &cl, eta, g.moment(Side::Left))?;
+    let mut right = finger_at(fr, Side::Right, b.kind, &cr, -eta, g.moment(Side::Right))?;
+    // A free finger's contact at its distal joint, where the contact's closed form loses its
+    // digits (as for the single finger, JOINT_CONDITIONING): no verdict.
+    let mut near_joint = false;
+    for (f, at, xo) in [(fl, &mut left, x), (fr, &mut right, -x)] {
+        if at.state == State::Free
+            && contact_terms(f, at.theta1, xo, y).rounding > JOINT_CONDITIONING
+        {
+            at.violations.push(Violation::Undetermined);
+            near_joint = true;
+        }
+    }
     let mode = |f: &Design, at: &FingerAt, xo: f64| -> Option<FingerMode> {
         match at.state {
             State::Free => Some(FingerMode::Free),
@@ -314,6 +325,9 @@ fn build(g: &Gripper, a: &Piece, b: &Piece, mu: f64, s: f64) -> Option<GripperEq
     }
     q.extend([x, y]);
     let (derivatives, mut hessian) = gripper_hessian(g, &modes, &q)?;
+    if near_joint {
+        hessian = Hessian::undetermined(hessian.matrix);
+    }
     // Definiteness with lengths in units of the finger length (see `inertia`): robust where a
     // diagonal entry vanishes, as ∂²V/∂Y² does for straight phalanges.
     let length = 0.5 * (fl.l1() + fl.l2() + fr.l1() + fr.l2());
