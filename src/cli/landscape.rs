@@ -3,12 +3,10 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use stablegrasp::analyses::landscape::{LandscapeOptions, try_landscape};
-use stablegrasp::numerics::range::{
-    DEFAULT_MAX_LANDSCAPE_POINTS, GridRange, check_size, parse_named,
-};
+use stablegrasp::analyses::landscape::try_landscape;
+use stablegrasp::numerics::range::{DEFAULT_MAX_LANDSCAPE_POINTS, check_size};
 use stablegrasp::output::figures::{
-    figure_title, landscape_axes, landscape_contour, landscape_surface,
+    figure_title, landscape_contour, landscape_grid, landscape_surface,
 };
 use stablegrasp::output::plot::{contour_chart_svg, surface_chart_svg};
 use stablegrasp::output::reports::LandscapeReport;
@@ -44,40 +42,16 @@ pub struct LandscapeArgs {
 pub fn run(args: &LandscapeArgs) -> anyhow::Result<()> {
     let design = args.design.load()?;
     // Axes fitted to the design's equilibria where the user gives none.
-    let fitted = landscape_axes(&design, 201);
-    let y = match &args.y {
-        Some(text) => parse_named("--y", text, &["y", "Yobj"], 201)?,
-        None => GridRange {
-            from: fitted.y_from,
-            to: fitted.y_to,
-            points: fitted.y_points,
-        },
-    };
-    let t = match &args.theta1 {
-        Some(text) => parse_named("--theta1", text, &["theta1"], 201)?,
-        None => GridRange {
-            from: fitted.theta1_from,
-            to: fitted.theta1_to,
-            points: fitted.theta1_points,
-        },
-    };
-    let opts = LandscapeOptions {
-        y_from: y.from,
-        y_to: y.to,
-        y_points: y.points,
-        theta1_from: t.from,
-        theta1_to: t.to,
-        theta1_points: t.points,
-    };
+    let opts = landscape_grid(&design, args.y.as_deref(), args.theta1.as_deref())?;
     // The library's ceiling first (its message gives it), then the cap that --max-cells raises.
     opts.validate()?;
     check_size(
         "the energy grid (Y × θ1)",
         "grid points",
-        &[y.points as u64, t.points as u64],
+        &[opts.y_points as u64, opts.theta1_points as u64],
         args.size.cap(DEFAULT_MAX_LANDSCAPE_POINTS),
     )?;
-    let bar = super::progress_bar(t.points as u64, "energy grid rows");
+    let bar = super::progress_bar(opts.theta1_points as u64, "energy grid rows");
     let l = try_landscape(&design, &opts, &|n| bar.inc(n as u64))?;
     bar.finish_and_clear();
     let title = &figure_title("Potential energy V(Yobj, θ1)", &[&design], &[]);

@@ -3,7 +3,7 @@
 
 use crate::analyses::landscape::{Landscape, LandscapeOptions};
 use crate::analyses::limits::{EndReason, Interval};
-use crate::analyses::map::{Cell, CellClass, MapOptions};
+use crate::analyses::map::{Cell, CellClass, MapOptions, Metric};
 use crate::analyses::pullout::Pullout;
 use crate::finger::design::{Design, Param};
 use crate::output::plot::{
@@ -182,6 +182,42 @@ pub fn landscape_axes(f: &Design, points: usize) -> LandscapeOptions {
         theta1_to: up(t1 + pad_hi, 0.05).min(std::f64::consts::PI),
         theta1_points: points,
     }
+}
+
+/// The landscape's grid: `y` and `theta1` as `FROM:TO[:N]` texts (the `--y` and `--theta1`
+/// options, named in their errors), each axis not given fitted to the design
+/// ([`landscape_axes`], 201 points).
+pub fn landscape_grid(
+    f: &Design,
+    y: Option<&str>,
+    theta1: Option<&str>,
+) -> crate::error::Result<LandscapeOptions> {
+    use crate::numerics::range::{GridRange, parse_named};
+    let fitted = landscape_axes(f, 201);
+    let y = match y {
+        Some(text) => parse_named("--y", text, &["y", "Yobj"], 201)?,
+        None => GridRange {
+            from: fitted.y_from,
+            to: fitted.y_to,
+            points: fitted.y_points,
+        },
+    };
+    let t = match theta1 {
+        Some(text) => parse_named("--theta1", text, &["theta1"], 201)?,
+        None => GridRange {
+            from: fitted.theta1_from,
+            to: fitted.theta1_to,
+            points: fitted.theta1_points,
+        },
+    };
+    Ok(LandscapeOptions {
+        y_from: y.from,
+        y_to: y.to,
+        y_points: y.points,
+        theta1_from: t.from,
+        theta1_to: t.to,
+        theta1_points: t.points,
+    })
 }
 
 /// The energy landscape as a contour plot (Figs. 5, 6): labelled isolines of V, the region the
@@ -564,5 +600,76 @@ pub fn map_chart(opts: &MapOptions, cells: &[Cell]) -> ClassMap {
             .zip(CLASS_COLORS)
             .map(|(c, col)| (c.name().replace('_', " "), col))
             .collect(),
+    }
+}
+
+/// Bands of a metric map: stable cells in six equal bands between the metric's smallest and
+/// largest value, light to dark.
+const METRIC_COLORS: [RGBColor; 6] = [
+    RGBColor(255, 237, 160),
+    RGBColor(199, 233, 180),
+    RGBColor(127, 205, 187),
+    RGBColor(65, 182, 196),
+    RGBColor(34, 94, 168),
+    RGBColor(12, 44, 132),
+];
+
+/// The map coloured by `metric`: its value in bands over the stable cells, the other classes in
+/// their usual colours.
+pub fn metric_map_chart(opts: &MapOptions, cells: &[Cell], metric: Metric) -> ClassMap {
+    let values: Vec<f64> = cells
+        .iter()
+        .filter_map(|c| c.metric)
+        .filter(|v| v.is_finite())
+        .collect();
+    let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let bands = METRIC_COLORS.len();
+    let width = if hi > lo {
+        (hi - lo) / bands as f64
+    } else {
+        1.0
+    };
+    let band = |v: f64| (((v - lo) / width) as usize).min(bands - 1);
+    let mut legend: Vec<(String, RGBColor)> = (0..bands)
+        .map(|k| {
+            let (a, b) = (lo + width * k as f64, lo + width * (k + 1) as f64);
+            (
+                format!(
+                    "{} {a:.3}-{b:.3} {}",
+                    metric.name().replace('_', " "),
+                    metric.unit()
+                ),
+                METRIC_COLORS[k],
+            )
+        })
+        .collect();
+    legend.extend(
+        CellClass::ALL
+            .iter()
+            .zip(CLASS_COLORS)
+            .skip(1)
+            .map(|(c, col)| (c.name().replace('_', " "), col)),
+    );
+    let other = |c: CellClass| bands + CellClass::ALL.iter().position(|k| *k == c).unwrap_or(1) - 1;
+    ClassMap {
+        title: format!(
+            "Design map coloured by {} [{}]",
+            metric.name().replace('_', " "),
+            metric.unit()
+        ),
+        x_label: axis_label(opts.x.0),
+        y_label: axis_label(opts.y.0),
+        xs: opts.x.1.values(),
+        ys: opts.y.1.values(),
+        classes: cells
+            .iter()
+            .map(|c| match (c.class, c.metric) {
+                (CellClass::Stable, Some(v)) if v.is_finite() => band(v),
+                (CellClass::Stable, _) => other(CellClass::NoValid),
+                (k, _) => other(k),
+            })
+            .collect(),
+        legend,
     }
 }

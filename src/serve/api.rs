@@ -19,17 +19,17 @@
 //! Every grid is capped ([`MAX_PULLOUT_SAMPLES`], [`MAX_LANDSCAPE_POINTS`], [`MAX_MAP_CELLS`])
 //! so that one request cannot occupy the server for long; the CLI takes larger grids.
 
-use crate::analyses::landscape::{LandscapeOptions, try_landscape};
+use crate::analyses::landscape::try_landscape;
 use crate::analyses::map::{MapOptions, try_map};
 use crate::analyses::pullout::{Pullout, PulloutOptions, try_pullout};
 use crate::error::{Error, Result};
 use crate::finger::design::{Design, Param, RawDesign, Value};
 use crate::finger::equilibrium::find_equilibria;
 use crate::general::equilibria::beyond_closed_form;
-use crate::numerics::range::{GridRange, parse_named, parse_sweep};
+use crate::numerics::range::{GridRange, parse_sweep};
 use crate::output::draw::{equilibrium_pose, finger_svg};
 use crate::output::figures::{
-    figure_title, landscape_axes, landscape_contour, map_chart, pullout_chart,
+    figure_title, landscape_contour, landscape_grid, map_chart, pullout_chart,
 };
 use crate::output::plot::{class_map_svg, contour_chart_svg, line_chart_svg};
 use crate::output::reports::{
@@ -282,34 +282,10 @@ impl Request {
     fn landscape(&self, figure: bool) -> Result<Reply> {
         let format = self.format()?;
         let design = self.design()?;
-        let fitted = landscape_axes(&design, 201);
-        let y = match self.option("y") {
-            Some(text) => parse_named("--y", text, &["y", "Yobj"], 201)?,
-            None => GridRange {
-                from: fitted.y_from,
-                to: fitted.y_to,
-                points: fitted.y_points,
-            },
-        };
-        let t = match self.option("theta1") {
-            Some(text) => parse_named("--theta1", text, &["theta1"], 201)?,
-            None => GridRange {
-                from: fitted.theta1_from,
-                to: fitted.theta1_to,
-                points: fitted.theta1_points,
-            },
-        };
-        let opts = LandscapeOptions {
-            y_from: y.from,
-            y_to: y.to,
-            y_points: y.points,
-            theta1_from: t.from,
-            theta1_to: t.to,
-            theta1_points: t.points,
-        };
+        let opts = landscape_grid(&design, self.option("y"), self.option("theta1"))?;
         opts.validate()?;
-        let points = (y.points as u64).saturating_mul(t.points as u64);
-        let grid = format!("{} × {}", y.points, t.points);
+        let points = (opts.y_points as u64).saturating_mul(opts.theta1_points as u64);
+        let grid = format!("{} × {}", opts.y_points, opts.theta1_points);
         cap(
             "y × theta1",
             &grid,
