@@ -274,15 +274,7 @@ fn the_curve_covers_the_power_grasp_part() {
         .collect();
     assert!(power.len() > 20);
     assert!(power.iter().all(|s| s.relaxed.force > 0.0));
-    let touching: Vec<Candidate> = power[0]
-        .relaxed
-        .active
-        .iter()
-        .filter_map(|(a, _)| match a {
-            Active::Contact(c) => Some(*c),
-            Active::Bound(..) => None,
-        })
-        .collect();
+    let touching: Vec<Candidate> = power[0].relaxed.touching();
     assert!(touching.len() >= 2, "{touching:?}");
 }
 

@@ -36,6 +36,19 @@ pub enum Active {
     Bound(usize, BoundKind),
 }
 
+impl Relaxed {
+    /// The candidates touching the object.
+    pub fn touching(&self) -> Vec<Candidate> {
+        self.active
+            .iter()
+            .filter_map(|(a, _)| match a {
+                Active::Contact(c) => Some(*c),
+                Active::Bound(..) => None,
+            })
+            .collect()
+    }
+}
+
 /// Why a relaxation stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -602,15 +615,7 @@ pub struct GeneralPullout {
 
 fn state_of(f: &GeneralDesign, r: &Relaxed) -> SampleState {
     let distal = f.m() - 1;
-    let contacts: Vec<Candidate> = r
-        .active
-        .iter()
-        .filter_map(|(a, _)| match a {
-            Active::Contact(c) => Some(*c),
-            Active::Bound(..) => None,
-        })
-        .collect();
-    match contacts.as_slice() {
+    match r.touching().as_slice() {
         [] => SampleState::NoContact,
         [Candidate::Profile(i)] if *i == distal => SampleState::Profile,
         [Candidate::Corner(i)] if *i == distal => SampleState::Corner,
