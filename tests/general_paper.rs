@@ -239,3 +239,51 @@ fn the_paper_forms_report_holds_every_general_equilibrium() {
         }
     }
 }
+
+/// A regression: the free end-corner equilibrium of Rph 140, Robj 55, K 55, θ20 = -0.52, no
+/// limit, at Y = 172.006 (θ = (1.7023, 0.3302)), which the paper finger's pull-out meets as a
+/// corner crossing (its own closed form of the corner contact), was missing from the general
+/// search before it found where each manifold exists from the margins' roots.
+#[test]
+fn the_free_corner_equilibrium_of_a_spring_finger_is_found() {
+    use stablegrasp::analyses::pullout::{PathState, PulloutOptions, try_pullout};
+    let d = design(&[
+        "Robj=55".into(),
+        "K=55".into(),
+        "theta2_0=-0.52".into(),
+        "theta2_ml=none".into(),
+    ]);
+    let run = try_pullout(
+        &d,
+        &PulloutOptions {
+            from: 150.0,
+            to: 190.0,
+            step: 0.01,
+            reverse: false,
+        },
+    )
+    .unwrap();
+    let near = |y: f64| {
+        run.samples
+            .iter()
+            .min_by(|a, b| (a.y - y).abs().total_cmp(&(b.y - y).abs()))
+            .unwrap()
+            .state
+    };
+    let crossing = run
+        .crossings
+        .iter()
+        .find(|c| near(c.y) == PathState::Corner)
+        .expect("a corner crossing");
+    let g = GeneralDesign::from_paper(&d);
+    let corner: Vec<_> = find_general_equilibria(&g)
+        .into_iter()
+        .filter(|e| {
+            e.valid() && e.contacts.len() == 1 && e.contacts[0].candidate == Candidate::Corner(1)
+        })
+        .collect();
+    assert!(
+        corner.iter().any(|e| (e.y - crossing.y).abs() < 0.01),
+        "{crossing:?} vs {corner:?}"
+    );
+}
