@@ -302,6 +302,32 @@ fn the_cli_prints_a_general_pullout() {
     assert_eq!(samples[0]["angles"].as_array().unwrap().len(), 3);
     assert!(v["crossings"].is_array() && v["snaps"].is_array());
     assert!(v["design"]["phalanx"].is_array());
+    // --plot writes an SVG chart with its axes.
+    let dir = std::env::temp_dir().join(format!("stablegrasp-gp-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let svg = dir.join("pullout.svg");
+    let out = common::stablegrasp()
+        .args([
+            "pullout", "--design", &path, "--from", "30", "--to", "150", "--plot",
+        ])
+        .arg(&svg)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    assert!(
+        doc.descendants()
+            .any(|n| n.text().is_some_and(|t| t.contains("Object position Yobj")))
+    );
+    assert!(
+        doc.descendants()
+            .any(|n| n.text().is_some_and(|t| t.contains("distal profile")))
+    );
     // A bad range is refused with the option named.
     common::rejects(&["pullout", "--design", &path, "--step", "0"], &["--step"]);
 }

@@ -5,7 +5,7 @@ use stablegrasp::analyses::pullout::{Pullout, PulloutOptions, try_pullout};
 use stablegrasp::general::design::GeneralDesign;
 use stablegrasp::general::pullout::general_pullout;
 use stablegrasp::general::report::GeneralPulloutReport;
-use stablegrasp::output::figures::{figure_title, pullout_chart};
+use stablegrasp::output::figures::{figure_title, general_pullout_chart, pullout_chart};
 use stablegrasp::output::plot::line_chart_svg;
 use stablegrasp::output::reports::{PulloutReport, PulloutSeries};
 use stablegrasp::output::write::OutputSet;
@@ -132,11 +132,12 @@ fn run_general(
         run: &run,
     };
     args.output.emit(OutputSet::new(), &report, || {
-        Err(stablegrasp::Error::InvalidOption {
-            option: "--plot".into(),
-            value: path.display().to_string(),
-            reason: "is not yet supported for a general design's pull-out: use --csv or --json"
-                .into(),
-        })
+        let what = if opts.reverse {
+            "Push-in force (reverse run)"
+        } else {
+            "Pull-out force"
+        };
+        let title = format!("{what}: {}", path.display());
+        line_chart_svg(&general_pullout_chart(&title, &run))
     })
 }

@@ -143,6 +143,63 @@ pub fn pullout_chart(title: &str, runs: &[(String, &Pullout)]) -> LineChart {
     }
 }
 
+/// The pull-out force of a general finger (issue 9, item 4): one curve per kind of contact — the
+/// distal profile, the distal end corner (past the tip), several or other phalanges (power) —
+/// each over the valid samples of its kind, and the crossings marked.
+pub fn general_pullout_chart(
+    title: &str,
+    run: &crate::general::pullout::GeneralPullout,
+) -> LineChart {
+    use crate::general::pullout::SampleState;
+    let kinds = [
+        (SampleState::Profile, "distal profile", Stroke::Solid),
+        (
+            SampleState::Corner,
+            "distal end corner (past the tip)",
+            Stroke::Dashed,
+        ),
+        (
+            SampleState::Power,
+            "power grasp (other or several contacts)",
+            Stroke::Solid,
+        ),
+    ];
+    let series = kinds
+        .iter()
+        .enumerate()
+        .map(|(i, &(state, label, stroke))| Series {
+            label: label.to_string(),
+            pieces: pieces(
+                &run.samples,
+                |s| s.state == state && s.violations.is_empty(),
+                |s| (s.y, s.relaxed.force),
+            ),
+            dashed_pieces: Vec::new(),
+            stroke,
+            color: i,
+        })
+        .filter(|s| !s.pieces.is_empty())
+        .collect();
+    LineChart {
+        title: title.to_string(),
+        x_label: "Object position Yobj [mm]".to_string(),
+        y_label: "Pull-out force Fobj,y = dV*/dY [N]".to_string(),
+        series,
+        markers: run
+            .crossings
+            .iter()
+            .map(|c| Marker {
+                x: c.y,
+                y: 0.0,
+                filled: c.stable,
+                color: 0,
+            })
+            .collect(),
+        zero_line: true,
+        marker_note: Some("equilibrium: filled = stable, open = unstable".to_string()),
+    }
+}
+
 /// Landscape axes fitted to a design (for `landscape` when the user gives none): Yobj and θ1
 /// spanning every pinching equilibrium (Eqs. 9-11, 13) with a margin (at least 7.5 mm and 0.1 rad below,
 /// 0.2 rad above where the energy rises towards the open finger), rounded outwards to 5 mm and
