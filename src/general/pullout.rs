@@ -36,19 +36,6 @@ pub enum Active {
     Bound(usize, BoundKind),
 }
 
-impl Relaxed {
-    /// The candidates touching the object.
-    pub fn touching(&self) -> Vec<Candidate> {
-        self.active
-            .iter()
-            .filter_map(|(a, _)| match a {
-                Active::Contact(c) => Some(*c),
-                Active::Bound(..) => None,
-            })
-            .collect()
-    }
-}
-
 /// Why a relaxation stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -76,6 +63,19 @@ pub struct Relaxed {
     pub force: f64,
     /// Why the relaxation stopped.
     pub stop: Stop,
+}
+
+impl Relaxed {
+    /// The candidates touching the object.
+    pub fn touching(&self) -> Vec<Candidate> {
+        self.active
+            .iter()
+            .filter_map(|(a, _)| match a {
+                Active::Contact(c) => Some(*c),
+                Active::Bound(..) => None,
+            })
+            .collect()
+    }
 }
 
 const MAX_STEP: f64 = 0.05;
@@ -397,7 +397,7 @@ pub fn relax(
             if min_curvature < -1e-9 {
                 continue;
             }
-            return finish(f, y, theta, &active, &multipliers, &rows, Stop::Converged);
+            return finish(f, theta, &active, &multipliers, &rows, Stop::Converged);
         }
         // Stop the step where another candidate or bound is reached.
         let next: Vec<f64> = theta.iter().zip(p.iter()).map(|(t, d)| t + d).collect();
@@ -466,29 +466,19 @@ pub fn relax(
         Ok(l) if !rows.is_empty() => l.iter().copied().collect(),
         _ => vec![0.0; rows.len()],
     };
-    finish(
-        f,
-        y,
-        theta,
-        &active,
-        &multipliers,
-        &rows,
-        Stop::MaxIterations,
-    )
+    finish(f, theta, &active, &multipliers, &rows, Stop::MaxIterations)
 }
 
 type Row = (f64, DVector<f64>, DMatrix<f64>, f64);
 
 fn finish(
     f: &GeneralDesign,
-    y: f64,
     theta: Vec<f64>,
     active: &[Active],
     multipliers: &[f64],
     rows: &[Row],
     stop: Stop,
 ) -> Relaxed {
-    let _ = y;
     let force = -active
         .iter()
         .zip(multipliers)
@@ -687,7 +677,7 @@ pub fn general_pullout(f: &GeneralDesign, opts: &PulloutOptions) -> Result<Gener
             violations,
         });
     }
-    let snaps = find_snaps(&samples, opts.step);
+    let snaps = find_snaps(&samples);
     let crossings = find_crossings(&samples, &snaps);
     Ok(GeneralPullout {
         samples,
@@ -698,7 +688,7 @@ pub fn general_pullout(f: &GeneralDesign, opts: &PulloutOptions) -> Result<Gener
 
 /// A jump of any angle by more than 0.01 rad plus three times what the path's slope predicts
 /// over the step.
-fn find_snaps(samples: &[GeneralSample], step: f64) -> Vec<GeneralSnap> {
+fn find_snaps(samples: &[GeneralSample]) -> Vec<GeneralSnap> {
     let mut out = Vec::new();
     for i in 1..samples.len() {
         let (a, b) = (&samples[i - 1].relaxed.angles, &samples[i].relaxed.angles);
@@ -735,7 +725,6 @@ fn find_snaps(samples: &[GeneralSample], step: f64) -> Vec<GeneralSnap> {
             });
         }
     }
-    let _ = step;
     out
 }
 
