@@ -253,16 +253,19 @@ fn plan(f: &GeneralDesign, set: &ActiveSet) -> Option<Plan> {
 }
 
 /// φ with A cos φ + B sin φ = k on branch `s` (±1): φ = atan2(B, A) + s acos(k / |(A, B)|).
-/// The condition's margin A² + B² - k² (>= 0 where it has a solution) is pushed to `margins`.
+/// The condition's margin A² + B² - k² (>= 0 where it has a solution) is pushed to `margins`
+/// when they are asked for.
 fn solve_rotation<D: DualNum<Primitive = f64>>(
     a: D,
     b: D,
     k: D,
     s: f64,
-    margins: &mut Vec<D>,
+    margins: Option<&mut Vec<D>>,
 ) -> Option<D> {
     let r2 = a.clone() * a.clone() + b.clone() * b.clone();
-    margins.push(r2.clone() - k.clone() * k.clone());
+    if let Some(m) = margins {
+        m.push(r2.clone() - k.clone() * k.clone());
+    }
     let ratio = k / r2.sqrt();
     if !(ratio.re().abs() <= 1.0) {
         return None;
@@ -319,10 +322,10 @@ fn configure<D: DualNum<Primitive = f64>>(
     params: &[D],
     branches: u32,
 ) -> Option<(Vec<D>, Option<D>)> {
-    configure_with_margins(f, plan, params, branches, &mut Vec::new())
+    configure_with_margins(f, plan, params, branches, None)
 }
 
-/// [`configure`], pushing to `margins` the margin of each condition in turn (each elimination's
+/// [`configure`], pushing to `margins` (when given) the margin of each condition in turn (each elimination's
 /// A² + B² - k², then the linkage's [`assembly_margin`]), up to the first that fails. Each is a
 /// smooth function of the parameters where the ones before it hold: the manifold exists where all
 /// are >= 0 (see [`defined_runs`]).
@@ -331,7 +334,7 @@ fn configure_with_margins<D: DualNum<Primitive = f64>>(
     plan: &Plan,
     params: &[D],
     branches: u32,
-    margins: &mut Vec<D>,
+    mut margins: Option<&mut Vec<D>>,
 ) -> Option<(Vec<D>, Option<D>)> {
     let m = f.m();
     let mut theta: Vec<Option<D>> = plan.fixed.iter().map(|x| x.map(D::from)).collect();
@@ -351,7 +354,13 @@ fn configure_with_margins<D: DualNum<Primitive = f64>>(
                 _ => -f.robj,
             };
             let k = -jj[0].clone() + target;
-            let phi = solve_rotation(D::from(p[0]), D::from(-p[1]), k, sign(0), margins)?;
+            let phi = solve_rotation(
+                D::from(p[0]),
+                D::from(-p[1]),
+                k,
+                sign(0),
+                margins.as_deref_mut(),
+            )?;
             let y = jj[1].clone() + rot(&phi, p)[1].clone();
             theta[*j] = Some(wrap(phi - phi_prev));
             Some(y)
@@ -361,7 +370,7 @@ fn configure_with_margins<D: DualNum<Primitive = f64>>(
             let (jj, phi_prev) = partial(f, &known(&theta, j)?);
             let k = -jj[0].clone() - f.robj - f.phalanges[*i].thickness;
             let l = f.phalanges[j].length;
-            let phi = solve_rotation(D::from(l), D::from(0.0), k, sign(0), margins)?;
+            let phi = solve_rotation(D::from(l), D::from(0.0), k, sign(0), margins.as_deref_mut())?;
             theta[*i] = Some(wrap(-phi.clone() + FRAC_PI_2));
             theta[j] = Some(wrap(phi - phi_prev));
             None
@@ -410,7 +419,7 @@ fn configure_with_margins<D: DualNum<Primitive = f64>>(
                         (a, b, k)
                     }
                 };
-                let phi = solve_rotation(a, b, k, sign(bit), margins)?;
+                let phi = solve_rotation(a, b, k, sign(bit), margins.as_deref_mut())?;
                 theta[j] = Some(wrap(phi - phi_prev));
             }
             Some(y)
@@ -421,7 +430,9 @@ fn configure_with_margins<D: DualNum<Primitive = f64>>(
     if let Actuation::FourBar(fb) = &f.actuation {
         let margin = assembly_margin(f.phalanges[0].length, fb, &theta[1]);
         let fails = !(margin.re() >= 0.0);
-        margins.push(margin);
+        if let Some(m) = margins {
+            m.push(margin);
+        }
         if fails {
             return None;
         }
@@ -447,7 +458,7 @@ fn margin_along(
     let (m, d1, d2) = second_derivative(
         |x| {
             let mut margins = Vec::new();
-            let _ = configure_with_margins(f, plan, &at(x), branches, &mut margins);
+            let _ = configure_with_margins(f, plan, &at(x), branches, Some(&mut margins));
             margins.get(k).cloned()
         },
         x,
