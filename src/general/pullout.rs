@@ -24,7 +24,7 @@ use crate::error::{Error, Result};
 use crate::general::design::GeneralDesign;
 use crate::general::equilibria::{BoundKind, gap_derivatives, tangent_basis, torques};
 use crate::general::model::{
-    Candidate, chain, corner_point, energy, joint_domain, profile_distance, profile_position,
+    Candidate, P2, chain, corner_point, energy, joint_domain, profile_distance, profile_position,
 };
 
 /// A constraint that can hold during the relaxation.
@@ -90,6 +90,11 @@ const TOL: f64 = 1e-10;
 /// at a profile's joint end) is no constraint; [`overlaps`] reports it.
 fn clearance(f: &GeneralDesign, c: Candidate, theta: &[f64], y: f64) -> f64 {
     let (joints, phis) = chain(f, theta);
+    clearance_on(f, c, &joints, &phis, y)
+}
+
+/// [`clearance`] on the chain's joints and directions, computed once for all candidates.
+fn clearance_on(f: &GeneralDesign, c: Candidate, joints: &[P2<f64>], phis: &[f64], y: f64) -> f64 {
     match c {
         Candidate::Palm => y - f.robj,
         Candidate::Profile(i) => {
@@ -99,7 +104,7 @@ fn clearance(f: &GeneralDesign, c: Candidate, theta: &[f64], y: f64) -> f64 {
                 (Some(psi), Some(end)) => (0.0..=end).contains(&psi),
                 _ => (0.0..=p.length).contains(&s),
             };
-            let gap = crate::general::model::gap(f, c, &joints, &phis, &y);
+            let gap = crate::general::model::gap(f, c, joints, phis, &y);
             if within && gap > -f.robj {
                 gap
             } else {
@@ -181,6 +186,7 @@ fn inactive_values(
     y: f64,
 ) -> Vec<(Active, f64)> {
     let m = f.m();
+    let (joints, phis) = chain(f, theta);
     let mut out = Vec::new();
     for i in 0..m {
         // A phalanx touches with its profile or its corner, not both: [`slide`] switches
@@ -190,7 +196,7 @@ fn inactive_values(
             .any(|c| active.contains(&Active::Contact(*c)));
         if !touching {
             for c in [Candidate::Profile(i), Candidate::Corner(i)] {
-                out.push((Active::Contact(c), clearance(f, c, theta, y)));
+                out.push((Active::Contact(c), clearance_on(f, c, &joints, &phis, y)));
             }
         }
         for kind in [BoundKind::Max, BoundKind::Min] {
@@ -230,7 +236,8 @@ fn slide(f: &GeneralDesign, active: &mut Vec<Active>, theta: &[f64], y: f64) {
                 (Some(psi), Some(end)) => psi > 0.0 && psi < end,
                 _ => s > 0.0 && s < p.length,
             };
-            if inside && clearance(f, Candidate::Profile(i), theta, y) < -1e-9 * (1.0 + f.robj) {
+            let overlap = clearance_on(f, Candidate::Profile(i), &joints, &phis, y);
+            if inside && overlap < -1e-9 * (1.0 + f.robj) {
                 *a = Active::Contact(Candidate::Profile(i));
             }
         }
@@ -286,9 +293,9 @@ pub fn relax(
     let mut radius = MAX_STEP;
     let mut ignored: Vec<Active> = Vec::new();
     let scale = 1.0 + f.robj;
-    let undefined = |theta: &[f64], active: &[(Active, f64)]| Relaxed {
+    let undefined = |theta: &[f64]| Relaxed {
         angles: theta.to_vec(),
-        active: active.to_vec(),
+        active: Vec::new(),
         energy: f64::NAN,
         force: f64::NAN,
         stop: Stop::Undefined,
@@ -303,13 +310,13 @@ pub fn relax(
             }
         }
         let Some((tau, curv)) = torques(f, &theta) else {
-            return undefined(&theta, &[]);
+            return undefined(&theta);
         };
         let mut rows = Vec::with_capacity(active.len());
         for &a in &active {
             match linearize(f, a, &theta, y) {
                 Some(l) => rows.push(l),
-                None => return undefined(&theta, &[]),
+                None => return undefined(&theta),
             }
         }
         // A contact is active only while it touches: one that has come apart (the step's drift,
@@ -402,7 +409,7 @@ pub fn relax(
         // Stop the step where another candidate or bound is reached.
         let next: Vec<f64> = theta.iter().zip(p.iter()).map(|(t, d)| t + d).collect();
         let (Some(v0), Some(v1)) = (energy(f, &theta), energy(f, &next)) else {
-            return undefined(&theta, &[]);
+            return undefined(&theta);
         };
         let restoring = restore.norm() > 1e-12;
         if !restoring && v1 > v0 + 1e-12 * (1.0 + v0.abs()) && radius > 1e-12 {
@@ -456,10 +463,10 @@ pub fn relax(
         .filter_map(|&a| linearize(f, a, &theta, y))
         .collect();
     let Some((tau, _)) = torques(f, &theta) else {
-        return undefined(&theta, &[]);
+        return undefined(&theta);
     };
     if rows.len() != active.len() {
-        return undefined(&theta, &[]);
+        return undefined(&theta);
     }
     let jac = DMatrix::from_fn(rows.len(), m, |r, c| rows[r].1[c]);
     let multipliers: Vec<f64> = match jac.transpose().svd(true, true).solve(&tau, 1e-14) {
@@ -623,10 +630,9 @@ pub fn general_pullout(f: &GeneralDesign, opts: &PulloutOptions) -> Result<Gener
     if let Some(&y) = ys.first() {
         let overlapping: Vec<String> = inactive_values(f, &[], &open, y)
             .into_iter()
-            .filter(|(a, v)| matches!(a, Active::Contact(_)) && *v < 0.0)
-            .map(|(a, _)| match a {
-                Active::Contact(c) => format!("{} {}", c.at(), c.phalanx_number()),
-                Active::Bound(..) => String::new(),
+            .filter_map(|(a, v)| match a {
+                Active::Contact(c) if v < 0.0 => Some(format!("{} {}", c.at(), c.phalanx_number())),
+                _ => None,
             })
             .collect();
         if !overlapping.is_empty() {
