@@ -1,12 +1,10 @@
 //! `stablegrasp close`: close the finger on an object held at Y0, release it, and follow it
 //! until it settles in a grasp, is ejected into the palm or escapes (issue 12, item 1).
 
-use std::io::{self, Write};
-
 use clap::Args;
-use serde_json::json;
-use stablegrasp::analyses::quality::{Closing, Start, close};
-use stablegrasp::output::write::{OutputSet, Report, json_pretty};
+use stablegrasp::analyses::quality::{Start, close};
+use stablegrasp::output::reports::CloseReport;
+use stablegrasp::output::write::OutputSet;
 
 use super::{DesignArgs, OutputArgs};
 
@@ -44,67 +42,6 @@ fn parse_start(text: &str) -> stablegrasp::Result<Start> {
         theta1: num(a)?,
         theta2: num(b)?,
     })
-}
-
-struct CloseReport<'a>(&'a Closing);
-
-fn opt(v: Option<f64>, digits: usize) -> String {
-    v.map_or("-".into(), |v| format!("{v:.digits$}"))
-}
-
-impl Report for CloseReport<'_> {
-    fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
-        let c = self.0;
-        writeln!(w, "  Y [mm]  force [N]  θ1 [rad]  θ2 [rad]  state")?;
-        for s in &c.path {
-            writeln!(
-                w,
-                "{:8.2} {:10.4} {:>9} {:>9}  {}",
-                s.y,
-                s.force,
-                opt(s.theta1, 4),
-                opt(s.theta2, 4),
-                s.state.name()
-            )?;
-        }
-        match c.outcome.y() {
-            Some(y) => writeln!(w, "grasp at Y = {y:.2} mm"),
-            None => writeln!(w, "{}", c.outcome.name()),
-        }
-    }
-
-    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
-        let c = self.0;
-        let path: Vec<_> = c
-            .path
-            .iter()
-            .map(|s| {
-                json!({"y": s.y, "force": s.force, "theta1": s.theta1, "theta2": s.theta2,
-                       "state": s.state.name()})
-            })
-            .collect();
-        json_pretty(
-            w,
-            &json!({"outcome": c.outcome.name(), "y": c.outcome.y(), "path": path}),
-        )
-    }
-
-    fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
-        writeln!(w, "y,force,theta1,theta2,state")?;
-        let cell = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
-        for s in &self.0.path {
-            writeln!(
-                w,
-                "{},{},{},{},{}",
-                s.y,
-                s.force,
-                cell(s.theta1),
-                cell(s.theta2),
-                s.state.name()
-            )?;
-        }
-        Ok(())
-    }
 }
 
 /// Run the command.

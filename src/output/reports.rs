@@ -13,6 +13,7 @@ use crate::analyses::landscape::Landscape;
 use crate::analyses::limits::{LimitsOptions, Row};
 use crate::analyses::map::{Cell, CellClass, MapOptions};
 use crate::analyses::pullout::{Crossing, Pullout, Sample, Snap};
+use crate::analyses::quality::Closing;
 use crate::analyses::sweep::SweepRow;
 use crate::analyses::synthesis::Synthesis;
 use crate::finger::design::{Design, DesignJson};
@@ -26,6 +27,11 @@ use crate::gripper::sweep::{SweepResult, write_csv as gripper_sweep_csv};
 
 fn opt(v: Option<f64>) -> String {
     v.map_or(String::new(), |v| v.to_string())
+}
+
+/// A value with `digits` decimals for a table, `-` where it does not exist.
+fn dash(v: Option<f64>, digits: usize) -> String {
+    v.map_or("-".into(), |v| format!("{v:.digits$}"))
 }
 
 /// `equilibria`: every equilibrium of one design (Eqs. 8, 15), one CSV row each.
@@ -366,17 +372,16 @@ fn pullout_table(w: &mut dyn Write, label: &str, r: &Pullout) -> io::Result<()> 
         "{:>8}  {:>9}  {:>8}  {:>8}  {:>8}  {:>12}  state",
         "Y [mm]", "force [N]", "θ1 [rad]", "θ2 [rad]", "Ψ [rad]", "contact [mm]"
     )?;
-    let f = |v: Option<f64>, p: usize| v.map_or("-".to_string(), |v| format!("{v:.p$}"));
     for x in &r.samples {
         writeln!(
             w,
             "{:>8.2}  {:>9.4}  {:>8}  {:>8}  {:>8}  {:>12}  {}",
             x.y,
             x.force,
-            f(x.theta1, 4),
-            f(x.theta2, 4),
-            f(x.psi, 4),
-            f(x.contact, 2),
+            dash(x.theta1, 4),
+            dash(x.theta2, 4),
+            dash(x.psi, 4),
+            dash(x.contact, 2),
             x.state.name()
         )?;
     }
@@ -1161,6 +1166,64 @@ impl Report for AnalysisReport<'_> {
                 e.stable.to_string(),
                 e.runs.to_string(),
                 opt(e.model_y.flatten()),
+            ])?;
+        }
+        c.flush()
+    }
+}
+
+/// `close`: the path of the object held while the finger closes, then released, and where it
+/// ends (`grasp` at Y, `ejected`, `escaped`; issue 12).
+#[derive(Debug, Clone, Copy)]
+pub struct CloseReport<'a>(pub &'a Closing);
+
+impl Report for CloseReport<'_> {
+    fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
+        let c = self.0;
+        writeln!(w, "  Y [mm]  force [N]  θ1 [rad]  θ2 [rad]  state")?;
+        for s in &c.path {
+            writeln!(
+                w,
+                "{:8.2} {:10.4} {:>9} {:>9}  {}",
+                s.y,
+                s.force,
+                dash(s.theta1, 4),
+                dash(s.theta2, 4),
+                s.state.name()
+            )?;
+        }
+        match c.outcome.y() {
+            Some(y) => writeln!(w, "grasp at Y = {y:.2} mm"),
+            None => writeln!(w, "{}", c.outcome.name()),
+        }
+    }
+
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+        let c = self.0;
+        let path: Vec<_> = c
+            .path
+            .iter()
+            .map(|s| {
+                serde_json::json!({"y": s.y, "force": s.force, "theta1": s.theta1,
+                                   "theta2": s.theta2, "state": s.state.name()})
+            })
+            .collect();
+        json_pretty(
+            w,
+            &serde_json::json!({"outcome": c.outcome.name(), "y": c.outcome.y(), "path": path}),
+        )
+    }
+
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
+        let mut c = csv_writer(w);
+        c.write_record(["y", "force", "theta1", "theta2", "state"])?;
+        for s in &self.0.path {
+            c.write_record([
+                s.y.to_string(),
+                s.force.to_string(),
+                opt(s.theta1),
+                opt(s.theta2),
+                s.state.name().to_string(),
             ])?;
         }
         c.flush()
