@@ -35,6 +35,10 @@ pub struct LimitsArgs {
     /// basin, barrier or stiffness (as `map --metric`).
     #[arg(long, value_name = "NAME")]
     metric: Option<String>,
+    /// For a design in the general form: which stable grasps count, precision (only the distal
+    /// phalanx touches), power or any.
+    #[arg(long, value_name = "KIND")]
+    grasp: Option<String>,
     /// Precision of each end, in --param's unit.
     #[arg(long, default_value_t = 1e-6, allow_negative_numbers = true)]
     tolerance: f64,
@@ -74,6 +78,17 @@ pub fn options(args: &LimitsArgs, raw: &RawDesign) -> stablegrasp::Result<Limits
 
 /// Run the command.
 pub fn run(args: &LimitsArgs) -> anyhow::Result<()> {
+    if let Some(file) = super::general_file(&args.design) {
+        return run_general(args, file);
+    }
+    if args.grasp.is_some() {
+        return Err(stablegrasp::Error::InvalidOption {
+            option: "--grasp".into(),
+            value: args.grasp.clone().unwrap_or_default(),
+            reason: "is for a design in the general form; the paper's finger is judged by its precision grasp".into(),
+        }
+        .into());
+    }
     let raw = args.design.raw()?;
     let design = Design::try_from(&raw)?;
     let opts = options(args, &raw)?;
@@ -122,5 +137,81 @@ pub fn run(args: &LimitsArgs) -> anyhow::Result<()> {
             &rows,
         );
         line_chart_svg(&chart)
+    })
+}
+
+/// A general design: `--param` and `--over` are paths of its file.
+fn run_general(args: &LimitsArgs, file: &std::path::Path) -> anyhow::Result<()> {
+    use stablegrasp::general::report::GeneralLimitsReport;
+    use stablegrasp::general::scan::{
+        GeneralLimitsOptions, GeneralParam, GraspKind, general_limits, parse_general_range,
+    };
+    super::not_for_general(
+        "--metric",
+        args.metric.is_some(),
+        " (the quality measures are the paper finger's)",
+    )?;
+    let raw = super::general_raw(file, &args.design)?;
+    stablegrasp::general::GeneralDesign::try_from(&raw)?;
+    let flag = |f: &str, a: &str| stablegrasp::Origin::Flag {
+        flag: f.into(),
+        arg: a.into(),
+    };
+    let param = GeneralParam::parse(&raw, "--param", &args.param, &args.param)?;
+    let (over, over_range) = parse_general_range(&raw, "--over", &args.over, 20)?;
+    super::general_not_fixed(&args.design, &param, "--param")?;
+    super::general_not_fixed(&args.design, &over, "--over")?;
+    if param == over {
+        return Err(stablegrasp::Error::InvalidOption {
+            option: "--over".into(),
+            value: args.over.clone(),
+            reason: format!("scans `{}`, the --param", over.path()),
+        }
+        .into());
+    }
+    let Some(range) = &args.range else {
+        return Err(stablegrasp::Error::InvalidOption {
+            option: "--range".into(),
+            value: String::new(),
+            reason: format!(
+                "is needed for a general design: the scan of {} as FROM:TO:N",
+                param.path()
+            ),
+        }
+        .into());
+    };
+    let scan = parse_named("--range", range, &[param.path()], 32)?;
+    let kind = match &args.grasp {
+        Some(k) => GraspKind::parse("--grasp", k)?,
+        None => GraspKind::Precision,
+    };
+    let objects = super::general_objects(&args.objects, &args.design, &raw, &args.size)?;
+    let opts = GeneralLimitsOptions {
+        param: (param, scan, flag("--range", range)),
+        over: (over, over_range, flag("--over", &args.over)),
+        objects,
+        kind,
+        tolerance: args.tolerance,
+    };
+    args.size.check(
+        "the limits scan (objects × --over × --range)",
+        "designs",
+        &[
+            opts.objects.len() as u64,
+            opts.over.1.points as u64,
+            opts.param.1.points as u64,
+        ],
+    )?;
+    let bar = progress_bar((opts.objects.len() * opts.over.1.points) as u64, "limits");
+    let rows = general_limits(&raw, &opts, &|| bar.inc(1))?;
+    bar.finish_and_clear();
+    let report = GeneralLimitsReport {
+        options: &opts,
+        rows: &rows,
+    };
+    args.output.emit(OutputSet::new(), &report, || {
+        line_chart_svg(&stablegrasp::output::figures::general_limits_chart(
+            &opts, &rows,
+        ))
     })
 }

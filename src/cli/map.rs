@@ -37,6 +37,9 @@ pub struct MapArgs {
 
 /// Run the command.
 pub fn run(args: &MapArgs) -> anyhow::Result<()> {
+    if let Some(file) = super::general_file(&args.design) {
+        return run_general(args, file);
+    }
     let raw = args.design.raw()?;
     let design = stablegrasp::Design::try_from(&raw)?;
     let opts = MapOptions {
@@ -72,5 +75,54 @@ pub fn run(args: &MapArgs) -> anyhow::Result<()> {
             return class_map_svg(&metric_map_chart(&opts, &cells, m));
         }
         class_map_svg(&map_chart(&opts, &cells))
+    })
+}
+
+/// A general design: the axes are paths of its file (`--x phalanx.3.radius=80:200:25`).
+fn run_general(args: &MapArgs, file: &std::path::Path) -> anyhow::Result<()> {
+    use stablegrasp::general::report::GeneralMapReport;
+    use stablegrasp::general::scan::{GeneralMapOptions, general_map, parse_general_range};
+    super::not_for_general(
+        "--metric",
+        args.metric.is_some(),
+        " (the quality measures are the paper finger's)",
+    )?;
+    let raw = super::general_raw(file, &args.design)?;
+    stablegrasp::general::GeneralDesign::try_from(&raw)?;
+    let flag = |f: &str, a: &str| stablegrasp::Origin::Flag {
+        flag: f.into(),
+        arg: a.into(),
+    };
+    let opts = GeneralMapOptions {
+        x: parse_general_range(&raw, "--x", &args.x, 20)?,
+        y: parse_general_range(&raw, "--y", &args.y, 20)?,
+        origins: [flag("--x", &args.x), flag("--y", &args.y)],
+    };
+    super::general_not_fixed(&args.design, &opts.x.0, "--x")?;
+    super::general_not_fixed(&args.design, &opts.y.0, "--y")?;
+    if opts.x.0 == opts.y.0 {
+        return Err(stablegrasp::Error::InvalidOption {
+            option: "--y".into(),
+            value: args.y.clone(),
+            reason: format!("scans `{}` as --x does", opts.x.0.path()),
+        }
+        .into());
+    }
+    args.size.check(
+        "the map (--x × --y)",
+        "cells",
+        &[opts.x.1.points as u64, opts.y.1.points as u64],
+    )?;
+    let bar = progress_bar((opts.x.1.points * opts.y.1.points) as u64, "map");
+    let cells = general_map(&raw, &opts, &|| bar.inc(1));
+    bar.finish_and_clear();
+    let report = GeneralMapReport {
+        options: &opts,
+        cells: &cells,
+    };
+    args.output.emit(OutputSet::new(), &report, || {
+        class_map_svg(&stablegrasp::output::figures::general_map_chart(
+            &opts, &cells,
+        ))
     })
 }

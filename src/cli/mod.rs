@@ -23,6 +23,8 @@ use std::path::{Path, PathBuf};
 use anyhow::Context as _;
 use clap::Args;
 use stablegrasp::finger::variants::Variant;
+use stablegrasp::general::scan::GeneralParam;
+use stablegrasp::general::{GeneralDesign, RawGeneral};
 use stablegrasp::numerics::range::{DEFAULT_MAX_CELLS, DEFAULT_OBJECTS, check_size, parse_objects};
 use stablegrasp::output::write::{Format, OutputSet, Report, to_stdout};
 use stablegrasp::{Design, Param, RawDesign};
@@ -246,4 +248,91 @@ pub fn spinner(what: &str) -> indicatif::ProgressBar {
     } else {
         indicatif::ProgressBar::hidden()
     }
+}
+
+/// The design file when it is in the general form of docs/general-model.md.
+pub fn general_file(design: &DesignArgs) -> Option<&Path> {
+    design
+        .design
+        .as_deref()
+        .filter(|p| equilibria::is_general(p))
+}
+
+/// A general design as read with its `--set PATH=VALUE` overrides applied, before checks.
+pub fn general_raw(file: &Path, design: &DesignArgs) -> stablegrasp::Result<RawGeneral> {
+    let mut raw = RawGeneral::from_file(file)?;
+    for s in &design.sets {
+        raw.apply_set(s)?;
+    }
+    Ok(raw)
+}
+
+/// Refuse to scan a path of a general design that a `--set` fixes (the scan would override it).
+pub fn general_not_fixed(
+    design: &DesignArgs,
+    param: &GeneralParam,
+    flag: &str,
+) -> stablegrasp::Result<()> {
+    match design.sets.iter().find(|s| {
+        s.split_once('=')
+            .is_some_and(|(k, _)| k.trim() == param.path())
+    }) {
+        Some(set) => Err(stablegrasp::Error::InvalidOption {
+            option: flag.to_string(),
+            value: param.path().to_string(),
+            reason: format!("scans a value that `--set {set}` fixes: drop one of them"),
+        }),
+        None => Ok(()),
+    }
+}
+
+/// The objects of a command on a general design, each with where it came from: `--objects`
+/// replaces the file's Robj (the general form always names one) but conflicts with a
+/// `--set Robj=...`; without it, the design's own Robj (and a note says so).
+pub fn general_objects(
+    objects: &ObjectsArgs,
+    design: &DesignArgs,
+    raw: &RawGeneral,
+    size: &SizeArgs,
+) -> stablegrasp::Result<Vec<(f64, stablegrasp::Origin)>> {
+    let robj = GeneralParam::parse(raw, "--objects", "Robj", "Robj")?;
+    match &objects.objects {
+        Some(text) => {
+            general_not_fixed(design, &robj, "--objects")?;
+            let origin = stablegrasp::Origin::Flag {
+                flag: "--objects".into(),
+                arg: text.clone(),
+            };
+            Ok(
+                parse_objects("--objects", text, size.cap(DEFAULT_MAX_CELLS))?
+                    .into_iter()
+                    .map(|r| (r, origin.clone()))
+                    .collect(),
+            )
+        }
+        None => {
+            let checked = GeneralDesign::try_from(raw)?;
+            let origin = raw
+                .robj
+                .as_ref()
+                .map_or(stablegrasp::Origin::Program, |r| r.origin.clone());
+            note(&format!(
+                "objects: Robj = {} mm from {origin}",
+                checked.robj
+            ));
+            Ok(vec![(checked.robj, origin)])
+        }
+    }
+}
+
+/// Refuse an option a general design does not take yet, naming it.
+pub fn not_for_general(option: &str, given: bool, hint: &str) -> stablegrasp::Result<()> {
+    if given {
+        return Err(stablegrasp::Error::InvalidOption {
+            option: option.to_string(),
+            value: "with a general design".to_string(),
+            reason: format!("is not supported for a design in the general form{hint}"),
+        });
+    }
+    Ok(())
 }

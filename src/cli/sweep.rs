@@ -34,6 +34,9 @@ pub struct SweepArgs {
 
 /// Run the command.
 pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
+    if let Some(file) = super::general_file(&args.design) {
+        return run_general(args, file);
+    }
     let variants = args.variants.expand(&args.design)?;
     let (over, range) = parse_sweep("--over", &args.over, 50)?;
     let raw = args.design.raw()?;
@@ -66,5 +69,51 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         let designs: Vec<&stablegrasp::Design> = variants.iter().map(|v| &v.design).collect();
         let title = figure_title(&what, &designs, &[over, Param::Robj]);
         line_chart_svg(&sweep_chart(&title, &axis_label(over), &rows))
+    })
+}
+
+/// A general design: `--over PATH=FROM:TO:N` with PATH a value of its file.
+fn run_general(args: &SweepArgs, file: &std::path::Path) -> anyhow::Result<()> {
+    use stablegrasp::general::report::GeneralSweepReport;
+    use stablegrasp::general::scan::{general_sweep, parse_general_range};
+    super::not_for_general(
+        "--series/--vary",
+        !args.variants.series.is_empty() || args.variants.vary.is_some(),
+        ": sweep one design",
+    )?;
+    let raw = super::general_raw(file, &args.design)?;
+    stablegrasp::general::GeneralDesign::try_from(&raw)?;
+    let over = parse_general_range(&raw, "--over", &args.over, 50)?;
+    super::general_not_fixed(&args.design, &over.0, "--over")?;
+    if over.0.path() == "Robj" {
+        return Err(stablegrasp::Error::InvalidOption {
+            option: "--over".into(),
+            value: args.over.clone(),
+            reason: "the objects are given by --objects (a range such as --objects 15:35:11)"
+                .into(),
+        }
+        .into());
+    }
+    let objects = super::general_objects(&args.objects, &args.design, &raw, &args.size)?;
+    args.size.check(
+        "the sweep (objects × --over)",
+        "designs",
+        &[objects.len() as u64, over.1.points as u64],
+    )?;
+    let origin = stablegrasp::Origin::Flag {
+        flag: "--over".into(),
+        arg: args.over.clone(),
+    };
+    let bar = super::progress_bar((objects.len() * over.1.points) as u64, "sweep");
+    let rows = general_sweep(&raw, &over, &origin, &objects, &|| bar.inc(1))?;
+    bar.finish_and_clear();
+    let report = GeneralSweepReport {
+        over: &over.0,
+        rows: &rows,
+    };
+    args.output.emit(OutputSet::new(), &report, || {
+        line_chart_svg(&stablegrasp::output::figures::general_sweep_chart(
+            &over.0, &rows,
+        ))
     })
 }

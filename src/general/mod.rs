@@ -12,6 +12,7 @@ pub mod equilibria;
 pub mod model;
 pub mod pullout;
 pub mod report;
+pub mod scan;
 
 pub use design::{GeneralDesign, RawGeneral};
 pub use equilibria::{GeneralEquilibrium, find_general_equilibria};

@@ -10,6 +10,10 @@ use serde::Serialize;
 use crate::general::design::GeneralDesign;
 use crate::general::equilibria::{GeneralEquilibrium, Grasp, find_general_equilibria};
 use crate::general::pullout::{GeneralPullout, GeneralSample, SampleState};
+use crate::general::scan::{
+    GeneralCell, GeneralClass, GeneralLimitsOptions, GeneralLimitsRow, GeneralMapOptions,
+    GeneralParam, GeneralSweepRow,
+};
 use crate::output::write::{Report, csv_writer, json_compact};
 
 /// One contact: phalanx number (0 = palm), `profile` | `corner` | `palm`, position along the
@@ -292,5 +296,271 @@ fn state_name(s: SampleState) -> &'static str {
         SampleState::Corner => "corner",
         SampleState::Power => "power",
         SampleState::NoContact => "no_contact",
+    }
+}
+
+// ---- scans: map, sweep, limits (issue 9, item 5) ---------------------------------------------
+
+fn cell(v: Option<f64>) -> String {
+    v.map_or_else(String::new, |x| x.to_string())
+}
+
+/// `map` for a general design: `{"x", "y", "counts", "cells"}` (each cell `{"x", "y", "class",
+/// "grasp_y", "angles", "contact_force", "eigenvalue"}`), the counts as a table, or one CSV row
+/// per cell.
+#[derive(Debug, Clone, Copy)]
+pub struct GeneralMapReport<'a> {
+    /// The axes.
+    pub options: &'a GeneralMapOptions,
+    /// The cells, x fastest.
+    pub cells: &'a [GeneralCell],
+}
+
+impl GeneralMapReport<'_> {
+    fn counts(&self) -> std::collections::BTreeMap<&'static str, usize> {
+        let mut counts: std::collections::BTreeMap<&str, usize> =
+            GeneralClass::ALL.iter().map(|c| (c.name(), 0)).collect();
+        for c in self.cells {
+            *counts.entry(c.class.name()).or_default() += 1;
+        }
+        counts
+    }
+}
+
+impl Report for GeneralMapReport<'_> {
+    fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
+        let (x, y) = (self.options.x.0.path(), self.options.y.0.path());
+        writeln!(w, "{} cells over {x} × {y}", self.cells.len())?;
+        let counts = self.counts();
+        for class in GeneralClass::ALL {
+            writeln!(w, "{:>16}: {}", class.name(), counts[class.name()])?;
+        }
+        Ok(())
+    }
+
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+        json_compact(
+            w,
+            &serde_json::json!({
+                "x": self.options.x.0.path(),
+                "y": self.options.y.0.path(),
+                "counts": self.counts(),
+                "cells": self.cells,
+            }),
+        )
+    }
+
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
+        let mut c = csv_writer(w);
+        c.write_record([
+            self.options.x.0.path(),
+            self.options.y.0.path(),
+            "class",
+            "grasp_y",
+            "angles",
+            "contact_force",
+            "eigenvalue",
+        ])?;
+        for k in self.cells {
+            let angles: Vec<String> = k.angles.iter().flatten().map(f64::to_string).collect();
+            c.write_record([
+                k.x.to_string(),
+                k.y.to_string(),
+                k.class.name().to_string(),
+                cell(k.grasp_y),
+                angles.join(" "),
+                cell(k.contact_force),
+                cell(k.eigenvalue),
+            ])?;
+        }
+        c.flush()
+    }
+}
+
+/// `sweep` for a general design, in the shape of the paper form's: `{"over", "rows": [{"Robj",
+/// PATH: value, "valid_design", "class", "grasp_y", "equilibria": [...]}]}` (each equilibrium
+/// in the shape of `equilibria --json`), a tab-separated table, or CSV, one row per design.
+#[derive(Debug, Clone, Copy)]
+pub struct GeneralSweepReport<'a> {
+    /// The swept path.
+    pub over: &'a GeneralParam,
+    /// The rows, by object then value.
+    pub rows: &'a [GeneralSweepRow],
+}
+
+impl GeneralSweepReport<'_> {
+    fn records(&self) -> Vec<[String; 6]> {
+        self.rows
+            .iter()
+            .map(|r| {
+                [
+                    r.robj.to_string(),
+                    r.value.to_string(),
+                    r.outcome
+                        .grasp_y()
+                        .map_or_else(String::new, |y| format!("{y:.2}")),
+                    r.outcome.equilibria.len().to_string(),
+                    (r.outcome.class != GeneralClass::Invalid).to_string(),
+                    r.outcome.class.name().to_string(),
+                ]
+            })
+            .collect()
+    }
+
+    fn header(&self) -> [&str; 6] {
+        [
+            "Robj",
+            self.over.path(),
+            "grasp_y",
+            "equilibria",
+            "valid_design",
+            "class",
+        ]
+    }
+}
+
+impl Report for GeneralSweepReport<'_> {
+    fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
+        writeln!(w, "{}", self.header().join("\t"))?;
+        for r in self.records() {
+            writeln!(w, "{}", r.join("\t"))?;
+        }
+        Ok(())
+    }
+
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+        let rows: Vec<serde_json::Value> = self
+            .rows
+            .iter()
+            .map(|r| {
+                let mut o = serde_json::Map::new();
+                o.insert("Robj".into(), r.robj.into());
+                o.insert(self.over.path().into(), r.value.into());
+                o.insert(
+                    "valid_design".into(),
+                    (r.outcome.class != GeneralClass::Invalid).into(),
+                );
+                o.insert("class".into(), r.outcome.class.name().into());
+                o.insert("grasp_y".into(), r.outcome.grasp_y().into());
+                let eqs: Vec<EquilibriumJson> = r
+                    .outcome
+                    .equilibria
+                    .iter()
+                    .map(EquilibriumJson::from)
+                    .collect();
+                o.insert("equilibria".into(), serde_json::json!(eqs));
+                serde_json::Value::Object(o)
+            })
+            .collect();
+        json_compact(
+            w,
+            &serde_json::json!({"over": self.over.path(), "rows": rows}),
+        )
+    }
+
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
+        let mut c = csv_writer(w);
+        c.write_record(self.header())?;
+        for r in self.records() {
+            c.write_record(r)?;
+        }
+        c.flush()
+    }
+}
+
+/// `limits` for a general design, in the shape of the paper form's: `{"param", "over", "rows":
+/// [{"Robj", OVER_PATH: value, "intervals": [{"lower", "lower_reason", "upper",
+/// "upper_reason"}], "reasons"}]}`, a table, or CSV, one row per interval (a row without one
+/// has empty bounds and its reasons).
+#[derive(Debug, Clone, Copy)]
+pub struct GeneralLimitsReport<'a> {
+    /// What was scanned.
+    pub options: &'a GeneralLimitsOptions,
+    /// The rows.
+    pub rows: &'a [GeneralLimitsRow],
+}
+
+impl Report for GeneralLimitsReport<'_> {
+    fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
+        let (p, o) = (self.options.param.0.path(), self.options.over.0.path());
+        writeln!(w, "intervals of {p} with a stable grasp, against {o}")?;
+        writeln!(
+            w,
+            "{:>9}  {:>12}  intervals [lower (reason), upper (reason)]",
+            "Robj [mm]", o
+        )?;
+        for r in self.rows {
+            let text = if r.intervals.is_empty() {
+                format!("none ({})", r.reasons.join(", "))
+            } else {
+                r.intervals
+                    .iter()
+                    .map(|i| {
+                        format!(
+                            "[{:.6} ({}), {:.6} ({})]",
+                            i.lower, i.lower_reason, i.upper, i.upper_reason
+                        )
+                    })
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            };
+            writeln!(w, "{:>9}  {:>12}  {text}", r.robj, r.over)?;
+        }
+        Ok(())
+    }
+
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+        let rows: Vec<serde_json::Value> = self
+            .rows
+            .iter()
+            .map(|r| {
+                let mut o = serde_json::Map::new();
+                o.insert("Robj".into(), r.robj.into());
+                o.insert(self.options.over.0.path().into(), r.over.into());
+                o.insert("intervals".into(), serde_json::json!(r.intervals));
+                o.insert("reasons".into(), serde_json::json!(r.reasons));
+                serde_json::Value::Object(o)
+            })
+            .collect();
+        json_compact(
+            w,
+            &serde_json::json!({
+                "param": self.options.param.0.path(),
+                "over": self.options.over.0.path(),
+                "rows": rows,
+            }),
+        )
+    }
+
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
+        let mut c = csv_writer(w);
+        c.write_record([
+            "Robj",
+            self.options.over.0.path(),
+            "lower",
+            "lower_reason",
+            "upper",
+            "upper_reason",
+            "reasons",
+        ])?;
+        for r in self.rows {
+            let (robj, over) = (r.robj.to_string(), r.over.to_string());
+            if r.intervals.is_empty() {
+                let reasons = r.reasons.join(" ");
+                c.write_record([&robj, &over, "", "", "", "", &reasons])?;
+            }
+            for i in &r.intervals {
+                c.write_record([
+                    robj.clone(),
+                    over.clone(),
+                    i.lower.to_string(),
+                    i.lower_reason.clone(),
+                    i.upper.to_string(),
+                    i.upper_reason.clone(),
+                    String::new(),
+                ])?;
+            }
+        }
+        c.flush()
     }
 }

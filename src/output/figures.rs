@@ -6,6 +6,10 @@ use crate::analyses::limits::{EndReason, Interval};
 use crate::analyses::map::{Cell, CellClass, MapOptions, Metric};
 use crate::analyses::pullout::Pullout;
 use crate::finger::design::{Design, Param};
+use crate::general::scan::{
+    GeneralCell, GeneralClass, GeneralLimitsOptions, GeneralLimitsRow, GeneralMapOptions,
+    GeneralParam, GeneralSweepRow,
+};
 use crate::output::plot::{
     ClassMap, ContourChart, LineChart, Marker, Series, Stroke, SurfaceChart, nice_levels,
 };
@@ -728,5 +732,139 @@ pub fn metric_map_chart(opts: &MapOptions, cells: &[Cell], metric: Metric) -> Cl
             })
             .collect(),
         legend,
+    }
+}
+
+// ---- scans of a general design (issue 9, item 5) ---------------------------------------------
+
+/// The colours of [`GeneralClass::ALL`]: the precision grasp green as on the paper's maps, the
+/// power grasp blue, the rest as there.
+pub const GENERAL_CLASS_COLORS: [RGBColor; 6] = [
+    CLASS_COLORS[0],
+    RGBColor(40, 110, 200),
+    CLASS_COLORS[1],
+    CLASS_COLORS[2],
+    CLASS_COLORS[3],
+    CLASS_COLORS[4],
+];
+
+/// The design map of `map --plot` for a general design.
+pub fn general_map_chart(opts: &GeneralMapOptions, cells: &[GeneralCell]) -> ClassMap {
+    let index = |c: GeneralClass| GeneralClass::ALL.iter().position(|k| *k == c).unwrap_or(0);
+    ClassMap {
+        title: "Design map: stable grasp of the object (general finger)".to_string(),
+        x_label: opts.x.0.label(),
+        y_label: opts.y.0.label(),
+        xs: opts.x.1.values(),
+        ys: opts.y.1.values(),
+        classes: cells.iter().map(|c| index(c.class)).collect(),
+        legend: GeneralClass::ALL
+            .iter()
+            .zip(GENERAL_CLASS_COLORS)
+            .map(|(c, col)| (c.name().replace('_', " "), col))
+            .collect(),
+    }
+}
+
+/// The stable grasp's position against the swept value, one line per object: solid where the
+/// grasp is a precision grasp, dashed where it is a power grasp.
+pub fn general_sweep_chart(over: &GeneralParam, rows: &[GeneralSweepRow]) -> LineChart {
+    let mut objects: Vec<f64> = Vec::new();
+    for r in rows {
+        if !objects.iter().any(|o| same(*o, r.robj)) {
+            objects.push(r.robj);
+        }
+    }
+    let mut series = Vec::new();
+    for (c, &robj) in objects.iter().enumerate() {
+        let mine: Vec<&GeneralSweepRow> = rows.iter().filter(|r| same(r.robj, robj)).collect();
+        let of = |class: GeneralClass| {
+            pieces(
+                &mine,
+                |r| r.outcome.class == class,
+                |r| (r.value, r.outcome.grasp_y().unwrap_or(f64::NAN)),
+            )
+        };
+        series.push(Series {
+            label: format!("Robj={robj} precision"),
+            pieces: of(GeneralClass::Precision),
+            dashed_pieces: Vec::new(),
+            stroke: Stroke::Solid,
+            color: c,
+        });
+        let power = of(GeneralClass::Power);
+        if !power.is_empty() {
+            series.push(Series {
+                label: format!("Robj={robj} power"),
+                pieces: power,
+                dashed_pieces: Vec::new(),
+                stroke: Stroke::Dashed,
+                color: c,
+            });
+        }
+    }
+    LineChart {
+        title: format!("Stable grasp position against {}", over.path()),
+        x_label: over.label(),
+        y_label: "Object position Y [mm]".to_string(),
+        series,
+        markers: Vec::new(),
+        zero_line: false,
+        marker_note: None,
+    }
+}
+
+/// The ends of the feasible intervals against the abscissa, one colour per object: upper ends
+/// solid, lower ends dashed; ends that are only the scan's end left out.
+pub fn general_limits_chart(opts: &GeneralLimitsOptions, rows: &[GeneralLimitsRow]) -> LineChart {
+    let mut objects: Vec<f64> = Vec::new();
+    for r in rows {
+        if !objects.iter().any(|o| same(*o, r.robj)) {
+            objects.push(r.robj);
+        }
+    }
+    let mut series = Vec::new();
+    for (c, &robj) in objects.iter().enumerate() {
+        let mine: Vec<&GeneralLimitsRow> = rows.iter().filter(|r| same(r.robj, robj)).collect();
+        let most = mine.iter().map(|r| r.intervals.len()).max().unwrap_or(0);
+        for (end, stroke) in [("upper", Stroke::Solid), ("lower", Stroke::Dashed)] {
+            let mut all = Vec::new();
+            for k in 0..most {
+                let value = |r: &&GeneralLimitsRow| {
+                    r.intervals.get(k).map(|i| {
+                        if end == "upper" {
+                            (i.upper, i.upper_reason == "range_end")
+                        } else {
+                            (i.lower, i.lower_reason == "range_end")
+                        }
+                    })
+                };
+                all.extend(pieces(
+                    &mine,
+                    |r| value(r).is_some_and(|v| !v.1),
+                    |r| (r.over, value(r).map_or(f64::NAN, |v| v.0)),
+                ));
+            }
+            series.push(Series {
+                label: format!("Robj={robj} {end} limit"),
+                pieces: all,
+                dashed_pieces: Vec::new(),
+                stroke,
+                color: c,
+            });
+        }
+    }
+    LineChart {
+        title: format!(
+            "Limits of {} for a stable grasp against {}",
+            opts.param.0.path(),
+            opts.over.0.path()
+        ),
+        x_label: opts.over.0.label(),
+        y_label: opts.param.0.label(),
+        series,
+        markers: Vec::new(),
+        zero_line: false,
+        marker_note: None,
     }
 }

@@ -1,0 +1,582 @@
+//! Scans over general designs (issue 9, item 5): the design map, the sweep and the limits that
+//! `map`, `sweep` and `limits` compute for the paper's parameters, for a design in the general
+//! form, each scanned value addressed by its path in the design file (`phalanx.3.max`,
+//! `tendon.force`, `fourbar.a`, `Robj`; see [`RawGeneral::apply_setting`]).
+//!
+//! Every design of a scan is the base design with the scanned values set through the same path
+//! as `--set`, then checked ([`GeneralDesign::try_from`]); its equilibria come from
+//! [`find_general_equilibria`] (every active set, complete), and one rule judges them:
+//! [`GeneralOutcome`]. A design that the checks refuse is a cell of its own (`invalid`), not an
+//! error: a scan crosses such regions.
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::error::{Error, Origin, Result};
+use crate::general::design::{GeneralDesign, RawGeneral};
+use crate::general::equilibria::{GeneralEquilibrium, Grasp, find_general_equilibria};
+use crate::numerics::range::GridRange;
+
+/// A value of a general design addressed by its path in the design file, checked to exist in
+/// the design it scans.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+#[serde(transparent)]
+pub struct GeneralParam {
+    path: String,
+}
+
+impl GeneralParam {
+    /// The path `name` of `raw`, or an error naming `option` and `text` (the argument as typed)
+    /// when the design has no such value.
+    pub fn parse(raw: &RawGeneral, option: &str, name: &str, text: &str) -> Result<GeneralParam> {
+        let path = name.trim().to_string();
+        let mut probe = raw.clone();
+        probe
+            .apply_setting(&path, "1", Origin::Program)
+            .map_err(|e| match e {
+                Error::UnknownKey { known, .. } => Error::InvalidOption {
+                    option: option.to_string(),
+                    value: text.to_string(),
+                    reason: format!("unknown path `{path}` in this design (known: {known})"),
+                },
+                e => e,
+            })?;
+        Ok(GeneralParam { path })
+    }
+
+    /// The path, as in the design file (`phalanx.3.max`).
+    pub fn path(&self) -> &str {
+        &self.path
+    }
+
+    /// The value's unit: mm for lengths, rad for angles, N·mm/rad for springs, N for the tendon
+    /// force, N·mm for the linkage's input torque, none for the linkage's branch.
+    pub fn unit(&self) -> &'static str {
+        let key = self.path.rsplit('.').next().unwrap_or("");
+        match key {
+            "min" | "max" | "rest" | "psi" => "rad",
+            "stiffness" => "N·mm/rad",
+            "force" => "N",
+            "torque" => "N·mm",
+            "branch" => "",
+            _ => "mm",
+        }
+    }
+
+    /// An axis label: the path and its unit, `phalanx.3.max [rad]`.
+    pub fn label(&self) -> String {
+        match self.unit() {
+            "" => self.path.clone(),
+            u => format!("{} [{u}]", self.path),
+        }
+    }
+}
+
+/// Read `PATH=FROM:TO:N` for a general design: the path (checked against `raw`) and its range.
+pub fn parse_general_range(
+    raw: &RawGeneral,
+    option: &str,
+    text: &str,
+    default_points: usize,
+) -> Result<(GeneralParam, GridRange)> {
+    let (name, range) = text.split_once('=').ok_or_else(|| Error::InvalidOption {
+        option: option.to_string(),
+        value: text.to_string(),
+        reason: "expected PATH=FROM:TO:N, e.g. phalanx.3.radius=80:200:25".to_string(),
+    })?;
+    let param = GeneralParam::parse(raw, option, name, text)?;
+    Ok((param, GridRange::parse(option, range, default_points)?))
+}
+
+/// The base design `raw` with `values` set (each with the flag and argument that asked for
+/// it), checked.
+pub fn design_with(
+    raw: &RawGeneral,
+    values: &[(&GeneralParam, f64, &Origin)],
+) -> Result<GeneralDesign> {
+    let mut raw = raw.clone();
+    for (p, v, origin) in values {
+        raw.apply_setting(&p.path, &format!("{v:e}"), (*origin).clone())?;
+    }
+    GeneralDesign::try_from(&raw)
+}
+
+/// What a general design offers the object, judged from all its equilibria.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GeneralClass {
+    /// A valid stable precision grasp (only the distal phalanx touches).
+    Precision,
+    /// No valid stable precision grasp, but a valid stable power grasp.
+    Power,
+    /// Valid equilibria exist, none stable.
+    UnstableOnly,
+    /// Equilibria exist, none valid.
+    NoValid,
+    /// No equilibrium at all.
+    NoEquilibrium,
+    /// The values make an invalid design (the checks of the design file refuse it).
+    Invalid,
+}
+
+impl GeneralClass {
+    /// Every class, in legend order.
+    pub const ALL: [GeneralClass; 6] = [
+        GeneralClass::Precision,
+        GeneralClass::Power,
+        GeneralClass::UnstableOnly,
+        GeneralClass::NoValid,
+        GeneralClass::NoEquilibrium,
+        GeneralClass::Invalid,
+    ];
+
+    /// The JSON and CSV name.
+    pub fn name(self) -> &'static str {
+        match self {
+            GeneralClass::Precision => "precision",
+            GeneralClass::Power => "power",
+            GeneralClass::UnstableOnly => "unstable_only",
+            GeneralClass::NoValid => "no_valid",
+            GeneralClass::NoEquilibrium => "no_equilibrium",
+            GeneralClass::Invalid => "invalid",
+        }
+    }
+}
+
+/// Which stable grasps a scan looks for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GraspKind {
+    /// Precision grasps only (the paper's question).
+    Precision,
+    /// Power grasps only.
+    Power,
+    /// Either.
+    Any,
+}
+
+impl GraspKind {
+    /// Read `precision`, `power` or `any`.
+    pub fn parse(option: &str, text: &str) -> Result<GraspKind> {
+        match text.trim() {
+            "precision" => Ok(GraspKind::Precision),
+            "power" => Ok(GraspKind::Power),
+            "any" => Ok(GraspKind::Any),
+            _ => Err(Error::InvalidOption {
+                option: option.to_string(),
+                value: text.to_string(),
+                reason: "must be precision, power or any".to_string(),
+            }),
+        }
+    }
+
+    /// Whether `e` is a valid stable grasp of this kind.
+    pub fn admits(self, e: &GeneralEquilibrium) -> bool {
+        let kind = match self {
+            GraspKind::Precision => e.grasp == Grasp::Precision,
+            GraspKind::Power => e.grasp == Grasp::Power,
+            GraspKind::Any => true,
+        };
+        kind && e.valid() && e.stable()
+    }
+}
+
+/// One design's verdict: its class and the grasp that earns it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeneralOutcome {
+    /// The class.
+    pub class: GeneralClass,
+    /// The valid stable grasp of the class (the lowest precision grasp, else the lowest power
+    /// grasp); `None` unless the class is `precision` or `power`.
+    pub grasp: Option<GeneralEquilibrium>,
+    /// Every equilibrium, by increasing Y (empty for an invalid design).
+    pub equilibria: Vec<GeneralEquilibrium>,
+}
+
+impl GeneralOutcome {
+    /// Judge a design; `None` is an invalid one.
+    pub fn of(design: Option<&GeneralDesign>) -> GeneralOutcome {
+        match design {
+            None => GeneralOutcome {
+                class: GeneralClass::Invalid,
+                grasp: None,
+                equilibria: Vec::new(),
+            },
+            Some(f) => GeneralOutcome::from_equilibria(find_general_equilibria(f)),
+        }
+    }
+
+    /// Judge a design's equilibria.
+    pub fn from_equilibria(equilibria: Vec<GeneralEquilibrium>) -> GeneralOutcome {
+        let first = |kind: GraspKind| equilibria.iter().find(|e| kind.admits(e)).cloned();
+        let (class, grasp) = if let Some(g) = first(GraspKind::Precision) {
+            (GeneralClass::Precision, Some(g))
+        } else if let Some(g) = first(GraspKind::Power) {
+            (GeneralClass::Power, Some(g))
+        } else if equilibria.iter().any(GeneralEquilibrium::valid) {
+            (GeneralClass::UnstableOnly, None)
+        } else if !equilibria.is_empty() {
+            (GeneralClass::NoValid, None)
+        } else {
+            (GeneralClass::NoEquilibrium, None)
+        };
+        GeneralOutcome {
+            class,
+            grasp,
+            equilibria,
+        }
+    }
+
+    /// The grasp's object position (mm).
+    pub fn grasp_y(&self) -> Option<f64> {
+        self.grasp.as_ref().map(|g| g.y)
+    }
+}
+
+/// The smallest contact force of an equilibrium (N): its margin to tensile contact.
+fn smallest_force(e: &GeneralEquilibrium) -> Option<f64> {
+    e.contacts.iter().map(|c| c.force).reduce(f64::min)
+}
+
+/// The smallest eigenvalue of an equilibrium's reduced Hessian: its margin to instability.
+fn smallest_eigenvalue(e: &GeneralEquilibrium) -> Option<f64> {
+    e.hessian.eigenvalues.iter().copied().reduce(f64::min)
+}
+
+// ---- the design map --------------------------------------------------------------------------
+
+/// One cell of a general design map.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GeneralCell {
+    /// Value of the x path.
+    pub x: f64,
+    /// Value of the y path.
+    pub y: f64,
+    /// The class.
+    pub class: GeneralClass,
+    /// The grasp's object position (mm).
+    pub grasp_y: Option<f64>,
+    /// The grasp's joint angles θ1..θM (rad).
+    pub angles: Option<Vec<f64>>,
+    /// Its smallest contact force (N).
+    pub contact_force: Option<f64>,
+    /// The smallest eigenvalue of its reduced Hessian (its margin to instability).
+    pub eigenvalue: Option<f64>,
+}
+
+/// A map's axes: each a path and its grid.
+#[derive(Debug, Clone)]
+pub struct GeneralMapOptions {
+    /// The x axis.
+    pub x: (GeneralParam, GridRange),
+    /// The y axis.
+    pub y: (GeneralParam, GridRange),
+    /// The flags that gave them, for error messages (`--x`, `--y` and their arguments).
+    pub origins: [Origin; 2],
+}
+
+/// Classify every cell of the grid, x fastest (cell `j * nx + i`), in parallel; `tick` is
+/// called once per cell.
+pub fn general_map(
+    raw: &RawGeneral,
+    opts: &GeneralMapOptions,
+    tick: &(dyn Fn() + Sync),
+) -> Vec<GeneralCell> {
+    let xs = opts.x.1.values();
+    let ys = opts.y.1.values();
+    let points: Vec<(f64, f64)> = ys
+        .iter()
+        .flat_map(|&y| xs.iter().map(move |&x| (x, y)))
+        .collect();
+    points
+        .par_iter()
+        .map(|&(x, y)| {
+            let design = design_with(
+                raw,
+                &[
+                    (&opts.x.0, x, &opts.origins[0]),
+                    (&opts.y.0, y, &opts.origins[1]),
+                ],
+            )
+            .ok();
+            let o = GeneralOutcome::of(design.as_ref());
+            tick();
+            GeneralCell {
+                x,
+                y,
+                class: o.class,
+                grasp_y: o.grasp_y(),
+                angles: o.grasp.as_ref().map(|g| g.angles.clone()),
+                contact_force: o.grasp.as_ref().and_then(smallest_force),
+                eigenvalue: o.grasp.as_ref().and_then(smallest_eigenvalue),
+            }
+        })
+        .collect()
+}
+
+// ---- the sweep -------------------------------------------------------------------------------
+
+/// One design of a general sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeneralSweepRow {
+    /// The object radius (mm).
+    pub robj: f64,
+    /// The swept value.
+    pub value: f64,
+    /// The design's outcome (every equilibrium, the class, the grasp).
+    pub outcome: GeneralOutcome,
+}
+
+/// Every equilibrium of the design as `over` runs through its grid, for each object radius, in
+/// parallel; `tick` is called once per design.
+pub fn general_sweep(
+    raw: &RawGeneral,
+    over: &(GeneralParam, GridRange),
+    origin: &Origin,
+    objects: &[(f64, Origin)],
+    tick: &(dyn Fn() + Sync),
+) -> Result<Vec<GeneralSweepRow>> {
+    let robj = GeneralParam::parse(raw, "--objects", "Robj", "Robj")?;
+    let values = over.1.values();
+    let jobs: Vec<(usize, f64)> = (0..objects.len())
+        .flat_map(|k| values.iter().map(move |&v| (k, v)))
+        .collect();
+    Ok(jobs
+        .par_iter()
+        .map(|&(k, value)| {
+            let (r, ref r_origin) = objects[k];
+            let design = design_with(raw, &[(&robj, r, r_origin), (&over.0, value, origin)]).ok();
+            let outcome = GeneralOutcome::of(design.as_ref());
+            tick();
+            GeneralSweepRow {
+                robj: r,
+                value,
+                outcome,
+            }
+        })
+        .collect())
+}
+
+// ---- the limits ------------------------------------------------------------------------------
+
+/// One feasible interval of the limits' parameter and why it ends on each side.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GeneralInterval {
+    /// The lowest feasible value found (to the tolerance).
+    pub lower: f64,
+    /// Why the grasp is gone below `lower`: `range_end` (the scan ends there), `invalid_design`,
+    /// `no_equilibrium`, `neutral_stability` (the grasp meets an unstable partner and
+    /// vanishes, or turns unstable), or the violation that the grasp's continuation has
+    /// (`tensile_contact`, `beyond_tip`, `leaves_limit`, `penetrates_profile_2`, ...).
+    pub lower_reason: String,
+    /// The highest feasible value found.
+    pub upper: f64,
+    /// Why it is gone above `upper`.
+    pub upper_reason: String,
+}
+
+/// The feasible intervals at one abscissa value for one object.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GeneralLimitsRow {
+    /// The object radius (mm).
+    pub robj: f64,
+    /// The abscissa's value.
+    pub over: f64,
+    /// The intervals, ascending.
+    pub intervals: Vec<GeneralInterval>,
+    /// Without an interval: the classes the scan met (`no_valid`, `unstable_only`, ...).
+    pub reasons: Vec<String>,
+}
+
+/// What the limits scan.
+#[derive(Debug, Clone)]
+pub struct GeneralLimitsOptions {
+    /// The parameter whose feasible intervals are sought, its scan, and the flag that gave it.
+    pub param: (GeneralParam, GridRange, Origin),
+    /// The abscissa, its grid and its flag.
+    pub over: (GeneralParam, GridRange, Origin),
+    /// The object radii (mm) and where each came from.
+    pub objects: Vec<(f64, Origin)>,
+    /// The grasps that count.
+    pub kind: GraspKind,
+    /// Precision of each end, in the parameter's unit.
+    pub tolerance: f64,
+}
+
+/// The equilibria of one row's designs as the parameter changes.
+struct Row<'a> {
+    raw: RawGeneral,
+    opts: &'a GeneralLimitsOptions,
+}
+
+impl Row<'_> {
+    fn outcome(&self, value: f64) -> GeneralOutcome {
+        let p = &self.opts.param;
+        GeneralOutcome::of(design_with(&self.raw, &[(&p.0, value, &p.2)]).ok().as_ref())
+    }
+
+    fn grasp(&self, o: &GeneralOutcome) -> Option<GeneralEquilibrium> {
+        o.equilibria
+            .iter()
+            .find(|e| self.opts.kind.admits(e))
+            .cloned()
+    }
+
+    /// Bisect [inside, outside] (inside feasible) to the tolerance; the last feasible value and
+    /// why the grasp is gone beyond it.
+    fn end(&self, mut inside: f64, mut outside: f64) -> (f64, String) {
+        let tol = self.opts.tolerance;
+        let mut last_in = self.outcome(inside);
+        let mut last_out = self.outcome(outside);
+        for _ in 0..200 {
+            if (outside - inside).abs() <= tol {
+                break;
+            }
+            let mid = 0.5 * (inside + outside);
+            let o = self.outcome(mid);
+            if self.grasp(&o).is_some() {
+                inside = mid;
+                last_in = o;
+            } else {
+                outside = mid;
+                last_out = o;
+            }
+        }
+        (inside, self.reason(&last_in, &last_out))
+    }
+
+    /// Why the grasp of `inside` is not in `outside`: what became of its continuation (the
+    /// equilibrium of the same contacts and bounds nearest to it).
+    fn reason(&self, inside: &GeneralOutcome, outside: &GeneralOutcome) -> String {
+        if outside.class == GeneralClass::Invalid {
+            return "invalid_design".to_string();
+        }
+        let Some(g) = self.grasp(inside) else {
+            return "no_equilibrium".to_string();
+        };
+        let same_set = |e: &&GeneralEquilibrium| {
+            e.contacts
+                .iter()
+                .map(|c| c.candidate)
+                .eq(g.contacts.iter().map(|c| c.candidate))
+                && e.limits
+                    .iter()
+                    .map(|l| (l.joint, l.bound))
+                    .eq(g.limits.iter().map(|l| (l.joint, l.bound)))
+        };
+        let twin = outside
+            .equilibria
+            .iter()
+            .filter(same_set)
+            .min_by(|a, b| (a.y - g.y).abs().total_cmp(&(b.y - g.y).abs()));
+        match twin {
+            Some(t) if t.stable() => t
+                .violations
+                .first()
+                .cloned()
+                .unwrap_or_else(|| "no_equilibrium".to_string()),
+            Some(_) => "neutral_stability".to_string(),
+            None => {
+                let partner = inside
+                    .equilibria
+                    .iter()
+                    .filter(same_set)
+                    .any(|e| !e.stable());
+                if partner {
+                    "neutral_stability"
+                } else {
+                    "no_equilibrium"
+                }
+                .to_string()
+            }
+        }
+    }
+
+    /// The feasible intervals along the parameter's scan, and without one the classes met.
+    fn intervals(&self) -> (Vec<GeneralInterval>, Vec<String>) {
+        let xs = self.opts.param.1.values();
+        let outcomes: Vec<GeneralOutcome> = xs.iter().map(|&x| self.outcome(x)).collect();
+        let ok: Vec<bool> = outcomes.iter().map(|o| self.grasp(o).is_some()).collect();
+        let mut reasons: Vec<String> = Vec::new();
+        if !ok.contains(&true) {
+            for o in &outcomes {
+                let name = o.class.name().to_string();
+                if !reasons.contains(&name) {
+                    reasons.push(name);
+                }
+            }
+        }
+        let mut out = Vec::new();
+        let mut k = 0;
+        while k < xs.len() {
+            if !ok[k] {
+                k += 1;
+                continue;
+            }
+            let start = k;
+            while k + 1 < xs.len() && ok[k + 1] {
+                k += 1;
+            }
+            let (lo, lo_reason) = if start == 0 {
+                (xs[0], "range_end".to_string())
+            } else {
+                self.end(xs[start], xs[start - 1])
+            };
+            let (hi, hi_reason) = if k + 1 == xs.len() {
+                (xs[k], "range_end".to_string())
+            } else {
+                self.end(xs[k], xs[k + 1])
+            };
+            out.push(GeneralInterval {
+                lower: lo,
+                lower_reason: lo_reason,
+                upper: hi,
+                upper_reason: hi_reason,
+            });
+            k += 1;
+        }
+        (out, reasons)
+    }
+}
+
+/// For each object and each value of the abscissa, the intervals of the parameter in which a
+/// valid stable grasp of the asked kind exists, each end bisected to the tolerance, in
+/// parallel over the rows; `tick` is called once per row.
+pub fn general_limits(
+    raw: &RawGeneral,
+    opts: &GeneralLimitsOptions,
+    tick: &(dyn Fn() + Sync),
+) -> Result<Vec<GeneralLimitsRow>> {
+    if !(opts.tolerance > 0.0) {
+        return Err(Error::InvalidOption {
+            option: "--tolerance".into(),
+            value: opts.tolerance.to_string(),
+            reason: "must be positive".into(),
+        });
+    }
+    let robj = GeneralParam::parse(raw, "--objects", "Robj", "Robj")?;
+    let overs = opts.over.1.values();
+    let jobs: Vec<(usize, f64)> = (0..opts.objects.len())
+        .flat_map(|k| overs.iter().map(move |&v| (k, v)))
+        .collect();
+    jobs.par_iter()
+        .map(|&(k, over)| {
+            let (r, ref r_origin) = opts.objects[k];
+            let mut base = raw.clone();
+            base.apply_setting(robj.path(), &format!("{r:e}"), r_origin.clone())?;
+            base.apply_setting(
+                opts.over.0.path(),
+                &format!("{over:e}"),
+                opts.over.2.clone(),
+            )?;
+            let row = Row { raw: base, opts };
+            let (intervals, reasons) = row.intervals();
+            tick();
+            Ok(GeneralLimitsRow {
+                robj: r,
+                over,
+                intervals,
+                reasons,
+            })
+        })
+        .collect()
+}

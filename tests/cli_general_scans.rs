@@ -1,0 +1,410 @@
+//! `map`, `sweep` and `limits` on a design in the general form (issue 9, item 5): the scanned
+//! values are paths of the design file. The paper's finger written in the general form must give
+//! the paper form's answers (the closed form, an independent formulation); other fingers are
+//! checked cell by cell against `equilibria` on the same design, and against a law of the model.
+
+mod common;
+use common::{json, rejects};
+use serde_json::Value;
+
+fn close(a: f64, b: f64, tol: f64) -> bool {
+    (a - b).abs() <= tol
+}
+
+#[test]
+fn the_general_map_of_the_papers_finger_is_the_closed_forms() {
+    let g = json(&[
+        "map",
+        "--design",
+        "examples/paper-fig5.toml",
+        "--x",
+        "phalanx.2.radius=90:250:9",
+        "--y",
+        "phalanx.2.max=-0.1:1.3:9",
+        "--json",
+    ]);
+    let p = json(&[
+        "map",
+        "--x",
+        "Rph=90:250:9",
+        "--y",
+        "theta2_ml=-0.1:1.3:9",
+        "--json",
+    ]);
+    assert_eq!(g["x"], "phalanx.2.radius");
+    let (gc, pc) = (
+        g["cells"].as_array().unwrap(),
+        p["cells"].as_array().unwrap(),
+    );
+    assert_eq!(gc.len(), 81);
+    assert_eq!(gc.len(), pc.len());
+    let mut stable = 0;
+    for (a, b) in gc.iter().zip(pc) {
+        assert!(close(
+            a["x"].as_f64().unwrap(),
+            b["x"].as_f64().unwrap(),
+            1e-12
+        ));
+        assert!(close(
+            a["y"].as_f64().unwrap(),
+            b["y"].as_f64().unwrap(),
+            1e-12
+        ));
+        // A stable precision grasp exactly where the closed form has one, at the same height.
+        assert_eq!(
+            a["class"] == "precision",
+            b["class"] == "stable",
+            "{a} vs {b}"
+        );
+        if b["class"] == "stable" {
+            stable += 1;
+            let (ya, yb) = (
+                a["grasp_y"].as_f64().unwrap(),
+                b["grasp_y"].as_f64().unwrap(),
+            );
+            assert!(close(ya, yb, 1e-7), "{a} vs {b}");
+        }
+    }
+    assert!(
+        stable > 10 && stable < 81,
+        "{stable} stable cells: the grid crosses a limit"
+    );
+    let counts: u64 = g["counts"]
+        .as_object()
+        .unwrap()
+        .values()
+        .map(|v| v.as_u64().unwrap())
+        .sum();
+    assert_eq!(counts, 81);
+}
+
+#[test]
+fn the_general_limits_of_the_papers_finger_are_the_closed_forms() {
+    let g = json(&[
+        "limits",
+        "--design",
+        "examples/paper-fig5.toml",
+        "--param",
+        "phalanx.2.max",
+        "--range",
+        "-0.2:1.4:33",
+        "--over",
+        "phalanx.2.radius=90:250:3",
+        "--objects",
+        "20,40",
+        "--tolerance",
+        "1e-6",
+        "--json",
+    ]);
+    let p = json(&[
+        "limits",
+        "--param",
+        "theta2_ml",
+        "--range",
+        "-0.2:1.4:33",
+        "--over",
+        "Rph=90:250:3",
+        "--objects",
+        "20,40",
+        "--json",
+    ]);
+    let (gr, pr) = (g["rows"].as_array().unwrap(), p["rows"].as_array().unwrap());
+    assert_eq!(gr.len(), 6);
+    let mut ends = 0;
+    for (a, b) in gr.iter().zip(pr) {
+        assert_eq!(a["Robj"], b["Robj"]);
+        assert_eq!(a["phalanx.2.radius"], b["Rph"]);
+        let (ai, bi) = (
+            a["intervals"].as_array().unwrap(),
+            b["intervals"].as_array().unwrap(),
+        );
+        assert_eq!(ai.len(), bi.len(), "{a} vs {b}");
+        for (x, y) in ai.iter().zip(bi) {
+            for end in ["lower", "upper"] {
+                let (u, v) = (x[end].as_f64().unwrap(), y[end].as_f64().unwrap());
+                // Each side bisected to 1e-6 (the general one keeps its last feasible value).
+                assert!(close(u, v, 2.1e-6), "{end}: {x} vs {y}");
+                let reason = format!("{end}_reason");
+                assert_eq!(x[&reason], y[&reason], "{x} vs {y}");
+                ends += usize::from(x[&reason] != "range_end");
+            }
+        }
+    }
+    assert!(ends >= 6, "only {ends} real limits met");
+}
+
+#[test]
+fn the_general_sweep_of_the_papers_finger_is_the_closed_forms() {
+    let g = json(&[
+        "sweep",
+        "--design",
+        "examples/paper-fig5.toml",
+        "--over",
+        "phalanx.2.radius=80:250:6",
+        "--objects",
+        "20,40",
+        "--json",
+    ]);
+    let p = json(&[
+        "sweep",
+        "--over",
+        "Rph=80:250:6",
+        "--objects",
+        "20,40",
+        "--json",
+    ]);
+    let (gr, pr) = (g["rows"].as_array().unwrap(), p["rows"].as_array().unwrap());
+    assert_eq!(gr.len(), 12);
+    for (a, b) in gr.iter().zip(pr) {
+        assert_eq!(a["Robj"], b["Robj"]);
+        assert_eq!(a["phalanx.2.radius"], b["Rph"]);
+        // A precision grasp where the closed form has its grasp (the general model may add a
+        // power grasp where it has none: the palm and both phalanges touching).
+        let precision = a["class"] == "precision";
+        match (precision, b["grasp_y"].as_f64()) {
+            (true, Some(v)) => {
+                assert!(close(a["grasp_y"].as_f64().unwrap(), v, 1e-7), "{a} vs {b}")
+            }
+            (false, None) => {}
+            _ => panic!("grasp differs: {} vs {}", a["class"], b["grasp_y"]),
+        }
+        // Every equilibrium of the closed form is among the general model's.
+        for e in b["equilibria"].as_array().unwrap() {
+            let y = e["y"].as_f64().unwrap();
+            assert!(
+                a["equilibria"].as_array().unwrap().iter().any(|f| close(
+                    f["y"].as_f64().unwrap(),
+                    y,
+                    1e-7
+                )),
+                "{y} missing in {a}"
+            );
+        }
+    }
+}
+
+/// The class `equilibria` gives one design, judged by the same rule as the map's cells.
+fn class_of(design: &Value) -> &'static str {
+    let eqs = design["equilibria"].as_array().unwrap();
+    let good = |kind: &str| {
+        eqs.iter()
+            .find(|e| e["grasp"] == kind && e["stable"] == true && e["valid"] == true)
+    };
+    if good("precision").is_some() {
+        "precision"
+    } else if good("power").is_some() {
+        "power"
+    } else if eqs.iter().any(|e| e["valid"] == true) {
+        "unstable_only"
+    } else if !eqs.is_empty() {
+        "no_valid"
+    } else {
+        "no_equilibrium"
+    }
+}
+
+#[test]
+fn a_three_phalanx_map_cell_is_what_equilibria_says_of_its_design() {
+    let m = json(&[
+        "map",
+        "--design",
+        "examples/three-phalanx.toml",
+        "--x",
+        "phalanx.3.radius=90:150:2",
+        "--y",
+        "phalanx.3.max=0.4:0.9:2",
+        "--json",
+    ]);
+    let cells = m["cells"].as_array().unwrap();
+    assert_eq!(cells.len(), 4);
+    for c in cells {
+        let (x, y) = (c["x"].as_f64().unwrap(), c["y"].as_f64().unwrap());
+        let e = json(&[
+            "equilibria",
+            "--design",
+            "examples/three-phalanx.toml",
+            "--set",
+            &format!("phalanx.3.radius={x}"),
+            "--set",
+            &format!("phalanx.3.max={y}"),
+            "--json",
+        ]);
+        assert_eq!(c["class"], class_of(&e), "{c}");
+        if let Some(gy) = c["grasp_y"].as_f64() {
+            let kind = c["class"].as_str().unwrap();
+            let g = e["equilibria"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|q| q["grasp"] == kind && q["stable"] == true && q["valid"] == true)
+                .unwrap();
+            assert!(close(g["y"].as_f64().unwrap(), gy, 1e-12));
+        }
+    }
+}
+
+#[test]
+fn the_four_bars_grasp_does_not_depend_on_the_input_torque() {
+    // Without springs V is the input torque times a function of the angles: scaling the torque
+    // scales V and moves no equilibrium (a law of the model, not of the search).
+    let s = json(&[
+        "sweep",
+        "--design",
+        "examples/fourbar.toml",
+        "--over",
+        "fourbar.torque=50:800:4",
+        "--json",
+    ]);
+    let rows = s["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 4);
+    let y0 = rows[0]["grasp_y"]
+        .as_f64()
+        .expect("the four-bar holds Robj 20");
+    for r in rows {
+        assert_eq!(r["class"], "precision");
+        assert!(close(r["grasp_y"].as_f64().unwrap(), y0, 1e-7), "{r}");
+        assert_eq!(
+            r["equilibria"].as_array().unwrap().len(),
+            rows[0]["equilibria"].as_array().unwrap().len()
+        );
+    }
+}
+
+#[test]
+fn bad_scans_of_a_general_design_are_refused() {
+    let d = "examples/three-phalanx.toml";
+    rejects(
+        &[
+            "map",
+            "--design",
+            d,
+            "--x",
+            "phalanx.4.radius=1:2:2",
+            "--y",
+            "Robj=10:20:2",
+        ],
+        &["--x", "phalanx.4.radius", "phalanx numbers 1..=3"],
+    );
+    rejects(
+        &[
+            "map",
+            "--design",
+            d,
+            "--x",
+            "phalanx.3.colour=1:2:2",
+            "--y",
+            "Robj=10:20:2",
+        ],
+        &["--x", "phalanx.3.colour"],
+    );
+    rejects(
+        &[
+            "map",
+            "--design",
+            d,
+            "--set",
+            "phalanx.3.max=0.5",
+            "--x",
+            "phalanx.3.max=0.1:0.9:2",
+            "--y",
+            "Robj=10:20:2",
+        ],
+        &["--x", "phalanx.3.max", "--set phalanx.3.max=0.5"],
+    );
+    rejects(
+        &[
+            "map",
+            "--design",
+            d,
+            "--x",
+            "Robj=10:20:2",
+            "--y",
+            "Robj=10:20:2",
+        ],
+        &["--y", "Robj"],
+    );
+    rejects(
+        &[
+            "map",
+            "--design",
+            d,
+            "--x",
+            "phalanx.3.max=0.1:0.9:2",
+            "--y",
+            "Robj=10:20:2",
+            "--metric",
+            "basin",
+        ],
+        &["--metric", "general form"],
+    );
+    rejects(
+        &[
+            "limits",
+            "--design",
+            d,
+            "--param",
+            "phalanx.3.max",
+            "--over",
+            "Robj=10:20:2",
+        ],
+        &["--range", "phalanx.3.max"],
+    );
+    rejects(
+        &[
+            "limits",
+            "--design",
+            d,
+            "--param",
+            "phalanx.3.max",
+            "--range",
+            "0:1:3",
+            "--over",
+            "Robj=10:20:2",
+            "--grasp",
+            "firm",
+        ],
+        &["--grasp", "firm", "precision, power or any"],
+    );
+    rejects(
+        &[
+            "limits",
+            "--param",
+            "theta2_ml",
+            "--over",
+            "Rph=80:90:2",
+            "--grasp",
+            "power",
+        ],
+        &["--grasp", "general form"],
+    );
+    rejects(
+        &[
+            "sweep",
+            "--design",
+            d,
+            "--set",
+            "Robj=30",
+            "--over",
+            "phalanx.3.max=0.1:0.9:2",
+            "--objects",
+            "20,40",
+        ],
+        &["--objects", "--set Robj=30"],
+    );
+    rejects(
+        &["sweep", "--design", d, "--over", "phalanx.3.max"],
+        &["--over", "PATH=FROM:TO:N"],
+    );
+    rejects(
+        &[
+            "sweep",
+            "--design",
+            d,
+            "--over",
+            "phalanx.3.max=0.1:0.9:3",
+            "--vary",
+            "Robj=20,30",
+        ],
+        &["--series/--vary", "general form"],
+    );
+}
