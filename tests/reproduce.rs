@@ -99,3 +99,106 @@ fn quick_reproduction_writes_every_file_it_names() {
     assert_eq!(cells, 30, "{report}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The section "Beyond the paper": its numbers against independent paths.
+#[test]
+fn the_beyond_the_paper_section_agrees_with_the_commands() {
+    let dir = std::env::temp_dir().join(format!("stablegrasp-beyond-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = Command::cargo_bin("stablegrasp")
+        .unwrap()
+        .args([
+            "reproduce",
+            "--quick",
+            "--output-dir",
+            dir.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    assert!(report.contains("## Beyond the paper"));
+    let json = |args: &[&str]| -> serde_json::Value {
+        let o = Command::cargo_bin("stablegrasp")
+            .unwrap()
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{args:?}");
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    // The four-bar's distal phalanx is the paper's (Rph 140, d 8.5, limit π/4): against the
+    // limit the finger is one rigid body turning about its proximal joint, so the object is held
+    // where the contact normal is horizontal whatever drives it — the paper's closed-form grasp.
+    let paper = json(&["equilibria", "--json"]);
+    let y = paper["verdict"]["y"].as_f64().unwrap();
+    let fourbar: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("fourbar_equilibria.json")).unwrap(),
+    )
+    .unwrap();
+    assert!(
+        fourbar["equilibria"].as_array().unwrap().iter().any(|e| {
+            e["stable"] == true
+                && e["valid"] == true
+                && e["grasp"] == "precision"
+                && (e["y"].as_f64().unwrap() - y).abs() < 1e-7
+        }),
+        "{fourbar}"
+    );
+    // Table III's quality rows: the basin and holding force that `equilibria --json` gives the
+    // same design, and a grasp at the height Table III's check computed.
+    let text = std::fs::read_to_string(dir.join("table3_quality.csv")).unwrap();
+    let mut r = csv::Reader::from_reader(text.as_bytes());
+    let rows: Vec<csv::StringRecord> = r.records().map(|x| x.unwrap()).collect();
+    assert!(rows.len() >= 10, "{text}");
+    for row in rows.iter().step_by(4) {
+        let (rph, ratio, robj) = (&row[0], &row[1], &row[2]);
+        let r1 = if ratio == "0.47" { "10" } else { "15.5" };
+        let e = json(&[
+            "equilibria",
+            "--set",
+            &format!("Rph={rph}"),
+            "--set",
+            &format!("r1={r1}"),
+            "--set",
+            &format!("Robj={robj}"),
+            "--set",
+            "theta2_ml=0.78",
+            "--json",
+        ]);
+        let g = e["equilibria"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|q| q["stable"] == true && q["valid"] == true && !q["basin"].is_null())
+            .unwrap_or_else(|| panic!("{e}"));
+        let num = |k: usize| row[k].parse::<f64>().unwrap();
+        assert!((g["y"].as_f64().unwrap() - num(3)).abs() < 1e-9);
+        assert!(
+            (g["basin"][0].as_f64().unwrap() - num(4)).abs() < 1e-9,
+            "{g}"
+        );
+        assert!(
+            (g["basin"][1].as_f64().unwrap() - num(6)).abs() < 1e-9,
+            "{g}"
+        );
+        assert!(
+            (g["holding_force"]["out"].as_f64().unwrap() - num(8)).abs() < 1e-9,
+            "{g}"
+        );
+        assert!(
+            (g["holding_force"]["in"].as_f64().unwrap() - num(9)).abs() < 1e-9,
+            "{g}"
+        );
+    }
+    // The maps have one row per cell.
+    for (name, cells) in [("three_phalanx_map.csv", 9), ("fourbar_map.csv", 81)] {
+        let text = std::fs::read_to_string(dir.join(name)).unwrap();
+        assert_eq!(text.lines().count(), cells + 1, "{name}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -4,9 +4,11 @@
 //!
 //! One file per section of the paper: `table3` (Table III), `energy` (the landscapes of
 //! Figs. 4-6 and the pull-out forces of Figs. 7-9), `design_space` (Figs. 10-12),
-//! `gripper` (Sections II.A and IV.B) and `report` (report.md). Every file goes through
+//! `gripper` (Sections II.A and IV.B), `beyond` (what the general model and the quality measures
+//! add) and `report` (report.md). Every file goes through
 //! one writer, `Out::write`, so it can be swapped for an all-or-nothing one.
 
+mod beyond;
 mod design_space;
 mod energy;
 mod gripper;
@@ -207,8 +209,10 @@ pub fn try_reproduce(
     design_space::limits(&mut out, &mut checks, grids)?;
     progress("Section II.A and IV.B: the two-finger gripper");
     gripper::sections(&mut out, &mut checks)?;
+    progress("Beyond the paper: other contacts, general fingers, grasp quality");
+    let beyond = beyond::beyond(&mut out, &mut checks, grids, resolution == Resolution::Full)?;
 
-    let report = report::report_md(&table, &checks, &out.files);
+    let report = report::report_md(&table, &checks, &beyond, &out.files);
     out.write("report.md", &report)?;
     let mut files = out.files;
     files.rotate_right(1);

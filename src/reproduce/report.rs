@@ -29,7 +29,7 @@ fn comparisons(s: &mut String, checks: &[Check]) {
 }
 
 /// The whole report: `table` is Table III's markdown, `files` every file written before it.
-pub(super) fn report_md(table: &str, checks: &[Check], files: &[PathBuf]) -> String {
+pub(super) fn report_md(table: &str, checks: &[Check], beyond: &str, files: &[PathBuf]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -44,6 +44,7 @@ pub(super) fn report_md(table: &str, checks: &[Check], files: &[PathBuf]) -> Str
         s,
         "\n## Table III\n\nStable equilibrium positions (mm) against the limit θ2ML = 0.78 rad, the value of the experiments (MODEL.md). The last column repeats the computation at θ2ML = π/4, the value of Figs. 4-6 and 10-12: it matches every calculated value of the paper to 0.05 mm, where 0.78 rad leaves 0.2-0.4 mm, which suggests that the paper's calculated column used π/4.\n\n{table}"
     );
+    let _ = writeln!(s, "{beyond}");
     let _ = writeln!(s, "## Files\n");
     for f in files {
         let _ = writeln!(s, "- [{0}]({0})", f.display());
@@ -55,7 +56,7 @@ pub(super) fn report_md(table: &str, checks: &[Check], files: &[PathBuf]) -> Str
     );
     let _ = writeln!(
         s,
-        "- The left-most parts of the force curves, where the proximal phalanx also touches the object, and the right-most parts, where the tip's corner does: the model describes the distal phalanx's surface only (beyond the tip it is drawn dashed)."
+        "- In the paper-form curves of Figs. 7-9, the left-most parts, where the proximal phalanx also touches the object: the paper's model describes the distal phalanx only. The section \"Beyond the paper\" draws them with the general model (fig5_contacts_pullout.svg), the end corner's part too."
     );
     let _ = writeln!(s, "- The photograph of the set-up (Fig. 3).");
     s
