@@ -28,6 +28,9 @@ enum Command {
     Pullout(cli::pullout::PulloutArgs),
     /// Close the finger on an object held at Y0, release it: grasp, ejected or escaped.
     Close(cli::close::CloseArgs),
+    /// Several designs side by side, per object: grasp, holding force, basin, stiffness,
+    /// barrier and the margin to every design limit.
+    Compare(cli::compare::CompareArgs),
     /// Energy landscape V(Y, θ1): contour plot, 3-D surface, grid as CSV (Figs. 4-6).
     Landscape(cli::landscape::LandscapeArgs),
     /// A to-scale drawing of the finger and the object (the paper's Fig. 2).
@@ -63,6 +66,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Equilibria(args) => cli::equilibria::run(&args),
         Command::Pullout(args) => cli::pullout::run(&args),
         Command::Close(args) => cli::close::run(&args),
+        Command::Compare(args) => cli::compare::run(&args),
         Command::Landscape(args) => cli::landscape::run(&args),
         Command::Draw(args) => cli::draw::run(&args),
         Command::Export(args) => cli::export::run(&args),

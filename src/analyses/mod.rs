@@ -2,9 +2,10 @@
 //! the pull-out curve ([`pullout`], Section II.D), the energy landscape ([`landscape`]), the
 //! feasible interval of one parameter ([`limits`], Figs. 11-12), a two-parameter design map
 //! ([`map`]), equilibria along one parameter ([`sweep`], Fig. 10), design synthesis
-//! ([`synthesis`], Section IV.A) and how good a grasp is ([`quality`]: basin, holding force,
-//! barrier, stiffness).
+//! ([`synthesis`], Section IV.A), how good a grasp is ([`quality`]: basin, holding force,
+//! barrier, stiffness) and several designs side by side ([`compare`]).
 
+pub mod compare;
 pub mod landscape;
 pub mod limits;
 pub mod map;

@@ -8,11 +8,14 @@
 //! it does not count as margin, and a recommendation bounded by one, or at the edge of the
 //! scanned abscissa, comes with a warning to widen the scan.
 
+use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::analyses::limits::{EndReason, Interval, LimitsOptions, try_limits};
+use crate::analyses::limits::{EndReason, Interval, LimitsOptions, grasp, try_limits};
+use crate::analyses::quality::{Direction, holding_force};
 use crate::error::Result;
 use crate::finger::design::{Design, Param, Value};
+use crate::finger::equilibrium::find_equilibria;
 use crate::numerics::range::GridRange;
 
 /// Which pair of parameters is designed.
@@ -134,6 +137,14 @@ fn intersect(a: &[Interval], b: &[Interval]) -> Vec<Interval> {
     out
 }
 
+/// The design the space varies: the spring's space has no mechanical limit.
+fn space_base(base: &Design, space: Space) -> Result<Design> {
+    match space {
+        Space::Spring => base.with(Param::Theta2Ml, Value::None),
+        Space::Limit | Space::Pair { .. } => Ok(base.clone()),
+    }
+}
+
 /// Find the region for the objects over the abscissa range, scanning the ordinate over `scan`.
 pub fn try_synthesis(
     base: &Design,
@@ -144,10 +155,7 @@ pub fn try_synthesis(
     progress: &(dyn Fn() + Sync),
 ) -> Result<Synthesis> {
     let (px, py) = space.params();
-    let base = match space {
-        Space::Spring => base.with(Param::Theta2Ml, Value::None)?,
-        Space::Limit | Space::Pair { .. } => base.clone(),
-    };
+    let base = space_base(base, space)?;
     let opts = LimitsOptions {
         param: py,
         scan: *scan,
@@ -221,4 +229,153 @@ pub fn try_synthesis(
         recommended,
         warnings,
     })
+}
+
+/// What `design` recommends within the feasible region.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Objective {
+    /// The middle of the common interval with the largest margin to every limit (the paper's
+    /// Section IV.A choice; the default).
+    Margin,
+    /// The design whose smallest holding force over the objects is largest (issue 12, item 4).
+    HoldingForce,
+}
+
+/// The weakest grasp of one design over the objects: the smallest holding force
+/// ([`holding_force`], min over the objects of min(out, in)), N, which object gives it and in
+/// which direction.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Weakest {
+    /// The force (N).
+    pub force: f64,
+    /// The object's radius (mm).
+    pub robj: f64,
+    /// `out` (pulled out) or `in` (pushed in).
+    pub direction: Direction,
+}
+
+/// The smallest holding force of `f` over `objects` ([`Weakest`]): `None` when some object has no
+/// stable precision grasp (the first by Y, the grasp of the verdict, is the one held).
+pub fn weakest_grasp(f: &Design, objects: &[f64]) -> Result<Option<Weakest>> {
+    let mut weakest: Option<Weakest> = None;
+    for &robj in objects {
+        let d = f.with(Param::Robj, Value::Number(robj))?;
+        let eqs = find_equilibria(&d);
+        let Some(g) = grasp(&eqs) else {
+            return Ok(None);
+        };
+        let h = holding_force(&d, g);
+        let (force, direction) = if h.inward.force < h.out.force {
+            (h.inward.force, Direction::In)
+        } else {
+            (h.out.force, Direction::Out)
+        };
+        if weakest.is_none_or(|w| force < w.force) {
+            weakest = Some(Weakest {
+                force,
+                robj,
+                direction,
+            });
+        }
+    }
+    Ok(weakest)
+}
+
+/// The recommendation of the holding-force objective: the feasible grid point whose smallest
+/// holding force over the objects is largest.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct HoldingRecommendation {
+    /// The abscissa.
+    pub x: f64,
+    /// The ordinate: a point of the ordinate's scan inside the common interval.
+    pub y: f64,
+    /// The smallest holding force over the objects there (N), with the object that limits it.
+    pub holding_force: Weakest,
+    /// The common interval of the ordinate it lies in, with what bounds each end.
+    pub interval: Interval,
+}
+
+/// Among the grid points of the region of `s` (each abscissa of a band × each point of the
+/// ordinate's `scan` inside one of its intervals) where every object has a stable precision
+/// grasp, the one whose smallest holding force over the objects is largest (the first of equal
+/// ones, by abscissa then ordinate); `None` when no grid point holds every object. The points
+/// are evaluated in parallel; `progress` is called once per point.
+pub fn holding_force_design(
+    base: &Design,
+    space: Space,
+    s: &Synthesis,
+    scan: &GridRange,
+    objects: &[f64],
+    progress: &(dyn Fn() + Sync),
+) -> Result<Option<HoldingRecommendation>> {
+    let (px, py) = space.params();
+    let base = space_base(base, space)?;
+    let candidates = feasible_points(s, scan);
+    let scored: Vec<Option<HoldingRecommendation>> = candidates
+        .par_iter()
+        .map(|&(x, y, interval)| {
+            let d = base
+                .with(px, Value::Number(x))
+                .and_then(|d| d.with(py, Value::Number(y)));
+            let found = match d {
+                Ok(d) => weakest_grasp(&d, objects)?.map(|w| HoldingRecommendation {
+                    x,
+                    y,
+                    holding_force: w,
+                    interval,
+                }),
+                Err(_) => None,
+            };
+            progress();
+            Ok(found)
+        })
+        .collect::<Result<_>>()?;
+    Ok(scored.into_iter().flatten().fold(
+        None,
+        |best: Option<HoldingRecommendation>, r| match best {
+            Some(b) if b.holding_force.force >= r.holding_force.force => Some(b),
+            _ => Some(r),
+        },
+    ))
+}
+
+/// The grid points of the region: (abscissa, ordinate, the common interval holding it).
+pub fn feasible_points(s: &Synthesis, scan: &GridRange) -> Vec<(f64, f64, Interval)> {
+    let ys = scan.values();
+    s.bands
+        .iter()
+        .flat_map(|b| {
+            ys.iter().filter_map(move |&y| {
+                b.intervals
+                    .iter()
+                    .find(|i| i.lower <= y && y <= i.upper)
+                    .map(|i| (b.x, y, *i))
+            })
+        })
+        .collect()
+}
+
+/// Sentences about a holding-force recommendation's trust: where it sits on the edge of the
+/// scanned abscissa or of the ordinate's scan.
+pub fn holding_warnings(
+    space: Space,
+    r: &HoldingRecommendation,
+    x: &GridRange,
+    scan: &GridRange,
+) -> Vec<String> {
+    let (px, py) = space.params();
+    let mut warnings = Vec::new();
+    if r.x.to_bits() == x.from.to_bits() || r.x.to_bits() == x.to.to_bits() {
+        warnings.push(format!(
+            "the recommended {px} = {} is at the edge of the scanned range {}..{}: the best design may lie beyond it; widen --x",
+            r.x, x.from, x.to
+        ));
+    }
+    if r.y.to_bits() == scan.from.to_bits() || r.y.to_bits() == scan.to.to_bits() {
+        warnings.push(format!(
+            "the recommended {py} = {} is at the edge of the scanned range {}..{}: the best design may lie beyond it; widen --range",
+            r.y, scan.from, scan.to
+        ));
+    }
+    warnings
 }

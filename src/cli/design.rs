@@ -3,11 +3,15 @@
 
 use clap::{Args, ValueEnum};
 use stablegrasp::analyses::limits::default_scan;
-use stablegrasp::analyses::synthesis::{Space, try_synthesis};
+use stablegrasp::analyses::synthesis::{
+    Space, feasible_points, holding_force_design, holding_warnings, try_synthesis,
+};
 use stablegrasp::numerics::range::{GridRange, parse_named, parse_sweep};
-use stablegrasp::output::figures::{axis_label, figure_title, synthesis_chart};
+use stablegrasp::output::figures::{
+    axis_label, figure_title, holding_synthesis_chart, synthesis_chart,
+};
 use stablegrasp::output::plot::line_chart_svg;
-use stablegrasp::output::reports::{SynthesisReport, describe_objects};
+use stablegrasp::output::reports::{HoldingObjective, SynthesisReport, describe_objects};
 use stablegrasp::output::write::OutputSet;
 use stablegrasp::{Design, Param};
 
@@ -20,6 +24,17 @@ pub enum SpaceArg {
     Limit,
     /// K and θ20 (curved phalanx with a torsion spring, no limit).
     Spring,
+}
+
+/// What to recommend within the feasible region.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ObjectiveArg {
+    /// The middle of the common interval with the largest margin to every limit.
+    Margin,
+    /// The feasible grid point whose smallest holding force over the objects (min over the
+    /// objects of min(out, in)) is largest.
+    #[value(name = "holding_force")]
+    HoldingForce,
 }
 
 /// The region of (Rph, θ2ML) or (K, θ20) in which every listed object has a stable precision
@@ -51,6 +66,11 @@ pub struct DesignCmdArgs {
     /// it sits at the scan's end.
     #[arg(long, value_name = "FROM:TO:N", allow_hyphen_values = true)]
     range: Option<String>,
+    /// What to recommend: `margin` (the middle of the interval with the largest margin to every
+    /// limit) or `holding_force` (the grid point of the region whose smallest holding force over
+    /// the objects is largest).
+    #[arg(long, value_enum, default_value = "margin")]
+    objective: ObjectiveArg,
     /// `--csv`: one row per interval of the region; `--plot`: the region.
     #[command(flatten)]
     output: OutputArgs,
@@ -127,6 +147,19 @@ pub fn run(args: &DesignCmdArgs) -> anyhow::Result<()> {
     let bar = progress_bar((x.points * objects.len()) as u64, "design region");
     let s = try_synthesis(&design, space, &x, &scan, &objects, &|| bar.inc(1))?;
     bar.finish_and_clear();
+    let holding = match args.objective {
+        ObjectiveArg::Margin => None,
+        ObjectiveArg::HoldingForce => {
+            let points = feasible_points(&s, &scan).len();
+            let bar = progress_bar(points as u64, "holding force");
+            let r = holding_force_design(&design, space, &s, &scan, &objects, &|| bar.inc(1))?;
+            bar.finish_and_clear();
+            let warnings = r
+                .as_ref()
+                .map_or_else(Vec::new, |r| holding_warnings(space, r, &x, &scan));
+            Some((r, warnings))
+        }
+    };
     let space_name = format!("{:?}", args.space).to_lowercase();
     let report = SynthesisReport {
         space: &space_name,
@@ -134,6 +167,10 @@ pub fn run(args: &DesignCmdArgs) -> anyhow::Result<()> {
         y: py,
         objects: &objects,
         synthesis: &s,
+        holding: holding.as_ref().map(|(r, w)| HoldingObjective {
+            recommended: r.as_ref(),
+            warnings: w,
+        }),
     };
     args.output.emit(OutputSet::new(), &report, || {
         let what = format!(
@@ -141,11 +178,20 @@ pub fn run(args: &DesignCmdArgs) -> anyhow::Result<()> {
             describe_objects(&objects)
         );
         let title = figure_title(&what, &[&design], &[px, py, Param::Robj]);
-        line_chart_svg(&synthesis_chart(
-            &title,
-            &axis_label(px),
-            &axis_label(py),
-            &s,
-        ))
+        match &holding {
+            Some((r, _)) => line_chart_svg(&holding_synthesis_chart(
+                &title,
+                &axis_label(px),
+                &axis_label(py),
+                &s,
+                r.as_ref(),
+            )),
+            None => line_chart_svg(&synthesis_chart(
+                &title,
+                &axis_label(px),
+                &axis_label(py),
+                &s,
+            )),
+        }
     })
 }

@@ -3,6 +3,7 @@
 
 pub mod analyze;
 pub mod close;
+pub mod compare;
 pub mod design;
 pub mod draw;
 pub mod equilibria;

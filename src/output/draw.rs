@@ -457,6 +457,11 @@ struct View {
 
 impl View {
     fn new(shapes: &[Shape], object: (f64, f64), robj: f64, legend: f64) -> View {
+        let refs: Vec<&Shape> = shapes.iter().collect();
+        View::new_of(&refs, object, robj, legend)
+    }
+
+    fn new_of(shapes: &[&Shape], object: (f64, f64), robj: f64, legend: f64) -> View {
         let pts = shapes.iter().flat_map(|s| {
             let outline = s.outlines.iter().flatten().copied();
             let pulleys = s
@@ -787,6 +792,140 @@ fn scene_layer(
         Swatch::Ring(PURPLE),
     );
     (layer, legend)
+}
+
+/// One design of an overlay drawing ([`overlay_svg`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct OverlayFinger<'a> {
+    /// Its name in the legend.
+    pub label: &'a str,
+    /// The design (at the drawing's object).
+    pub design: &'a Design,
+    /// The grasp to draw it at; `None` when it has none (listed in the legend, not drawn).
+    pub grasp: Option<&'a Equilibrium>,
+    /// Why it has no grasp, for the legend.
+    pub note: String,
+    /// Its colour, an index into [`crate::output::plot::PALETTE`].
+    pub color: usize,
+}
+
+/// Several designs' fingers overlaid, each at its own grasp with its own object (of radius
+/// `robj`, mm) and contact, each in its own colour (the colour of its pull-out curve), to scale
+/// in mm, as an SVG document. Each phalanx is a group of class `phalanx`.
+pub fn overlay_svg(caption: &str, fingers: &[OverlayFinger], robj: f64) -> Result<String> {
+    use crate::output::plot::PALETTE;
+    let color = |k: usize| PALETTE[k % PALETTE.len()];
+    let mut drawn = Vec::new();
+    for f in fingers {
+        if let Some(e) = f.grasp {
+            let pose = FingerPose {
+                design: f.design,
+                theta1: e.theta1,
+                theta2: e.theta2,
+                contact_force: Some(e.contact_force),
+                mirrored: false,
+            };
+            drawn.push((f, e, shape(&Finger::paper(&pose), (0.0, e.y))?));
+        }
+    }
+    let mut legend = vec![
+        Entry {
+            label: "palm".into(),
+            swatch: Swatch::Patch(GREY),
+        },
+        Entry {
+            label: "line of symmetry".into(),
+            swatch: line(DARK, 1.0, Dash::Dashed),
+        },
+    ];
+    for f in fingers {
+        let (label, dash) = match f.grasp {
+            Some(e) => (
+                format!(
+                    "{}: grasp at Y = {:.1} mm ({}), its object and contact",
+                    f.label,
+                    e.y,
+                    e.state.name()
+                ),
+                Dash::Solid,
+            ),
+            None => (format!("{}: {} (not drawn)", f.label, f.note), Dash::Dashed),
+        };
+        legend.push(Entry {
+            label,
+            swatch: line(color(f.color), 3.0, dash),
+        });
+    }
+    legend.push(Entry {
+        label: format!("objects: Robj = {robj} mm (dashed, one per grasp)"),
+        swatch: line(DARK, 2.0, Dash::Dashed),
+    });
+    let room = LEGEND_WIDTH.max(legend_size(&legend).0 + 24.0);
+    let top = drawn.iter().map(|d| d.1.y).fold(robj + 10.0, f64::max);
+    let shapes: Vec<&Shape> = drawn.iter().map(|d| &d.2).collect();
+    let view = View::new_of(&shapes, (0.0, top), robj, room);
+    let mut framed = None;
+    let svg = render_svg(view.canvas, |root| {
+        framed = Some(frame(root, &view, caption)?);
+        Ok(())
+    })?;
+    let frame = framed.ok_or_else(|| Error::Plot {
+        message: "the drawing's frame was not drawn".to_string(),
+    })?;
+    let mut layer = Layer::default();
+    let px = |pts: &[(f64, f64)]| pts.iter().map(|p| frame.px(*p)).collect::<Vec<_>>();
+    // The palm between the leftmost proximal joint and its mirror image.
+    let x0 = drawn
+        .iter()
+        .map(|d| d.2.joints[0].0)
+        .fold(f64::INFINITY, f64::min);
+    let x0 = if x0.is_finite() { x0 } else { -40.0 };
+    let palm = [
+        (x0 - 12.0, -12.0),
+        (-x0 + 12.0, -12.0),
+        (-x0 + 12.0, 0.0),
+        (x0 - 12.0, 0.0),
+    ];
+    layer.shape_px(&px(&palm), GREY, 1.0, None);
+    layer.polyline_px(
+        &px(&[(0.0, frame.y.0), (0.0, frame.y.1)]),
+        DARK,
+        1.0,
+        Dash::Dashed,
+        false,
+    );
+    for (f, e, s) in &drawn {
+        let c = color(f.color);
+        for outline in &s.outlines {
+            layer.svg.push_str("<g class=\"phalanx\">\n");
+            layer.shape_px(&px(outline), c, 0.12, Some((c, 2.0)));
+            layer.svg.push_str("</g>\n");
+        }
+        for &j in &s.joints {
+            layer.circle_px(frame.px(j), 3.5, c, false);
+        }
+        for m in &s.contacts {
+            layer.circle_px(frame.px(m.at), 4.5, c, true);
+        }
+        layer.polyline_px(
+            &px(&circle_points((0.0, e.y), robj)),
+            c,
+            2.0,
+            Dash::Dashed,
+            true,
+        );
+        layer.circle_px(frame.px((0.0, e.y)), 2.5, c, true);
+    }
+    let (w, _) = legend_size(&legend);
+    let at = (frame.right - w - 8.0, frame.top + 8.0);
+    Ok(finish_svg(
+        svg,
+        &frame,
+        &Layer::default(),
+        &layer,
+        &legend,
+        Some(at),
+    ))
 }
 
 /// An arrow in mm: its shaft and its head (a triangle).

@@ -730,3 +730,134 @@ pub fn metric_map_chart(opts: &MapOptions, cells: &[Cell], metric: Metric) -> Cl
         legend,
     }
 }
+
+/// The pull-out curves of several designs on one chart (`compare --plot`): each design in its
+/// own colour (`runs`: its name, its colour index into [`crate::output::plot::PALETTE`], its
+/// curve), its equilibria marked in that colour (filled = stable: the grasp).
+pub fn compare_pullout_chart(title: &str, runs: &[(String, usize, &Pullout)]) -> LineChart {
+    let plain: Vec<(String, &Pullout)> = runs.iter().map(|r| (r.0.clone(), r.2)).collect();
+    let mut chart = pullout_chart(title, &plain);
+    for s in &mut chart.series {
+        s.color = runs[s.color].1;
+    }
+    for m in &mut chart.markers {
+        m.color = runs[m.color].1;
+    }
+    chart
+}
+
+/// Panels (complete SVG documents) laid out in rows, each row's panels side by side, as one
+/// SVG document: each panel is nested at its place, its clip path renamed so that the ids stay
+/// unique.
+pub fn tile_svg(rows: &[Vec<String>]) -> crate::error::Result<String> {
+    let size = |svg: &str| -> Option<(f64, f64)> {
+        let attr = |name: &str| -> Option<f64> {
+            let head = &svg[svg.find("<svg")?..];
+            let head = &head[..head.find('>')?];
+            let at = head.find(&format!(" {name}=\""))? + name.len() + 3;
+            head[at..].split('"').next()?.parse().ok()
+        };
+        Some((attr("width")?, attr("height")?))
+    };
+    let mut body = String::new();
+    let (mut width, mut y, mut k) = (0.0f64, 0.0f64, 0usize);
+    for row in rows {
+        let (mut x, mut height) = (0.0f64, 0.0f64);
+        for panel in row {
+            let (w, h) = size(panel).ok_or_else(|| crate::error::Error::Plot {
+                message: "a panel of the figure has no size".into(),
+            })?;
+            let start = panel.find("<svg").unwrap_or(0);
+            let inner = panel[start + 4..]
+                .replace("\"plot-area\"", &format!("\"plot-area-{k}\""))
+                .replace("#plot-area)", &format!("#plot-area-{k})"));
+            body.push_str(&format!("<svg x=\"{x}\" y=\"{y}\"{inner}"));
+            if !body.ends_with('\n') {
+                body.push('\n');
+            }
+            (x, height, k) = (x + w, height.max(h), k + 1);
+        }
+        (width, y) = (width.max(x), y + height);
+    }
+    Ok(format!(
+        "<svg width=\"{width}\" height=\"{y}\" viewBox=\"0 0 {width} {y}\" xmlns=\"http://www.w3.org/2000/svg\">\n<rect x=\"0\" y=\"0\" width=\"{width}\" height=\"{y}\" fill=\"#FFFFFF\"/>\n{body}</svg>\n"
+    ))
+}
+
+/// The figure of `compare --plot`: one row per object, its pull-out curves of every design
+/// ([`compare_pullout_chart`]) beside the drawing of their fingers at their grasps overlaid in
+/// the same colours ([`crate::output::draw::overlay_svg`]). `curves[object]` holds the curves
+/// of the designs valid at that object, in the designs' order.
+pub fn compare_figure(
+    names: &[String],
+    designs: &[Design],
+    objects: &[f64],
+    cases: &[Vec<crate::analyses::compare::Case>],
+    curves: &[Vec<Pullout>],
+) -> crate::error::Result<String> {
+    use crate::analyses::compare::Case;
+    use crate::output::draw::{OverlayFinger, overlay_svg};
+    use crate::output::plot::line_chart_svg;
+    let all: Vec<&Design> = designs.iter().collect();
+    let mut rows = Vec::new();
+    for ((robj, row), runs) in objects.iter().zip(cases).zip(curves) {
+        let valid: Vec<usize> = (0..row.len())
+            .filter(|&k| matches!(row[k], Case::Valid { .. }))
+            .collect();
+        let labelled: Vec<(String, usize, &Pullout)> = valid
+            .iter()
+            .zip(runs)
+            .map(|(&k, p)| (names[k].clone(), k, p))
+            .collect();
+        let what = format!("Pull-out force of the compared designs, Robj {robj} mm");
+        let title = figure_title(&what, &all, &[Param::Robj]);
+        let chart = line_chart_svg(&compare_pullout_chart(&title, &labelled))?;
+        let fingers: Vec<OverlayFinger> = row
+            .iter()
+            .enumerate()
+            .filter_map(|(k, c)| match c {
+                Case::Valid {
+                    design, verdict, ..
+                } => Some(OverlayFinger {
+                    label: &names[k],
+                    design,
+                    grasp: c.grasp().map(|g| &g.equilibrium),
+                    note: format!(
+                        "no stable grasp ({})",
+                        verdict.reason.map_or("unstable", |r| r.name())
+                    ),
+                    color: k,
+                }),
+                Case::Invalid(_) => None,
+            })
+            .collect();
+        let caption = format!("The designs at their grasps, Robj {robj} mm");
+        let drawing = overlay_svg(&caption, &fingers, *robj)?;
+        rows.push(vec![chart, drawing]);
+    }
+    tile_svg(&rows)
+}
+
+/// The design region of `design --objective holding_force`: [`synthesis_chart`]'s region with
+/// the holding-force recommendation marked instead of the margin's.
+pub fn holding_synthesis_chart(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    s: &crate::analyses::synthesis::Synthesis,
+    recommended: Option<&crate::analyses::synthesis::HoldingRecommendation>,
+) -> LineChart {
+    let mut chart = synthesis_chart(title, x_label, y_label, s);
+    chart.markers = recommended
+        .iter()
+        .map(|r| Marker {
+            x: r.x,
+            y: r.y,
+            filled: true,
+            color: 1,
+        })
+        .collect();
+    chart.marker_note =
+        recommended.map(|_| "recommended design (largest smallest holding force)".to_string());
+    chart
+}

@@ -880,6 +880,18 @@ pub struct SynthesisReport<'a> {
     pub objects: &'a [f64],
     /// The region and recommendation.
     pub synthesis: &'a Synthesis,
+    /// With `--objective holding_force`: its recommendation, which replaces the margin's.
+    pub holding: Option<HoldingObjective<'a>>,
+}
+
+/// The recommendation of `design --objective holding_force`: the feasible grid point whose
+/// smallest holding force over the objects is largest, and the sentences about its trust.
+#[derive(Debug, Clone, Copy)]
+pub struct HoldingObjective<'a> {
+    /// `None` when no grid point of the region holds every object.
+    pub recommended: Option<&'a crate::analyses::synthesis::HoldingRecommendation>,
+    /// Where it sits on the edge of a scan.
+    pub warnings: &'a [String],
 }
 
 /// "of radius 20-55 mm" for a list of object radii.
@@ -904,6 +916,31 @@ impl Report for SynthesisReport<'_> {
                 intervals_text(&b.intervals, 4)
             };
             writeln!(w, "{:>10.3}  {iv}", b.x)?;
+        }
+        if let Some(h) = &self.holding {
+            return match h.recommended {
+                Some(r) => {
+                    let weak = &r.holding_force;
+                    let dir = match weak.direction {
+                        crate::analyses::quality::Direction::Out => "pulled out",
+                        crate::analyses::quality::Direction::In => "pushed in",
+                    };
+                    writeln!(
+                        w,
+                        "recommended (largest smallest holding force): {px} = {:.3}, {py} = {:.4}: holding force {:.4} N, limited by Robj {} mm {dir}",
+                        r.x, r.y, weak.force, weak.robj
+                    )?;
+                    for warning in h.warnings {
+                        writeln!(w, "warning: {warning}")?;
+                    }
+                    Ok(())
+                }
+                None => writeln!(
+                    w,
+                    "no grid point of this region holds every object {} in a stable precision grasp",
+                    describe_objects(self.objects)
+                ),
+            };
         }
         match s.recommended {
             Some(r) => {
@@ -930,6 +967,21 @@ impl Report for SynthesisReport<'_> {
     }
 
     fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+        if let Some(h) = &self.holding {
+            return json_pretty(
+                w,
+                &serde_json::json!({
+                    "space": self.space,
+                    "x": self.x.symbol(),
+                    "y": self.y.symbol(),
+                    "objects": self.objects,
+                    "region": self.synthesis.bands,
+                    "objective": "holding_force",
+                    "recommended": h.recommended,
+                    "warnings": h.warnings,
+                }),
+            );
+        }
         json_pretty(
             w,
             &serde_json::json!({
@@ -1225,6 +1277,332 @@ impl Report for CloseReport<'_> {
                 opt(s.theta2),
                 s.state.name().to_string(),
             ])?;
+        }
+        c.flush()
+    }
+}
+
+/// `compare`: several designs side by side (issue 12, item 6): per object and design the stable
+/// grasps with their quality, or why there is none, and the margins to the design limits.
+#[derive(Debug, Clone, Copy)]
+pub struct CompareReport<'a> {
+    /// The designs' names (file stems, told apart).
+    pub names: &'a [String],
+    /// The design files, as given.
+    pub files: &'a [std::path::PathBuf],
+    /// The designs as read (each with its own Robj).
+    pub designs: &'a [Design],
+    /// The object radii (mm).
+    pub objects: &'a [f64],
+    /// `cases[object][design]`.
+    pub cases: &'a [Vec<crate::analyses::compare::Case>],
+}
+
+/// The verdict of one case of a comparison.
+fn case_verdict(case: &crate::analyses::compare::Case) -> Verdict {
+    use crate::analyses::compare::Case;
+    match case {
+        Case::Invalid(_) => Verdict::invalid_design(),
+        Case::Valid { verdict, .. } => *verdict,
+    }
+}
+
+/// The `g`-th stable grasp (0-based) of one case of a comparison.
+fn nth_grasp(
+    c: &crate::analyses::compare::Case,
+    g: usize,
+) -> Option<&crate::analyses::compare::GraspQuality> {
+    match c {
+        crate::analyses::compare::Case::Valid { grasps, .. } => grasps.get(g),
+        crate::analyses::compare::Case::Invalid(_) => None,
+    }
+}
+
+/// The JSON of one grasp of a comparison: as `equilibria --json` names its fields.
+fn compare_grasp_json(g: &crate::analyses::compare::GraspQuality) -> serde_json::Value {
+    let (e, q) = (&g.equilibrium, &g.quality);
+    serde_json::json!({
+        "y": e.y,
+        "state": e.state.name(),
+        "theta1": e.theta1,
+        "theta2": e.theta2,
+        "contact_force": e.contact_force,
+        "basin": [q.basin.lo.y, q.basin.hi.y],
+        "holding_force": {"out": q.holding_force.out.force, "in": q.holding_force.inward.force},
+        "barrier": {"out": q.barrier.out.energy, "in": q.barrier.inward.energy},
+        "stiffness": q.stiffness,
+    })
+}
+
+fn margin_end_json(m: &crate::analyses::compare::MarginEnd) -> serde_json::Value {
+    serde_json::json!({"distance": m.distance, "at": m.at, "reason": m.reason.name()})
+}
+
+/// The parameters with a margin in any case, in [`Param::ALL`] order.
+fn margin_params(cases: &[Vec<crate::analyses::compare::Case>]) -> Vec<Param> {
+    use crate::analyses::compare::Case;
+    Param::ALL
+        .into_iter()
+        .filter(|p| {
+            cases.iter().flatten().any(|c| match c {
+                Case::Valid { margins, .. } => margins.iter().any(|m| m.param == *p),
+                Case::Invalid(_) => false,
+            })
+        })
+        .collect()
+}
+
+impl Report for CompareReport<'_> {
+    fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
+        use crate::analyses::compare::Case;
+        let width = self
+            .names
+            .iter()
+            .map(|n| n.chars().count())
+            .fold(22, usize::max);
+        let label_width = 26;
+        let row = |w: &mut dyn Write, label: &str, cells: &[String]| -> io::Result<()> {
+            write!(w, "{label:<label_width$}")?;
+            for c in cells {
+                write!(w, "  {c:>width$}")?;
+            }
+            writeln!(w)
+        };
+        let params = margin_params(self.cases);
+        for (k, (robj, cases)) in self.objects.iter().zip(self.cases).enumerate() {
+            if k > 0 {
+                writeln!(w)?;
+            }
+            row(w, &format!("Robj = {robj} mm"), self.names)?;
+            let most = cases
+                .iter()
+                .map(|c| match c {
+                    Case::Valid { grasps, .. } => grasps.len(),
+                    Case::Invalid(_) => 0,
+                })
+                .max()
+                .unwrap_or(0)
+                .max(1);
+            for g in 0..most {
+                let prefix = if most > 1 {
+                    format!("grasp {}: ", g + 1)
+                } else {
+                    String::new()
+                };
+                let cell =
+                    |c: &Case, f: &dyn Fn(&crate::analyses::compare::GraspQuality) -> String| {
+                        nth_grasp(c, g).map_or("-".to_string(), f)
+                    };
+                let ys: Vec<String> = cases
+                    .iter()
+                    .map(|c| match (c, nth_grasp(c, g)) {
+                        (_, Some(q)) => format!("{:.3}", q.equilibrium.y),
+                        (Case::Invalid(_), _) => "invalid design".to_string(),
+                        (Case::Valid { verdict, .. }, None) if g == 0 => {
+                            format!("none: {}", verdict.reason.map_or("unstable", Reason::name))
+                        }
+                        _ => "-".to_string(),
+                    })
+                    .collect();
+                row(w, &format!("{prefix}grasp Y [mm]"), &ys)?;
+                type Field<'f> = (
+                    &'f str,
+                    &'f dyn Fn(&crate::analyses::compare::GraspQuality) -> String,
+                );
+                let fields: [Field; 7] = [
+                    ("holding force out [N]", &|q| {
+                        format!("{:.4}", q.quality.holding_force.out.force)
+                    }),
+                    ("holding force in [N]", &|q| {
+                        format!("{:.4}", q.quality.holding_force.inward.force)
+                    }),
+                    ("basin [mm]", &|q| {
+                        format!("{:.2}..{:.2}", q.quality.basin.lo.y, q.quality.basin.hi.y)
+                    }),
+                    ("stiffness [N/mm]", &|q| {
+                        format!("{:.5}", q.quality.stiffness)
+                    }),
+                    ("barrier out [N·mm]", &|q| {
+                        format!("{:.3}", q.quality.barrier.out.energy)
+                    }),
+                    ("barrier in [N·mm]", &|q| {
+                        format!("{:.3}", q.quality.barrier.inward.energy)
+                    }),
+                    ("state", &|q| q.equilibrium.state.name().to_string()),
+                ];
+                for (label, f) in fields {
+                    let cells: Vec<String> = cases.iter().map(|c| cell(c, f)).collect();
+                    row(w, &format!("{prefix}{label}"), &cells)?;
+                }
+            }
+            for p in &params {
+                for below in [true, false] {
+                    let cells: Vec<String> = cases
+                        .iter()
+                        .map(|c| match c {
+                            Case::Valid { margins, .. } => margins
+                                .iter()
+                                .find(|m| m.param == *p)
+                                .map_or("-".to_string(), |m| {
+                                    let e = if below { &m.below } else { &m.above };
+                                    format!("{:.4} {}", e.distance, e.reason.name())
+                                }),
+                            Case::Invalid(_) => "-".to_string(),
+                        })
+                        .collect();
+                    let side = if below { "-" } else { "+" };
+                    row(w, &format!("margin {p} {side} [{}]", p.unit()), &cells)?;
+                }
+            }
+            for (name, c) in self.names.iter().zip(cases) {
+                if let Case::Invalid(msg) = c {
+                    writeln!(w, "{name}: invalid design: {msg}")?;
+                } else if let (Case::Valid { verdict, .. }, None) = (c, c.grasp())
+                    && let Some(r) = verdict.reason
+                {
+                    writeln!(w, "{name}: no stable grasp: {}", r.explain())?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+        use crate::analyses::compare::Case;
+        let designs: Vec<serde_json::Value> = self
+            .names
+            .iter()
+            .zip(self.files)
+            .zip(self.designs)
+            .map(|((n, f), d)| {
+                serde_json::json!({"name": n, "file": f.display().to_string(),
+                                   "design": DesignJson::from(d)})
+            })
+            .collect();
+        let comparison: Vec<serde_json::Value> = self
+            .objects
+            .iter()
+            .zip(self.cases)
+            .map(|(robj, cases)| {
+                let per: Vec<serde_json::Value> = self
+                    .names
+                    .iter()
+                    .zip(cases)
+                    .map(|(name, c)| {
+                        let (grasps, margins, error) = match c {
+                            Case::Invalid(msg) => (Vec::new(), Vec::new(), Some(msg.clone())),
+                            Case::Valid {
+                                grasps, margins, ..
+                            } => (
+                                grasps.iter().map(compare_grasp_json).collect(),
+                                margins
+                                    .iter()
+                                    .map(|m| {
+                                        serde_json::json!({
+                                            "param": m.param.symbol(),
+                                            "value": m.value,
+                                            "below": margin_end_json(&m.below),
+                                            "above": margin_end_json(&m.above),
+                                        })
+                                    })
+                                    .collect(),
+                                None,
+                            ),
+                        };
+                        serde_json::json!({
+                            "name": name,
+                            "verdict": case_verdict(c),
+                            "error": error,
+                            "grasps": grasps,
+                            "margins": margins,
+                        })
+                    })
+                    .collect();
+                serde_json::json!({"Robj": robj, "designs": per})
+            })
+            .collect();
+        json_pretty(
+            w,
+            &serde_json::json!({
+                "designs": designs,
+                "objects": self.objects,
+                "comparison": comparison,
+            }),
+        )
+    }
+
+    /// One row per (design, object): the first stable grasp's quantities (the verdict's), the
+    /// number of stable grasps, and each parameter's margins below and above with their reasons.
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
+        use crate::analyses::compare::Case;
+        let params = margin_params(self.cases);
+        let mut header: Vec<String> = [
+            "design",
+            "Robj",
+            "stable_grasp",
+            "reason",
+            "grasps",
+            "y",
+            "state",
+            "holding_force_out",
+            "holding_force_in",
+            "basin_lo",
+            "basin_hi",
+            "barrier_out",
+            "barrier_in",
+            "stiffness",
+        ]
+        .map(String::from)
+        .to_vec();
+        for p in &params {
+            for side in ["below", "above"] {
+                header.push(format!("margin_{p}_{side}"));
+                header.push(format!("margin_{p}_{side}_reason"));
+            }
+        }
+        let mut c = csv_writer(w);
+        c.write_record(&header)?;
+        for (d, name) in self.names.iter().enumerate() {
+            for (robj, cases) in self.objects.iter().zip(self.cases) {
+                let case = &cases[d];
+                let v = case_verdict(case);
+                let g = case.grasp();
+                let q = |f: &dyn Fn(&crate::analyses::compare::GraspQuality) -> f64| {
+                    g.map_or(String::new(), |g| f(g).to_string())
+                };
+                let count = match case {
+                    Case::Valid { grasps, .. } => grasps.len(),
+                    Case::Invalid(_) => 0,
+                };
+                let mut rec = vec![
+                    name.clone(),
+                    robj.to_string(),
+                    v.stable_grasp.to_string(),
+                    v.reason.map_or(String::new(), |r| r.name().to_string()),
+                    count.to_string(),
+                    q(&|g| g.equilibrium.y),
+                    g.map_or(String::new(), |g| g.equilibrium.state.name().to_string()),
+                    q(&|g| g.quality.holding_force.out.force),
+                    q(&|g| g.quality.holding_force.inward.force),
+                    q(&|g| g.quality.basin.lo.y),
+                    q(&|g| g.quality.basin.hi.y),
+                    q(&|g| g.quality.barrier.out.energy),
+                    q(&|g| g.quality.barrier.inward.energy),
+                    q(&|g| g.quality.stiffness),
+                ];
+                let margins = match case {
+                    Case::Valid { margins, .. } => margins.as_slice(),
+                    Case::Invalid(_) => &[],
+                };
+                for p in &params {
+                    let m = margins.iter().find(|m| m.param == *p);
+                    for end in [m.map(|m| m.below), m.map(|m| m.above)] {
+                        rec.push(end.map_or(String::new(), |e| e.distance.to_string()));
+                        rec.push(end.map_or(String::new(), |e| e.reason.name().to_string()));
+                    }
+                }
+                c.write_record(&rec)?;
+            }
         }
         c.flush()
     }
