@@ -208,15 +208,16 @@ pub fn compare(
 }
 
 /// The pull-out range a comparison's figure shows for an object of radius `robj` (mm): from
-/// just above the palm to past the reach of the longest finger (L1 + L2 + d + Robj), in
-/// 0.5 mm steps.
+/// Robj + 20 mm (40 mm for the paper's 20 mm object, as Figs. 7-9 start; below it the object
+/// wedges against the proximal phalanx and the force's spike would flatten every curve) to past
+/// the reach of the longest finger (L1 + L2 + d + Robj), in 0.5 mm steps.
 pub fn pullout_range(designs: &[&Design], robj: f64) -> PulloutOptions {
     let reach = designs
         .iter()
         .map(|f| f.l1() + f.l2() + f.d() + robj)
         .fold(robj + 20.0, f64::max);
     PulloutOptions {
-        from: robj + 1.0,
+        from: robj + 20.0,
         to: reach + 10.0,
         step: 0.5,
         reverse: false,
