@@ -94,7 +94,10 @@ fn every_object_has_a_stable_grasp_at_the_recommendation() {
     let (x, y) = (r["x"].as_f64().unwrap(), r["y"].as_f64().unwrap());
     let force = r["holding_force"]["force"].as_f64().unwrap();
     let limiting = r["holding_force"]["robj"].as_f64().unwrap();
-    let direction = r["holding_force"]["direction"].as_str().unwrap().to_string();
+    let direction = r["holding_force"]["direction"]
+        .as_str()
+        .unwrap()
+        .to_string();
     assert!(force > 0.0);
     let mut smallest = f64::INFINITY;
     for robj in [20.0, 40.0] {
@@ -138,7 +141,14 @@ fn every_object_has_a_stable_grasp_at_the_recommendation() {
 /// The default objective is the margin's, byte for byte.
 #[test]
 fn the_default_objective_is_unchanged() {
-    let args = ["design", "--objects", "20,40", "--x", "Rph=90:190:6", "--json"];
+    let args = [
+        "design",
+        "--objects",
+        "20,40",
+        "--x",
+        "Rph=90:190:6",
+        "--json",
+    ];
     let default = run_ok(&args);
     let margin = run_ok(&[&args[..], &["--objective", "margin"]].concat());
     assert_eq!(default, margin);

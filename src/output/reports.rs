@@ -1368,11 +1368,12 @@ impl Report for CompareReport<'_> {
             }
             writeln!(w)
         };
-        let params = margin_params(self.cases);
         for (k, (robj, cases)) in self.objects.iter().zip(self.cases).enumerate() {
             if k > 0 {
                 writeln!(w)?;
             }
+            // The margin rows of the parameters some design has a margin of, at this object.
+            let params = margin_params(std::slice::from_ref(cases));
             row(w, &format!("Robj = {robj} mm"), self.names)?;
             let most = cases
                 .iter()
