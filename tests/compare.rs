@@ -411,3 +411,23 @@ fn objects_default_to_the_files_and_objects_replaces_them() {
         assert_eq!(d["design"]["Fa"], 10.0);
     }
 }
+
+/// `-o FILE` writes what standard output would show, atomically through the output set.
+#[test]
+fn output_file_holds_the_report() {
+    let (dir, a, b) = designs("compare-output");
+    let path = dir.join("cmp.json");
+    let stdout = run_ok(&["compare", s(&a), s(&b), "--objects", "20", "--json"]);
+    let quiet = run_ok(&[
+        "compare",
+        s(&a),
+        s(&b),
+        "--objects",
+        "20",
+        "--json",
+        "-o",
+        s(&path),
+    ]);
+    assert!(quiet.is_empty());
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), stdout);
+}
