@@ -431,3 +431,43 @@ fn output_file_holds_the_report() {
     assert!(quiet.is_empty());
     assert_eq!(std::fs::read_to_string(&path).unwrap(), stdout);
 }
+
+/// A design the object does not fit (Robj >= Rph) keeps its column with `invalid_design` and
+/// the message, as `equilibria --objects` keeps it; the others are compared as usual.
+#[test]
+fn an_object_that_does_not_fit_is_an_invalid_design_case() {
+    let (dir, a, _) = designs("compare-invalid");
+    let small = dir.join("S.toml");
+    std::fs::write(&small, "Rph = 35\n").unwrap();
+    let out = json(&["compare", s(&a), s(&small), "--objects", "20,40", "--json"]);
+    let alone = json(&[
+        "equilibria",
+        "--design",
+        s(&small),
+        "--objects",
+        "20,40",
+        "--json",
+    ]);
+    let cell = &out["comparison"][1]["designs"][1];
+    assert_eq!(cell["verdict"], alone["objects"][1]["verdict"]);
+    assert_eq!(cell["verdict"]["reason"], "invalid_design");
+    assert_eq!(cell["error"], alone["objects"][1]["error"]);
+    assert!(cell["grasps"].as_array().unwrap().is_empty());
+    assert_eq!(
+        out["comparison"][1]["designs"][0]["verdict"]["stable_grasp"],
+        true
+    );
+    let svg = dir.join("invalid.svg");
+    run_ok(&[
+        "compare",
+        s(&a),
+        s(&small),
+        "--objects",
+        "40",
+        "--plot",
+        s(&svg),
+    ]);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    roxmltree::Document::parse(&text).unwrap();
+    assert!(text.contains("S: invalid design for this object"));
+}

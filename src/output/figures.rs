@@ -815,10 +815,10 @@ pub fn compare_figure(
         let fingers: Vec<OverlayFinger> = row
             .iter()
             .enumerate()
-            .filter_map(|(k, c)| match c {
+            .map(|(k, c)| match c {
                 Case::Valid {
                     design, verdict, ..
-                } => Some(OverlayFinger {
+                } => OverlayFinger {
                     label: &names[k],
                     design,
                     grasp: c.grasp().map(|g| &g.equilibrium),
@@ -827,8 +827,14 @@ pub fn compare_figure(
                         verdict.reason.map_or("unstable", |r| r.name())
                     ),
                     color: k,
-                }),
-                Case::Invalid(_) => None,
+                },
+                Case::Invalid(_) => OverlayFinger {
+                    label: &names[k],
+                    design: &designs[k],
+                    grasp: None,
+                    note: "invalid design for this object".to_string(),
+                    color: k,
+                },
             })
             .collect();
         let caption = format!("The designs at their grasps, Robj {robj} mm");
