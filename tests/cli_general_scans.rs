@@ -408,3 +408,79 @@ fn bad_scans_of_a_general_design_are_refused() {
         &["--series/--vary", "general form"],
     );
 }
+
+#[test]
+fn the_general_design_region_of_the_papers_finger_is_the_closed_forms() {
+    let g = json(&[
+        "design",
+        "--design",
+        "examples/paper-fig5.toml",
+        "--objects",
+        "20,40",
+        "--x",
+        "phalanx.2.radius=100:200:3",
+        "--y",
+        "phalanx.2.max=-0.2:1.5:35",
+        "--json",
+    ]);
+    let p = json(&[
+        "design",
+        "--objects",
+        "20,40",
+        "--x",
+        "Rph=100:200:3",
+        "--range=-0.2:1.5:35",
+        "--json",
+    ]);
+    let (gr, pr) = (
+        g["region"].as_array().unwrap(),
+        p["region"].as_array().unwrap(),
+    );
+    assert_eq!(gr.len(), 3);
+    for (a, b) in gr.iter().zip(pr) {
+        let (ai, bi) = (
+            a["intervals"].as_array().unwrap(),
+            b["intervals"].as_array().unwrap(),
+        );
+        assert_eq!(ai.len(), bi.len(), "{a} vs {b}");
+        for (x, y) in ai.iter().zip(bi) {
+            for end in ["lower", "upper"] {
+                let (u, v) = (x[end].as_f64().unwrap(), y[end].as_f64().unwrap());
+                assert!(close(u, v, 2.1e-6), "{x} vs {y}");
+                let reason = format!("{end}_reason");
+                assert_eq!(x[&reason], y[&reason]);
+            }
+        }
+    }
+    let (gr, pr) = (&g["recommended"], &p["recommended"]);
+    assert_eq!(gr["x"], pr["x"]);
+    assert!(close(
+        gr["y"].as_f64().unwrap(),
+        pr["y"].as_f64().unwrap(),
+        2.1e-6
+    ));
+    rejects(
+        &[
+            "design",
+            "--design",
+            "examples/fourbar.toml",
+            "--x",
+            "fourbar.a=20:30:3",
+        ],
+        &["--y", "general design"],
+    );
+    rejects(
+        &[
+            "design",
+            "--design",
+            "examples/fourbar.toml",
+            "--x",
+            "fourbar.a=20:30:3",
+            "--y",
+            "phalanx.2.max=0:1:5",
+            "--objective",
+            "holding_force",
+        ],
+        &["--objective holding_force", "general form"],
+    );
+}

@@ -95,45 +95,75 @@ pub struct Synthesis {
     pub warnings: Vec<String>,
 }
 
+/// An interval of a scanned parameter with what bounds each end: what [`intersect`] and
+/// [`margin`] need, for the paper finger's [`Interval`] and the general finger's
+/// [`crate::general::scan::GeneralInterval`] alike.
+pub(crate) trait Span: Clone {
+    /// The lower end.
+    fn lower(&self) -> f64;
+    /// The upper end.
+    fn upper(&self) -> f64;
+    /// Whether the lower end is a real limit (not only the end of the scanned range).
+    fn lower_binds(&self) -> bool;
+    /// Whether the upper end is a real limit.
+    fn upper_binds(&self) -> bool;
+    /// Take the lower end, and its reason, from `other`.
+    fn lower_from(&mut self, other: &Self);
+    /// Take the upper end, and its reason, from `other`.
+    fn upper_from(&mut self, other: &Self);
+}
+
+impl Span for Interval {
+    fn lower(&self) -> f64 {
+        self.lower
+    }
+    fn upper(&self) -> f64 {
+        self.upper
+    }
+    fn lower_binds(&self) -> bool {
+        self.lower_reason != EndReason::RangeEnd
+    }
+    fn upper_binds(&self) -> bool {
+        self.upper_reason != EndReason::RangeEnd
+    }
+    fn lower_from(&mut self, other: &Self) {
+        (self.lower, self.lower_reason) = (other.lower, other.lower_reason);
+    }
+    fn upper_from(&mut self, other: &Self) {
+        (self.upper, self.upper_reason) = (other.upper, other.upper_reason);
+    }
+}
+
 /// The margin of an interval from its middle: the distance to the nearest end that is a real
 /// limit; `None` where both ends are only the scan's (the whole scanned width holds).
-fn margin(i: &Interval) -> Option<f64> {
-    let real = |r: EndReason| r != EndReason::RangeEnd;
-    (real(i.lower_reason) || real(i.upper_reason)).then_some(0.5 * (i.upper - i.lower))
+pub(crate) fn margin<S: Span>(i: &S) -> Option<f64> {
+    (i.lower_binds() || i.upper_binds()).then_some(0.5 * (i.upper() - i.lower()))
 }
 
 /// How to rank intervals for the recommendation: an interval bounded by no real limit ranks
 /// above every other, then by margin.
-fn rank(i: &Interval) -> f64 {
+pub(crate) fn rank<S: Span>(i: &S) -> f64 {
     margin(i).unwrap_or(f64::INFINITY)
 }
 
 /// Intersect two sorted lists of intervals; each end keeps the reason of the binding one.
-fn intersect(a: &[Interval], b: &[Interval]) -> Vec<Interval> {
+pub(crate) fn intersect<S: Span>(a: &[S], b: &[S]) -> Vec<S> {
     let mut out = Vec::new();
     for p in a {
         for q in b {
-            let (lower, lower_reason) = if p.lower >= q.lower {
-                (p.lower, p.lower_reason)
-            } else {
-                (q.lower, q.lower_reason)
-            };
-            let (upper, upper_reason) = if p.upper <= q.upper {
-                (p.upper, p.upper_reason)
-            } else {
-                (q.upper, q.upper_reason)
-            };
-            if lower <= upper {
-                out.push(Interval {
-                    lower,
-                    lower_reason,
-                    upper,
-                    upper_reason,
-                });
+            let mut r = p.clone();
+            if q.lower() > p.lower() {
+                r.lower_from(q);
+            }
+            if q.upper() < p.upper() {
+                r.upper_from(q);
+            }
+            if r.lower() <= r.upper() {
+                out.push(r);
             }
         }
     }
-    out.sort_by(|x, y| x.lower.total_cmp(&y.lower));
+    out.sort_by(|x, y| x.lower().total_cmp(&y.lower()));
     out
 }
 

@@ -80,6 +80,9 @@ pub struct DesignCmdArgs {
 
 /// Run the command.
 pub fn run(args: &DesignCmdArgs) -> anyhow::Result<()> {
+    if let Some(file) = super::general_file(&args.design) {
+        return run_general(args, file);
+    }
     let raw = args.design.raw()?;
     let design = Design::try_from(&raw)?;
     let preset = match args.space {
@@ -193,5 +196,82 @@ pub fn run(args: &DesignCmdArgs) -> anyhow::Result<()> {
                 &s,
             )),
         }
+    })
+}
+
+/// A general design: `--x PATH=FROM:TO:N` and `--y PATH=FROM:TO:N` name the pair of values of
+/// its file to design.
+fn run_general(args: &DesignCmdArgs, file: &std::path::Path) -> anyhow::Result<()> {
+    use stablegrasp::general::report::GeneralSynthesisReport;
+    use stablegrasp::general::scan::{
+        GeneralLimitsOptions, GraspKind, general_synthesis, parse_general_range,
+    };
+    super::not_for_general(
+        "--objective holding_force",
+        matches!(args.objective, ObjectiveArg::HoldingForce),
+        " (the holding force is the paper finger's)",
+    )?;
+    super::not_for_general(
+        "--range",
+        args.range.is_some(),
+        ": give the ordinate as --y PATH=FROM:TO:N",
+    )?;
+    let raw = super::general_raw(file, &args.design)?;
+    stablegrasp::general::GeneralDesign::try_from(&raw)?;
+    let need = |flag: &str, v: &Option<String>| {
+        v.clone().ok_or_else(|| stablegrasp::Error::InvalidOption {
+            option: flag.into(),
+            value: String::new(),
+            reason: "is needed for a general design: PATH=FROM:TO:N, a value of its file".into(),
+        })
+    };
+    let (xt, yt) = (need("--x", &args.x)?, need("--y", &args.y)?);
+    let (px, xr) = parse_general_range(&raw, "--x", &xt, 20)?;
+    let (py, yr) = parse_general_range(&raw, "--y", &yt, 32)?;
+    super::general_not_fixed(&args.design, &px, "--x")?;
+    super::general_not_fixed(&args.design, &py, "--y")?;
+    if px == py {
+        return Err(stablegrasp::Error::InvalidOption {
+            option: "--y".into(),
+            value: yt,
+            reason: format!("scans `{}` as --x does", px.path()),
+        }
+        .into());
+    }
+    let objects = super::general_objects(&args.objects, &args.design, &raw, &args.size)?;
+    let flag = |f: &str, a: &str| stablegrasp::Origin::Flag {
+        flag: f.into(),
+        arg: a.into(),
+    };
+    let opts = GeneralLimitsOptions {
+        param: (py, yr, flag("--y", &yt)),
+        over: (px, xr, flag("--x", &xt)),
+        objects,
+        kind: GraspKind::Precision,
+        tolerance: 1e-6,
+    };
+    args.size.check(
+        "the design region (--x × objects × --y)",
+        "designs",
+        &[
+            opts.over.1.points as u64,
+            opts.objects.len() as u64,
+            opts.param.1.points as u64,
+        ],
+    )?;
+    let bar = progress_bar(
+        (opts.over.1.points * opts.objects.len()) as u64,
+        "design region",
+    );
+    let s = general_synthesis(&raw, &opts, &|| bar.inc(1))?;
+    bar.finish_and_clear();
+    let report = GeneralSynthesisReport {
+        options: &opts,
+        synthesis: &s,
+    };
+    args.output.emit(OutputSet::new(), &report, || {
+        line_chart_svg(&stablegrasp::output::figures::general_synthesis_chart(
+            &opts, &s,
+        ))
     })
 }

@@ -12,7 +12,7 @@ use crate::general::equilibria::{GeneralEquilibrium, Grasp, find_general_equilib
 use crate::general::pullout::{GeneralPullout, GeneralSample, SampleState};
 use crate::general::scan::{
     GeneralCell, GeneralClass, GeneralLimitsOptions, GeneralLimitsRow, GeneralMapOptions,
-    GeneralParam, GeneralSweepRow,
+    GeneralParam, GeneralSweepRow, GeneralSynthesis,
 };
 use crate::output::write::{Report, csv_writer, json_compact};
 
@@ -553,6 +553,106 @@ impl Report for GeneralLimitsReport<'_> {
                 c.write_record([
                     robj.clone(),
                     over.clone(),
+                    i.lower.to_string(),
+                    i.lower_reason.clone(),
+                    i.upper.to_string(),
+                    i.upper_reason.clone(),
+                    String::new(),
+                ])?;
+            }
+        }
+        c.flush()
+    }
+}
+
+/// `design` for a general design, in the shape of the paper form's: `{"x", "y", "objects",
+/// "region": [{"x", "intervals": [{"lower", "lower_reason", "upper", "upper_reason"}],
+/// "reasons"}], "recommended": {"x", "y", "margin", "interval"} | null, "warnings"}`, a table, or
+/// CSV, one row per interval of the region.
+#[derive(Debug, Clone, Copy)]
+pub struct GeneralSynthesisReport<'a> {
+    /// What was scanned (the ordinate is the limits' parameter, the abscissa its `over`).
+    pub options: &'a GeneralLimitsOptions,
+    /// The region and recommendation.
+    pub synthesis: &'a GeneralSynthesis,
+}
+
+impl Report for GeneralSynthesisReport<'_> {
+    fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
+        let (px, py) = (self.options.over.0.path(), self.options.param.0.path());
+        let objects: Vec<f64> = self.options.objects.iter().map(|o| o.0).collect();
+        writeln!(w, "objects: {objects:?} mm")?;
+        writeln!(w, "{px:>16}  {py} interval holding every object")?;
+        for b in &self.synthesis.bands {
+            let iv = if b.intervals.is_empty() {
+                format!("none ({})", b.reasons.join("; "))
+            } else {
+                b.intervals
+                    .iter()
+                    .map(|i| {
+                        format!(
+                            "[{:.4} ({}), {:.4} ({})]",
+                            i.lower, i.lower_reason, i.upper, i.upper_reason
+                        )
+                    })
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            };
+            writeln!(w, "{:>16.3}  {iv}", b.x)?;
+        }
+        match &self.synthesis.recommended {
+            Some(r) => {
+                let m = match r.margin {
+                    Some(m) => format!("margin {m:.4} to the nearest limit"),
+                    None => "no limit within the scanned range".to_string(),
+                };
+                writeln!(w, "recommended: {px} = {:.3}, {py} = {:.4} ({m})", r.x, r.y)?;
+            }
+            None => writeln!(w, "no design of the scanned region holds every object")?,
+        }
+        for warning in &self.synthesis.warnings {
+            writeln!(w, "warning: {warning}")?;
+        }
+        Ok(())
+    }
+
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+        let objects: Vec<f64> = self.options.objects.iter().map(|o| o.0).collect();
+        json_compact(
+            w,
+            &serde_json::json!({
+                "x": self.options.over.0.path(),
+                "y": self.options.param.0.path(),
+                "objects": objects,
+                "region": self.synthesis.bands,
+                "recommended": self.synthesis.recommended,
+                "warnings": self.synthesis.warnings,
+            }),
+        )
+    }
+
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
+        let (px, py) = (self.options.over.0.path(), self.options.param.0.path());
+        let mut c = csv_writer(w);
+        let (lo, hi) = (format!("{py}_lower"), format!("{py}_upper"));
+        c.write_record([
+            px,
+            "interval",
+            &lo,
+            "lower_reason",
+            &hi,
+            "upper_reason",
+            "reason",
+        ])?;
+        for b in &self.synthesis.bands {
+            let x = b.x.to_string();
+            if b.intervals.is_empty() {
+                c.write_record([&x, "", "", "", "", "", &b.reasons.join("; ")])?;
+            }
+            for (k, i) in b.intervals.iter().enumerate() {
+                c.write_record([
+                    x.clone(),
+                    (k + 1).to_string(),
                     i.lower.to_string(),
                     i.lower_reason.clone(),
                     i.upper.to_string(),

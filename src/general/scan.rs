@@ -580,3 +580,144 @@ pub fn general_limits(
         })
         .collect()
 }
+
+impl crate::analyses::synthesis::Span for GeneralInterval {
+    fn lower(&self) -> f64 {
+        self.lower
+    }
+    fn upper(&self) -> f64 {
+        self.upper
+    }
+    fn lower_binds(&self) -> bool {
+        self.lower_reason != "range_end"
+    }
+    fn upper_binds(&self) -> bool {
+        self.upper_reason != "range_end"
+    }
+    fn lower_from(&mut self, other: &Self) {
+        self.lower = other.lower;
+        self.lower_reason.clone_from(&other.lower_reason);
+    }
+    fn upper_from(&mut self, other: &Self) {
+        self.upper = other.upper;
+        self.upper_reason.clone_from(&other.upper_reason);
+    }
+}
+
+// ---- the design region -----------------------------------------------------------------------
+
+/// The intervals of the ordinate that hold every object, at one abscissa value.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GeneralBand {
+    /// The abscissa's value.
+    pub x: f64,
+    /// The ordinate's intervals in which every object has a valid stable grasp of the kind asked.
+    pub intervals: Vec<GeneralInterval>,
+    /// Why there is none: per object without an interval, `Robj 40: unstable_only` with the
+    /// classes its scan met, or `no_common_interval`.
+    pub reasons: Vec<String>,
+}
+
+/// The recommended design: the middle of the common interval with the largest margin.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GeneralRecommendation {
+    /// The abscissa.
+    pub x: f64,
+    /// The ordinate, midway between the interval's ends.
+    pub y: f64,
+    /// Distance from `y` to the nearest end that is a real limit; `None` where both ends are
+    /// only the scan's.
+    pub margin: Option<f64>,
+    /// The interval it sits in.
+    pub interval: GeneralInterval,
+}
+
+/// The design region of a general finger and its recommendation (Section IV.A for any finger).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GeneralSynthesis {
+    /// One band per abscissa value.
+    pub bands: Vec<GeneralBand>,
+    /// `None` when no design of the scanned region holds every object.
+    pub recommended: Option<GeneralRecommendation>,
+    /// Where the recommendation sits on the edge of the scan.
+    pub warnings: Vec<String>,
+}
+
+/// The region of (x, y) in which every object has a valid stable grasp of the asked kind: per
+/// abscissa value, the intersection of the objects' feasible intervals of the ordinate (the
+/// limits of `opts`, with the ordinate as its parameter and the abscissa as its `over`), and the
+/// middle of the common interval with the largest margin to every limit.
+pub fn general_synthesis(
+    raw: &RawGeneral,
+    opts: &GeneralLimitsOptions,
+    tick: &(dyn Fn() + Sync),
+) -> Result<GeneralSynthesis> {
+    use crate::analyses::synthesis::{intersect, margin, rank};
+    let rows = general_limits(raw, opts, tick)?;
+    let bands: Vec<GeneralBand> = opts
+        .over
+        .1
+        .values()
+        .into_iter()
+        .map(|x| {
+            let mut common: Option<Vec<GeneralInterval>> = None;
+            let mut reasons = Vec::new();
+            for r in rows.iter().filter(|r| r.over.to_bits() == x.to_bits()) {
+                common = Some(match common {
+                    None => r.intervals.clone(),
+                    Some(c) => intersect(&c, &r.intervals),
+                });
+                if r.intervals.is_empty() {
+                    reasons.push(format!("Robj {}: {}", r.robj, r.reasons.join(", ")));
+                }
+            }
+            let intervals = common.unwrap_or_default();
+            if !intervals.is_empty() {
+                reasons.clear();
+            } else if reasons.is_empty() {
+                reasons.push("no_common_interval".to_string());
+            }
+            GeneralBand {
+                x,
+                intervals,
+                reasons,
+            }
+        })
+        .collect();
+    let recommended = bands
+        .iter()
+        .flat_map(|b| b.intervals.iter().map(move |i| (b.x, i)))
+        .max_by(|a, b| rank(a.1).total_cmp(&rank(b.1)))
+        .map(|(x, i)| GeneralRecommendation {
+            x,
+            y: 0.5 * (i.lower + i.upper),
+            margin: margin(i),
+            interval: i.clone(),
+        });
+    let mut warnings = Vec::new();
+    if let Some(r) = &recommended {
+        let (py, px) = (opts.param.0.path(), opts.over.0.path());
+        for (end, reason, at) in [
+            ("lower", &r.interval.lower_reason, r.interval.lower),
+            ("upper", &r.interval.upper_reason, r.interval.upper),
+        ] {
+            if reason == "range_end" {
+                warnings.push(format!(
+                    "the {end} end of the recommended {py} interval ({at}) is only the end of the scanned range, not a limit: widen --y"
+                ));
+            }
+        }
+        let xr = &opts.over.1;
+        if r.x.to_bits() == xr.from.to_bits() || r.x.to_bits() == xr.to.to_bits() {
+            warnings.push(format!(
+                "the recommended {px} = {} is at the edge of the scanned range {}..{}: the best design may lie beyond it; widen --x",
+                r.x, xr.from, xr.to
+            ));
+        }
+    }
+    Ok(GeneralSynthesis {
+        bands,
+        recommended,
+        warnings,
+    })
+}

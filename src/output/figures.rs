@@ -814,6 +814,44 @@ pub fn general_sweep_chart(over: &GeneralParam, rows: &[GeneralSweepRow]) -> Lin
     }
 }
 
+/// The ends of general feasible intervals along an abscissa, upper solid and lower dashed, each
+/// interval index its own pieces; ends that are only the scan's end left out.
+fn general_interval_series(
+    rows: &[(f64, &[crate::general::scan::GeneralInterval])],
+    label: impl Fn(&str) -> String,
+    color: usize,
+) -> Vec<Series> {
+    let most = rows.iter().map(|r| r.1.len()).max().unwrap_or(0);
+    let mut series = Vec::new();
+    for (end, stroke) in [("upper", Stroke::Solid), ("lower", Stroke::Dashed)] {
+        let mut all = Vec::new();
+        for k in 0..most {
+            let value = |r: &(f64, &[crate::general::scan::GeneralInterval])| {
+                r.1.get(k).map(|i| {
+                    if end == "upper" {
+                        (i.upper, i.upper_reason == "range_end")
+                    } else {
+                        (i.lower, i.lower_reason == "range_end")
+                    }
+                })
+            };
+            all.extend(pieces(
+                rows,
+                |r| value(r).is_some_and(|v| !v.1),
+                |r| (r.0, value(r).map_or(f64::NAN, |v| v.0)),
+            ));
+        }
+        series.push(Series {
+            label: label(end),
+            pieces: all,
+            dashed_pieces: Vec::new(),
+            stroke,
+            color,
+        });
+    }
+    series
+}
+
 /// The ends of the feasible intervals against the abscissa, one colour per object: upper ends
 /// solid, lower ends dashed; ends that are only the scan's end left out.
 pub fn general_limits_chart(opts: &GeneralLimitsOptions, rows: &[GeneralLimitsRow]) -> LineChart {
@@ -825,34 +863,16 @@ pub fn general_limits_chart(opts: &GeneralLimitsOptions, rows: &[GeneralLimitsRo
     }
     let mut series = Vec::new();
     for (c, &robj) in objects.iter().enumerate() {
-        let mine: Vec<&GeneralLimitsRow> = rows.iter().filter(|r| same(r.robj, robj)).collect();
-        let most = mine.iter().map(|r| r.intervals.len()).max().unwrap_or(0);
-        for (end, stroke) in [("upper", Stroke::Solid), ("lower", Stroke::Dashed)] {
-            let mut all = Vec::new();
-            for k in 0..most {
-                let value = |r: &&GeneralLimitsRow| {
-                    r.intervals.get(k).map(|i| {
-                        if end == "upper" {
-                            (i.upper, i.upper_reason == "range_end")
-                        } else {
-                            (i.lower, i.lower_reason == "range_end")
-                        }
-                    })
-                };
-                all.extend(pieces(
-                    &mine,
-                    |r| value(r).is_some_and(|v| !v.1),
-                    |r| (r.over, value(r).map_or(f64::NAN, |v| v.0)),
-                ));
-            }
-            series.push(Series {
-                label: format!("Robj={robj} {end} limit"),
-                pieces: all,
-                dashed_pieces: Vec::new(),
-                stroke,
-                color: c,
-            });
-        }
+        let mine: Vec<(f64, &[crate::general::scan::GeneralInterval])> = rows
+            .iter()
+            .filter(|r| same(r.robj, robj))
+            .map(|r| (r.over, r.intervals.as_slice()))
+            .collect();
+        series.extend(general_interval_series(
+            &mine,
+            |end| format!("Robj={robj} {end} limit"),
+            c,
+        ));
     }
     LineChart {
         title: format!(
@@ -866,6 +886,44 @@ pub fn general_limits_chart(opts: &GeneralLimitsOptions, rows: &[GeneralLimitsRo
         markers: Vec::new(),
         zero_line: false,
         marker_note: None,
+    }
+}
+
+/// The design region of a general finger (`design --plot`): the common interval's ends against
+/// the abscissa and the recommended design marked.
+pub fn general_synthesis_chart(
+    opts: &GeneralLimitsOptions,
+    s: &crate::general::scan::GeneralSynthesis,
+) -> LineChart {
+    let bands: Vec<(f64, &[crate::general::scan::GeneralInterval])> = s
+        .bands
+        .iter()
+        .map(|b| (b.x, b.intervals.as_slice()))
+        .collect();
+    let objects: Vec<String> = opts.objects.iter().map(|o| o.0.to_string()).collect();
+    LineChart {
+        title: format!(
+            "Designs holding every object (Robj {} mm)",
+            objects.join(", ")
+        ),
+        x_label: opts.over.0.label(),
+        y_label: opts.param.0.label(),
+        series: general_interval_series(&bands, |end| format!("{end} limit for every object"), 0),
+        markers: s
+            .recommended
+            .iter()
+            .map(|r| Marker {
+                x: r.x,
+                y: r.y,
+                filled: true,
+                color: 1,
+            })
+            .collect(),
+        zero_line: false,
+        marker_note: s
+            .recommended
+            .as_ref()
+            .map(|_| "recommended design (largest margin)".to_string()),
     }
 }
 
