@@ -22,6 +22,7 @@ pub mod energy;
 pub mod equilibrium;
 pub mod map;
 pub mod pullout;
+pub mod quality;
 pub mod report;
 pub mod sweep;
 

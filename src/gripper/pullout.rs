@@ -253,22 +253,7 @@ pub fn relaxed_configurations(f: &Design, x: f64, y: f64) -> Vec<Relaxed> {
             {
                 continue;
             }
-            // The free closed form must describe this configuration (the same branch) ...
-            let Some((t2, dt2)) =
-                first_derivative(|t: Dual64| theta2_from_contact(f, t, x.into(), y.into()), t)
-            else {
-                continue;
-            };
-            if !((t2 - ml).abs() < 1e-8) {
-                continue;
-            }
-            // ... and V must rise when θ2 leaves the limit (decreases).
-            let (_, g) = first_derivative(
-                |t: Dual64| free_energy(f, t, x.into(), y.into()).unwrap_or(Dual64::from(0.0)),
-                t,
-            );
-            let away = -dt2.signum();
-            if g * away >= 0.0 {
+            if limit_pressure(f, t, x, y).is_some_and(|p| p >= 0.0) {
                 out.push(Relaxed {
                     mode: FingerMode::Limit { branch },
                     theta1: t,
@@ -278,6 +263,31 @@ pub fn relaxed_configurations(f: &Design, x: f64, y: f64) -> Vec<Relaxed> {
         }
     }
     out
+}
+
+/// How hard the contact presses a finger against its mechanical limit, in the energy form of
+/// Eq. 13: with the object held at (x, y) (finger frame) and the finger at the limit with
+/// proximal angle `theta1`, the rise of V per radian of θ1 as the finger leaves the limit along
+/// its free contact curve (θ2 decreasing), N·mm/rad. The limit holds where it is >= 0. `None`
+/// where the design has no limit or the free closed form does not describe this configuration
+/// (another branch of the contact condition).
+pub fn limit_pressure(f: &Design, theta1: f64, x: f64, y: f64) -> Option<f64> {
+    let ml = f.limit()?;
+    // The free closed form must describe this configuration (the same branch) ...
+    let (t2, dt2) = first_derivative(
+        |t: Dual64| theta2_from_contact(f, t, x.into(), y.into()),
+        theta1,
+    )?;
+    if !((t2 - ml).abs() < 1e-8) {
+        return None;
+    }
+    // ... and V must rise when θ2 leaves the limit (decreases).
+    let (_, g) = first_derivative(
+        |t: Dual64| free_energy(f, t, x.into(), y.into()).unwrap_or(Dual64::from(0.0)),
+        theta1,
+    );
+    let away = -dt2.signum();
+    Some(g * away)
 }
 
 /// The relaxed configuration nearest to `hint` (θ1, rad) — continuation — or, without a hint,
@@ -335,6 +345,31 @@ fn hold(g: &Gripper, x: f64, y: f64, hints: [Option<f64>; 2]) -> Option<Held> {
         derivatives: d,
         fx,
         kx,
+    })
+}
+
+/// The gripper relaxed with the object held at a prescribed position.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RelaxedForce {
+    /// The force (∂V/∂X, ∂V/∂Y) (N) that holds the object there: by the envelope theorem the
+    /// partial derivatives of V at the relaxed configuration.
+    pub force: [f64; 2],
+    /// V at the relaxed configuration (N·mm).
+    pub energy: f64,
+    /// The left and the right finger.
+    pub fingers: [Relaxed; 2],
+}
+
+/// The gripper with the object held at (x, y) and both fingers relaxed ([`relax`], continued
+/// from the θ1 `hints` of the left and right finger, or from open without them). `None` where a
+/// finger cannot hold the object there, or the object is not between the proximal joints.
+pub fn relaxed_force(g: &Gripper, x: f64, y: f64, hints: [Option<f64>; 2]) -> Option<RelaxedForce> {
+    let h = hold(g, x, y, hints)?;
+    let n = h.derivatives.gradient.len();
+    Some(RelaxedForce {
+        force: [h.derivatives.gradient[n - 2], h.derivatives.gradient[n - 1]],
+        energy: h.derivatives.value,
+        fingers: [h.left, h.right],
     })
 }
 
