@@ -1,5 +1,6 @@
-//! The Section II.A sweep at 100 x 100 x 100 designs (target: under 1 s), and the gripper's
-//! equilibrium search and pull-out curve on the default design.
+//! The Section II.A sweep at 100 x 100 x 100 designs (target: under 1 s), the gripper's
+//! equilibrium search and pull-out curve on the default design, and the polar holding force of
+//! one gripper grasp (72 directions).
 
 use std::time::Duration;
 
@@ -39,5 +40,24 @@ fn equilibria(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, sweep, equilibria);
+fn quality(c: &mut Criterion) {
+    use stablegrasp::gripper::quality::{polar_holding, stiffness};
+    let g = Gripper::symmetric(Design::default());
+    let grasp = find_gripper_equilibria(&g)
+        .into_iter()
+        .find(|e| e.is_stable_grasp())
+        .unwrap();
+    let mut group = c.benchmark_group("gripper quality");
+    group.sample_size(20);
+    group.bench_function(
+        "polar holding force, 72 directions (Fig. 5 fingers, rayon)",
+        |b| b.iter(|| polar_holding(std::hint::black_box(&g), &grasp, 72).unwrap()),
+    );
+    group.bench_function("2x2 stiffness (Fig. 5 fingers)", |b| {
+        b.iter(|| stiffness(std::hint::black_box(&grasp)))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, sweep, equilibria, quality);
 criterion_main!(benches);

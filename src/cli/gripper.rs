@@ -1,5 +1,5 @@
 //! `stablegrasp gripper ...`: the two-finger gripper (equilibria, the Section II.A sweep, the
-//! pull-out curve).
+//! pull-out curve, the quality of its grasps).
 
 use std::path::PathBuf;
 
@@ -9,10 +9,15 @@ use stablegrasp::Error;
 use stablegrasp::gripper::equilibrium::GripperEquilibrium;
 use stablegrasp::gripper::map::{MapSpec, class_map_svg};
 use stablegrasp::gripper::pullout::{PulloutSpec, pullout};
+use stablegrasp::gripper::quality::{
+    DEFAULT_DIRECTIONS, PolarHolding, check_directions, grasp_qualities,
+};
+use stablegrasp::gripper::report::GripperQualityReport;
 use stablegrasp::gripper::sweep::{Range, SweepParam, SweepSpec, run_sweep};
 use stablegrasp::gripper::{Gripper, find_gripper_equilibria};
 use stablegrasp::numerics::range::{DEFAULT_MAX_GRIPPER_DESIGNS, check_size};
 use stablegrasp::output::draw::{FingerPose, scene_svg};
+use stablegrasp::output::figures::polar_chart;
 use stablegrasp::output::plot::line_chart_svg;
 use stablegrasp::output::reports::{
     GripperEquilibriaReport, GripperPulloutReport, GripperSweepReport, gripper_pullout_chart,
@@ -38,6 +43,20 @@ enum GripperCommand {
     Pullout(PulloutArgs),
     /// A to-scale drawing of both fingers and the object at an equilibrium.
     Draw(DrawArgs),
+    /// Each stable grasp's 2×2 stiffness and its holding force in every direction of the plane.
+    Quality(QualityArgs),
+}
+
+#[derive(Args, Debug)]
+struct QualityArgs {
+    #[command(flatten)]
+    design: GripperDesignArgs,
+    /// Number of directions α = 360° k / N of the disturbance (1 to 3600).
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_DIRECTIONS)]
+    directions: usize,
+    /// `--plot`: the polar holding force P(α) of every stable grasp.
+    #[command(flatten)]
+    output: OutputArgs,
 }
 
 #[derive(Args, Debug)]
@@ -157,7 +176,48 @@ pub fn run(args: &GripperArgs) -> anyhow::Result<()> {
         GripperCommand::Sweep(a) => sweep(a),
         GripperCommand::Pullout(a) => pull(a),
         GripperCommand::Draw(a) => draw(a),
+        GripperCommand::Quality(a) => quality(a),
     }
+}
+
+fn quality(args: &QualityArgs) -> anyhow::Result<()> {
+    check_directions(args.directions)?;
+    let g = args.design.load()?;
+    let bar = spinner("gripper quality");
+    let grasps = grasp_qualities(&g, args.directions)?;
+    bar.finish_and_clear();
+    let report = GripperQualityReport {
+        gripper: &g,
+        directions: args.directions,
+        grasps: &grasps,
+    };
+    args.output.emit(OutputSet::new(), &report, || {
+        if grasps.is_empty() {
+            return Err(Error::InvalidOption {
+                option: "--plot".to_string(),
+                value: "-".to_string(),
+                reason: "the gripper has no stable precision grasp to draw".to_string(),
+            });
+        }
+        let curves: Vec<(String, &PolarHolding)> = grasps
+            .iter()
+            .map(|q| {
+                (
+                    format!(
+                        "P(α), grasp {} at X = {:.1}, Y = {:.1} mm",
+                        q.index + 1,
+                        q.equilibrium.x,
+                        q.equilibrium.y
+                    ),
+                    &q.holding,
+                )
+            })
+            .collect();
+        polar_chart(
+            "Gripper holding force by direction (object free in x and y)",
+            &curves,
+        )
+    })
 }
 
 fn draw(args: &DrawArgs) -> anyhow::Result<()> {

@@ -7,6 +7,7 @@ use serde::{Serialize, Serializer};
 
 use super::equilibrium::{FingerAt, GripperEquilibrium};
 use super::pullout::{Loss, LossReason, Pullout, PulloutSample, Relaxed};
+use super::quality::{DirectionHolding, GraspQuality, Stiffness};
 use super::sweep::{Infeasible, SweepResult};
 use super::{Gripper, Side};
 use crate::finger::design::DesignJson;
@@ -579,4 +580,222 @@ pub fn pullout_table(g: &Gripper, p: &Pullout) -> String {
         }
     }
     s
+}
+
+// ---- `gripper quality` -------------------------------------------------------------------------
+
+/// The holding force in one direction, as JSON.
+#[derive(Debug, Clone, Serialize)]
+pub struct DirectionJson {
+    /// The direction α of the disturbance (degrees from +x, counter-clockwise).
+    pub alpha_deg: f64,
+    /// The largest disturbance P (N) the grasp withstands in that direction.
+    pub force: f64,
+    /// Why the branch ends: `fold`, `lost_contact`, `over_tip`, `state_switch`,
+    /// `out_of_reach` or `force_cap`.
+    pub reason: &'static str,
+    /// The finger that ends it (`left`, `right`), or null.
+    pub finger: Option<Side>,
+    /// The object's position at the end (mm).
+    pub x: f64,
+    /// The object's position at the end (mm).
+    pub y: f64,
+    /// The object's displacement from the grasp at the end (mm).
+    pub displacement: [f64; 2],
+    /// Each finger's state at the end.
+    pub states: StatesJson,
+}
+
+/// Both fingers' states.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct StatesJson {
+    /// The left finger: `free` or `limit`.
+    pub left: State,
+    /// The right finger.
+    pub right: State,
+}
+
+impl From<&DirectionHolding> for DirectionJson {
+    fn from(d: &DirectionHolding) -> Self {
+        DirectionJson {
+            alpha_deg: d.angle.to_degrees(),
+            force: d.force,
+            reason: d.reason.name(),
+            finger: d.finger,
+            x: d.x,
+            y: d.y,
+            displacement: d.displacement,
+            states: StatesJson {
+                left: d.states[0],
+                right: d.states[1],
+            },
+        }
+    }
+}
+
+/// One stable grasp's quality, as JSON.
+#[derive(Debug, Clone, Serialize)]
+pub struct GraspQualityJson {
+    /// Its number among `gripper equilibria`'s equilibria (1-based).
+    pub equilibrium: usize,
+    /// The object's position (mm).
+    pub x: f64,
+    /// The object's position (mm).
+    pub y: f64,
+    /// Both fingers' states at the grasp.
+    pub states: StatesJson,
+    /// The 2×2 stiffness with the fingers relaxed (N/mm).
+    pub stiffness: Stiffness,
+    /// The holding force direction by direction.
+    pub holding: Vec<DirectionJson>,
+    /// The weakest direction.
+    pub weakest: Option<DirectionJson>,
+}
+
+/// `gripper quality --json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct GripperQualityJson {
+    /// Both fingers' designs.
+    pub design: GripperDesignJson,
+    /// The number of directions.
+    pub directions: usize,
+    /// One entry per stable valid grasp.
+    pub grasps: Vec<GraspQualityJson>,
+}
+
+impl GripperQualityJson {
+    /// The JSON of `grasps` of `g` at `directions` directions.
+    pub fn new(g: &Gripper, directions: usize, grasps: &[GraspQuality]) -> Self {
+        GripperQualityJson {
+            design: g.into(),
+            directions,
+            grasps: grasps
+                .iter()
+                .map(|q| GraspQualityJson {
+                    equilibrium: q.index + 1,
+                    x: q.equilibrium.x,
+                    y: q.equilibrium.y,
+                    states: StatesJson {
+                        left: q.equilibrium.left.state,
+                        right: q.equilibrium.right.state,
+                    },
+                    stiffness: q.stiffness,
+                    holding: q.holding.directions.iter().map(Into::into).collect(),
+                    weakest: q.holding.weakest().map(Into::into),
+                })
+                .collect(),
+        }
+    }
+}
+
+/// `gripper quality`: every stable grasp's stiffness and polar holding force.
+#[derive(Debug, Clone, Copy)]
+pub struct GripperQualityReport<'a> {
+    /// The gripper.
+    pub gripper: &'a Gripper,
+    /// The number of directions.
+    pub directions: usize,
+    /// The grasps.
+    pub grasps: &'a [GraspQuality],
+}
+
+impl crate::output::write::Report for GripperQualityReport<'_> {
+    fn write_table(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        let mut s = String::new();
+        if self.grasps.is_empty() {
+            let _ = writeln!(s, "no stable precision grasp");
+        }
+        for q in self.grasps {
+            let e = &q.equilibrium;
+            let k = &q.stiffness;
+            let _ = writeln!(
+                s,
+                "grasp (equilibrium {}) at X = {:.3}, Y = {:.3} mm, left {}, right {}",
+                q.index + 1,
+                e.x,
+                e.y,
+                e.left.state.name(),
+                e.right.state.name()
+            );
+            let _ = writeln!(
+                s,
+                "  stiffness K [N/mm] = [[{:.6}, {:.6}], [{:.6}, {:.6}]]",
+                k.matrix[0][0], k.matrix[0][1], k.matrix[1][0], k.matrix[1][1]
+            );
+            for i in 0..2 {
+                let d = k.directions[i];
+                let _ = writeln!(
+                    s,
+                    "  principal stiffness {:.6} N/mm along {:.1}°",
+                    k.eigenvalues[i],
+                    d[1].atan2(d[0]).to_degrees()
+                );
+            }
+            let _ = writeln!(
+                s,
+                "  {:>8}  {:>10}  {:<13} {:<6} {:>9} {:>9}",
+                "alpha[°]", "P [N]", "ends by", "finger", "X [mm]", "Y [mm]"
+            );
+            for d in &q.holding.directions {
+                let _ = writeln!(
+                    s,
+                    "  {:>8.1}  {:>10.5}  {:<13} {:<6} {:>9.3} {:>9.3}",
+                    d.angle.to_degrees(),
+                    d.force,
+                    d.reason.name(),
+                    d.finger.map_or("-", Side::name),
+                    d.x,
+                    d.y
+                );
+            }
+            if let Some(d) = q.holding.weakest() {
+                let _ = writeln!(
+                    s,
+                    "  weakest: P = {:.5} N at alpha = {:.1}° ({})",
+                    d.force,
+                    d.angle.to_degrees(),
+                    d.reason.name()
+                );
+            }
+        }
+        w.write_all(s.as_bytes())
+    }
+
+    fn write_json(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        crate::output::write::json_pretty(
+            w,
+            &GripperQualityJson::new(self.gripper, self.directions, self.grasps),
+        )
+    }
+
+    fn write_csv(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        let mut c = crate::output::write::csv_writer(w);
+        c.write_record([
+            "equilibrium",
+            "x",
+            "y",
+            "alpha_deg",
+            "force",
+            "reason",
+            "finger",
+            "end_x",
+            "end_y",
+        ])?;
+        for q in self.grasps {
+            for d in &q.holding.directions {
+                c.write_record([
+                    (q.index + 1).to_string(),
+                    q.equilibrium.x.to_string(),
+                    q.equilibrium.y.to_string(),
+                    d.angle.to_degrees().to_string(),
+                    d.force.to_string(),
+                    d.reason.name().to_string(),
+                    d.finger.map_or(String::new(), |s| s.name().to_string()),
+                    d.x.to_string(),
+                    d.y.to_string(),
+                ])?;
+            }
+        }
+        c.flush()
+    }
 }

@@ -730,3 +730,45 @@ pub fn metric_map_chart(opts: &MapOptions, cells: &[Cell], metric: Metric) -> Cl
         legend,
     }
 }
+
+/// The polar holding force of gripper grasps (issue 12, item 3) as SVG: one closed curve P(α)
+/// per grasp around the object at the origin, axes in N at equal scales, the weakest direction
+/// (over all curves) marked by a ray.
+pub fn polar_chart(
+    title: &str,
+    curves: &[(String, &crate::gripper::quality::PolarHolding)],
+) -> crate::error::Result<String> {
+    use crate::output::plot::{PolarChart, PolarCurve, polar_chart_svg};
+    let weakest = curves
+        .iter()
+        .filter_map(|(_, p)| p.weakest())
+        .min_by(|a, b| a.force.total_cmp(&b.force));
+    let chart = PolarChart {
+        title: title.to_string(),
+        unit: "N".to_string(),
+        quantity: "holding force P".to_string(),
+        curves: curves
+            .iter()
+            .enumerate()
+            .map(|(i, (label, p))| PolarCurve {
+                label: label.clone(),
+                points: p.directions.iter().map(|d| (d.angle, d.force)).collect(),
+                color: if i == 0 { 0 } else { i + 1 },
+            })
+            .collect(),
+        mark: weakest.map(|d| {
+            (
+                d.angle,
+                d.force,
+                format!(
+                    "weakest: P = {:.3} N at α = {:.0}° ({})",
+                    d.force,
+                    d.angle.to_degrees(),
+                    d.reason.name().replace('_', " ")
+                ),
+            )
+        }),
+        origin_label: Some("object at the grasp (origin)".to_string()),
+    };
+    polar_chart_svg(&chart)
+}

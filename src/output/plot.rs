@@ -1004,3 +1004,152 @@ pub fn class_map_svg(map: &ClassMap) -> Result<String> {
         layer
     })
 }
+
+/// One closed curve of a polar chart: a radius (e.g. a force, N) per direction.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PolarCurve {
+    /// Legend text.
+    pub label: String,
+    /// (direction α in rad from +x counter-clockwise, radius) by increasing α; drawn closed.
+    pub points: Vec<(f64, f64)>,
+    /// Index into [`PALETTE`].
+    pub color: usize,
+}
+
+/// A polar chart: curves r(α) around the origin, with reference circles and spokes, at equal
+/// scales on both axes, and one direction marked (e.g. the weakest).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PolarChart {
+    /// Title above the chart.
+    pub title: String,
+    /// The unit of the radius, for the axes and the circles' labels (e.g. "N").
+    pub unit: String,
+    /// What the radius is, for the axes (e.g. "holding force P").
+    pub quantity: String,
+    /// The curves.
+    pub curves: Vec<PolarCurve>,
+    /// A marked direction: (α in rad, radius, legend text), drawn as a dashed ray to a dot.
+    pub mark: Option<(f64, f64, String)>,
+    /// Text of the legend entry for the dot at the origin (the object), if drawn.
+    pub origin_label: Option<String>,
+}
+
+/// Render a polar chart to an SVG document: the x axis is r cos α, the y axis r sin α, at the
+/// same scale, with circles at round radii (labelled) and spokes every 30°.
+pub fn polar_chart_svg(chart: &PolarChart) -> Result<String> {
+    let rmax = chart
+        .curves
+        .iter()
+        .flat_map(|c| c.points.iter().map(|p| p.1))
+        .chain(chart.mark.iter().map(|m| m.1))
+        .filter(|r| r.is_finite())
+        .fold(0.0_f64, f64::max);
+    let r = if rmax > 0.0 { 1.12 * rmax } else { 1.0 };
+    let x_label = format!("{} cos α [{}]", chart.quantity, chart.unit);
+    let y_label = format!("{} sin α [{}]", chart.quantity, chart.unit);
+    // Equal scales: measure the plotting area, then widen the x range to its aspect ratio.
+    let probe = Axes {
+        title: &chart.title,
+        x_label: &x_label,
+        y_label: &y_label,
+        x: (-r, r),
+        y: (-r, r),
+        grid: false,
+    };
+    let (_, frame) = render_frame(SIZE, SIZE.1, &probe)?;
+    let aspect = (frame.right - frame.left) / (frame.bottom - frame.top);
+    let axes = Axes {
+        x: (-r * aspect, r * aspect),
+        ..probe
+    };
+    let grey = RGBColor(200, 200, 200);
+    let mut entries: Vec<Entry> = chart
+        .curves
+        .iter()
+        .map(|c| Entry {
+            label: c.label.clone(),
+            swatch: Swatch::Line {
+                color: PALETTE[c.color % PALETTE.len()],
+                width: 2.0,
+                dash: Dash::Solid,
+                ring: false,
+            },
+        })
+        .collect();
+    if let Some((_, _, label)) = &chart.mark {
+        entries.push(Entry {
+            label: label.clone(),
+            swatch: Swatch::Dot(PALETTE[1]),
+        });
+    }
+    if let Some(label) = &chart.origin_label {
+        entries.push(Entry {
+            label: label.clone(),
+            swatch: Swatch::Dot(RGBColor(90, 90, 90)),
+        });
+    }
+    let unit = chart.unit.clone();
+    compose(&axes, &entries, |frame| {
+        let mut layer = Layer::default();
+        let circle = |radius: f64| -> Vec<(f64, f64)> {
+            (0..=180)
+                .map(|k| {
+                    let a = std::f64::consts::TAU * k as f64 / 180.0;
+                    frame.px((radius * a.cos(), radius * a.sin()))
+                })
+                .collect()
+        };
+        let rings = nice_levels(0.0, rmax.max(f64::MIN_POSITIVE), 4);
+        let fmt = tick_format((0.0, rmax.max(f64::MIN_POSITIVE)));
+        for ring in rings.iter().filter(|v| **v > 0.0) {
+            layer.polyline_px(&circle(*ring), grey, 1.0, Dash::Dashed, false);
+            let a = 60f64.to_radians();
+            let at = frame.px((ring * a.cos(), ring * a.sin()));
+            layer.text(
+                at,
+                &format!("{} {unit}", fmt(ring)),
+                13.0,
+                RGBColor(110, 110, 110),
+                "start",
+            );
+            // Keep the legend off the labels.
+            layer.occupied.extend([at, (at.0 + 40.0, at.1)]);
+        }
+        for k in 0..12 {
+            let a = std::f64::consts::TAU * k as f64 / 12.0;
+            let line = [frame.px((0.0, 0.0)), frame.px((r * a.cos(), r * a.sin()))];
+            layer.polyline_px(&line, RGBColor(228, 228, 228), 1.0, Dash::Solid, false);
+        }
+        for c in &chart.curves {
+            let mut px: Vec<(f64, f64)> = c
+                .points
+                .iter()
+                .filter(|p| p.1.is_finite())
+                .map(|&(a, v)| frame.px((v * a.cos(), v * a.sin())))
+                .collect();
+            if let Some(first) = px.first().copied() {
+                px.push(first);
+            }
+            let color = PALETTE[c.color % PALETTE.len()];
+            layer.polyline_px(&px, color, 2.0, Dash::Solid, true);
+            for p in &px {
+                layer.circle_px(*p, 2.0, color, true);
+            }
+        }
+        if let Some((a, v, _)) = &chart.mark {
+            let tip = frame.px((v * a.cos(), v * a.sin()));
+            layer.polyline_px(
+                &[frame.px((0.0, 0.0)), tip],
+                PALETTE[1],
+                1.5,
+                Dash::Dashed,
+                true,
+            );
+            layer.circle_px(tip, 5.0, PALETTE[1], true);
+        }
+        if chart.origin_label.is_some() {
+            layer.circle_px(frame.px((0.0, 0.0)), 4.0, RGBColor(90, 90, 90), true);
+        }
+        layer
+    })
+}
