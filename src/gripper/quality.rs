@@ -327,7 +327,7 @@ fn contact_force(f: &Design, mode: FingerMode, theta1: f64, theta2: f64, x: f64,
     -(grad[0] * normal.0 + grad[1] * normal.1)
 }
 
-/// The stiffness of the full Hessian decided as the gripper's equilibria are
+/// Whether the full Hessian is positive definite, decided as for the gripper's equilibria
 /// ([`super::energy::inertia`], lengths in units of the mean finger length).
 fn positive_definite(g: &Gripper, h: &DMatrix<f64>) -> bool {
     let length = 0.5 * (g.left().l1() + g.left().l2() + g.right().l1() + g.right().l2());
@@ -511,7 +511,7 @@ pub fn displacement_under(
 }
 
 /// Follow the branch from `e` along `angle` until it ends, or until the load `target` is
-/// reached (then the result's force is `target` and its reason meaningless).
+/// reached (then the result's force is `target`, its reason [`EndReason::ForceCap`]).
 fn follow(
     g: &Gripper,
     e: &GripperEquilibrium,

@@ -688,6 +688,15 @@ impl GripperQualityJson {
     }
 }
 
+/// `v`, or 0 where it would print as -0 with `decimals` decimals.
+fn unsigned_zero(v: f64, decimals: i32) -> f64 {
+    if v.abs() < 0.5 * 10f64.powi(-decimals) {
+        0.0
+    } else {
+        v
+    }
+}
+
 /// `gripper quality`: every stable grasp's stiffness and polar holding force.
 #[derive(Debug, Clone, Copy)]
 pub struct GripperQualityReport<'a> {
@@ -712,7 +721,7 @@ impl crate::output::write::Report for GripperQualityReport<'_> {
                 s,
                 "grasp (equilibrium {}) at X = {:.3}, Y = {:.3} mm, left {}, right {}",
                 q.index + 1,
-                e.x,
+                unsigned_zero(e.x, 3),
                 e.y,
                 e.left.state.name(),
                 e.right.state.name()
@@ -744,8 +753,8 @@ impl crate::output::write::Report for GripperQualityReport<'_> {
                     d.force,
                     d.reason.name(),
                     d.finger.map_or("-", Side::name),
-                    d.x,
-                    d.y
+                    unsigned_zero(d.x, 3),
+                    unsigned_zero(d.y, 3)
                 );
             }
             if let Some(d) = q.holding.weakest() {
