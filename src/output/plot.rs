@@ -1113,7 +1113,9 @@ pub fn polar_chart_svg(chart: &PolarChart) -> Result<String> {
                 "start",
             );
             // Keep the legend off the labels.
-            layer.occupied.extend([at, (at.0 + 40.0, at.1)]);
+            for dx in [0.0, 20.0, 40.0] {
+                layer.occupied.extend([(at.0 + dx, at.1 - 9.0), (at.0 + dx, at.1 + 9.0)]);
+            }
         }
         for k in 0..12 {
             let a = std::f64::consts::TAU * k as f64 / 12.0;
