@@ -674,3 +674,59 @@ pub fn grasp_qualities(g: &Gripper, n: usize) -> Result<Vec<GraspQuality>> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gripper::find_gripper_equilibria;
+
+    fn grippers() -> Vec<Gripper> {
+        let none: &[&str] = &[];
+        vec![
+            Gripper::symmetric(Design::default()),
+            Gripper::from_sources(None, none, &["r1=12"], &["Rph=90"]).unwrap(),
+            Gripper::from_sources(None, &["Rph=90", "Robj=40"], none, none).unwrap(),
+            Gripper::from_sources(
+                None,
+                &["K=70", "theta2_0=0.4", "theta2_ml=none"],
+                none,
+                none,
+            )
+            .unwrap(),
+        ]
+    }
+
+    /// The contact force from the envelope gradient along the normal equals the equilibrium
+    /// solver's F2 = Fa r1 / B (the moment balance about the proximal joint, Eqs. 3, 14), and the
+    /// limit rule's sign is Eq. 13's, at every equilibrium (valid or not) of several grippers.
+    #[test]
+    fn contact_force_and_limit_rule_agree_with_the_equilibrium_solver() {
+        let mut limits = 0;
+        for g in grippers() {
+            for e in find_gripper_equilibria(&g) {
+                let q = coordinates(&e.modes, [e.left.theta1, e.right.theta1], e.x, e.y);
+                for side in Side::BOTH {
+                    let at = e.finger(side);
+                    let f = g.finger(side);
+                    let (t1, t2) = finger_angles(&g, &e.modes, &q, side).unwrap();
+                    assert!((t1 - at.theta1).abs() < 1e-9 && (t2 - at.theta2).abs() < 1e-9);
+                    let xf = side.sign() * e.x;
+                    let f2 = contact_force(f, e.modes.of(side), t1, t2, xf, e.y);
+                    assert!(
+                        (f2 - at.contact_force).abs() <= 1e-7 * at.contact_force.abs(),
+                        "{side}: {f2} vs {}",
+                        at.contact_force
+                    );
+                    if let Some(margin) = at.limit_margin
+                        && margin.abs() > 1e-6
+                    {
+                        let p = limit_pressure(f, t1, xf, e.y).unwrap();
+                        assert_eq!(p >= 0.0, margin >= 0.0, "{side}: {p} vs Eq. 13 {margin}");
+                        limits += 1;
+                    }
+                }
+            }
+        }
+        assert!(limits >= 4);
+    }
+}

@@ -1114,7 +1114,9 @@ pub fn polar_chart_svg(chart: &PolarChart) -> Result<String> {
             );
             // Keep the legend off the labels.
             for dx in [0.0, 20.0, 40.0] {
-                layer.occupied.extend([(at.0 + dx, at.1 - 9.0), (at.0 + dx, at.1 + 9.0)]);
+                layer
+                    .occupied
+                    .extend([(at.0 + dx, at.1 - 9.0), (at.0 + dx, at.1 + 9.0)]);
             }
         }
         for k in 0..12 {
