@@ -391,6 +391,100 @@ fn quality(out: &mut Out, md: &mut String, checks: &mut Vec<Check>) -> Result<()
     Ok(())
 }
 
+/// The Section IV.B gripper's holding force direction by direction: one polar curve per curved
+/// finger holding the 20 mm object, and along +y and -y the single finger's holding force twice
+/// over (the paper models one finger; the gripper has two).
+fn polar(out: &mut Out, md: &mut String, checks: &mut Vec<Check>) -> Result<()> {
+    use crate::gripper::Gripper;
+    use crate::gripper::quality::grasp_qualities as gripper_qualities;
+    const DIRECTIONS: usize = 72;
+    let mut curves = Vec::new();
+    let mut rows = Vec::new();
+    let mut worst_ratio: f64 = 0.0;
+    let _ = writeln!(
+        md,
+        "\n### How hard the Section IV.B gripper can be disturbed, direction by direction\n\nBoth fingers curved, the 20 mm object free in x and y: the largest force P the grasp withstands in each direction of the plane (the load increased from 0 with the fingers relaxed, until the branch ends), and its 2×2 stiffness (gripper_polar.svg, gripper_polar.csv).\n\n| Rph | grasp Y (mm) | weakest direction | its force (N) | why it ends | pulled out (+y, N) | pushed in (-y, N) | stiffness eigenvalues (N/mm) |\n|---|---|---|---|---|---|---|---|"
+    );
+    for rph in crate::paper::SECTION_IV_B_RPH {
+        let f = design(&[set("Rph", rph), set("Robj", 20.0)])?;
+        let g = Gripper::symmetric(f.clone());
+        let Some(q) = gripper_qualities(&g, DIRECTIONS)?.into_iter().next() else {
+            let _ = writeln!(md, "| {rph} | none | | | | | | |");
+            continue;
+        };
+        let at = |deg: f64| {
+            q.holding
+                .directions
+                .iter()
+                .min_by(|a, b| {
+                    (a.angle.to_degrees() - deg)
+                        .abs()
+                        .total_cmp(&(b.angle.to_degrees() - deg).abs())
+                })
+                .map(|d| d.force)
+        };
+        let (up, down) = (at(90.0), at(270.0));
+        // The single finger of the same design: its holding force out and in.
+        let single = grasp_qualities(&f).into_iter().min_by(|a, b| {
+            (a.0.y - q.equilibrium.y)
+                .abs()
+                .total_cmp(&(b.0.y - q.equilibrium.y).abs())
+        });
+        if let (Some((_, s)), Some(u), Some(d)) = (single, up, down) {
+            for (two, one) in [
+                (u, s.holding_force.out.force),
+                (d, s.holding_force.inward.force),
+            ] {
+                worst_ratio = worst_ratio.max((two / (2.0 * one) - 1.0).abs());
+            }
+        }
+        let weakest = q.holding.weakest();
+        let _ = writeln!(
+            md,
+            "| {rph} | {:.2} | {} | {} | {} | {} | {} | {:.4}, {:.4} |",
+            q.equilibrium.y,
+            weakest.map_or("-".into(), |w| format!("{:.0}°", w.angle.to_degrees())),
+            weakest.map_or("-".into(), |w| format!("{:.3}", w.force)),
+            weakest.map_or("-", |w| w.reason.name()),
+            up.map_or("-".into(), |v| format!("{v:.3}")),
+            down.map_or("-".into(), |v| format!("{v:.3}")),
+            q.stiffness.eigenvalues[0],
+            q.stiffness.eigenvalues[1]
+        );
+        for d in &q.holding.directions {
+            rows.push(vec![
+                num(rph),
+                num(q.equilibrium.y),
+                num(d.angle.to_degrees()),
+                num(d.force),
+                d.reason.name().to_string(),
+            ]);
+        }
+        curves.push((format!("Rph {rph} mm"), q.holding));
+    }
+    out.csv(
+        "gripper_polar.csv",
+        &["Rph", "grasp_y", "alpha_deg", "force", "reason"],
+        &rows,
+    )?;
+    let labelled: Vec<(String, &crate::gripper::quality::PolarHolding)> =
+        curves.iter().map(|(l, h)| (l.clone(), h)).collect();
+    out.write(
+        "gripper_polar.svg",
+        &crate::output::figures::polar_chart(
+            "Holding force direction by direction: Section IV.B gripper, Robj 20 mm",
+            &labelled,
+        )?,
+    )?;
+    checks.push(finding(
+        "Beyond the paper: the gripper's holding force along ±y is twice the single finger's (force-controlled continuation of the gripper vs displacement-controlled walk of one finger)",
+        "two fingers, each the paper's",
+        format!("largest relative difference {worst_ratio:.1e}"),
+        !curves.is_empty() && worst_ratio < 1e-3,
+    ));
+    Ok(())
+}
+
 /// The whole section: its files, checks and markdown.
 pub(super) fn beyond(
     out: &mut Out,
@@ -427,5 +521,6 @@ pub(super) fn beyond(
         grids,
     )?;
     quality(out, &mut md, checks)?;
+    polar(out, &mut md, checks)?;
     Ok(md)
 }
