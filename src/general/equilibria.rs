@@ -33,7 +33,10 @@
 //! the palm, and stability from the Hessian of the Lagrangian reduced to the tangent space of the
 //! active constraints.
 
+use std::cell::RefCell;
+use std::collections::HashMap;
 use std::f64::consts::{FRAC_PI_2, PI};
+use std::rc::Rc;
 
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 use num_dual::{
@@ -322,19 +325,22 @@ fn configure<D: DualNum<Primitive = f64>>(
     params: &[D],
     branches: u32,
 ) -> Option<(Vec<D>, Option<D>)> {
-    configure_with_margins(f, plan, params, branches, None)
+    configure_with_margins(f, plan, params, branches, None, usize::MAX)
 }
 
 /// [`configure`], pushing to `margins` (when given) the margin of each condition in turn (each elimination's
-/// A² + B² - k², then the linkage's [`assembly_margin`]), up to the first that fails. Each is a
+/// A² + B² - k², then the linkage's [`assembly_margin`]), up to the first that fails or up to
+/// margin `upto` (then it returns `None`: the rest of the configuration is not needed). Each is a
 /// smooth function of the parameters where the ones before it hold: the manifold exists where all
-/// are >= 0 (see [`defined_runs`]).
+/// are >= 0 (see [`defined_runs`]). Margin k depends only on the branches of the eliminations
+/// before it (bits 0..k of `branches`).
 fn configure_with_margins<D: DualNum<Primitive = f64>>(
     f: &GeneralDesign,
     plan: &Plan,
     params: &[D],
     branches: u32,
     mut margins: Option<&mut Vec<D>>,
+    upto: usize,
 ) -> Option<(Vec<D>, Option<D>)> {
     let m = f.m();
     let mut theta: Vec<Option<D>> = plan.fixed.iter().map(|x| x.map(D::from)).collect();
@@ -420,6 +426,9 @@ fn configure_with_margins<D: DualNum<Primitive = f64>>(
                     }
                 };
                 let phi = solve_rotation(a, b, k, sign(bit), margins.as_deref_mut())?;
+                if margins.as_ref().is_some_and(|m| m.len() > upto) {
+                    return None;
+                }
                 theta[j] = Some(wrap(phi - phi_prev));
             }
             Some(y)
@@ -458,7 +467,7 @@ fn margin_along(
     let (m, d1, d2) = second_derivative(
         |x| {
             let mut margins = Vec::new();
-            let _ = configure_with_margins(f, plan, &at(x), branches, Some(&mut margins));
+            let _ = configure_with_margins(f, plan, &at(x), branches, Some(&mut margins), k);
             margins.get(k).cloned()
         },
         x,
@@ -501,6 +510,10 @@ const CELLS: usize = 48;
 /// Grid lines of the outer parameter of a 2-D search.
 const OUTER: usize = 64;
 
+/// Grid lines of the outer parameter of a search over three or more parameters (each line holds
+/// a complete search over the rest); the dense-scan test on four-phalanx fingers checks it.
+const OUTER_ND: usize = 24;
+
 /// The sub-intervals of [lo, hi] where every margin is >= 0, the margins taken in turn: the
 /// roots of margin k (a smooth function where the margins before it hold) are found by the
 /// complete 1-D search, so a hole in the manifold, however narrow, is never stepped over.
@@ -511,31 +524,31 @@ fn defined_runs(
     lo: f64,
     hi: f64,
 ) -> Vec<(f64, f64)> {
-    let mut out = Vec::new();
-    positive_runs(margin, 0, count, lo, hi, &mut out);
-    out
+    let mut runs = vec![(lo, hi)];
+    for k in 0..count {
+        runs = runs
+            .into_iter()
+            .flat_map(|(a, b)| positive_windows(&|x| margin(k, x), a, b))
+            .collect();
+    }
+    runs
 }
 
-fn positive_runs(
-    margin: &impl Fn(usize, f64) -> Option<[f64; 3]>,
-    k: usize,
-    count: usize,
+/// The pieces of [lo, hi] (on which the margins before this one hold) where `margin` is > 0:
+/// cut at its roots, found by the complete 1-D search.
+fn positive_windows(
+    margin: &impl Fn(f64) -> Option<[f64; 3]>,
     lo: f64,
     hi: f64,
-    out: &mut Vec<(f64, f64)>,
-) {
-    if k == count {
-        out.push((lo, hi));
-        return;
-    }
-    // The margins before k vanish at the ends of [lo, hi] (or it is the whole domain): keep
-    // clear of them by a rounding-sized pad.
+) -> Vec<(f64, f64)> {
+    // The margins before this one vanish at the ends of [lo, hi] (or it is the whole domain):
+    // keep clear of them by a rounding-sized pad.
     let pad = 1e-12 * (hi - lo).max(1e-12);
     let (a, b) = (lo + pad, hi - pad);
     if !(b > a) {
-        return;
+        return Vec::new();
     }
-    let eval = |x: f64| margin(k, x).unwrap_or([f64::NAN; 3]);
+    let eval = |x: f64| margin(x).unwrap_or([f64::NAN; 3]);
     let scale = [a, 0.5 * (a + b), b]
         .into_iter()
         .map(eval)
@@ -549,12 +562,10 @@ fn positive_runs(
             .map(|r| r.x),
     );
     cuts.push(b);
-    for w in cuts.windows(2) {
-        let mid = 0.5 * (w[0] + w[1]);
-        if eval(mid)[0] > 0.0 {
-            positive_runs(margin, k + 1, count, w[0], w[1], out);
-        }
-    }
+    cuts.windows(2)
+        .filter(|w| eval(0.5 * (w[0] + w[1]))[0] > 0.0)
+        .map(|w| (w[0], w[1]))
+        .collect()
 }
 
 /// Every root of g on [lo, hi] where the margins hold (see [`defined_runs`]); `eval` gives
@@ -566,8 +577,13 @@ fn roots_1d(
     lo: f64,
     hi: f64,
 ) -> Vec<f64> {
+    roots_in_runs(&defined_runs(&margin, count, lo, hi), eval)
+}
+
+/// Every root of g in the runs (complete 1-D search in each); `eval` gives [g, g', g''].
+fn roots_in_runs(runs: &[(f64, f64)], eval: impl Fn(f64) -> Option<[f64; 3]>) -> Vec<f64> {
     let mut out = Vec::new();
-    for (a, b) in defined_runs(&margin, count, lo, hi) {
+    for &(a, b) in runs {
         let pad = 1e-10 * (b - a).max(1e-12);
         let (a, b) = (a + pad, b - pad);
         if !(b > a) {
@@ -588,94 +604,307 @@ fn roots_1d(
     out
 }
 
-/// Critical points of the reduced energy of `plan` on branch combination `branches`.
-fn critical_points(f: &GeneralDesign, plan: &Plan, branches: u32) -> Vec<Vec<f64>> {
-    match plan.dim() {
-        0 => {
-            if configure::<f64>(f, plan, &[], branches).is_some() {
-                vec![vec![]]
-            } else {
-                vec![]
-            }
+/// The parameters `prefix` (held) followed by `tail`.
+fn point<D: DualNum<Primitive = f64>>(prefix: &[f64], tail: &[D]) -> Vec<D> {
+    prefix
+        .iter()
+        .map(|&x| D::from(x))
+        .chain(tail.iter().cloned())
+        .collect()
+}
+
+/// The defined runs of the lines searched for one plan, shared by its branch combinations.
+/// A line holds the leading parameters fixed and varies the next one. Margin k depends only on
+/// the branches of the eliminations before it, so the runs where margins 0..k hold are found once
+/// per line and per combination of those branches (the combinations that differ in later bits
+/// reuse them).
+#[derive(Default)]
+struct RunCache(RefCell<RunMap>);
+
+type RunMap = HashMap<(Vec<u64>, usize, u32), Rc<Vec<(f64, f64)>>>;
+
+/// One branch combination of one plan, searched with the runs shared through `cache`.
+struct Search<'a> {
+    f: &'a GeneralDesign,
+    plan: &'a Plan,
+    branches: u32,
+    cache: &'a RunCache,
+}
+
+impl Search<'_> {
+    fn energy<D: DualNum<Primitive = f64>>(&self, prefix: &[f64], tail: &[D]) -> Option<D> {
+        reduced_energy(self.f, self.plan, &point(prefix, tail), self.branches)
+    }
+
+    /// The runs of parameter `prefix.len()` (the others held at `prefix`) where margins
+    /// 0..level hold.
+    fn runs(&self, prefix: &[f64], level: usize) -> Rc<Vec<(f64, f64)>> {
+        if level == 0 {
+            let (lo, hi) = param_domain(self.f, self.plan, prefix.len());
+            return Rc::new(vec![(lo, hi)]);
         }
-        1 => {
-            let (lo, hi) = param_domain(f, plan, 0);
-            let eval = |x: f64| {
-                let (_, d1, d2, d3) =
-                    third_derivative(|x| reduced_energy(f, plan, &[x], branches), x)?;
+        let k = level - 1;
+        let mask = (1u32 << k).wrapping_sub(1);
+        let key = (
+            prefix.iter().map(|x| x.to_bits()).collect::<Vec<u64>>(),
+            level,
+            self.branches & mask,
+        );
+        if let Some(r) = self.cache.0.borrow().get(&key) {
+            return r.clone();
+        }
+        let parent = self.runs(prefix, k);
+        let margin = |x: f64| {
+            margin_along(
+                self.f,
+                self.plan,
+                self.branches,
+                k,
+                |x| point(prefix, &[x]),
+                x,
+            )
+        };
+        let runs: Vec<(f64, f64)> = parent
+            .iter()
+            .flat_map(|&(a, b)| positive_windows(&margin, a, b))
+            .collect();
+        let runs = Rc::new(runs);
+        self.cache.0.borrow_mut().insert(key, runs.clone());
+        runs
+    }
+
+    /// Every critical point of V on the manifold with the leading parameters held at `prefix`
+    /// (full parameter vectors).
+    fn critical_points(&self, prefix: &[f64]) -> Vec<Vec<f64>> {
+        match self.plan.dim() - prefix.len() {
+            0 => vec![prefix.to_vec()],
+            1 => {
+                let runs = self.runs(prefix, margin_count(self.f, self.plan));
+                let eval = |x: f64| {
+                    let (_, d1, d2, d3) = third_derivative(|x| self.energy(prefix, &[x]), x)?;
+                    Some([d1, d2, d3])
+                };
+                roots_in_runs(&runs, eval)
+                    .into_iter()
+                    .map(|x| point(prefix, &[x]))
+                    .collect()
+            }
+            2 => self.critical_points_2d(prefix),
+            _ => self.critical_points_nd(prefix),
+        }
+    }
+
+    /// The nested 2-D search (see the module documentation) over the last two parameters.
+    fn critical_points_2d(&self, prefix: &[f64]) -> Vec<Vec<f64>> {
+        let (f, plan) = (self.f, self.plan);
+        let l = prefix.len();
+        let (ulo, uhi) = param_domain(f, plan, l);
+        let (vlo, vhi) = param_domain(f, plan, l + 1);
+        let pad = 1e-9 * (uhi - ulo);
+        let vpad = 1e-9 * (vhi - vlo);
+        let edge_sign = |u: f64, v: f64| {
+            first_derivative(|v| self.energy(prefix, &[num_dual::Dual64::from(u), v]), v)
+                .map_or(0.0, |(_, d)| d.signum())
+        };
+        let inner = |u: f64| -> Line {
+            let edges = [edge_sign(u, vlo + vpad), edge_sign(u, vhi - vpad)];
+            let eval = |v: f64| {
+                let (_, d1, d2, d3) = third_derivative(
+                    |v| self.energy(prefix, &[num_dual::Dual3_64::from(u), v]),
+                    v,
+                )?;
                 Some([d1, d2, d3])
             };
-            let margin = |k, x| margin_along(f, plan, branches, k, |x| vec![x], x);
-            roots_1d(margin, margin_count(f, plan), eval, lo, hi)
+            let mut line = prefix.to_vec();
+            line.push(u);
+            let runs = self.runs(&line, margin_count(f, plan));
+            let roots = roots_in_runs(&runs, eval)
                 .into_iter()
-                .map(|x| vec![x])
-                .collect()
+                .filter_map(|v| {
+                    let (_, gu) = first_derivative(
+                        |u| self.energy(prefix, &[u, num_dual::Dual64::from(v)]),
+                        u,
+                    )?;
+                    Some((v, gu))
+                })
+                .collect();
+            Line { roots, edges }
+        };
+        let us: Vec<f64> = (0..=OUTER)
+            .map(|k| ulo + pad + (uhi - ulo - 2.0 * pad) * k as f64 / OUTER as f64)
+            .collect();
+        let lines: Vec<Line> = us.iter().map(|&u| inner(u)).collect();
+        let mut seeds = Vec::new();
+        for k in 0..OUTER {
+            seed_between(
+                &inner,
+                (us[k], &lines[k]),
+                (us[k + 1], &lines[k + 1]),
+                0,
+                &mut seeds,
+            );
         }
-        2 => critical_points_2d(f, plan, branches),
-        _ => vec![],
+        let mut out: Vec<Vec<f64>> = Vec::new();
+        for s in seeds {
+            if let Some(x) = self.newton_2d(prefix, s, (ulo, uhi), (vlo, vhi))
+                && !out
+                    .iter()
+                    .any(|o| (o[l] - x[0]).abs() < 1e-9 && (o[l + 1] - x[1]).abs() < 1e-9)
+            {
+                out.push(point(prefix, &x));
+            }
+        }
+        out
+    }
+
+    fn newton_2d(
+        &self,
+        prefix: &[f64],
+        start: [f64; 2],
+        ud: (f64, f64),
+        vd: (f64, f64),
+    ) -> Option<[f64; 2]> {
+        let mut x = nalgebra::SVector::<f64, 2>::from(start);
+        for _ in 0..40 {
+            let (_, g, h) = hessian(
+                |p: nalgebra::SVector<_, 2>| self.energy(prefix, &[p[0].clone(), p[1].clone()]),
+                &x,
+            )?;
+            let step = h.lu().solve(&g)?;
+            x -= step;
+            if !(x[0] > ud.0 && x[0] < ud.1 && x[1] > vd.0 && x[1] < vd.1) {
+                return None;
+            }
+            if step.norm() < 1e-13 * (1.0 + x.norm()) {
+                let (_, g, _) = hessian(
+                    |p: nalgebra::SVector<_, 2>| self.energy(prefix, &[p[0].clone(), p[1].clone()]),
+                    &x,
+                )?;
+                let scale = 1.0 + self.f.robj;
+                return (g.norm() < 1e-7 * scale).then_some([x[0], x[1]]);
+            }
+        }
+        None
+    }
+
+    /// Three or more parameters left: the nested search one level up. On a grid of parameter
+    /// `l = prefix.len()`, every critical point of V with that parameter held as well (the
+    /// search over the rest, complete as far as it is); these trace curves in u = parameter l.
+    /// Adjacent lines with as many points are paired by nearest neighbours (in coordinates scaled
+    /// by their domains) and a sign change of ∂V/∂u along a pair seeds a Newton step; where the
+    /// counts differ or a pair is far apart, the interval is halved (down to 1/16 of a cell,
+    /// then every point seeds one).
+    fn critical_points_nd(&self, prefix: &[f64]) -> Vec<Vec<f64>> {
+        let (f, plan) = (self.f, self.plan);
+        let l = prefix.len();
+        let dim = plan.dim();
+        let (ulo, uhi) = param_domain(f, plan, l);
+        let pad = 1e-9 * (uhi - ulo);
+        let widths: Vec<f64> = (0..dim)
+            .map(|k| {
+                let (a, b) = param_domain(f, plan, k);
+                b - a
+            })
+            .collect();
+        let inner = |u: f64| -> Vec<(Vec<f64>, f64)> {
+            let mut line = prefix.to_vec();
+            line.push(u);
+            self.critical_points(&line)
+                .into_iter()
+                .filter_map(|x| {
+                    let (_, gu) = first_derivative(
+                        |u| {
+                            let q: Vec<num_dual::Dual64> = x
+                                .iter()
+                                .enumerate()
+                                .map(|(k, &c)| if k == l { u } else { c.into() })
+                                .collect();
+                            reduced_energy(f, plan, &q, self.branches)
+                        },
+                        x[l],
+                    )?;
+                    Some((x, gu))
+                })
+                .collect()
+        };
+        let us: Vec<f64> = (0..=OUTER_ND)
+            .map(|k| ulo + pad + (uhi - ulo - 2.0 * pad) * k as f64 / OUTER_ND as f64)
+            .collect();
+        let lines: Vec<Vec<(Vec<f64>, f64)>> = us.iter().map(|&u| inner(u)).collect();
+        let mut seeds = Vec::new();
+        for k in 0..OUTER_ND {
+            seed_between_nd(
+                &inner,
+                l,
+                &widths,
+                (us[k], &lines[k]),
+                (us[k + 1], &lines[k + 1]),
+                0,
+                &mut seeds,
+            );
+        }
+        let mut out: Vec<Vec<f64>> = Vec::new();
+        for s in seeds {
+            if let Some(x) = self.newton_nd(prefix, &s)
+                && !out
+                    .iter()
+                    .any(|o| o.iter().zip(&x).all(|(p, q)| (p - q).abs() < 1e-9))
+            {
+                out.push(x);
+            }
+        }
+        out
+    }
+
+    /// Newton's method for a critical point of V in the parameters after `prefix`, from `start`
+    /// (a full parameter vector); `None` if it leaves the domain or does not converge.
+    fn newton_nd(&self, prefix: &[f64], start: &[f64]) -> Option<Vec<f64>> {
+        let l = prefix.len();
+        let r = start.len() - l;
+        let mut x = DVector::from_column_slice(&start[l..]);
+        let energy = |q: DVector<Dual2DVec64>| self.energy(prefix, q.as_slice());
+        for _ in 0..40 {
+            let (_, g, h) = hessian(energy, &x)?;
+            let step = h.lu().solve(&g)?;
+            x -= &step;
+            let inside = (0..r).all(|k| {
+                let (a, b) = param_domain(self.f, self.plan, l + k);
+                x[k] > a && x[k] < b
+            });
+            if !inside {
+                return None;
+            }
+            if step.norm() < 1e-13 * (1.0 + x.norm()) {
+                let (_, g, _) = hessian(energy, &x)?;
+                let scale = 1.0 + self.f.robj;
+                return (g.norm() < 1e-7 * scale).then(|| point(prefix, x.as_slice()));
+            }
+        }
+        None
     }
 }
 
-/// The nested 2-D search (see the module documentation).
-fn critical_points_2d(f: &GeneralDesign, plan: &Plan, branches: u32) -> Vec<Vec<f64>> {
-    let (ulo, uhi) = param_domain(f, plan, 0);
-    let (vlo, vhi) = param_domain(f, plan, 1);
-    let pad = 1e-9 * (uhi - ulo);
-    let vpad = 1e-9 * (vhi - vlo);
-    let edge_sign = |u: f64, v: f64| {
-        first_derivative(
-            |v| reduced_energy(f, plan, &[num_dual::Dual64::from(u), v], branches),
-            v,
-        )
-        .map_or(0.0, |(_, d)| d.signum())
-    };
-    let inner = |u: f64| -> Line {
-        let edges = [edge_sign(u, vlo + vpad), edge_sign(u, vhi - vpad)];
-        let eval = |v: f64| {
-            let (_, d1, d2, d3) = third_derivative(
-                |v| reduced_energy(f, plan, &[num_dual::Dual3_64::from(u), v], branches),
-                v,
-            )?;
-            Some([d1, d2, d3])
+/// Critical points of the reduced energy of `plan` on branch combination `branches`.
+fn critical_points(
+    f: &GeneralDesign,
+    plan: &Plan,
+    branches: u32,
+    cache: &RunCache,
+) -> Vec<Vec<f64>> {
+    if plan.dim() == 0 {
+        return if configure::<f64>(f, plan, &[], branches).is_some() {
+            vec![vec![]]
+        } else {
+            vec![]
         };
-        let margin = |k, v| margin_along(f, plan, branches, k, |v| vec![Dual2_64::from(u), v], v);
-        let roots = roots_1d(margin, margin_count(f, plan), eval, vlo, vhi)
-            .into_iter()
-            .filter_map(|v| {
-                let (_, gu) = first_derivative(
-                    |u| reduced_energy(f, plan, &[u, num_dual::Dual64::from(v)], branches),
-                    u,
-                )?;
-                Some((v, gu))
-            })
-            .collect();
-        Line { roots, edges }
-    };
-    let us: Vec<f64> = (0..=OUTER)
-        .map(|k| ulo + pad + (uhi - ulo - 2.0 * pad) * k as f64 / OUTER as f64)
-        .collect();
-    let lines: Vec<Line> = us.iter().map(|&u| inner(u)).collect();
-    let mut seeds = Vec::new();
-    for k in 0..OUTER {
-        seed_between(
-            &inner,
-            (us[k], &lines[k]),
-            (us[k + 1], &lines[k + 1]),
-            0,
-            &mut seeds,
-        );
     }
-    let mut out: Vec<Vec<f64>> = Vec::new();
-    for s in seeds {
-        if let Some(x) = newton_2d(f, plan, branches, s, (ulo, uhi), (vlo, vhi))
-            && !out
-                .iter()
-                .any(|o| (o[0] - x[0]).abs() < 1e-9 && (o[1] - x[1]).abs() < 1e-9)
-        {
-            out.push(x.to_vec());
-        }
+    Search {
+        f,
+        plan,
+        branches,
+        cache,
     }
-    out
+    .critical_points(&[])
 }
 
 /// The roots (v, ∂V/∂u) of ∂V/∂v on one grid line of the outer parameter u, and the sign of
@@ -719,35 +948,66 @@ fn seed_between(
     }
 }
 
-fn newton_2d(
-    f: &GeneralDesign,
-    plan: &Plan,
-    branches: u32,
-    start: [f64; 2],
-    ud: (f64, f64),
-    vd: (f64, f64),
-) -> Option<[f64; 2]> {
-    let mut x = nalgebra::SVector::<f64, 2>::from(start);
-    for _ in 0..40 {
-        let (_, g, h) = hessian(
-            |p: nalgebra::SVector<_, 2>| reduced_energy(f, plan, &[p[0], p[1]], branches),
-            &x,
-        )?;
-        let step = h.lu().solve(&g)?;
-        x -= step;
-        if !(x[0] > ud.0 && x[0] < ud.1 && x[1] > vd.0 && x[1] < vd.1) {
-            return None;
-        }
-        if step.norm() < 1e-13 * (1.0 + x.norm()) {
-            let (_, g, _) = hessian(
-                |p: nalgebra::SVector<_, 2>| reduced_energy(f, plan, &[p[0], p[1]], branches),
-                &x,
-            )?;
-            let scale = 1.0 + f.robj;
-            return (g.norm() < 1e-7 * scale).then_some([x[0], x[1]]);
+/// Points of one line of [`Search::critical_points_nd`]: full parameter vectors and ∂V/∂u.
+type Points = Vec<(Vec<f64>, f64)>;
+
+/// [`seed_between`] one level up: the points of two lines paired by nearest neighbours.
+fn seed_between_nd(
+    inner: &impl Fn(f64) -> Points,
+    l: usize,
+    widths: &[f64],
+    a: (f64, &Points),
+    b: (f64, &Points),
+    depth: usize,
+    seeds: &mut Vec<Vec<f64>>,
+) {
+    let (ra, rb) = (a.1, b.1);
+    let dist = |p: &[f64], q: &[f64]| {
+        (l + 1..p.len())
+            .map(|k| ((p[k] - q[k]) / widths[k]).abs())
+            .fold(0.0, f64::max)
+    };
+    // Greedy nearest-neighbour pairing, closest pairs first.
+    let mut pairs = Vec::new();
+    if ra.len() == rb.len() {
+        let mut all: Vec<(f64, usize, usize)> = ra
+            .iter()
+            .enumerate()
+            .flat_map(|(i, p)| {
+                rb.iter()
+                    .enumerate()
+                    .map(move |(k, q)| (dist(&p.0, &q.0), i, k))
+            })
+            .collect();
+        all.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let (mut used_a, mut used_b) = (vec![false; ra.len()], vec![false; rb.len()]);
+        for (d, i, k) in all {
+            if !used_a[i] && !used_b[k] {
+                used_a[i] = true;
+                used_b[k] = true;
+                pairs.push((d, i, k));
+            }
         }
     }
-    None
+    let agree = ra.len() == rb.len() && pairs.iter().all(|p| p.0 < 0.25);
+    if agree {
+        for (_, i, k) in pairs {
+            let (p, q) = (&ra[i], &rb[k]);
+            if p.1 * q.1 <= 0.0 {
+                let t = p.1 / (p.1 - q.1);
+                let t = if t.is_finite() { t } else { 0.5 };
+                seeds.push(p.0.iter().zip(&q.0).map(|(x, y)| x + t * (y - x)).collect());
+            }
+        }
+    } else if depth < 4 {
+        let mid = 0.5 * (a.0 + b.0);
+        let line = inner(mid);
+        seed_between_nd(inner, l, widths, a, (mid, &line), depth + 1, seeds);
+        seed_between_nd(inner, l, widths, (mid, &line), b, depth + 1, seeds);
+    } else {
+        seeds.extend(ra.iter().map(|p| p.0.clone()));
+        seeds.extend(rb.iter().map(|q| q.0.clone()));
+    }
 }
 
 /// Every active set of the design: every non-empty set of contacts (at most one per phalanx, the
@@ -851,9 +1111,6 @@ pub fn equilibria_of(f: &GeneralDesign, set: &ActiveSet) -> Vec<GeneralEquilibri
     let Some(plan) = plan(f, set) else {
         return Vec::new();
     };
-    if plan.dim() > 2 {
-        return Vec::new();
-    }
     // Every combination of the decoupled joints' torque roots, each fixed in turn.
     let mut plans = vec![plan.clone()];
     for &j in &plan.decoupled {
@@ -894,8 +1151,9 @@ pub fn equilibria_of(f: &GeneralDesign, set: &ActiveSet) -> Vec<GeneralEquilibri
 
 fn search(f: &GeneralDesign, set: &ActiveSet, plan: &Plan, out: &mut Vec<GeneralEquilibrium>) {
     let plan = plan.clone();
+    let cache = RunCache::default();
     for branches in 0..(1u32 << plan.elims) {
-        for params in critical_points(f, &plan, branches) {
+        for params in critical_points(f, &plan, branches, &cache) {
             let Some((theta, y)) = configure::<f64>(f, &plan, &params, branches) else {
                 continue;
             };
