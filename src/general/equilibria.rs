@@ -24,9 +24,17 @@
 //! [`crate::numerics::roots`]. With two, the search is nested: on a grid of the first parameter,
 //! every root of ∂V/∂v in the second (complete in 1-D); the curves these roots trace are followed,
 //! a grid cell is halved wherever the root count or the sign of ∂V/∂v at the ends of v's range
-//! changes, and a sign change of ∂V/∂u along a curve seeds a 2-D Newton step. This 2-D search is
-//! not proven complete; the dense-scan tests check it on random three-phalanx fingers. Active sets
-//! that leave three or more parameters (M >= 4 with few bounds active) are not searched.
+//! changes, and a sign change of ∂V/∂u along a curve seeds a 2-D Newton step. With three or more
+//! (M >= 4 with few bounds active), the same one level up: on a grid of the first parameter, every
+//! critical point with it held (the search over the rest), the points of adjacent lines paired by
+//! nearest neighbours, a sign change of ∂V/∂u along a pair seeding an n-D Newton step. These
+//! searches are not proven complete; dense-scan tests check them on random three-phalanx
+//! (2-D) and four-phalanx (3-D) fingers.
+//!
+//! The cost is in evaluating the reduced energy (and the margins) along the 1-D lines: each
+//! evaluation runs the closed-form eliminations with dual numbers. The runs where the manifold is
+//! defined along a line are shared by the branch combinations that agree on the branches they
+//! depend on, and a margin stops the configuration as soon as it is known.
 //!
 //! Every candidate is then checked on the full KKT system: multipliers from ∇V = Jᵀλ, contact
 //! forces > 0, limit multipliers of the right sign, no penetration of any other profile, corner or
@@ -173,6 +181,8 @@ struct Plan {
     decoupled: Vec<usize>,
     /// Number of eliminations (2^n branch combinations).
     elims: usize,
+    /// Each elimination's rigid piece of the chain, in order (none for a straight fold).
+    rigid: Vec<Rigid>,
 }
 
 impl Plan {
@@ -245,6 +255,14 @@ fn plan(f: &GeneralDesign, set: &ActiveSet) -> Option<Plan> {
         Kind::Fold { .. } | Kind::FoldStraight { .. } => 1,
         Kind::Multi { elims, .. } => elims.len(),
     };
+    let rigid = match &kind {
+        Kind::Fold { contact, j } => vec![Rigid::new(f, &fixed, *j, *contact)],
+        Kind::FoldStraight { .. } => vec![],
+        Kind::Multi { elims, .. } => elims
+            .iter()
+            .map(|&(c, j)| Rigid::new(f, &fixed, j, c))
+            .collect(),
+    };
     Some(Plan {
         kind,
         fixed,
@@ -252,7 +270,34 @@ fn plan(f: &GeneralDesign, set: &ActiveSet) -> Option<Plan> {
         y_param,
         decoupled,
         elims,
+        rigid,
     })
+}
+
+/// The rigid piece of the chain an elimination turns: from the eliminated joint j to the
+/// contact's phalanx i, the joints between fixed at their bounds (they are at or below the
+/// highest contact, so fixing the decoupled joints above it leaves this unchanged). Computed once
+/// per plan, off the hot path.
+#[derive(Debug, Clone)]
+struct Rigid {
+    /// Ji in the frame of phalanx j (mm).
+    v: [f64; 2],
+    /// Phalanx i's inner normal in the frame of phalanx j.
+    n: [f64; 2],
+    /// The contact's point (arc centre or corner) in the frame of phalanx j (mm).
+    point: [f64; 2],
+}
+
+impl Rigid {
+    fn new(f: &GeneralDesign, fixed: &[Option<f64>], j: usize, c: Candidate) -> Rigid {
+        let i = phalanx_of(c).unwrap_or(0);
+        let (v, rho) = rigid(f, fixed, j, i);
+        Rigid {
+            v,
+            n: rotate(rho, [0.0, -1.0]),
+            point: rigid_point(f, fixed, j, c),
+        }
+    }
 }
 
 /// φ with A cos φ + B sin φ = k on branch `s` (±1): φ = atan2(B, A) + s acos(k / |(A, B)|).
@@ -347,6 +392,7 @@ fn configure_with_margins<D: DualNum<Primitive = f64>>(
     for (k, &j) in plan.joints.iter().enumerate() {
         theta[j] = Some(params[k].clone());
     }
+    // The eliminations go up the chain: the joints below each are known by then.
     let known = |theta: &[Option<D>], j: usize| -> Option<Vec<D>> {
         theta[..j].iter().cloned().collect::<Option<Vec<D>>>()
     };
@@ -354,7 +400,7 @@ fn configure_with_margins<D: DualNum<Primitive = f64>>(
     let y = match &plan.kind {
         Kind::Fold { contact, j } => {
             let (jj, phi_prev) = partial(f, &known(&theta, *j)?);
-            let p = rigid_point(f, &plan.fixed, *j, *contact);
+            let p = plan.rigid[0].point;
             let target = match (contact, f.phalanges[phalanx_of(*contact)?].profile) {
                 (Candidate::Profile(_), Profile::Arc { radius }) => radius - f.robj,
                 _ => -f.robj,
@@ -394,8 +440,7 @@ fn configure_with_margins<D: DualNum<Primitive = f64>>(
                 let (a, b, k) = match (c, ph.profile) {
                     (Candidate::Profile(_), Profile::Straight) => {
                         // (O - Jj)·Rot(φ) m = d + Robj + v·m with m = n_i, v = J_i in frame j.
-                        let (v, rho) = rigid(f, &plan.fixed, j, i);
-                        let mm = rotate(rho, [0.0, -1.0]);
+                        let (v, mm) = (plan.rigid[bit].v, plan.rigid[bit].n);
                         let ex = -jj[0].clone();
                         let ey = y.clone() - jj[1].clone();
                         let a = ex.clone() * mm[0] + ey.clone() * mm[1];
@@ -405,11 +450,10 @@ fn configure_with_margins<D: DualNum<Primitive = f64>>(
                     }
                     _ => {
                         // |Jj + Rot(φ) p - O| = r: 2 q·Rot(φ) p = r² - |p|² - |q|², q = Jj - O.
-                        let p = rigid_point(f, &plan.fixed, j, c);
+                        let p = plan.rigid[bit].point;
                         let r2_minus_p2 = match (c, ph.profile) {
                             (Candidate::Profile(_), Profile::Arc { radius }) => {
-                                let (v, rho) = rigid(f, &plan.fixed, j, i);
-                                let n = rotate(rho, [0.0, -1.0]);
+                                let (v, n) = (plan.rigid[bit].v, plan.rigid[bit].n);
                                 -(f.robj + ph.thickness) * (2.0 * radius + ph.thickness - f.robj)
                                     - (v[0] * v[0] + v[1] * v[1])
                                     - 2.0 * (radius + ph.thickness) * (v[0] * n[0] + v[1] * n[1])
