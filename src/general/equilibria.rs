@@ -677,6 +677,10 @@ struct Search<'a> {
 
 impl Search<'_> {
     fn energy<D: DualNum<Primitive = f64>>(&self, prefix: &[f64], tail: &[D]) -> Option<D> {
+        if prefix.is_empty() {
+            // The usual case (two parameters or fewer): no copy.
+            return reduced_energy(self.f, self.plan, tail, self.branches);
+        }
         reduced_energy(self.f, self.plan, &point(prefix, tail), self.branches)
     }
 
@@ -811,7 +815,7 @@ impl Search<'_> {
         let mut x = nalgebra::SVector::<f64, 2>::from(start);
         for _ in 0..40 {
             let (_, g, h) = hessian(
-                |p: nalgebra::SVector<_, 2>| self.energy(prefix, &[p[0].clone(), p[1].clone()]),
+                |p: nalgebra::SVector<_, 2>| self.energy(prefix, &[p[0], p[1]]),
                 &x,
             )?;
             let step = h.lu().solve(&g)?;
@@ -821,7 +825,7 @@ impl Search<'_> {
             }
             if step.norm() < 1e-13 * (1.0 + x.norm()) {
                 let (_, g, _) = hessian(
-                    |p: nalgebra::SVector<_, 2>| self.energy(prefix, &[p[0].clone(), p[1].clone()]),
+                    |p: nalgebra::SVector<_, 2>| self.energy(prefix, &[p[0], p[1]]),
                     &x,
                 )?;
                 let scale = 1.0 + self.f.robj;
