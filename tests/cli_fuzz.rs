@@ -117,6 +117,29 @@ const RANGES: &[&str] = &[
     "L1=60:90:2",
     "r1=5:20:3",
 ];
+/// A cheap general design (a four-bar finger), by absolute path: the fuzz runs in a scratch folder.
+const FOURBAR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/fourbar.toml");
+const TABLE3_90: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/table3-rph90.toml");
+const TABLE3_140: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/table3-rph140.toml");
+const GENERAL_RANGES: &[&str] = &[
+    "fourbar.a=25:35:2",
+    "phalanx.2.max=0.2:1.2:3",
+    "phalanx.2.radius=90:200:2",
+    "Robj=10:30:2",
+    "phalanx.3.max=0:1:2",
+    "fourbar.branch=0:1:2",
+    "tendon.force=1:2:2",
+];
+const GENERAL_SETS: &[&str] = &[
+    "fourbar.a=25",
+    "fourbar.a=-1",
+    "phalanx.2.max=none",
+    "phalanx.2.min=2",
+    "phalanx.2.radius=inf",
+    "Robj=200",
+    "L0=nan",
+    "phalanx.9.length=1",
+];
 const OBJECTS: &[&str] = &["20,40,55", "40", "15:35:3", "15:35", "-5,20", "0", "20:20"];
 const PATHS: &[&str] = &[
     "@tmp/a.svg",
@@ -338,6 +361,114 @@ fn commands() -> Vec<(Vec<&'static str>, Vec<Flag>)> {
             ),
         ),
         (
+            vec![
+                "map",
+                "--design",
+                FOURBAR,
+                "--x",
+                "fourbar.a=25:35:2",
+                "--y",
+                "phalanx.2.max=0.2:1.2:2",
+            ],
+            with(
+                output(),
+                vec![
+                    flag("--x", GENERAL_RANGES),
+                    flag("--y", GENERAL_RANGES),
+                    flag("--set", GENERAL_SETS),
+                    flag("--metric", &["basin", "nope"]),
+                ],
+            ),
+        ),
+        (
+            vec!["sweep", "--design", FOURBAR, "--over", "fourbar.a=25:35:2"],
+            with(
+                output(),
+                vec![
+                    flag("--over", GENERAL_RANGES),
+                    flag("--objects", OBJECTS),
+                    flag("--set", GENERAL_SETS),
+                ],
+            ),
+        ),
+        (
+            vec![
+                "limits",
+                "--design",
+                FOURBAR,
+                "--param",
+                "phalanx.2.max",
+                "--range",
+                "0.2:1.2:3",
+                "--over",
+                "fourbar.a=25:35:2",
+            ],
+            with(
+                output(),
+                vec![
+                    flag(
+                        "--param",
+                        &["phalanx.2.max", "fourbar.a", "nope", "phalanx.2"],
+                    ),
+                    flag("--range", &["0.2:1.2:3", "1:0:3", "phalanx.2.max=0:1:2"]),
+                    flag("--grasp", &["precision", "power", "any", "firm"]),
+                    flag("--tolerance", &["1e-3", "0", "-1"]),
+                    flag("--objects", OBJECTS),
+                    flag("--set", GENERAL_SETS),
+                ],
+            ),
+        ),
+        (
+            vec![
+                "design",
+                "--design",
+                FOURBAR,
+                "--x",
+                "fourbar.a=25:35:2",
+                "--y",
+                "phalanx.2.max=0.2:1.2:3",
+            ],
+            with(
+                output(),
+                vec![
+                    flag("--x", GENERAL_RANGES),
+                    flag("--y", GENERAL_RANGES),
+                    flag("--objective", &["margin", "holding_force", "x"]),
+                    flag("--objects", OBJECTS),
+                ],
+            ),
+        ),
+        (
+            vec!["compare", TABLE3_90, TABLE3_140],
+            with(
+                output(),
+                vec![flag("--objects", OBJECTS), flag("--set", SETS)],
+            ),
+        ),
+        (
+            vec!["gripper", "quality"],
+            with(
+                design(),
+                with(
+                    output(),
+                    vec![flag("--directions", &["8", "1", "0", "5000", "x"])],
+                ),
+            ),
+        ),
+        (
+            vec!["close", "--y0", "130"],
+            with(
+                design(),
+                with(
+                    output(),
+                    vec![
+                        flag("--y0", &["130", "100", "0", "-5", "1000", "nan"]),
+                        flag("--start", &["1.5,0.7", "1.5", "9,9", "a,b"]),
+                    ],
+                ),
+            ),
+        ),
+        (
             vec!["gripper", "draw", "-o", "@tmp/gripper.svg"],
             with(
                 design(),
@@ -393,8 +524,9 @@ fn random_command_lines_never_panic_and_refuse_with_exit_2() {
                 if std::env::var_os("FUZZ_VERBOSE").is_some() {
                     eprintln!("refused {args:?}: {}", err.lines().next().unwrap_or(""));
                 }
+                // Notes for people (`objects: Robj = 40 mm from ...`) may come first.
                 assert!(
-                    err.trim_start().starts_with("error"),
+                    err.lines().any(|l| l.starts_with("error")),
                     "refusal without a message: {args:?}: {err:?}"
                 );
             }

@@ -240,7 +240,7 @@ fn files_appear_complete_with_ordinary_permissions() {
 }
 
 /// Every data command, on a small grid.
-const DATA_COMMANDS: [&[&str]; 10] = [
+const DATA_COMMANDS: [&[&str]; 16] = [
     &["equilibria"],
     &["pullout", "--step", "2"],
     &["landscape", "--y", "105:150:11", "--theta1", "1.2:1.6:11"],
@@ -268,6 +268,48 @@ const DATA_COMMANDS: [&[&str]; 10] = [
         "ratio=0.2:0.8:2",
     ],
     &["gripper", "pullout", "--step", "5"],
+    &["gripper", "quality", "--directions", "8"],
+    &[
+        "compare",
+        "examples/table3-rph90.toml",
+        "examples/table3-rph140.toml",
+    ],
+    &[
+        "map",
+        "--design",
+        "examples/fourbar.toml",
+        "--x",
+        "fourbar.a=25:35:2",
+        "--y",
+        "phalanx.2.max=0.2:1.2:2",
+    ],
+    &[
+        "sweep",
+        "--design",
+        "examples/fourbar.toml",
+        "--over",
+        "fourbar.a=25:35:2",
+    ],
+    &[
+        "limits",
+        "--design",
+        "examples/fourbar.toml",
+        "--param",
+        "phalanx.2.max",
+        "--range",
+        "0.2:1.2:3",
+        "--over",
+        "fourbar.a=25:35:2",
+    ],
+    &[
+        "design",
+        "--design",
+        "examples/fourbar.toml",
+        "--x",
+        "fourbar.a=25:35:2",
+        "--y",
+        "phalanx.2.max=0.2:1.2:3",
+    ],
 ];
 
 fn with(args: &[&str], more: &[&str]) -> Vec<String> {
