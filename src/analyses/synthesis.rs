@@ -167,6 +167,71 @@ pub(crate) fn intersect<S: Span>(a: &[S], b: &[S]) -> Vec<S> {
     out
 }
 
+/// The intervals of the ordinate common to every object at one abscissa value, from each
+/// object's (radius, intervals, the reasons its scan met where it has none), and why there are
+/// none: `Robj 40: unstable_only` per object without an interval, or `no_common_interval`.
+pub(crate) fn common<S: Span>(per_object: &[(f64, &[S], String)]) -> (Vec<S>, Vec<String>) {
+    let mut common: Option<Vec<S>> = None;
+    let mut reasons = Vec::new();
+    for (robj, intervals, why) in per_object {
+        common = Some(match common {
+            None => intervals.to_vec(),
+            Some(c) => intersect(&c, intervals),
+        });
+        if intervals.is_empty() {
+            reasons.push(format!("Robj {robj}: {why}"));
+        }
+    }
+    let intervals = common.unwrap_or_default();
+    if !intervals.is_empty() {
+        reasons.clear();
+    } else if reasons.is_empty() {
+        reasons.push("no_common_interval".to_string());
+    }
+    (intervals, reasons)
+}
+
+/// The recommendation among the bands (abscissa, common intervals): the interval of the
+/// largest [`rank`], with its abscissa.
+pub(crate) fn best<'a, S: Span + 'a>(
+    bands: impl Iterator<Item = (f64, &'a [S])>,
+) -> Option<(f64, &'a S)> {
+    bands
+        .flat_map(|(x, intervals)| intervals.iter().map(move |i| (x, i)))
+        .max_by(|a, b| rank(a.1).total_cmp(&rank(b.1)))
+}
+
+/// Sentences about a recommendation at (x, interval `i`) that sits on the edge of the scan: an
+/// end of its interval that is only the scan's (`widen_y` says how to widen it), an abscissa at
+/// an end of `xs`. `names` are the (abscissa, ordinate) names.
+pub(crate) fn edge_warnings<S: Span>(
+    x: f64,
+    i: &S,
+    names: (&str, &str),
+    xs: &GridRange,
+    widen_y: &str,
+) -> Vec<String> {
+    let (px, py) = names;
+    let mut warnings = Vec::new();
+    for (end, binds, at) in [
+        ("lower", i.lower_binds(), i.lower()),
+        ("upper", i.upper_binds(), i.upper()),
+    ] {
+        if !binds {
+            warnings.push(format!(
+                "the {end} end of the recommended {py} interval ({at}) is only the end of the scanned range, not a limit: {widen_y}"
+            ));
+        }
+    }
+    if x.to_bits() == xs.from.to_bits() || x.to_bits() == xs.to.to_bits() {
+        warnings.push(format!(
+            "the recommended {px} = {x} is at the edge of the scanned range {}..{}: the best design may lie beyond it; widen --x",
+            xs.from, xs.to
+        ));
+    }
+    warnings
+}
+
 /// The design the space varies: the spring's space has no mechanical limit.
 fn space_base(base: &Design, space: Space) -> Result<Design> {
     match space {
@@ -199,24 +264,15 @@ pub fn try_synthesis(
         .values()
         .into_iter()
         .map(|xv| {
-            let mut common: Option<Vec<Interval>> = None;
-            let mut reasons = Vec::new();
-            for r in rows.iter().filter(|r| r.over.to_bits() == xv.to_bits()) {
-                common = Some(match common {
-                    None => r.intervals.clone(),
-                    Some(c) => intersect(&c, &r.intervals),
-                });
-                if r.intervals.is_empty() {
+            let rows: Vec<(f64, &[Interval], String)> = rows
+                .iter()
+                .filter(|r| r.over.to_bits() == xv.to_bits())
+                .map(|r| {
                     let names: Vec<&str> = r.reasons.iter().map(|x| x.name()).collect();
-                    reasons.push(format!("Robj {}: {}", r.robj, names.join(", ")));
-                }
-            }
-            let intervals = common.unwrap_or_default();
-            if !intervals.is_empty() {
-                reasons.clear();
-            } else if reasons.is_empty() {
-                reasons.push("no_common_interval".to_string());
-            }
+                    (r.robj, r.intervals.as_slice(), names.join(", "))
+                })
+                .collect();
+            let (intervals, reasons) = common(&rows);
             Band {
                 x: xv,
                 intervals,
@@ -224,36 +280,22 @@ pub fn try_synthesis(
             }
         })
         .collect();
-    let recommended = bands
-        .iter()
-        .flat_map(|b| b.intervals.iter().map(move |i| (b.x, i)))
-        .max_by(|a, b| rank(a.1).total_cmp(&rank(b.1)))
-        .map(|(x, i)| Recommendation {
+    let best = best(bands.iter().map(|b| (b.x, b.intervals.as_slice())));
+    let recommended = best.map(|(x, i)| Recommendation {
+        x,
+        y: 0.5 * (i.lower + i.upper),
+        margin: margin(i),
+        interval: *i,
+    });
+    let warnings = best.map_or_else(Vec::new, |(xv, i)| {
+        edge_warnings(
+            xv,
+            i,
+            (px.symbol(), py.symbol()),
             x,
-            y: 0.5 * (i.lower + i.upper),
-            margin: margin(i),
-            interval: *i,
-        });
-    let mut warnings = Vec::new();
-    if let Some(r) = &recommended {
-        let i = &r.interval;
-        for (end, reason, at) in [
-            ("lower", i.lower_reason, i.lower),
-            ("upper", i.upper_reason, i.upper),
-        ] {
-            if reason == EndReason::RangeEnd {
-                warnings.push(format!(
-                    "the {end} end of the recommended {py} interval ({at}) is only the end of the scanned range, not a limit: widen it with --range"
-                ));
-            }
-        }
-        if r.x.to_bits() == x.from.to_bits() || r.x.to_bits() == x.to.to_bits() {
-            warnings.push(format!(
-                "the recommended {px} = {} is at the edge of the scanned range {}..{}: the best design may lie beyond it; widen --x",
-                r.x, x.from, x.to
-            ));
-        }
-    }
+            "widen it with --range",
+        )
+    });
     Ok(Synthesis {
         bands,
         recommended,

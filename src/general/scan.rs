@@ -652,7 +652,7 @@ pub fn general_synthesis(
     opts: &GeneralLimitsOptions,
     tick: &(dyn Fn() + Sync),
 ) -> Result<GeneralSynthesis> {
-    use crate::analyses::synthesis::{intersect, margin, rank};
+    use crate::analyses::synthesis::{best, common, edge_warnings, margin};
     let rows = general_limits(raw, opts, tick)?;
     let bands: Vec<GeneralBand> = opts
         .over
@@ -660,23 +660,12 @@ pub fn general_synthesis(
         .values()
         .into_iter()
         .map(|x| {
-            let mut common: Option<Vec<GeneralInterval>> = None;
-            let mut reasons = Vec::new();
-            for r in rows.iter().filter(|r| r.over.to_bits() == x.to_bits()) {
-                common = Some(match common {
-                    None => r.intervals.clone(),
-                    Some(c) => intersect(&c, &r.intervals),
-                });
-                if r.intervals.is_empty() {
-                    reasons.push(format!("Robj {}: {}", r.robj, r.reasons.join(", ")));
-                }
-            }
-            let intervals = common.unwrap_or_default();
-            if !intervals.is_empty() {
-                reasons.clear();
-            } else if reasons.is_empty() {
-                reasons.push("no_common_interval".to_string());
-            }
+            let rows: Vec<(f64, &[GeneralInterval], String)> = rows
+                .iter()
+                .filter(|r| r.over.to_bits() == x.to_bits())
+                .map(|r| (r.robj, r.intervals.as_slice(), r.reasons.join(", ")))
+                .collect();
+            let (intervals, reasons) = common(&rows);
             GeneralBand {
                 x,
                 intervals,
@@ -684,37 +673,17 @@ pub fn general_synthesis(
             }
         })
         .collect();
-    let recommended = bands
-        .iter()
-        .flat_map(|b| b.intervals.iter().map(move |i| (b.x, i)))
-        .max_by(|a, b| rank(a.1).total_cmp(&rank(b.1)))
-        .map(|(x, i)| GeneralRecommendation {
-            x,
-            y: 0.5 * (i.lower + i.upper),
-            margin: margin(i),
-            interval: i.clone(),
-        });
-    let mut warnings = Vec::new();
-    if let Some(r) = &recommended {
-        let (py, px) = (opts.param.0.path(), opts.over.0.path());
-        for (end, reason, at) in [
-            ("lower", &r.interval.lower_reason, r.interval.lower),
-            ("upper", &r.interval.upper_reason, r.interval.upper),
-        ] {
-            if reason == "range_end" {
-                warnings.push(format!(
-                    "the {end} end of the recommended {py} interval ({at}) is only the end of the scanned range, not a limit: widen --y"
-                ));
-            }
-        }
-        let xr = &opts.over.1;
-        if r.x.to_bits() == xr.from.to_bits() || r.x.to_bits() == xr.to.to_bits() {
-            warnings.push(format!(
-                "the recommended {px} = {} is at the edge of the scanned range {}..{}: the best design may lie beyond it; widen --x",
-                r.x, xr.from, xr.to
-            ));
-        }
-    }
+    let best = best(bands.iter().map(|b| (b.x, b.intervals.as_slice())));
+    let recommended = best.map(|(x, i)| GeneralRecommendation {
+        x,
+        y: 0.5 * (i.lower + i.upper),
+        margin: margin(i),
+        interval: i.clone(),
+    });
+    let names = (opts.over.0.path(), opts.param.0.path());
+    let warnings = best.map_or_else(Vec::new, |(x, i)| {
+        edge_warnings(x, i, names, &opts.over.1, "widen --y")
+    });
     Ok(GeneralSynthesis {
         bands,
         recommended,
