@@ -9,6 +9,7 @@ use std::f64::consts::PI;
 use std::fmt;
 use std::path::Path;
 
+use num_dual::DualNum;
 use serde::Serialize;
 
 use crate::error::{Error, Origin, Result};
@@ -715,5 +716,203 @@ pub struct DesignJson(pub serde_json::Map<String, serde_json::Value>);
 impl From<&Design> for DesignJson {
     fn from(d: &Design) -> Self {
         DesignJson(d.to_json())
+    }
+}
+
+/// A number the model's functions compute with when the design's numbers are of type `N`: a
+/// num-dual number over f64 that combines with `N` (`f64` for a [`Design`], the same dual type
+/// for a [`Perturbed`] design) by the four operations and converts from it.
+pub trait Over<N>:
+    DualNum<Primitive = f64>
+    + std::ops::Add<N, Output = Self>
+    + std::ops::Sub<N, Output = Self>
+    + std::ops::Mul<N, Output = Self>
+    + std::ops::Div<N, Output = Self>
+    + From<N>
+{
+}
+
+impl<N, D> Over<N> for D where
+    D: DualNum<Primitive = f64>
+        + std::ops::Add<N, Output = D>
+        + std::ops::Sub<N, Output = D>
+        + std::ops::Mul<N, Output = D>
+        + std::ops::Div<N, Output = D>
+        + From<N>
+{
+}
+
+/// The numbers of a finger design as the model's functions (geometry, energy) read them, in the
+/// number type [`View::N`]: plain `f64` for a [`Design`], a dual number for a [`Perturbed`]
+/// design whose parameter carries a derivative, so that the physics is written once and
+/// differentiates with respect to the design's parameters as it does with respect to the
+/// coordinates. Units as in [`Param`].
+pub trait View {
+    /// The number type of the design's parameters.
+    type N: DualNum<Primitive = f64> + Copy;
+    /// L0 (mm).
+    fn l0(&self) -> Self::N;
+    /// L1 (mm).
+    fn l1(&self) -> Self::N;
+    /// r1 (mm).
+    fn r1(&self) -> Self::N;
+    /// r2 (mm).
+    fn r2(&self) -> Self::N;
+    /// d (mm).
+    fn d(&self) -> Self::N;
+    /// Rph (mm), `None` for a straight phalanx.
+    fn radius(&self) -> Option<Self::N>;
+    /// K (N·mm/rad).
+    fn k(&self) -> Self::N;
+    /// θ20 (rad).
+    fn theta2_0(&self) -> Self::N;
+    /// Fa (N).
+    fn fa(&self) -> Self::N;
+    /// Robj (mm).
+    fn robj(&self) -> Self::N;
+}
+
+impl View for Design {
+    type N = f64;
+    fn l0(&self) -> f64 {
+        self.l0
+    }
+    fn l1(&self) -> f64 {
+        self.l1
+    }
+    fn r1(&self) -> f64 {
+        self.r1
+    }
+    fn r2(&self) -> f64 {
+        self.r2
+    }
+    fn d(&self) -> f64 {
+        self.d
+    }
+    fn radius(&self) -> Option<f64> {
+        match self.phalanx {
+            Phalanx::Curved { radius } => Some(radius),
+            Phalanx::Straight => None,
+        }
+    }
+    fn k(&self) -> f64 {
+        self.k
+    }
+    fn theta2_0(&self) -> f64 {
+        self.theta2_0
+    }
+    fn fa(&self) -> f64 {
+        self.fa
+    }
+    fn robj(&self) -> f64 {
+        self.robj
+    }
+}
+
+/// A design with one parameter replaced by a number `D` (typically a dual number whose
+/// derivative part seeds that parameter), every other parameter its plain value: what the
+/// model reads through [`View`] to differentiate with respect to the parameter. θ2ML and L2 are
+/// kept as `D` too, for the conditions that read them (the limit, Eq. 12).
+#[derive(Debug, Clone, Copy)]
+pub struct Perturbed<D> {
+    l0: D,
+    l1: D,
+    l2: D,
+    r1: D,
+    r2: D,
+    d: D,
+    radius: Option<D>,
+    limit: Option<D>,
+    k: D,
+    theta2_0: D,
+    fa: D,
+    robj: D,
+}
+
+impl<D: DualNum<Primitive = f64> + Copy> Perturbed<D> {
+    /// L2 (mm).
+    pub fn l2(&self) -> D {
+        self.l2
+    }
+    /// θ2ML (rad), if there is a limit.
+    pub fn limit(&self) -> Option<D> {
+        self.limit
+    }
+}
+
+impl<D: DualNum<Primitive = f64> + Copy> View for Perturbed<D> {
+    type N = D;
+    fn l0(&self) -> D {
+        self.l0
+    }
+    fn l1(&self) -> D {
+        self.l1
+    }
+    fn r1(&self) -> D {
+        self.r1
+    }
+    fn r2(&self) -> D {
+        self.r2
+    }
+    fn d(&self) -> D {
+        self.d
+    }
+    fn radius(&self) -> Option<D> {
+        self.radius
+    }
+    fn k(&self) -> D {
+        self.k
+    }
+    fn theta2_0(&self) -> D {
+        self.theta2_0
+    }
+    fn fa(&self) -> D {
+        self.fa
+    }
+    fn robj(&self) -> D {
+        self.robj
+    }
+}
+
+impl Design {
+    /// This design in the number type `D` with `param` set to `value` (its derivative part
+    /// seeds the parameter); `ratio` keeps r2 and sets r1 = r2 / ratio, as `--set` does. `None`
+    /// where the parameter does not apply: Rph of a straight phalanx, θ2ML without a limit.
+    pub fn perturbed<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        param: Param,
+        value: D,
+    ) -> Option<Perturbed<D>> {
+        let c = |x: f64| D::from(x);
+        let mut p = Perturbed {
+            l0: c(self.l0),
+            l1: c(self.l1),
+            l2: c(self.l2),
+            r1: c(self.r1),
+            r2: c(self.r2),
+            d: c(self.d),
+            radius: View::radius(self).map(c),
+            limit: self.limit.map(c),
+            k: c(self.k),
+            theta2_0: c(self.theta2_0),
+            fa: c(self.fa),
+            robj: c(self.robj),
+        };
+        match param {
+            Param::L0 => p.l0 = value,
+            Param::L1 => p.l1 = value,
+            Param::L2 => p.l2 = value,
+            Param::R1 => p.r1 = value,
+            Param::R2 => p.r2 = value,
+            Param::D => p.d = value,
+            Param::Rph => *p.radius.as_mut()? = value,
+            Param::Theta2Ml => *p.limit.as_mut()? = value,
+            Param::K => p.k = value,
+            Param::Theta20 => p.theta2_0 = value,
+            Param::Fa => p.fa = value,
+            Param::Robj => p.robj = value,
+            Param::Ratio => p.r1 = p.r2 / value,
+        }
+        Some(p)
     }
 }

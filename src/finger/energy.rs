@@ -2,32 +2,32 @@
 //! types: gradients and Hessians come from automatic differentiation, not finite differences.
 
 use nalgebra::{Matrix2, SVector, Vector2};
-use num_dual::{DualNum, hessian, second_derivative};
+use num_dual::{hessian, second_derivative};
 
-use crate::finger::design::Design;
+use crate::finger::design::{Design, Over, View};
 use crate::finger::geometry::{theta1_at_limit, theta2_from_contact};
 
 /// Eq. 15 (Eq. 7 when K = 0): V = Fa (r1 θ1 + r2 θ2) + ½ K (θ2 - θ20)², in N·mm. Closing the
 /// finger (decreasing θ1, θ2) lowers V: the cable's work.
-pub fn potential<D: DualNum<Primitive = f64>>(f: &Design, theta1: D, theta2: D) -> D {
+pub fn potential<F: View, D: Over<F::N>>(f: &F, theta1: D, theta2: D) -> D {
     let spring = theta2.clone() - f.theta2_0();
     theta1 * (f.fa() * f.r1())
         + theta2 * (f.fa() * f.r2())
-        + spring.clone() * spring * (0.5 * f.k())
+        + spring.clone() * spring * (f.k() * 0.5)
 }
 
 /// The free-state energy V(θ1, Y) (N·mm) with the object at (x, y) and θ2 eliminated by the
 /// contact condition; `None` where the object cannot touch the phalanx.
-pub fn free_energy<D: DualNum<Primitive = f64>>(f: &Design, theta1: D, x: D, y: D) -> Option<D> {
+pub fn free_energy<F: View, D: Over<F::N>>(f: &F, theta1: D, x: D, y: D) -> Option<D> {
     let theta2 = theta2_from_contact(f, theta1.clone(), x, y)?;
     Some(potential(f, theta1, theta2))
 }
 
 /// The energy against the limit V(Y) (N·mm): θ2 = θ2ML and θ1 from the contact condition on the
 /// root `branch` (0 or 1) of [`theta1_at_limit`].
-pub fn limit_energy<D: DualNum<Primitive = f64>>(
-    f: &Design,
-    theta2_ml: f64,
+pub fn limit_energy<F: View, D: Over<F::N>>(
+    f: &F,
+    theta2_ml: F::N,
     branch: usize,
     x: D,
     y: D,

@@ -12,9 +12,9 @@
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
-use num_dual::DualNum;
+use num_dual::{DualNum, DualStruct};
 
-use crate::finger::design::{Design, Phalanx};
+use crate::finger::design::{Design, Over, Phalanx, View};
 
 /// The multiple of 2π to subtract from `angle` to bring it into (-π, π].
 fn wrap_shift(angle: f64) -> f64 {
@@ -55,36 +55,32 @@ pub struct ContactTerms<D> {
     pub rounding: f64,
 }
 
-/// [`ContactTerms`] at a configuration.
-pub fn contact_terms<D: DualNum<Primitive = f64>>(
-    f: &Design,
-    theta1: D,
-    x: D,
-    y: D,
-) -> ContactTerms<D> {
+/// [`ContactTerms`] at a configuration, for a design read through [`View`] (plain or
+/// [`crate::finger::design::Perturbed`]).
+pub fn contact_terms<F: View, D: Over<F::N>>(f: &F, theta1: D, x: D, y: D) -> ContactTerms<D> {
     let (s1, c1) = theta1.sin_cos();
     let dx = c1 * f.l1() - f.l0() - x;
     let dy = s1 * f.l1() - y;
     let rho2 = dx.clone() * dx.clone() + dy.clone() * dy.clone();
     let rho = rho2.clone().sqrt();
-    let (c, rho_plus_c, rounding) = match f.phalanx() {
-        Phalanx::Straight => {
+    let (c, rho_plus_c, rounding) = match f.radius() {
+        None => {
             let c = -(f.d() + f.robj());
             let margin = rho.clone() + c;
             let rounding = f64::EPSILON * rho.re() / margin.re();
             (D::from(c), margin, rounding)
         }
-        Phalanx::Curved { radius } => {
+        Some(radius) => {
             // (Rph - Robj)² - (Rph + d)² = -(Robj + d)(2 Rph + d - Robj), written so that a very
             // large Rph does not cancel catastrophically.
-            let k = (f.robj() + f.d()) * (2.0 * radius + f.d() - f.robj());
-            let c = -(rho2 + k) / (2.0 * (radius + f.d()));
+            let k = (f.robj() + f.d()) * (radius * 2.0 + f.d() - f.robj());
+            let c = -(rho2 + k) / ((radius + f.d()) * 2.0);
             // ρ + c = (g² - (ρ - Rph - d)²) / (2 (Rph + d)) with g = Rph - Robj.
             let g = radius - f.robj();
             let q = rho.clone() - (radius + f.d());
-            let factor = (g - q.re()).min(g + q.re());
+            let factor = (g.re() - q.re()).min(g.re() + q.re());
             let rounding = f64::EPSILON * rho.re() / factor;
-            let margin = (-q.clone() + g) * (q + g) / (2.0 * (radius + f.d()));
+            let margin = (-q.clone() + g) * (q + g) / ((radius + f.d()) * 2.0);
             (c, margin, rounding)
         }
     };
@@ -114,12 +110,7 @@ pub fn contact_conditioning(f: &Design, theta1: f64, y: f64) -> f64 {
 /// (Eq. 6 squared and added), c = -(d + Robj) for a straight one (Eq. 2).
 ///
 /// `None` where the object cannot touch the phalanx (|c| > ρ). The result is wrapped into (-π, π].
-pub fn theta2_from_contact<D: DualNum<Primitive = f64>>(
-    f: &Design,
-    theta1: D,
-    x: D,
-    y: D,
-) -> Option<D> {
+pub fn theta2_from_contact<F: View, D: Over<F::N>>(f: &F, theta1: D, x: D, y: D) -> Option<D> {
     let ContactTerms {
         dx,
         dy,
@@ -233,9 +224,9 @@ pub fn beyond_tip(f: &Design, contact: &ContactPoint) -> bool {
 /// gives φ = ν + asin(h/s) or ν + π - asin(h/s).
 ///
 /// The caller picks the root whose contact lies ahead of the joint.
-pub fn theta1_at_limit<D: DualNum<Primitive = f64>>(
-    f: &Design,
-    theta2: f64,
+pub fn theta1_at_limit<F: View, D: Over<F::N>>(
+    f: &F,
+    theta2: F::N,
     x: D,
     y: D,
 ) -> [Option<D>; 2] {
@@ -244,16 +235,16 @@ pub fn theta1_at_limit<D: DualNum<Primitive = f64>>(
     let s = s2.clone().sqrt();
     let nu = y.atan2(vx);
     let (sin2, cos2) = theta2.sin_cos();
-    match f.phalanx() {
-        Phalanx::Curved { radius } => {
+    match f.radius() {
+        Some(radius) => {
             let (a, b) = (f.l1() + (radius + f.d()) * sin2, (radius + f.d()) * cos2);
-            let m = a.hypot(b);
+            let m = (a * a + b * b).sqrt();
             let gamma = b.atan2(a);
             // |w|² - (Rph - Robj)², free of the cancellation that a large Rph would cause.
             let w2_minus_ro2 = f.l1() * f.l1()
-                + 2.0 * f.l1() * (radius + f.d()) * sin2
-                + (f.d() + f.robj()) * (2.0 * radius + f.d() - f.robj());
-            let cos_arg = (s2 + w2_minus_ro2) / (s.clone() * (2.0 * m));
+                + f.l1() * (radius + f.d()) * sin2 * 2.0
+                + (f.d() + f.robj()) * (radius * 2.0 + f.d() - f.robj());
+            let cos_arg = (s2 + w2_minus_ro2) / (s.clone() * (m * 2.0));
             if !(cos_arg.re().abs() <= 1.0) {
                 return [None, None];
             }
@@ -262,7 +253,7 @@ pub fn theta1_at_limit<D: DualNum<Primitive = f64>>(
             // / (2 m s), g = Rph - Robj, and δ = 2 asin(sqrt((1 - cos δ)/2)).
             let delta = if cos_arg.re() > 0.5 {
                 let g = radius - f.robj();
-                let one_minus = (-s.clone() + (g + m)) * (s.clone() + (g - m)) / (s * (2.0 * m));
+                let one_minus = (-s.clone() + (g + m)) * (s.clone() + (g - m)) / (s * (m * 2.0));
                 if one_minus.re() > 0.0 {
                     (one_minus * 0.5).sqrt().asin() * 2.0
                 } else {
@@ -277,7 +268,7 @@ pub fn theta1_at_limit<D: DualNum<Primitive = f64>>(
                 Some(wrap(base - delta)),
             ]
         }
-        Phalanx::Straight => {
+        None => {
             let h = f.d() + f.robj() + f.l1() * sin2;
             let ratio = s.recip() * h;
             if !(ratio.re().abs() <= 1.0) {
@@ -286,7 +277,7 @@ pub fn theta1_at_limit<D: DualNum<Primitive = f64>>(
             let a = ratio.asin();
             [
                 Some(wrap(nu.clone() + a.clone() - theta2)),
-                Some(wrap(nu - a + (PI - theta2))),
+                Some(wrap(nu - a - theta2 + PI)),
             ]
         }
     }
