@@ -55,6 +55,9 @@ enum Command {
     /// The browser explorer: a local web page with sliders for the design, showing the
     /// equilibria, the drawing, the force curve, the landscape and the design map.
     Serve(cli::serve::ServeArgs),
+    /// A tolerance box p ± δ around the design: is the grasp stable everywhere, worst-case
+    /// position and holding force, and their linear prediction from the exact sensitivities.
+    Tolerance(cli::tolerance::ToleranceArgs),
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
@@ -63,6 +66,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Equilibria(args) => cli::equilibria::run(&args),
         Command::Pullout(args) => cli::pullout::run(&args),
         Command::Close(args) => cli::close::run(&args),
+        Command::Tolerance(args) => cli::tolerance::run(&args),
         Command::Landscape(args) => cli::landscape::run(&args),
         Command::Draw(args) => cli::draw::run(&args),
         Command::Export(args) => cli::export::run(&args),

@@ -10,5 +10,7 @@ pub mod limits;
 pub mod map;
 pub mod pullout;
 pub mod quality;
+pub mod sensitivity;
+pub mod tolerance;
 pub mod sweep;
 pub mod synthesis;

@@ -630,7 +630,7 @@ fn peak(f: &Design, w: &Walk) -> Peak {
 }
 
 /// The finger of a sample, to continue the path from it ([`step_to`] relaxes from its θ1).
-fn resume(s: &Sample) -> Relaxed {
+pub(crate) fn resume(s: &Sample) -> Relaxed {
     s.theta1.map_or(Relaxed::NoContact, Relaxed::Free)
 }
 

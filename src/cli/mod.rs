@@ -16,6 +16,7 @@ pub mod reproduce;
 pub mod serve;
 pub mod simulate;
 pub mod sweep;
+pub mod tolerance;
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};

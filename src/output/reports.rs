@@ -1229,3 +1229,259 @@ impl Report for CloseReport<'_> {
         c.flush()
     }
 }
+
+/// `tolerance`: a tolerance box around a design, for each object (issue 12, item 5).
+#[derive(Debug, Clone, Copy)]
+pub struct ToleranceReport<'a> {
+    /// The tolerances, as given.
+    pub tolerances: &'a [crate::analyses::tolerance::Tolerance],
+    /// Interior points sampled.
+    pub samples: usize,
+    /// One result per object.
+    pub results: &'a [crate::analyses::tolerance::ToleranceResult],
+}
+
+impl ToleranceReport<'_> {
+    /// The parameters' values at one point, by symbol.
+    fn at(&self, values: &[f64]) -> serde_json::Value {
+        serde_json::Value::Object(
+            self.tolerances
+                .iter()
+                .zip(values)
+                .map(|(t, v)| (t.param.symbol().to_string(), serde_json::Value::from(*v)))
+                .collect(),
+        )
+    }
+
+    fn worst(
+        &self,
+        r: &crate::analyses::tolerance::ToleranceResult,
+        w: Option<&crate::analyses::tolerance::Worst>,
+    ) -> serde_json::Value {
+        w.map_or(serde_json::Value::Null, |w| {
+            serde_json::json!({"value": w.value, "at": self.at(&r.points[w.point].values)})
+        })
+    }
+
+    /// Why a box is unsafe: the nominal design's reason, or the first failing point's.
+    fn unsafe_reason(r: &crate::analyses::tolerance::ToleranceResult) -> Option<String> {
+        if r.safe {
+            return None;
+        }
+        if r.nominal.is_none() {
+            let why = r.verdict.reason.map_or("unknown", |x| x.name());
+            return Some(format!("the nominal design has no stable grasp ({why})"));
+        }
+        let p = r.points.iter().find(|p| !p.stable_grasp)?;
+        Some(format!(
+            "no stable grasp at a {} of the box ({})",
+            match p.kind {
+                crate::analyses::tolerance::Kind::Corner => "corner",
+                crate::analyses::tolerance::Kind::Sample => "sampled point",
+            },
+            p.reason.unwrap_or("unknown")
+        ))
+    }
+
+    fn object_json(&self, r: &crate::analyses::tolerance::ToleranceResult) -> serde_json::Value {
+        use serde_json::json;
+        let nominal = r.nominal.as_ref().map_or(serde_json::Value::Null, |n| {
+            json!({
+                "y": n.grasp.y,
+                "state": n.grasp.state.name(),
+                "holding_force": {"out": n.holding.0, "in": n.holding.1},
+                "sensitivity": n.sensitivity.to_json(),
+            })
+        });
+        let failures = r.points.iter().filter(|p| !p.stable_grasp).count();
+        let first_failure = r
+            .points
+            .iter()
+            .find(|p| !p.stable_grasp)
+            .map_or(serde_json::Value::Null, |p| {
+                json!({"kind": p.kind, "at": self.at(&p.values), "reason": p.reason})
+            });
+        let holding_force_min = r
+            .holding_force_min
+            .as_ref()
+            .map_or(serde_json::Value::Null, |(w, dir)| {
+                json!({"value": w.value, "direction": dir, "at": self.at(&r.points[w.point].values)})
+            });
+        let points: Vec<_> = r
+            .points
+            .iter()
+            .map(|p| {
+                json!({
+                    "kind": p.kind,
+                    "at": self.at(&p.values),
+                    "stable_grasp": p.stable_grasp,
+                    "reason": p.reason,
+                    "y": p.y,
+                    "holding_force": {"out": p.holding_out, "in": p.holding_in},
+                })
+            })
+            .collect();
+        json!({
+            "Robj": r.design.robj(),
+            "design": DesignJson::from(&r.design),
+            "verdict": if r.safe { "safe" } else { "unsafe" },
+            "reason": Self::unsafe_reason(r),
+            "nominal": nominal,
+            "points_evaluated": r.points.len(),
+            "failures": failures,
+            "first_failure": first_failure,
+            "y_min": self.worst(r, r.y_min.as_ref()),
+            "y_max": self.worst(r, r.y_max.as_ref()),
+            "holding_force_min": holding_force_min,
+            "linear": r.linear,
+            "points": points,
+        })
+    }
+}
+
+impl Report for ToleranceReport<'_> {
+    fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
+        let box_text: Vec<String> = self
+            .tolerances
+            .iter()
+            .map(|t| format!("{} ± {} {}", t.param, t.delta, t.param.unit()))
+            .collect();
+        writeln!(
+            w,
+            "tolerance box: {} ({} corners + {} interior points)",
+            box_text.join(", "),
+            1u64 << self.tolerances.len(),
+            self.samples
+        )?;
+        for r in self.results {
+            writeln!(w)?;
+            writeln!(w, "Robj = {} mm", r.design.robj())?;
+            let Some(n) = &r.nominal else {
+                writeln!(
+                    w,
+                    "  verdict: unsafe: {}",
+                    Self::unsafe_reason(r).unwrap_or_default()
+                )?;
+                continue;
+            };
+            writeln!(
+                w,
+                "  nominal grasp: Y = {:.3} mm ({}), holding force out {:.4} N, in {:.4} N",
+                n.grasp.y,
+                n.grasp.state.name(),
+                n.holding.0,
+                n.holding.1
+            )?;
+            match Self::unsafe_reason(r) {
+                None => writeln!(w, "  verdict: safe (every point keeps a stable grasp)")?,
+                Some(why) => {
+                    let failures = r.points.iter().filter(|p| !p.stable_grasp).count();
+                    writeln!(
+                        w,
+                        "  verdict: unsafe: {why}; {failures} of {} points fail",
+                        r.points.len()
+                    )?
+                }
+            }
+            let at = |i: usize| {
+                self.tolerances
+                    .iter()
+                    .zip(&r.points[i].values)
+                    .map(|(t, v)| format!("{}={v}", t.param))
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            };
+            let lin = r.linear;
+            writeln!(w, "                      sampled        linear   at")?;
+            if let Some(m) = &r.y_min {
+                let l = lin.map_or("-".into(), |l| format!("{:.3}", l.y_min));
+                writeln!(w, "  Y min [mm]     {:>12.3} {:>12}   {}", m.value, l, at(m.point))?;
+            }
+            if let Some(m) = &r.y_max {
+                let l = lin.map_or("-".into(), |l| format!("{:.3}", l.y_max));
+                writeln!(w, "  Y max [mm]     {:>12.3} {:>12}   {}", m.value, l, at(m.point))?;
+            }
+            if let Some((m, dir)) = &r.holding_force_min {
+                let l = dash(lin.and_then(|l| l.holding_force_min), 4);
+                writeln!(
+                    w,
+                    "  holding min [N]{:>12.4} {:>12}   {} ({dir})",
+                    m.value,
+                    l,
+                    at(m.point)
+                )?;
+            }
+            writeln!(w, "  sensitivities (exact):  dY/dp [mm/unit]  dF_out/dp [N/unit]  dF_in/dp [N/unit]")?;
+            let hf = n.sensitivity.holding_force.as_ref();
+            for t in self.tolerances {
+                let d = |s: Option<&crate::analyses::sensitivity::ForceSensitivity>| {
+                    dash(s.and_then(|s| s.get(t.param)), 5)
+                };
+                writeln!(
+                    w,
+                    "    {:<10} {:>18} {:>19} {:>18}",
+                    t.param.symbol(),
+                    dash(n.sensitivity.dy(t.param), 5),
+                    d(hf.map(|h| &h.out)),
+                    d(hf.map(|h| &h.inward))
+                )?;
+            }
+            if let Some(h) = hf {
+                for (dir, s) in [("out", &h.out), ("in", &h.inward)] {
+                    if let Some(why) = s.reason() {
+                        writeln!(w, "    holding force {dir}: not differentiable: {why}")?;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+        let tolerances: Vec<_> = self
+            .tolerances
+            .iter()
+            .map(|t| serde_json::json!({"param": t.param.symbol(), "delta": t.delta}))
+            .collect();
+        let objects: Vec<_> = self.results.iter().map(|r| self.object_json(r)).collect();
+        json_pretty(
+            w,
+            &serde_json::json!({
+                "tolerances": tolerances,
+                "samples": self.samples,
+                "objects": objects,
+            }),
+        )
+    }
+
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
+        let mut c = csv_writer(w);
+        let mut header = vec!["Robj".to_string(), "kind".to_string()];
+        header.extend(self.tolerances.iter().map(|t| t.param.symbol().to_string()));
+        header.extend(
+            ["stable_grasp", "reason", "y", "holding_out", "holding_in"]
+                .into_iter()
+                .map(String::from),
+        );
+        c.write_record(&header)?;
+        for r in self.results {
+            for p in &r.points {
+                let mut row = vec![
+                    r.design.robj().to_string(),
+                    match p.kind {
+                        crate::analyses::tolerance::Kind::Corner => "corner".into(),
+                        crate::analyses::tolerance::Kind::Sample => "sample".into(),
+                    },
+                ];
+                row.extend(p.values.iter().map(f64::to_string));
+                row.push(p.stable_grasp.to_string());
+                row.push(p.reason.unwrap_or("").to_string());
+                row.push(opt(p.y));
+                row.push(opt(p.holding_out));
+                row.push(opt(p.holding_in));
+                c.write_record(&row)?;
+            }
+        }
+        c.flush()
+    }
+}
