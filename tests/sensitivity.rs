@@ -62,7 +62,10 @@ fn quotient(
 /// compared (position, holding force).
 fn check(f: &Design, holding: bool) -> (usize, usize) {
     let mut n = (0, 0);
-    for e in find_equilibria(f).into_iter().filter(|e| e.is_stable_grasp()) {
+    for e in find_equilibria(f)
+        .into_iter()
+        .filter(|e| e.is_stable_grasp())
+    {
         let s = sensitivity(f, &e, holding);
         for &(p, exact) in &s.y {
             let Some(fd) = quotient(f, &e, p, step(f, p, 1e-5), &|_, q| q.y) else {
@@ -127,16 +130,17 @@ fn position_and_holding_force_sensitivities_match_finite_differences_on_table_ii
         let m = check(&f, true);
         n = (n.0 + m.0, n.1 + m.1);
     }
-    // Table III has 10 grasps, each with 12 applicable parameters.
+    // Table III has 10 grasps, each with 12 applicable parameters. (Their holding forces peak
+    // where the contact reaches the tip or where the finger snaps off the limit: reported as
+    // not differentiable, checked in `limit_grasps_report_their_peaks_as_not_differentiable`.)
     assert!(n.0 >= 100, "only {} position derivatives compared", n.0);
-    assert!(n.1 >= 12, "only {} holding-force derivatives compared", n.1);
 }
 
 #[test]
 fn sensitivities_match_finite_differences_on_random_designs() {
     let mut rng = ChaCha8Rng::seed_from_u64(12_5);
     let (mut n, mut designs, mut free) = ((0, 0), 0, 0);
-    while designs < 24 {
+    while designs < 40 {
         let sets = oracle::designs::paperlike(&mut rng);
         let Some(f) = oracle::designs::build(&sets) else {
             continue;
@@ -153,11 +157,12 @@ fn sensitivities_match_finite_differences_on_random_designs() {
             .filter(|e| e.state == stablegrasp::State::Free)
             .count();
         designs += 1;
-        let m = check(&f, designs % 3 == 0);
+        let m = check(&f, true);
         n = (n.0 + m.0, n.1 + m.1);
     }
-    assert!(n.0 >= 200, "only {} position derivatives compared", n.0);
-    assert!(n.1 >= 10, "only {} holding-force derivatives compared", n.1);
+    eprintln!("compared {n:?} on {designs} designs, {free} free grasps");
+    assert!(n.0 >= 300, "only {} position derivatives compared", n.0);
+    assert!(n.1 >= 20, "only {} holding-force derivatives compared", n.1);
     assert!(free >= 1, "no free-state grasp among the random designs");
 }
 

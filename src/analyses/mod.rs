@@ -11,6 +11,6 @@ pub mod map;
 pub mod pullout;
 pub mod quality;
 pub mod sensitivity;
-pub mod tolerance;
 pub mod sweep;
 pub mod synthesis;
+pub mod tolerance;

@@ -26,9 +26,7 @@ use num_dual::{Dual2SVec64, hessian};
 use serde_json::{Map, Value as Json};
 
 use crate::analyses::pullout::{Finger, PathState, Relaxed, sample, step_to};
-use crate::analyses::quality::{
-    Direction, Holding, Peak, Stop, Walk, holding_of, resume, walk,
-};
+use crate::analyses::quality::{Direction, Holding, Peak, Stop, Walk, holding_of, resume, walk};
 use crate::finger::design::{Design, Param, Value};
 use crate::finger::energy::{free_energy, limit_energy};
 use crate::finger::equilibrium::{Equilibrium, State, find_equilibria, nearest_branch};
@@ -182,10 +180,17 @@ pub fn peak_sensitivity(f: &Design, w: &Walk, peak: &Peak) -> ForceSensitivity {
         return Nd("the grasp resists no force in this direction");
     }
     let y = peak.y;
+    if w.samples.first().is_some_and(|g| (g.y - y).abs() < END_GAP) {
+        return Nd(
+            "the resisting force is largest at the grasp itself, where it is zero: the grasp resists no force in this direction",
+        );
+    }
     if (y - peak.end).abs() < END_GAP {
         return Nd(match peak.stop {
             Stop::Snap => "the force peaks where the finger snaps, at the end of its branch",
-            Stop::LostContact => "the force peaks where the contact is lost, at the end of its branch",
+            Stop::LostContact => {
+                "the force peaks where the contact is lost, at the end of its branch"
+            }
             Stop::Palm => "the force peaks at the palm",
             Stop::UnstableEquilibrium | Stop::CornerEquilibrium => {
                 "the force peaks at the end of its branch"

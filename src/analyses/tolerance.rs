@@ -76,7 +76,11 @@ impl Tolerance {
 pub fn check(f: &Design, tols: &[Tolerance]) -> Result<()> {
     for (i, t) in tols.iter().enumerate() {
         let same = |a: Param, b: Param| {
-            a == b || matches!((a, b), (Param::R1, Param::Ratio) | (Param::Ratio, Param::R1))
+            a == b
+                || matches!(
+                    (a, b),
+                    (Param::R1, Param::Ratio) | (Param::Ratio, Param::R1)
+                )
         };
         if let Some(first) = tols[..i].iter().find(|u| same(u.param, t.param)) {
             return Err(bad(
@@ -112,7 +116,10 @@ pub fn check(f: &Design, tols: &[Tolerance]) -> Result<()> {
                 } => {
                     let t = tols.iter().find(|t| t.param == *param).or(tols.first());
                     let arg = t.map_or(String::new(), |t| t.arg.clone());
-                    (arg, format!("the box takes {param} to {value}, which {reason}"))
+                    (
+                        arg,
+                        format!("the box takes {param} to {value}, which {reason}"),
+                    )
                 }
                 other => (tols[0].arg.clone(), other.to_string()),
             };

@@ -1,11 +1,14 @@
 //! `stablegrasp equilibria`: every equilibrium of one design.
 
 use clap::Args;
+use stablegrasp::analyses::sensitivity::sensitivity;
 use stablegrasp::general::design::GeneralDesign;
 use stablegrasp::general::equilibria::beyond_closed_form;
 use stablegrasp::general::report::general_report;
 use stablegrasp::output::draw::finger_svg;
-use stablegrasp::output::reports::{EquilibriaReport, GeneralEquilibriaReport, ObjectsReport};
+use stablegrasp::output::reports::{
+    EquilibriaReport, EquilibriaSensitivityReport, GeneralEquilibriaReport, ObjectsReport,
+};
 use stablegrasp::output::write::OutputSet;
 use stablegrasp::{Design, Origin, Param, Value, find_equilibria};
 
@@ -26,10 +29,28 @@ pub struct EquilibriaArgs {
     objects: Option<String>,
     #[command(flatten)]
     size: SizeArgs,
+    /// Add each stable grasp's exact sensitivities: dY/dp and d(holding force)/dp for every
+    /// design parameter (JSON field `sensitivity`; it walks each grasp's branch both ways).
+    #[arg(long)]
+    sensitivity: bool,
 }
 
 /// Run the command.
 pub fn run(args: &EquilibriaArgs) -> anyhow::Result<()> {
+    if args.sensitivity
+        && (args.objects.is_some() || args.design.design.as_deref().is_some_and(is_general))
+    {
+        return Err(stablegrasp::Error::InvalidOption {
+            option: "--sensitivity".into(),
+            value: if args.objects.is_some() {
+                "with --objects".into()
+            } else {
+                "with a general design".into()
+            },
+            reason: "is for one paper-form design (set the object with --set Robj=...)".into(),
+        }
+        .into());
+    }
     if let Some(path) = &args.design.design
         && is_general(path)
     {
@@ -46,7 +67,22 @@ pub fn run(args: &EquilibriaArgs) -> anyhow::Result<()> {
         equilibria: &equilibria,
         beyond: &beyond,
     };
-    args.output.emit(OutputSet::new(), &report, || {
+    let sensitivities: Vec<_> = if args.sensitivity {
+        equilibria
+            .iter()
+            .filter(|e| e.is_stable_grasp())
+            .map(|e| (e.clone(), sensitivity(&design, e, true)))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let with = EquilibriaSensitivityReport {
+        equilibria: report,
+        sensitivities: &sensitivities,
+    };
+    let report: &dyn stablegrasp::output::write::Report =
+        if args.sensitivity { &with } else { &report };
+    args.output.emit(OutputSet::new(), report, || {
         let pose = stablegrasp::output::draw::equilibrium_pose(&equilibria, None)?;
         finger_svg(&design, &pose)
     })

@@ -22,7 +22,12 @@ pub struct ToleranceArgs {
     design: DesignArgs,
     /// One toleranced parameter, NAME=DELTA: the box spans NAME ± DELTA (in the parameter's
     /// unit; NAME any key --set accepts). Repeatable.
-    #[arg(long = "tol", value_name = "NAME=DELTA", required = true, allow_hyphen_values = true)]
+    #[arg(
+        long = "tol",
+        value_name = "NAME=DELTA",
+        required = true,
+        allow_hyphen_values = true
+    )]
     tols: Vec<String>,
     /// Interior points of the box, from a Halton sequence (deterministic), besides its corners.
     #[arg(long, value_name = "N", default_value_t = 64)]

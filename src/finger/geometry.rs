@@ -224,12 +224,7 @@ pub fn beyond_tip(f: &Design, contact: &ContactPoint) -> bool {
 /// gives φ = ν + asin(h/s) or ν + π - asin(h/s).
 ///
 /// The caller picks the root whose contact lies ahead of the joint.
-pub fn theta1_at_limit<F: View, D: Over<F::N>>(
-    f: &F,
-    theta2: F::N,
-    x: D,
-    y: D,
-) -> [Option<D>; 2] {
+pub fn theta1_at_limit<F: View, D: Over<F::N>>(f: &F, theta2: F::N, x: D, y: D) -> [Option<D>; 2] {
     let vx = x + f.l0();
     let s2 = vx.clone() * vx.clone() + y.clone() * y.clone();
     let s = s2.clone().sqrt();

@@ -1258,9 +1258,10 @@ impl ToleranceReport<'_> {
         r: &crate::analyses::tolerance::ToleranceResult,
         w: Option<&crate::analyses::tolerance::Worst>,
     ) -> serde_json::Value {
-        w.map_or(serde_json::Value::Null, |w| {
-            serde_json::json!({"value": w.value, "at": self.at(&r.points[w.point].values)})
-        })
+        w.map_or(
+            serde_json::Value::Null,
+            |w| serde_json::json!({"value": w.value, "at": self.at(&r.points[w.point].values)}),
+        )
     }
 
     /// Why a box is unsafe: the nominal design's reason, or the first failing point's.
@@ -1294,13 +1295,10 @@ impl ToleranceReport<'_> {
             })
         });
         let failures = r.points.iter().filter(|p| !p.stable_grasp).count();
-        let first_failure = r
-            .points
-            .iter()
-            .find(|p| !p.stable_grasp)
-            .map_or(serde_json::Value::Null, |p| {
-                json!({"kind": p.kind, "at": self.at(&p.values), "reason": p.reason})
-            });
+        let first_failure = r.points.iter().find(|p| !p.stable_grasp).map_or(
+            serde_json::Value::Null,
+            |p| json!({"kind": p.kind, "at": self.at(&p.values), "reason": p.reason}),
+        );
         let holding_force_min = r
             .holding_force_min
             .as_ref()
@@ -1395,11 +1393,23 @@ impl Report for ToleranceReport<'_> {
             writeln!(w, "                      sampled        linear   at")?;
             if let Some(m) = &r.y_min {
                 let l = lin.map_or("-".into(), |l| format!("{:.3}", l.y_min));
-                writeln!(w, "  Y min [mm]     {:>12.3} {:>12}   {}", m.value, l, at(m.point))?;
+                writeln!(
+                    w,
+                    "  Y min [mm]     {:>12.3} {:>12}   {}",
+                    m.value,
+                    l,
+                    at(m.point)
+                )?;
             }
             if let Some(m) = &r.y_max {
                 let l = lin.map_or("-".into(), |l| format!("{:.3}", l.y_max));
-                writeln!(w, "  Y max [mm]     {:>12.3} {:>12}   {}", m.value, l, at(m.point))?;
+                writeln!(
+                    w,
+                    "  Y max [mm]     {:>12.3} {:>12}   {}",
+                    m.value,
+                    l,
+                    at(m.point)
+                )?;
             }
             if let Some((m, dir)) = &r.holding_force_min {
                 let l = dash(lin.and_then(|l| l.holding_force_min), 4);
@@ -1411,7 +1421,10 @@ impl Report for ToleranceReport<'_> {
                     at(m.point)
                 )?;
             }
-            writeln!(w, "  sensitivities (exact):  dY/dp [mm/unit]  dF_out/dp [N/unit]  dF_in/dp [N/unit]")?;
+            writeln!(
+                w,
+                "  sensitivities (exact):  dY/dp [mm/unit]  dF_out/dp [N/unit]  dF_in/dp [N/unit]"
+            )?;
             let hf = n.sensitivity.holding_force.as_ref();
             for t in self.tolerances {
                 let d = |s: Option<&crate::analyses::sensitivity::ForceSensitivity>| {
@@ -1483,5 +1496,88 @@ impl Report for ToleranceReport<'_> {
             }
         }
         c.flush()
+    }
+}
+
+/// `equilibria --sensitivity`: [`EquilibriaReport`] with each stable valid grasp's exact
+/// sensitivities ([`crate::analyses::sensitivity`]) as a `sensitivity` field in the JSON
+/// (`null` for the other equilibria) and a table of them after the equilibria's table; the CSV
+/// is the equilibria's.
+#[derive(Debug, Clone, Copy)]
+pub struct EquilibriaSensitivityReport<'a> {
+    /// The equilibria.
+    pub equilibria: EquilibriaReport<'a>,
+    /// The sensitivities of each stable valid grasp, with the grasp.
+    pub sensitivities: &'a [(Equilibrium, crate::analyses::sensitivity::Sensitivity)],
+}
+
+impl Report for EquilibriaSensitivityReport<'_> {
+    fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
+        self.equilibria.write_table(w)?;
+        for (e, s) in self.sensitivities {
+            writeln!(w)?;
+            writeln!(
+                w,
+                "sensitivities of the grasp at Y = {:.3} mm ({}), exact:",
+                e.y,
+                e.state.name()
+            )?;
+            writeln!(
+                w,
+                "  {:<10} {:<10} {:>16} {:>18} {:>18}",
+                "param", "unit", "dY/dp [mm/unit]", "dF_out/dp [N/unit]", "dF_in/dp [N/unit]"
+            )?;
+            let hf = s.holding_force.as_ref();
+            for &(p, dy) in &s.y {
+                writeln!(
+                    w,
+                    "  {:<10} {:<10} {:>16.6} {:>18} {:>18}",
+                    p.symbol(),
+                    p.unit(),
+                    dy,
+                    dash(hf.and_then(|h| h.out.get(p)), 6),
+                    dash(hf.and_then(|h| h.inward.get(p)), 6)
+                )?;
+            }
+            for (p, why) in &s.skipped {
+                writeln!(w, "  {:<10} skipped: {why}", p.symbol())?;
+            }
+            if let Some(h) = hf {
+                for (dir, f) in [("out", &h.out), ("in", &h.inward)] {
+                    if let Some(why) = f.reason() {
+                        writeln!(w, "  holding force {dir}: not differentiable: {why}")?;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+        let r = self.equilibria;
+        let mut value = serde_json::to_value(EquilibriaJson::new(r.design, r.equilibria, r.beyond))
+            .map_err(io::Error::other)?;
+        if let Some(list) = value
+            .get_mut("equilibria")
+            .and_then(serde_json::Value::as_array_mut)
+        {
+            for j in list {
+                let y = j.get("y").and_then(serde_json::Value::as_f64);
+                let state = j.get("state").and_then(serde_json::Value::as_str);
+                let found = self.sensitivities.iter().find(|(e, _)| {
+                    y.is_some_and(|y| (e.y - y).abs() <= 1e-9 * (1.0 + y.abs()))
+                        && state == Some(e.state.name())
+                });
+                if let Some(obj) = j.as_object_mut() {
+                    let s = found.map_or(serde_json::Value::Null, |(_, s)| s.to_json());
+                    obj.insert("sensitivity".into(), s);
+                }
+            }
+        }
+        json_pretty(w, &value)
+    }
+
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
+        self.equilibria.write_csv(w)
     }
 }
