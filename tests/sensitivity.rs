@@ -7,8 +7,12 @@
 //! rounding is about 1e-12 Y / h; its truncation is Y''' h² / 6. With h = 1e-5 of the
 //! parameter's scale (1e-3 mm on 100 mm, 1e-5 rad) both are below 1e-6 of |dY/dp| + 1: the
 //! bound used. The holding force comes from a relaxation to 1e-11 Fa r1 and a golden-section
-//! peak to 1e-5 mm (the force's error there is second order in the peak's position, ~1e-10 N), so
-//! its difference quotient carries ~1e-9 N / h: with h = 1e-4 of the scale, 1e-4 (1 + |dF/dp|).
+//! peak to 1e-5 mm. At a smooth peak the force's error is second order in the peak's position
+//! (~1e-10 N); at a kink (the contact reaching the tip against the limit) it is first order,
+//! F_Y 1e-5 mm, at most [`PEAK_NOISE`] for slopes up to 0.1 N/mm. The difference quotient,
+//! with h = 3e-4 of the scale (the switch moves fast with L2, ~4 mm/mm: its truncation was
+//! measured below 1e-4 there), is then allowed
+//! 1e-4 (1 + |dF/dp|) + 2 PEAK_NOISE / h.
 
 mod oracle;
 
@@ -18,6 +22,9 @@ use stablegrasp::analyses::quality::holding_force;
 use stablegrasp::analyses::sensitivity::{ForceSensitivity, PARAMS, sensitivity};
 use stablegrasp::{Design, Equilibrium, Param, Value, find_equilibria};
 
+/// The error of a holding force at a kink of the force curve (N): see the module's text.
+const PEAK_NOISE: f64 = 1e-6;
+
 fn value(f: &Design, p: Param) -> f64 {
     match f.value(p) {
         Value::Number(x) => x,
@@ -25,9 +32,10 @@ fn value(f: &Design, p: Param) -> f64 {
     }
 }
 
-/// The step of a difference quotient in parameter `p`: `rel` of the parameter's scale.
+/// The step of a difference quotient in parameter `p`: `rel` of the parameter's scale (its
+/// value, at least 0.1: θ20 and K may be 0).
 fn step(f: &Design, p: Param, rel: f64) -> f64 {
-    rel * value(f, p).abs().max(1.0)
+    rel * value(f, p).abs().max(0.1)
 }
 
 /// The stable grasp of the perturbed design nearest `e`, in the same state.
@@ -88,11 +96,12 @@ fn check(f: &Design, holding: bool) -> (usize, usize) {
                 if out { hf.out.force } else { hf.inward.force }
             };
             for &(p, exact) in values {
-                let Some(fd) = quotient(f, &e, p, step(f, p, 1e-4), &force) else {
+                let h = step(f, p, 3e-4);
+                let Some(fd) = quotient(f, &e, p, h, &force) else {
                     continue;
                 };
                 assert!(
-                    (exact - fd).abs() <= 1e-4 * (1.0 + exact.abs()),
+                    (exact - fd).abs() <= 1e-4 * (1.0 + exact.abs()) + 2.0 * PEAK_NOISE / h,
                     "d(holding force {})/d{p}: exact {exact}, finite difference {fd}, {f:?} at Y = {}",
                     if out { "out" } else { "in" },
                     e.y
@@ -130,10 +139,11 @@ fn position_and_holding_force_sensitivities_match_finite_differences_on_table_ii
         let m = check(&f, true);
         n = (n.0 + m.0, n.1 + m.1);
     }
-    // Table III has 10 grasps, each with 12 applicable parameters. (Their holding forces peak
-    // where the contact reaches the tip or where the finger snaps off the limit: reported as
-    // not differentiable, checked in `limit_grasps_report_their_peaks_as_not_differentiable`.)
+    // Table III has 10 grasps, each with 12 applicable parameters. Pulled out, their holding
+    // forces peak where the contact reaches the tip (a kink, differentiated exactly); pushed
+    // in, where the finger snaps off the limit (not differentiated).
     assert!(n.0 >= 100, "only {} position derivatives compared", n.0);
+    assert!(n.1 >= 60, "only {} holding-force derivatives compared", n.1);
 }
 
 #[test]
@@ -162,7 +172,11 @@ fn sensitivities_match_finite_differences_on_random_designs() {
     }
     eprintln!("compared {n:?} on {designs} designs, {free} free grasps");
     assert!(n.0 >= 300, "only {} position derivatives compared", n.0);
-    assert!(n.1 >= 20, "only {} holding-force derivatives compared", n.1);
+    assert!(
+        n.1 >= 200,
+        "only {} holding-force derivatives compared",
+        n.1
+    );
     assert!(free >= 1, "no free-state grasp among the random designs");
 }
 

@@ -22,7 +22,7 @@
 //! Units: dY/dp in mm per unit of p (mm/mm, mm/rad, mm/N, mm/(N·mm/rad)); dF/dp in N per unit.
 
 use nalgebra::{Matrix2, SVector, Vector2};
-use num_dual::{Dual2SVec64, hessian};
+use num_dual::{Dual2SVec64, DualSVec64, gradient, hessian};
 use serde_json::{Map, Value as Json};
 
 use crate::analyses::pullout::{Finger, PathState, Relaxed, sample, step_to};
@@ -30,6 +30,7 @@ use crate::analyses::quality::{Direction, Holding, Peak, Stop, Walk, holding_of,
 use crate::finger::design::{Design, Param, Value};
 use crate::finger::energy::{free_energy, limit_energy};
 use crate::finger::equilibrium::{Equilibrium, State, find_equilibria, nearest_branch};
+use crate::finger::geometry::{contact_angle, theta1_at_limit, tip_angle};
 
 /// The parameters whose sensitivities are reported, in the order of the JSON output: every
 /// stored parameter ([`Param::ALL`]) and the pulley ratio r2/r1 (which keeps r2 and moves r1 =
@@ -209,18 +210,22 @@ pub fn peak_sensitivity(f: &Design, w: &Walk, peak: &Peak) -> ForceSensitivity {
         PathState::NoContact => return Nd("no contact at the peak"),
         PathState::Free | PathState::Limit => {}
     }
-    for dy in [-END_GAP, END_GAP] {
-        let (t, _) = sample(&fc, y + dy, step_to(&fc, Some(r), y + dy));
-        if t.state != s.state {
-            return Nd(
-                "the force peaks where the finger changes state (free, limit, end corner): a kink",
-            );
-        }
-    }
     let sign = match w.direction {
         Direction::Out => 1.0,
         Direction::In => -1.0,
     };
+    let state_at = |dy: f64| sample(&fc, y + dy, step_to(&fc, Some(r), y + dy)).0.state;
+    let (before, after) = (state_at(-sign * END_GAP), state_at(sign * END_GAP));
+    if s.state == PathState::Limit && before == PathState::Limit && after == PathState::Corner {
+        if let (Relaxed::Limit(t), Some(ml)) = (r, f.limit()) {
+            return tip_kink(f, ml, t, y, sign);
+        }
+    }
+    if before != s.state || after != s.state {
+        return Nd(
+            "the force peaks where the finger changes state (free, limit, end corner): a kink",
+        );
+    }
     let mut out = Vec::new();
     for param in PARAMS {
         if not_applicable(f, param).is_some() {
@@ -241,6 +246,84 @@ pub fn peak_sensitivity(f: &Design, w: &Walk, peak: &Peak) -> ForceSensitivity {
             Some(d) if d.is_finite() => out.push((param, sign * d)),
             _ => return Nd("the energy's derivatives cannot be computed at the peak"),
         }
+    }
+    ForceSensitivity::Exact(out)
+}
+
+/// The contact's angle past the tip, Ψ - Ψtip (rad), against the limit at object position Y on
+/// root `branch` of the contact condition, and its gradient in (Y, p).
+fn tip_gap(
+    f: &Design,
+    param: Param,
+    ml: f64,
+    branch: usize,
+    y: f64,
+) -> Option<(f64, Vector2<f64>)> {
+    let p0 = value_of(f, param)?;
+    let q = SVector::from([y, p0]);
+    gradient(
+        |v: SVector<DualSVec64<2>, 2>| {
+            let g = f.perturbed(param, v[1])?;
+            let ml = g.limit().unwrap_or(DualSVec64::<2>::from(ml));
+            let zero = DualSVec64::<2>::from(0.0);
+            let t1 = theta1_at_limit(&g, ml, zero, v[0])[branch]?;
+            Some(contact_angle(&g, t1, ml, zero, v[0])? - tip_angle(&g)?)
+        },
+        &q,
+    )
+}
+
+/// The holding force when it peaks where the contact, against the limit, reaches the tip of the
+/// distal phalanx and passes to the end corner (Table III's grasps pulled out): the force rises
+/// along the limit up to the switch Y_s and falls on the corner, so Fmax = F(Y_s(p), p) with
+/// Y_s from Ψ(Y, p) = Ψtip(p): dFmax/dp = F_p + F_Y dY_s/dp, dY_s/dp = -c_p / c_Y with
+/// c = Ψ - Ψtip, every partial derivative exact. `sign` is +1 out, -1 in.
+fn tip_kink(f: &Design, ml: f64, theta1: f64, y: f64, sign: f64) -> ForceSensitivity {
+    use ForceSensitivity::NotDifferentiable as Nd;
+    let Some(branch) = nearest_branch(f, ml, y, theta1) else {
+        return Nd("the energy's derivatives cannot be computed at the peak");
+    };
+    // Refine the switch by Newton steps on c(Y) = 0 (the golden-section peak is within 1e-5 mm).
+    let mut ys = y;
+    for _ in 0..20 {
+        let Some((c, g)) = tip_gap(f, Param::L1, ml, branch, ys) else {
+            return Nd("the energy's derivatives cannot be computed at the peak");
+        };
+        let step = c / g[0];
+        ys -= step;
+        if !(step.abs() > 1e-13 * ys.abs()) {
+            break;
+        }
+    }
+    if !((ys - y).abs() < END_GAP) {
+        return Nd(
+            "the force peaks where the finger changes state (free, limit, end corner): a kink",
+        );
+    }
+    let mut out = Vec::new();
+    for param in PARAMS {
+        if not_applicable(f, param).is_some() {
+            continue;
+        }
+        let (Some(h), Some((_, c))) = (
+            limit_hessian(f, param, branch, ys),
+            tip_gap(f, param, ml, branch, ys),
+        ) else {
+            return Nd("the energy's derivatives cannot be computed at the peak");
+        };
+        // The resisting force sign F must rise into the switch along the walk (d(sign F) /
+        // d(sign Y) = F_Y > 0): the peak is the kink, not a smooth maximum just before it.
+        if !(h[(0, 0)] > 0.0) {
+            return Nd(
+                "the force peaks just before the contact reaches the tip: neither the kink nor a resolved smooth maximum",
+            );
+        }
+        let dys = -c[1] / c[0];
+        let d = sign * (h[(0, 1)] + h[(0, 0)] * dys);
+        if !d.is_finite() {
+            return Nd("the energy's derivatives cannot be computed at the peak");
+        }
+        out.push((param, d));
     }
     ForceSensitivity::Exact(out)
 }

@@ -754,6 +754,8 @@ pub trait View {
     fn l0(&self) -> Self::N;
     /// L1 (mm).
     fn l1(&self) -> Self::N;
+    /// L2 (mm).
+    fn l2(&self) -> Self::N;
     /// r1 (mm).
     fn r1(&self) -> Self::N;
     /// r2 (mm).
@@ -779,6 +781,9 @@ impl View for Design {
     }
     fn l1(&self) -> f64 {
         self.l1
+    }
+    fn l2(&self) -> f64 {
+        self.l2
     }
     fn r1(&self) -> f64 {
         self.r1
@@ -830,10 +835,6 @@ pub struct Perturbed<D> {
 }
 
 impl<D: DualNum<Primitive = f64> + Copy> Perturbed<D> {
-    /// L2 (mm).
-    pub fn l2(&self) -> D {
-        self.l2
-    }
     /// θ2ML (rad), if there is a limit.
     pub fn limit(&self) -> Option<D> {
         self.limit
@@ -847,6 +848,9 @@ impl<D: DualNum<Primitive = f64> + Copy> View for Perturbed<D> {
     }
     fn l1(&self) -> D {
         self.l1
+    }
+    fn l2(&self) -> D {
+        self.l2
     }
     fn r1(&self) -> D {
         self.r1

@@ -155,14 +155,27 @@ pub fn contact_point(f: &Design, theta1: f64, theta2: f64, x: f64, y: f64) -> Co
             along: s,
         },
         Phalanx::Curved { radius } => {
-            let t = radius + f.d() - (ox * phi.sin() - oy * phi.cos());
-            let psi = s.atan2(t);
+            let psi = contact_angle(f, theta1, theta2, x, y).unwrap_or(f64::NAN);
             ContactPoint {
                 psi: Some(psi),
                 along: radius * psi.sin(),
             }
         }
     }
+}
+
+/// Ψ (rad) of [`contact_point`] for a curved phalanx, generic over the number types of the
+/// configuration and of the design (see [`View`]): Ψ = atan2(s, t), s = (O - J)·u,
+/// t = Rph + d - (O - J)·n. `None` for a straight phalanx.
+pub fn contact_angle<F: View, D: Over<F::N>>(f: &F, theta1: D, theta2: D, x: D, y: D) -> Option<D> {
+    let radius = f.radius()?;
+    let (sp, cp) = (theta1.clone() + theta2).sin_cos();
+    let (s1, c1) = theta1.sin_cos();
+    let ox = x - (c1 * f.l1() - f.l0());
+    let oy = y - s1 * f.l1();
+    let s = ox.clone() * cp.clone() + oy.clone() * sp.clone();
+    let t = -(ox * sp - oy * cp) + (radius + f.d());
+    Some(s.atan2(t))
 }
 
 /// How far the contact condition is from holding (mm): |C - O| - (Rph - Robj) for a curved
@@ -199,12 +212,13 @@ pub fn pinches(f: &Design, theta1: f64, theta2: f64, x: f64) -> bool {
 
 /// The largest Ψ on the physical arc: the tip, where Rph sin Ψ = L2 (Eq. 12). An arc whose
 /// radius is smaller than L2 is taken to end at the quarter circle, Ψ = π/2.
-pub fn tip_angle(f: &Design) -> Option<f64> {
-    match f.phalanx() {
-        Phalanx::Straight => None,
-        Phalanx::Curved { radius } if f.l2() < radius => Some((f.l2() / radius).asin()),
-        Phalanx::Curved { .. } => Some(FRAC_PI_2),
-    }
+pub fn tip_angle<F: View>(f: &F) -> Option<F::N> {
+    let radius = f.radius()?;
+    Some(if f.l2().re() < radius.re() {
+        (f.l2() / radius).asin()
+    } else {
+        F::N::from(FRAC_PI_2)
+    })
 }
 
 /// Whether the contact lies beyond the tip of the phalanx (Eq. 12 fails at its upper end).
