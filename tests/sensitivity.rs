@@ -148,7 +148,7 @@ fn position_and_holding_force_sensitivities_match_finite_differences_on_table_ii
 
 #[test]
 fn sensitivities_match_finite_differences_on_random_designs() {
-    let mut rng = ChaCha8Rng::seed_from_u64(12_5);
+    let mut rng = ChaCha8Rng::seed_from_u64(125);
     let (mut n, mut designs, mut free) = ((0, 0), 0, 0);
     while designs < 40 {
         let sets = oracle::designs::paperlike(&mut rng);

@@ -216,10 +216,12 @@ pub fn peak_sensitivity(f: &Design, w: &Walk, peak: &Peak) -> ForceSensitivity {
     };
     let state_at = |dy: f64| sample(&fc, y + dy, step_to(&fc, Some(r), y + dy)).0.state;
     let (before, after) = (state_at(-sign * END_GAP), state_at(sign * END_GAP));
-    if s.state == PathState::Limit && before == PathState::Limit && after == PathState::Corner {
-        if let (Relaxed::Limit(t), Some(ml)) = (r, f.limit()) {
-            return tip_kink(f, ml, t, y, sign);
-        }
+    if s.state == PathState::Limit
+        && before == PathState::Limit
+        && after == PathState::Corner
+        && let (Relaxed::Limit(t), Some(ml)) = (r, f.limit())
+    {
+        return tip_kink(f, ml, t, y, sign);
     }
     if before != s.state || after != s.state {
         return Nd(
