@@ -10,14 +10,18 @@
 //! design read through [`crate::finger::design::Perturbed`]: the parameter is a dual number too,
 //! so every partial derivative is exact (automatic differentiation), none a finite difference.
 //!
-//! **Holding force.** The largest force along the relaxed branch ([`holding_force`]). At a
+//! **Holding force.** The largest force along the relaxed branch
+//! ([`crate::analyses::quality::holding_force`]). At a
 //! smooth interior peak Y* the force F(Y, p) = ∂V/∂Y (θ relaxed) has ∂F/∂Y = 0, so by the
 //! envelope theorem dFmax/dp = ∂F/∂p at Y*: free, F = V_Y(θ1(Y, p), Y, p) with V_θ = 0, so
 //! ∂F/∂p = V_Yp - V_Yθ V_θp / V_θθ; against the limit θ1 follows from the constraint and
-//! F = dV/dY, ∂F/∂p = V_Yp of the limit energy. Where the force peaks at the end of its branch
-//! (a snap, the contact lost, the palm), at a change of the finger's state (free, limit, end
-//! corner: the force has a kink there) or with the end corner touching, the derivative is not
-//! given: such a direction reports `null` and the reason, never a number that might be wrong.
+//! F = dV/dY, ∂F/∂p = V_Yp of the limit energy. Where the force peaks at the kink where the
+//! contact, against the limit, reaches the tip and passes to the end corner, the switch Y_s(p)
+//! moves: dFmax/dp = F_p + F_Y dY_s/dp with Ψ(Y_s, p) = Ψtip(p). Where the force
+//! peaks at the end of its branch (a snap, the contact lost, the palm), at another change of the
+//! finger's state (free ↔ limit, free → corner) or with the end corner touching, the derivative
+//! is not given: such a direction reports `null` and the reason, never a number that might be
+//! wrong.
 //!
 //! Units: dY/dp in mm per unit of p (mm/mm, mm/rad, mm/N, mm/(N·mm/rad)); dF/dp in N per unit.
 
