@@ -11,5 +11,7 @@ pub mod limits;
 pub mod map;
 pub mod pullout;
 pub mod quality;
+pub mod sensitivity;
 pub mod sweep;
 pub mod synthesis;
+pub mod tolerance;
