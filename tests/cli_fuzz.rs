@@ -456,6 +456,24 @@ fn commands() -> Vec<(Vec<&'static str>, Vec<Flag>)> {
             ),
         ),
         (
+            vec!["tolerance", "--tol", "L1=0.2"],
+            with(
+                design(),
+                with(
+                    output(),
+                    vec![
+                        flag("--tol", &["Rph=2", "L1=0", "L1=-1", "nope=1", "ratio=0.01", "Rph"]),
+                        flag("--samples", &["4", "0", "-1", "100000"]),
+                        flag("--objects", OBJECTS),
+                    ],
+                ),
+            ),
+        ),
+        (
+            vec!["equilibria", "--sensitivity"],
+            with(design(), output()),
+        ),
+        (
             vec!["close", "--y0", "130"],
             with(
                 design(),
