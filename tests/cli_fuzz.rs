@@ -462,7 +462,10 @@ fn commands() -> Vec<(Vec<&'static str>, Vec<Flag>)> {
                 with(
                     output(),
                     vec![
-                        flag("--tol", &["Rph=2", "L1=0", "L1=-1", "nope=1", "ratio=0.01", "Rph"]),
+                        flag(
+                            "--tol",
+                            &["Rph=2", "L1=0", "L1=-1", "nope=1", "ratio=0.01", "Rph"],
+                        ),
                         flag("--samples", &["4", "0", "-1", "100000"]),
                         flag("--objects", OBJECTS),
                     ],
