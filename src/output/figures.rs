@@ -766,15 +766,21 @@ pub fn general_map_chart(opts: &GeneralMapOptions, cells: &[GeneralCell]) -> Cla
     }
 }
 
+/// The distinct object radii, in order of appearance.
+fn distinct(radii: impl Iterator<Item = f64>) -> Vec<f64> {
+    let mut objects: Vec<f64> = Vec::new();
+    for r in radii {
+        if !objects.iter().any(|o| same(*o, r)) {
+            objects.push(r);
+        }
+    }
+    objects
+}
+
 /// The stable grasp's position against the swept value, one line per object: solid where the
 /// grasp is a precision grasp, dashed where it is a power grasp.
 pub fn general_sweep_chart(over: &GeneralParam, rows: &[GeneralSweepRow]) -> LineChart {
-    let mut objects: Vec<f64> = Vec::new();
-    for r in rows {
-        if !objects.iter().any(|o| same(*o, r.robj)) {
-            objects.push(r.robj);
-        }
-    }
+    let objects = distinct(rows.iter().map(|r| r.robj));
     let mut series = Vec::new();
     for (c, &robj) in objects.iter().enumerate() {
         let mine: Vec<&GeneralSweepRow> = rows.iter().filter(|r| same(r.robj, robj)).collect();
@@ -855,12 +861,7 @@ fn general_interval_series(
 /// The ends of the feasible intervals against the abscissa, one colour per object: upper ends
 /// solid, lower ends dashed; ends that are only the scan's end left out.
 pub fn general_limits_chart(opts: &GeneralLimitsOptions, rows: &[GeneralLimitsRow]) -> LineChart {
-    let mut objects: Vec<f64> = Vec::new();
-    for r in rows {
-        if !objects.iter().any(|o| same(*o, r.robj)) {
-            objects.push(r.robj);
-        }
-    }
+    let objects = distinct(rows.iter().map(|r| r.robj));
     let mut series = Vec::new();
     for (c, &robj) in objects.iter().enumerate() {
         let mine: Vec<(f64, &[crate::general::scan::GeneralInterval])> = rows
