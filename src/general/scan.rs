@@ -423,10 +423,11 @@ impl Row<'_> {
 
     /// Bisect [inside, outside] (inside feasible) to the tolerance; the last feasible value and
     /// why the grasp is gone beyond it.
-    fn end(&self, mut inside: f64, mut outside: f64) -> (f64, String) {
+    /// `at` gives the scan's outcomes of the two starting values, already computed.
+    fn end(&self, mut inside: f64, mut outside: f64, at: [&GeneralOutcome; 2]) -> (f64, String) {
         let tol = self.opts.tolerance;
-        let mut last_in = self.outcome(inside);
-        let mut last_out = self.outcome(outside);
+        let mut last_in = at[0].clone();
+        let mut last_out = at[1].clone();
         for _ in 0..200 {
             if (outside - inside).abs() <= tol {
                 break;
@@ -519,12 +520,16 @@ impl Row<'_> {
             let (lo, lo_reason) = if start == 0 {
                 (xs[0], "range_end".to_string())
             } else {
-                self.end(xs[start], xs[start - 1])
+                self.end(
+                    xs[start],
+                    xs[start - 1],
+                    [&outcomes[start], &outcomes[start - 1]],
+                )
             };
             let (hi, hi_reason) = if k + 1 == xs.len() {
                 (xs[k], "range_end".to_string())
             } else {
-                self.end(xs[k], xs[k + 1])
+                self.end(xs[k], xs[k + 1], [&outcomes[k], &outcomes[k + 1]])
             };
             out.push(GeneralInterval {
                 lower: lo,
