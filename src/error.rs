@@ -34,6 +34,16 @@ pub enum Origin {
     },
 }
 
+impl Origin {
+    /// A value given by a command-line flag (`flag`) whose whole argument was `arg`.
+    pub fn flag(flag: &str, arg: &str) -> Origin {
+        Origin::Flag {
+            flag: flag.into(),
+            arg: arg.into(),
+        }
+    }
+}
+
 impl fmt::Display for Origin {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {

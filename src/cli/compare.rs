@@ -105,10 +105,10 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
         "cases",
         &[objects.len() as u64, raws.len() as u64],
     )?;
-    let origin = Origin::Flag {
-        flag: "--objects".into(),
-        arg: args.objects.objects.clone().unwrap_or_default(),
-    };
+    let origin = Origin::flag(
+        "--objects",
+        args.objects.objects.as_deref().unwrap_or_default(),
+    );
     let cells: Vec<Vec<Result<Design, String>>> = objects
         .iter()
         .map(|&r| {

@@ -239,13 +239,9 @@ fn run_general(args: &DesignCmdArgs, file: &std::path::Path) -> anyhow::Result<(
         .into());
     }
     let objects = super::general_objects(&args.objects, &args.design, &raw, &args.size)?;
-    let flag = |f: &str, a: &str| stablegrasp::Origin::Flag {
-        flag: f.into(),
-        arg: a.into(),
-    };
     let opts = GeneralLimitsOptions {
-        param: (py, yr, flag("--y", &yt)),
-        over: (px, xr, flag("--x", &xt)),
+        param: (py, yr, stablegrasp::Origin::flag("--y", &yt)),
+        over: (px, xr, stablegrasp::Origin::flag("--x", &xt)),
         objects,
         kind: GraspKind::Precision,
         tolerance: 1e-6,

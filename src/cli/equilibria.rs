@@ -99,10 +99,7 @@ fn run_objects(args: &EquilibriaArgs) -> anyhow::Result<()> {
         .iter()
         .map(|&r| {
             let mut raw = raw.clone();
-            let origin = Origin::Flag {
-                flag: "--objects".into(),
-                arg: args.objects.clone().unwrap_or_default(),
-            };
+            let origin = Origin::flag("--objects", args.objects.as_deref().unwrap_or_default());
             raw.set(Param::Robj, Value::Number(r), origin);
             let case = match Design::try_from(&raw) {
                 Ok(d) => {

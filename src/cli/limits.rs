@@ -153,10 +153,6 @@ fn run_general(args: &LimitsArgs, file: &std::path::Path) -> anyhow::Result<()> 
     )?;
     let raw = super::general_raw(file, &args.design)?;
     stablegrasp::general::GeneralDesign::try_from(&raw)?;
-    let flag = |f: &str, a: &str| stablegrasp::Origin::Flag {
-        flag: f.into(),
-        arg: a.into(),
-    };
     let param = GeneralParam::parse(&raw, "--param", &args.param, &args.param)?;
     let (over, over_range) = parse_general_range(&raw, "--over", &args.over, 20)?;
     super::general_not_fixed(&args.design, &param, "--param")?;
@@ -187,8 +183,12 @@ fn run_general(args: &LimitsArgs, file: &std::path::Path) -> anyhow::Result<()> 
     };
     let objects = super::general_objects(&args.objects, &args.design, &raw, &args.size)?;
     let opts = GeneralLimitsOptions {
-        param: (param, scan, flag("--range", range)),
-        over: (over, over_range, flag("--over", &args.over)),
+        param: (param, scan, stablegrasp::Origin::flag("--range", range)),
+        over: (
+            over,
+            over_range,
+            stablegrasp::Origin::flag("--over", &args.over),
+        ),
         objects,
         kind,
         tolerance: args.tolerance,

@@ -89,14 +89,13 @@ fn run_general(args: &MapArgs, file: &std::path::Path) -> anyhow::Result<()> {
     )?;
     let raw = super::general_raw(file, &args.design)?;
     stablegrasp::general::GeneralDesign::try_from(&raw)?;
-    let flag = |f: &str, a: &str| stablegrasp::Origin::Flag {
-        flag: f.into(),
-        arg: a.into(),
-    };
     let opts = GeneralMapOptions {
         x: parse_general_range(&raw, "--x", &args.x, 20)?,
         y: parse_general_range(&raw, "--y", &args.y, 20)?,
-        origins: [flag("--x", &args.x), flag("--y", &args.y)],
+        origins: [
+            stablegrasp::Origin::flag("--x", &args.x),
+            stablegrasp::Origin::flag("--y", &args.y),
+        ],
     };
     super::general_not_fixed(&args.design, &opts.x.0, "--x")?;
     super::general_not_fixed(&args.design, &opts.y.0, "--y")?;

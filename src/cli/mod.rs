@@ -301,10 +301,7 @@ pub fn general_objects(
     match &objects.objects {
         Some(text) => {
             general_not_fixed(design, &robj, "--objects")?;
-            let origin = stablegrasp::Origin::Flag {
-                flag: "--objects".into(),
-                arg: text.clone(),
-            };
+            let origin = stablegrasp::Origin::flag("--objects", text);
             Ok(
                 parse_objects("--objects", text, size.cap(DEFAULT_MAX_CELLS))?
                     .into_iter()

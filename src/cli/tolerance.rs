@@ -70,10 +70,10 @@ pub fn run(args: &ToleranceArgs) -> anyhow::Result<()> {
             .into_iter()
             .map(|r| {
                 let mut raw = raw.clone();
-                let origin = Origin::Flag {
-                    flag: "--objects".into(),
-                    arg: args.objects.objects.clone().unwrap_or_default(),
-                };
+                let origin = Origin::flag(
+                    "--objects",
+                    args.objects.objects.as_deref().unwrap_or_default(),
+                );
                 raw.set(Param::Robj, Value::Number(r), origin);
                 Design::try_from(&raw)
             })

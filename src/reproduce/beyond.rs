@@ -172,14 +172,13 @@ fn pullout(
 
 /// A design map over two paths of a general design.
 fn map(out: &mut Out, stem: &str, raw: &RawGeneral, x: &str, y: &str) -> Result<String> {
-    let origin = |flag: &str, arg: &str| crate::error::Origin::Flag {
-        flag: flag.into(),
-        arg: arg.into(),
-    };
     let opts = GeneralMapOptions {
         x: parse_general_range(raw, "--x", x, 10)?,
         y: parse_general_range(raw, "--y", y, 10)?,
-        origins: [origin("--x", x), origin("--y", y)],
+        origins: [
+            crate::error::Origin::flag("--x", x),
+            crate::error::Origin::flag("--y", y),
+        ],
     };
     let cells = general_map(raw, &opts, &|| {});
     let report = GeneralMapReport {
