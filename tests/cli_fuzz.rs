@@ -388,6 +388,28 @@ fn commands() -> Vec<(Vec<&'static str>, Vec<Flag>)> {
                     flag("--over", GENERAL_RANGES),
                     flag("--objects", OBJECTS),
                     flag("--set", GENERAL_SETS),
+                    flag(
+                        "--vary",
+                        &[
+                            "fourbar.b=40,45",
+                            "phalanx.2.max=0.5,1",
+                            "fourbar.a=30,31",
+                            "Robj=20,30",
+                            "fourbar.b=",
+                            "fourbar.b=x",
+                            "nope=1",
+                        ],
+                    ),
+                    flag(
+                        "--series",
+                        &[
+                            "fourbar.c=20,phalanx.2.max=0.9",
+                            "fourbar.b=44",
+                            "fourbar.b",
+                            "fourbar.b=1e9",
+                            "fourbar.c=20,fourbar.c=21",
+                        ],
+                    ),
                 ],
             ),
         ),

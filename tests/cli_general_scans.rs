@@ -395,18 +395,201 @@ fn bad_scans_of_a_general_design_are_refused() {
         &["sweep", "--design", d, "--over", "phalanx.3.max"],
         &["--over", "PATH=FROM:TO:N"],
     );
+    // --series/--vary: a path that is also --over, fixed by --set, the objects, unknown, set
+    // twice, a value that is not a number, a setting without its value.
+    let over = "phalanx.3.max=0.1:0.9:3";
+    let sweep = |more: &[&'static str]| {
+        let mut a = vec!["sweep", "--design", d, "--over", over];
+        a.extend(more);
+        a
+    };
     rejects(
-        &[
-            "sweep",
-            "--design",
-            d,
-            "--over",
-            "phalanx.3.max=0.1:0.9:3",
-            "--vary",
-            "Robj=20,30",
-        ],
-        &["--series/--vary", "general form"],
+        &sweep(&["--vary", "phalanx.3.max=0.2,0.4"]),
+        &["--vary", "phalanx.3.max", "--over"],
     );
+    rejects(
+        &sweep(&["--series", "phalanx.2.length=50,phalanx.3.max=0.3"]),
+        &["--series", "phalanx.3.max", "--over"],
+    );
+    rejects(
+        &sweep(&[
+            "--set",
+            "phalanx.3.radius=100",
+            "--vary",
+            "phalanx.3.radius=60,90",
+        ]),
+        &["--vary", "phalanx.3.radius", "--set phalanx.3.radius=100"],
+    );
+    rejects(
+        &sweep(&["--set", "tendon.force=9", "--series", "tendon.force=10"]),
+        &["--series", "tendon.force", "--set tendon.force=9"],
+    );
+    rejects(
+        &sweep(&["--vary", "Robj=20,30"]),
+        &["--vary", "Robj", "--objects"],
+    );
+    rejects(
+        &sweep(&["--vary", "phalanx.9.radius=60,90"]),
+        &["--vary", "phalanx.9.radius", "unknown path"],
+    );
+    rejects(
+        &sweep(&["--series", "phalanx.3.radius=60,phalanx.3.radius=70"]),
+        &["--series", "phalanx.3.radius", "twice"],
+    );
+    rejects(
+        &sweep(&[
+            "--series",
+            "phalanx.3.radius=60",
+            "--vary",
+            "phalanx.3.radius=70",
+        ]),
+        &["--vary", "phalanx.3.radius", "--series phalanx.3.radius=60"],
+    );
+    rejects(
+        &sweep(&["--vary", "phalanx.3.radius=60,wide"]),
+        &["--vary", "`wide`", "not a number"],
+    );
+    rejects(
+        &sweep(&["--series", "phalanx.3.radius"]),
+        &["--series", "PATH=VALUE"],
+    );
+    rejects(
+        &sweep(&["--vary", "phalanx.3.radius="]),
+        &["--vary", "no value"],
+    );
+    rejects(
+        &sweep(&["--series", "phalanx.3.min=1,phalanx.3.max=0.5"]),
+        &["min", "max"],
+    );
+}
+
+/// The rows of a `sweep --json` run on a general design.
+fn sweep_rows(args: &[&str]) -> Vec<Value> {
+    let mut a = vec!["sweep"];
+    a.extend(args);
+    a.push("--json");
+    json(&a)["rows"].as_array().unwrap().clone()
+}
+
+#[test]
+fn each_labelled_line_of_a_general_sweep_is_the_sweep_of_its_design_alone() {
+    let (d, over) = ("examples/three-phalanx.toml", "phalanx.3.max=0.1:0.9:3");
+    let base = ["--design", d, "--over", over, "--objects", "20,30"];
+    let mut args = base.to_vec();
+    args.extend([
+        "--series",
+        "phalanx.3.radius=60",
+        "--series",
+        "phalanx.3.radius=70, tendon.force=10",
+        "--vary",
+        "phalanx.2.stiffness=15,25",
+    ]);
+    let rows = sweep_rows(&args);
+    // Series × --vary × objects × values, by series first, as the paper form crosses them.
+    assert_eq!(rows.len(), 2 * 2 * 2 * 3);
+    let labels = [
+        "phalanx.3.radius=60, phalanx.2.stiffness=15",
+        "phalanx.3.radius=60, phalanx.2.stiffness=25",
+        "phalanx.3.radius=70, tendon.force=10, phalanx.2.stiffness=15",
+        "phalanx.3.radius=70, tendon.force=10, phalanx.2.stiffness=25",
+    ];
+    let mut precision = 0;
+    for (k, label) in labels.iter().enumerate() {
+        let mine = &rows[6 * k..6 * (k + 1)];
+        let mut alone_args = base.to_vec();
+        for set in label.split(", ") {
+            alone_args.extend(["--set", set]);
+        }
+        let alone = sweep_rows(&alone_args);
+        assert_eq!(alone.len(), 6);
+        for (a, b) in mine.iter().zip(&alone) {
+            assert_eq!(a["series"], *label);
+            assert_eq!(b["series"], "");
+            // The same designs: every key but the label equal, every equilibrium included.
+            let strip = |v: &Value| {
+                let mut v = v.clone();
+                v.as_object_mut().unwrap().remove("series");
+                v
+            };
+            assert_eq!(strip(a), strip(b), "{label}");
+            precision += usize::from(a["class"] == "precision");
+        }
+    }
+    assert!(
+        precision >= 10,
+        "only {precision} precision grasps: a weak comparison"
+    );
+    // Without --series/--vary one line, labelled empty.
+    assert!(sweep_rows(&base).iter().all(|r| r["series"] == ""));
+}
+
+#[test]
+fn a_general_sweep_varied_over_the_papers_radius_is_the_paper_forms() {
+    // The paper's finger in the general form, --vary over its distal radius, against the
+    // paper form's own --vary Rph (the closed form): line by line the same grasps.
+    let g = sweep_rows(&[
+        "--design",
+        "examples/paper-fig5.toml",
+        "--over",
+        "phalanx.2.max=0.5:1.2:4",
+        "--vary",
+        "phalanx.2.radius=90,200",
+    ]);
+    let p = sweep_rows(&[
+        "--over",
+        "theta2_ml=0.5:1.2:4",
+        "--vary",
+        "Rph=90,200",
+        "--objects",
+        "20",
+    ]);
+    assert_eq!(g.len(), 8);
+    assert_eq!(g.len(), p.len());
+    let mut grasps = 0;
+    for (a, b) in g.iter().zip(&p) {
+        assert_eq!(
+            a["series"]
+                .as_str()
+                .unwrap()
+                .replace("phalanx.2.radius", "Rph"),
+            b["series"].as_str().unwrap()
+        );
+        assert_eq!(a["phalanx.2.max"], b["theta2_ml"]);
+        match (a["class"] == "precision", b["grasp_y"].as_f64()) {
+            (true, Some(v)) => {
+                assert!(close(a["grasp_y"].as_f64().unwrap(), v, 1e-7), "{a} vs {b}");
+                grasps += 1;
+            }
+            (false, None) => {}
+            _ => panic!("grasp differs: {} vs {}", a["class"], b["grasp_y"]),
+        }
+    }
+    assert!(grasps >= 4, "{grasps}");
+}
+
+#[test]
+fn a_general_sweeps_figure_has_a_line_per_series() {
+    let dir = common::temp_dir("general-sweep-series");
+    let svg = dir.join("sweep.svg");
+    let svg_text = svg.to_str().unwrap();
+    common::run_ok(&[
+        "sweep",
+        "--design",
+        "examples/three-phalanx.toml",
+        "--over",
+        "phalanx.3.max=0.1:0.9:5",
+        "--vary",
+        "phalanx.3.radius=60,90",
+        "--plot",
+        svg_text,
+    ]);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    for label in [
+        "Robj=20, phalanx.3.radius=60 precision",
+        "Robj=20, phalanx.3.radius=90 precision",
+    ] {
+        assert!(text.contains(label), "{label} missing from the legend");
+    }
 }
 
 #[test]

@@ -240,7 +240,7 @@ fn files_appear_complete_with_ordinary_permissions() {
 }
 
 /// Every data command, on a small grid.
-const DATA_COMMANDS: [&[&str]; 16] = [
+const DATA_COMMANDS: [&[&str]; 17] = [
     &["equilibria"],
     &["pullout", "--step", "2"],
     &["landscape", "--y", "105:150:11", "--theta1", "1.2:1.6:11"],
@@ -289,6 +289,17 @@ const DATA_COMMANDS: [&[&str]; 16] = [
         "examples/fourbar.toml",
         "--over",
         "fourbar.a=25:35:2",
+    ],
+    &[
+        "sweep",
+        "--design",
+        "examples/fourbar.toml",
+        "--over",
+        "fourbar.a=25:35:2",
+        "--series",
+        "fourbar.c=22",
+        "--vary",
+        "phalanx.2.max=0.6,1.2",
     ],
     &[
         "limits",

@@ -6,24 +6,74 @@
 //! Tolerances. The solver finds Y to about 1e-12 of its scale, so the difference quotient's
 //! rounding is about 1e-12 Y / h; its truncation is Y''' h² / 6. With h = 1e-5 of the
 //! parameter's scale (1e-3 mm on 100 mm, 1e-5 rad) both are below 1e-6 of |dY/dp| + 1: the
-//! bound used. The holding force comes from a relaxation to 1e-11 Fa r1 and a golden-section
-//! peak to 1e-5 mm. At a smooth peak the force's error is second order in the peak's position
-//! (~1e-10 N); at a kink (the contact reaching the tip against the limit) it is first order,
-//! F_Y 1e-5 mm, at most [`PEAK_NOISE`] for slopes up to 0.1 N/mm. The difference quotient,
-//! with h = 3e-4 of the scale (the switch moves fast with L2, ~4 mm/mm: its truncation was
-//! measured below 1e-4 there), is then allowed
-//! 1e-4 (1 + |dF/dp|) + 2 PEAK_NOISE / h.
+//! bound used. The holding force comes from a relaxation to 1e-11 Fa r1 and a peak located to
+//! δ: 1e-5 mm by the golden-section search inside the branch, 1e-4 mm by the bisection for the
+//! branch's end where the force peaks there (the finger snapping off the limit: Table III's
+//! grasps pushed in). At a smooth peak the force's error is second order in the peak's
+//! position (~1e-10 N); at a kink (the contact reaching the tip, the finger leaving the limit)
+//! or at the branch's end it is first order, ε = |F_Y| δ, with |F_Y| bounded by twice the
+//! steepest slope between the walk's samples within 1.5 mm of the peak ([`peak_noise`]), and ε
+//! at least [`PEAK_NOISE`]. The difference quotient is then allowed
+//! 1e-4 (1 + |dF/dp|) + 2 ε / h, with h = 3e-4 of the scale for a peak inside the branch (the
+//! tip's switch moves fast with L2, ~4 mm/mm: its truncation was measured below 1e-4 there) and
+//! 3e-3 of the scale for a peak at the branch's end, where ε is ten times larger (the
+//! truncation there was measured below 1e-4 (1 + |dF/dp|) up to steps of 1e-2 of the scale).
 
+mod common;
 mod oracle;
 
 use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
-use stablegrasp::analyses::quality::holding_force;
+use stablegrasp::analyses::quality::{Direction, Peak, Walk, holding_force, holding_of, walk};
 use stablegrasp::analyses::sensitivity::{ForceSensitivity, PARAMS, sensitivity};
-use stablegrasp::{Design, Equilibrium, Param, Value, find_equilibria};
+use stablegrasp::{Design, Equilibrium, Param, State, Value, find_equilibria};
 
-/// The error of a holding force at a kink of the force curve (N): see the module's text.
+/// The least error allowed a holding force at a kink of the force curve (N): see the module's
+/// text.
 const PEAK_NOISE: f64 = 1e-6;
+
+/// Whether the force peaks at the end of its branch (within 1e-3 mm).
+fn at_branch_end(peak: &Peak) -> bool {
+    (peak.y - peak.end).abs() < 1e-3
+}
+
+/// The error of a walked holding force at its peak (N): |F_Y| δ, |F_Y| twice the steepest
+/// slope between the walk's samples within 1.5 mm of the peak, δ the peak's resolution (see
+/// the module's text).
+fn peak_noise(w: &Walk, peak: &Peak) -> f64 {
+    let near: Vec<_> = w
+        .samples
+        .iter()
+        .filter(|s| (s.y - peak.y).abs() <= 1.5)
+        .collect();
+    let slope = near
+        .windows(2)
+        .filter(|p| (p[1].y - p[0].y).abs() > 1e-6)
+        .map(|p| ((p[1].force - p[0].force) / (p[1].y - p[0].y)).abs())
+        .fold(0.0, f64::max);
+    let delta = if at_branch_end(peak) { 1e-4 } else { 1e-5 };
+    (2.0 * slope * delta).max(PEAK_NOISE)
+}
+
+/// How many derivatives [`check`] compared: dY/dp, d(holding force)/dp in both directions, and
+/// of those the pushed-in ones of grasps against the limit.
+#[derive(Debug, Default, Clone, Copy)]
+struct Compared {
+    y: usize,
+    force: usize,
+    limit_in: usize,
+    /// Holding-force derivatives whose difference quotient is no reference (see [`check`]).
+    unusable: usize,
+}
+
+impl std::ops::AddAssign for Compared {
+    fn add_assign(&mut self, o: Compared) {
+        self.y += o.y;
+        self.force += o.force;
+        self.limit_in += o.limit_in;
+        self.unusable += o.unusable;
+    }
+}
 
 fn value(f: &Design, p: Param) -> f64 {
     match f.value(p) {
@@ -67,9 +117,9 @@ fn quotient(
 }
 
 /// Check every sensitivity of every stable grasp of `f`; returns how many derivatives were
-/// compared (position, holding force).
-fn check(f: &Design, holding: bool) -> (usize, usize) {
-    let mut n = (0, 0);
+/// compared.
+fn check(f: &Design, holding: bool) -> Compared {
+    let mut n = Compared::default();
     for e in find_equilibria(f)
         .into_iter()
         .filter(|e| e.is_stable_grasp())
@@ -84,29 +134,54 @@ fn check(f: &Design, holding: bool) -> (usize, usize) {
                 "dY/d{p}: exact {exact}, finite difference {fd}, {f:?} at Y = {}",
                 e.y
             );
-            n.0 += 1;
+            n.y += 1;
         }
         let Some(h) = &s.holding_force else { continue };
+        let walks = [walk(f, &e, Direction::Out), walk(f, &e, Direction::In)];
+        let peaks = holding_of(f, &walks[0], &walks[1]);
         for (sens, out) in [(&h.out, true), (&h.inward, false)] {
             let ForceSensitivity::Exact(values) = sens else {
                 continue;
             };
+            let (w, peak) = if out {
+                (&walks[0], &peaks.out)
+            } else {
+                (&walks[1], &peaks.inward)
+            };
+            let eps = peak_noise(w, peak);
+            let rel = if at_branch_end(peak) { 3e-3 } else { 3e-4 };
             let force = |g: &Design, q: &Equilibrium| {
                 let hf = holding_force(g, q);
                 if out { hf.out.force } else { hf.inward.force }
             };
             for &(p, exact) in values {
-                let h = step(f, p, 3e-4);
+                let h = step(f, p, rel);
                 let Some(fd) = quotient(f, &e, p, h, &force) else {
                     continue;
                 };
-                assert!(
-                    (exact - fd).abs() <= 1e-4 * (1.0 + exact.abs()) + 2.0 * PEAK_NOISE / h,
-                    "d(holding force {})/d{p}: exact {exact}, finite difference {fd}, {f:?} at Y = {}",
+                let tol = 1e-4 * (1.0 + exact.abs()) + 2.0 * eps / h;
+                let what = format!(
+                    "d(holding force {})/d{p}: exact {exact}, finite difference {fd} (h {h}, noise {eps} N), {f:?} at Y = {}",
                     if out { "out" } else { "in" },
                     e.y
                 );
-                n.1 += 1;
+                if (exact - fd).abs() > tol {
+                    // The reference must be a derivative: the quotient over twice the step
+                    // agrees with it where the walked force is smooth over the stencil. Where
+                    // it does not, the walk changed its course in between (its snap rule firing
+                    // on one side only), and the quotient is no reference: counted, not used.
+                    let wide = quotient(f, &e, p, 2.0 * h, &force);
+                    if wide.is_some_and(|w| (w - fd).abs() > tol) {
+                        eprintln!("unusable reference ({wide:?} over 2h): {what}");
+                        n.unusable += 1;
+                        continue;
+                    }
+                    panic!("{what}");
+                }
+                n.force += 1;
+                if !out && e.state == State::Limit {
+                    n.limit_in += 1;
+                }
             }
         }
     }
@@ -134,22 +209,98 @@ fn table3() -> Vec<Design> {
 
 #[test]
 fn position_and_holding_force_sensitivities_match_finite_differences_on_table_iii() {
-    let mut n = (0, 0);
+    let mut n = Compared::default();
     for f in table3() {
-        let m = check(&f, true);
-        n = (n.0 + m.0, n.1 + m.1);
+        n += check(&f, true);
     }
-    // Table III has 10 grasps, each with 12 applicable parameters. Pulled out, their holding
-    // forces peak where the contact reaches the tip (a kink, differentiated exactly); pushed
-    // in, where the finger snaps off the limit (not differentiated).
-    assert!(n.0 >= 100, "only {} position derivatives compared", n.0);
-    assert!(n.1 >= 60, "only {} holding-force derivatives compared", n.1);
+    // Table III has 11 grasps, each with 12 applicable parameters. Pulled out, their holding
+    // forces peak where the contact reaches the tip (a kink, differentiated exactly) or with
+    // the end corner touching (not differentiated); pushed in, every one where the finger
+    // leaves the limit, snapping at the end of its branch or going on free (exact too).
+    eprintln!("compared {n:?}");
+    assert!(n.y >= 100, "only {} position derivatives compared", n.y);
+    assert!(
+        n.force >= 180,
+        "only {} holding-force derivatives compared",
+        n.force
+    );
+    assert!(n.limit_in >= 120, "only {} pushed in", n.limit_in);
+    assert_eq!(n.unusable, 0);
+}
+
+#[test]
+fn every_table_iii_grasp_pushed_in_has_exact_holding_force_sensitivities() {
+    let mut grasps = 0;
+    for f in table3() {
+        for e in find_equilibria(&f)
+            .into_iter()
+            .filter(|e| e.is_stable_grasp())
+        {
+            assert_eq!(e.state, State::Limit);
+            let s = sensitivity(&f, &e, true);
+            let h = s.holding_force.unwrap();
+            let ForceSensitivity::Exact(values) = &h.inward else {
+                panic!("{f:?} at Y = {}: {:?}", e.y, h.inward.reason());
+            };
+            assert_eq!(values.len(), s.y.len());
+            // θ2ML moves the switch, and with it the force.
+            assert!(h.inward.get(Param::Theta2Ml).unwrap().abs() > 0.1);
+            grasps += 1;
+        }
+    }
+    assert_eq!(grasps, 11);
+}
+
+#[test]
+fn equilibria_sensitivity_json_has_no_null_pushed_in_for_table_iii_limit_grasps() {
+    for (r1, rph, robj) in [
+        ("15.5", "140", "20"),
+        ("10.0", "140", "40"),
+        ("15.5", "90", "55"),
+    ] {
+        let sets = [
+            format!("r1={r1}"),
+            format!("Rph={rph}"),
+            format!("Robj={robj}"),
+            "theta2_ml=0.78".to_string(),
+        ];
+        let mut args = vec!["equilibria", "--sensitivity", "--json"];
+        for s in &sets {
+            args.extend(["--set", s.as_str()]);
+        }
+        let v = common::json(&args);
+        let f = Design::from_sources(None, &sets).unwrap();
+        let grasp = find_equilibria(&f)
+            .into_iter()
+            .find(|e| e.is_stable_grasp())
+            .unwrap();
+        let expect = sensitivity(&f, &grasp, true).holding_force.unwrap().inward;
+        // The one stable grasp of the paper's model (the general model's power grasps beside
+        // it have no sensitivities).
+        let e = v["equilibria"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|e| e["sensitivity"].is_object())
+            .unwrap();
+        assert_eq!(e["state"], "limit");
+        let hf = &e["sensitivity"]["holding_force"];
+        assert!(hf["not_differentiable"].get("in").is_none(), "{hf}");
+        for p in PARAMS {
+            let got = hf["in"][p.symbol()].as_f64().unwrap_or(f64::NAN);
+            let want = expect.get(p).unwrap();
+            assert!(
+                (got - want).abs() <= 1e-12 * (1.0 + want.abs()),
+                "{p}: {got} vs {want}"
+            );
+        }
+    }
 }
 
 #[test]
 fn sensitivities_match_finite_differences_on_random_designs() {
     let mut rng = ChaCha8Rng::seed_from_u64(125);
-    let (mut n, mut designs, mut free) = ((0, 0), 0, 0);
+    let (mut n, mut designs, mut free) = (Compared::default(), 0, 0);
     while designs < 40 {
         let sets = oracle::designs::paperlike(&mut rng);
         let Some(f) = oracle::designs::build(&sets) else {
@@ -162,20 +313,29 @@ fn sensitivities_match_finite_differences_on_random_designs() {
         if grasps.is_empty() {
             continue;
         }
-        free += grasps
-            .iter()
-            .filter(|e| e.state == stablegrasp::State::Free)
-            .count();
+        free += grasps.iter().filter(|e| e.state == State::Free).count();
         designs += 1;
-        let m = check(&f, true);
-        n = (n.0 + m.0, n.1 + m.1);
+        n += check(&f, true);
     }
     eprintln!("compared {n:?} on {designs} designs, {free} free grasps");
-    assert!(n.0 >= 300, "only {} position derivatives compared", n.0);
+    assert!(n.y >= 300, "only {} position derivatives compared", n.y);
     assert!(
-        n.1 >= 200,
+        n.force >= 500,
         "only {} holding-force derivatives compared",
-        n.1
+        n.force
+    );
+    // Most random grasps rest against the limit, and pushed in they leave it.
+    assert!(
+        n.limit_in >= 300,
+        "only {} pushed in against the limit",
+        n.limit_in
+    );
+    // The walk's snap rule makes its force jump with p for a few grasps (see `check`).
+    assert!(
+        n.unusable * 50 <= n.force,
+        "{} unusable of {}",
+        n.unusable,
+        n.force
     );
     assert!(free >= 1, "no free-state grasp among the random designs");
 }
@@ -184,8 +344,8 @@ fn sensitivities_match_finite_differences_on_random_designs() {
 fn a_spring_grasp_in_the_free_state_has_exact_sensitivities() {
     // Fig. 6: K 70, θ20 0.40, no limit: the stable grasp at 153.6 mm is free (z = (θ1, Y)).
     let f = Design::from_sources(None, &["theta2_ml=none", "K=70", "theta2_0=0.4"]).unwrap();
-    let (n, _) = check(&f, true);
-    assert!(n >= 11, "{n}");
+    let n = check(&f, true);
+    assert!(n.y >= 11, "{n:?}");
     let e = find_equilibria(&f)
         .into_iter()
         .find(|e| e.is_stable_grasp())

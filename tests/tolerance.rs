@@ -249,3 +249,36 @@ fn cli_equilibria_sensitivity_field() {
         &["--sensitivity", "--objects"],
     );
 }
+
+#[test]
+fn a_box_pushed_in_agrees_with_the_linear_holding_force_to_second_order() {
+    // Table III's Rph 90, Robj 20 grasp holds least pushed in (0.33 N in, 0.72 N out), where
+    // the force peaks as the finger leaves the limit: its exact sensitivities
+    // (`sensitivity::limit_switch`) give the linear prediction F - Σ |dF/dp| δp, which the
+    // sampled minimum (a corner holds the worst case of the linear part) meets to second order.
+    let f = design(&["Rph=90", "theta2_ml=0.78"]);
+    let err = |scale: f64| {
+        let t: Vec<Tolerance> = [("L1", 0.4), ("Rph", 2.0), ("theta2_ml", 0.01)]
+            .iter()
+            .map(|(p, d)| Tolerance::parse(&format!("{p}={}", d * scale)).unwrap())
+            .collect();
+        let r = tolerance_box(&f, &t, 8);
+        assert!(r.safe);
+        let nominal = r.nominal.as_ref().unwrap().holding.1;
+        let (worst, direction) = r.holding_force_min.unwrap();
+        assert_eq!(direction, "in");
+        let lin = r
+            .linear
+            .unwrap()
+            .holding_force_min
+            .expect("the pushed-in holding force is differentiable");
+        ((worst.value - lin).abs(), nominal - worst.value)
+    };
+    let (e1, drop) = err(1.0);
+    let (e2, _) = err(0.5);
+    eprintln!("gap {e1} of a drop {drop}, halved {e2}");
+    assert!(drop > 0.01, "{drop}");
+    assert!(e1 < 0.05 * drop, "{e1} of {drop}");
+    // Second order: halving the box divides the gap by about four.
+    assert!(e2 < e1 / 3.0, "{e1} -> {e2}");
+}

@@ -17,15 +17,18 @@
 //! ∂F/∂p = V_Yp - V_Yθ V_θp / V_θθ; against the limit θ1 follows from the constraint and
 //! F = dV/dY, ∂F/∂p = V_Yp of the limit energy. Where the force peaks at the kink where the
 //! contact, against the limit, reaches the tip and passes to the end corner, the switch Y_s(p)
-//! moves: dFmax/dp = F_p + F_Y dY_s/dp with Ψ(Y_s, p) = Ψtip(p). Where the force
-//! peaks at the end of its branch (a snap, the contact lost, the palm), at another change of the
-//! finger's state (free ↔ limit, free → corner) or with the end corner touching, the derivative
-//! is not given: such a direction reports `null` and the reason, never a number that might be
-//! wrong.
+//! moves: dFmax/dp = F_p + F_Y dY_s/dp with Ψ(Y_s, p) = Ψtip(p). Where the force peaks where
+//! the finger leaves the limit (or reaches it), the limit's reaction vanishing there, the switch
+//! (θ1*, Y*)(p) moves on the switch manifold and the peak is the force there (see
+//! [`limit_switch`]): Table III's grasps pushed in, whether the finger then snaps (the end of the
+//! branch) or goes on free (a kink). Where the force peaks at the end of its branch for another
+//! reason (a snap of the free finger, the contact lost, the palm), at a switch to the end corner
+//! of the free finger, or with the end corner touching, the derivative is not given: such a
+//! direction reports `null` and the reason, never a number that might be wrong.
 //!
 //! Units: dY/dp in mm per unit of p (mm/mm, mm/rad, mm/N, mm/(N·mm/rad)); dF/dp in N per unit.
 
-use nalgebra::{Matrix2, SVector, Vector2};
+use nalgebra::{Matrix2, Matrix3, SVector, Vector2, Vector3};
 use num_dual::{Dual2SVec64, DualSVec64, gradient, hessian};
 use serde_json::{Map, Value as Json};
 
@@ -34,7 +37,7 @@ use crate::analyses::quality::{Direction, Holding, Peak, Stop, Walk, holding_of,
 use crate::finger::design::{Design, Param, Value};
 use crate::finger::energy::{free_energy, limit_energy};
 use crate::finger::equilibrium::{Equilibrium, State, find_equilibria, nearest_branch};
-use crate::finger::geometry::{contact_angle, theta1_at_limit, tip_angle};
+use crate::finger::geometry::{contact_angle, theta1_at_limit, theta2_from_contact, tip_angle};
 
 /// The parameters whose sensitivities are reported, in the order of the JSON output: every
 /// stored parameter ([`Param::ALL`]) and the pulley ratio r2/r1 (which keeps r2 and moves r1 =
@@ -190,7 +193,20 @@ pub fn peak_sensitivity(f: &Design, w: &Walk, peak: &Peak) -> ForceSensitivity {
             "the resisting force is largest at the grasp itself, where it is zero: the grasp resists no force in this direction",
         );
     }
+    let fc = Finger::new(f);
+    let sign = match w.direction {
+        Direction::Out => 1.0,
+        Direction::In => -1.0,
+    };
     if (y - peak.end).abs() < END_GAP {
+        // The branch ends where the finger, against the limit, leaves it and snaps: the force
+        // peaks at the switch, where the limit's reaction vanishes.
+        if peak.stop == Stop::Snap
+            && let (Relaxed::Limit(t), Some(ml)) = (finger_on(&fc, w, y), f.limit())
+            && let Some(exact) = limit_switch(f, ml, t, y, sign, PathState::Limit)
+        {
+            return exact;
+        }
         return Nd(match peak.stop {
             Stop::Snap => "the force peaks where the finger snaps, at the end of its branch",
             Stop::LostContact => {
@@ -202,7 +218,6 @@ pub fn peak_sensitivity(f: &Design, w: &Walk, peak: &Peak) -> ForceSensitivity {
             }
         });
     }
-    let fc = Finger::new(f);
     let r = finger_on(&fc, w, y);
     let (s, _) = sample(&fc, y, r);
     match s.state {
@@ -214,10 +229,6 @@ pub fn peak_sensitivity(f: &Design, w: &Walk, peak: &Peak) -> ForceSensitivity {
         PathState::NoContact => return Nd("no contact at the peak"),
         PathState::Free | PathState::Limit => {}
     }
-    let sign = match w.direction {
-        Direction::Out => 1.0,
-        Direction::In => -1.0,
-    };
     let state_at = |dy: f64| sample(&fc, y + dy, step_to(&fc, Some(r), y + dy)).0.state;
     let (before, after) = (state_at(-sign * END_GAP), state_at(sign * END_GAP));
     if s.state == PathState::Limit
@@ -226,6 +237,14 @@ pub fn peak_sensitivity(f: &Design, w: &Walk, peak: &Peak) -> ForceSensitivity {
         && let (Relaxed::Limit(t), Some(ml)) = (r, f.limit())
     {
         return tip_kink(f, ml, t, y, sign);
+    }
+    let on_profile = [before, after].iter().all(|s| s.on_phalanx());
+    if on_profile
+        && (before != s.state || after != s.state)
+        && let (Some(t), Some(ml)) = (r.theta1(), f.limit())
+        && let Some(exact) = limit_switch(f, ml, t, y, sign, before)
+    {
+        return exact;
     }
     if before != s.state || after != s.state {
         return Nd(
@@ -332,6 +351,180 @@ fn tip_kink(f: &Design, ml: f64, theta1: f64, y: f64, sign: f64) -> ForceSensiti
         out.push((param, d));
     }
     ForceSensitivity::Exact(out)
+}
+
+/// The free energy at the switch between the free finger and the finger against the limit,
+/// at (θ1, Y) and one parameter p: the two conditions that define the switch and their
+/// derivatives, every one exact (one second-order dual evaluation of [`free_energy`] and one
+/// first-order evaluation of [`theta2_from_contact`], the design read through
+/// [`crate::finger::design::Perturbed`]).
+struct SwitchTerms {
+    /// (g1, g2) = (θ2c(θ1, Y, p) - θ2ML(p), ∂V/∂θ1): rad, N·mm/rad. Both vanish at the switch.
+    g: Vector2<f64>,
+    /// ∂g1/∂(θ1, Y, p).
+    g1: Vector3<f64>,
+    /// The Hessian of the free energy V(θ1, Y, p): its first row is ∂g2/∂(θ1, Y, p), its
+    /// second ∂F/∂(θ1, Y, p) with F = ∂V/∂Y the force on the object.
+    h: Matrix3<f64>,
+}
+
+impl SwitchTerms {
+    /// ∂(g1, g2)/∂(θ1, Y): the switch conditions' Jacobian in the configuration.
+    fn jz(&self) -> Matrix2<f64> {
+        Matrix2::new(self.g1[0], self.g1[1], self.h[(0, 0)], self.h[(0, 1)])
+    }
+
+    /// ∂(g1, g2)/∂p.
+    fn jp(&self) -> Vector2<f64> {
+        Vector2::new(self.g1[2], self.h[(0, 2)])
+    }
+
+    /// d(θ1*, Y*)/dp: how the switch moves with p (implicit function theorem on g = 0).
+    fn dz(&self) -> Option<Vector2<f64>> {
+        self.jz().lu().solve(&self.jp()).map(|d| -d)
+    }
+
+    /// dθ1/dY along the limit, -∂g1/∂Y / ∂g1/∂θ1 (rad/mm).
+    fn limit_slope(&self) -> f64 {
+        -self.g1[1] / self.g1[0]
+    }
+
+    /// dF/dY (N/mm) at the switch along the limit: F_L(Y) = d/dY V(θ1L(Y), Y) = V_θ θ1L' + V_Y,
+    /// whose derivative at V_θ = 0 is V_θθ θ1L'² + 2 V_θY θ1L' + V_YY.
+    fn limit_stiffness(&self) -> f64 {
+        let a = self.limit_slope();
+        let h = &self.h;
+        h[(0, 0)] * a * a + 2.0 * h[(0, 1)] * a + h[(1, 1)]
+    }
+
+    /// dF/dY (N/mm) at the switch along the free branch: the Schur complement
+    /// V_YY - V_θY² / V_θθ.
+    fn free_stiffness(&self) -> f64 {
+        let h = &self.h;
+        h[(1, 1)] - h[(0, 1)] * h[(0, 1)] / h[(0, 0)]
+    }
+}
+
+fn switch_terms(f: &Design, param: Param, theta1: f64, y: f64) -> Option<SwitchTerms> {
+    let p0 = value_of(f, param)?;
+    let q = SVector::from([theta1, y, p0]);
+    let (_, grad, h) = hessian(
+        |v: SVector<Dual2SVec64<3>, 3>| {
+            let g = f.perturbed(param, v[2])?;
+            free_energy(&g, v[0], Dual2SVec64::<3>::from(0.0), v[1])
+        },
+        &q,
+    )?;
+    let (c, g1) = gradient(
+        |v: SVector<DualSVec64<3>, 3>| {
+            let g = f.perturbed(param, v[2])?;
+            let ml = g.limit()?;
+            Some(theta2_from_contact(&g, v[0], DualSVec64::<3>::from(0.0), v[1])? - ml)
+        },
+        &q,
+    )?;
+    Some(SwitchTerms {
+        g: Vector2::new(c, grad[0]),
+        g1,
+        h,
+    })
+}
+
+/// The switch between the free finger and the finger against the limit nearest (θ1, Y): the
+/// root of [`SwitchTerms::g`] by Newton steps, `None` if they do not converge.
+fn switch_point(f: &Design, theta1: f64, y: f64) -> Option<(f64, f64)> {
+    let (mut t, mut ys) = (theta1, y);
+    for _ in 0..30 {
+        let st = switch_terms(f, Param::L0, t, ys)?;
+        let step = st.jz().lu().solve(&st.g)?;
+        t -= step[0];
+        ys -= step[1];
+        if !(step[0].is_finite() && step[1].is_finite()) {
+            return None;
+        }
+        if step[0].abs() <= 1e-14 && step[1].abs() <= 1e-13 * ys.abs().max(1.0) {
+            return Some((t, ys));
+        }
+    }
+    None
+}
+
+/// The holding force when it peaks where the finger leaves the mechanical limit (or, walking
+/// the other way, reaches it): `None` when no such switch lies at the peak (the caller gives its
+/// reason), the derivatives or the reason they are not given otherwise. `from` is the finger's
+/// state on the side the walk comes from, `sign` +1 out, -1 in.
+///
+/// **Derivation.** With θ2c(θ1, Y, p) the distal angle at which the profile touches the object
+/// and V(θ1, Y, p) the free energy (θ2 = θ2c), the finger rests against the limit where
+/// θ2c = θ2ML and its reaction there is the Karush-Kuhn-Tucker multiplier of that constraint,
+/// proportional to ∂V/∂θ1 (the limit holds while V rises into the free side). It leaves the
+/// limit where the reaction vanishes: the switch z* = (θ1*, Y*) is the root of
+///
+/// g1 = θ2c(θ1, Y, p) - θ2ML(p) = 0,  g2 = ∂V/∂θ1(θ1, Y, p) = 0,
+///
+/// so dz*/dp = -(∂g/∂z)⁻¹ ∂g/∂p (implicit function theorem). The force is continuous across
+/// the switch: against the limit θ1 = θ1L(Y) from g1 = 0 and F_L = d/dY V(θ1L(Y), Y) =
+/// V_θ θ1L' + V_Y; free, F_f = V_Y at V_θ = 0; at z* (V_θ = 0) both are V_Y. The force's peak is
+/// therefore not a one-sided limit of either state but the value of one smooth function on the
+/// switch manifold, Fmax(p) = V_Y(θ1*(p), Y*(p), p), and
+///
+/// dFmax/dp = V_Yp + V_Yθ dθ1*/dp + V_YY dY*/dp.
+///
+/// Either one-sided form gives the same number, F_L,p + F_L,Y dY*/dp = F_f,p + F_f,Y dY*/dp,
+/// since F_L(Y*(p), p) and F_f(Y*(p), p) are both Fmax(p) (a unit test checks it). The peak
+/// stays at the switch for nearby p when the resisting force rises strictly into it on the side
+/// the walk comes from (F_Y > 0 there: [`SwitchTerms::limit_stiffness`] or
+/// [`SwitchTerms::free_stiffness`]) and, beyond it, falls on the other state (a kink) or the
+/// branch ends (a snap: the free stationary point there is no minimum, Table III's grasps
+/// pushed in).
+fn limit_switch(
+    f: &Design,
+    ml: f64,
+    theta1: f64,
+    y: f64,
+    sign: f64,
+    from: PathState,
+) -> Option<ForceSensitivity> {
+    use ForceSensitivity::NotDifferentiable as Nd;
+    let (t, ys) = switch_point(f, theta1, y)?;
+    if !((ys - y).abs() < END_GAP && (t - theta1).abs() < 1e-3) {
+        return None;
+    }
+    let st = switch_terms(f, Param::L0, t, ys)?;
+    // The switch is the limit's: θ2 there is θ2ML (not a mirror root wrapped by 2π).
+    if !((st.g[0]).abs() < 1e-9 && (theta2_from_contact(f, t, 0.0, ys)? - ml).abs() < 1e-9) {
+        return None;
+    }
+    let rising = match from {
+        PathState::Limit => st.limit_stiffness(),
+        PathState::Free => st.free_stiffness(),
+        PathState::Corner | PathState::NoContact => f64::NAN,
+    };
+    if !(rising > 0.0) {
+        return Some(Nd(
+            "the force peaks just before the finger leaves or reaches the limit: neither the switch nor a resolved smooth maximum",
+        ));
+    }
+    let mut out = Vec::new();
+    for param in PARAMS {
+        if not_applicable(f, param).is_some() {
+            continue;
+        }
+        let d = switch_terms(f, param, t, ys).and_then(|st| {
+            let dz = st.dz()?;
+            let h = &st.h;
+            Some(sign * (h[(1, 2)] + h[(1, 0)] * dz[0] + h[(1, 1)] * dz[1]))
+        });
+        match d {
+            Some(d) if d.is_finite() => out.push((param, d)),
+            _ => {
+                return Some(Nd(
+                    "the energy's derivatives cannot be computed at the peak",
+                ));
+            }
+        }
+    }
+    Some(ForceSensitivity::Exact(out))
 }
 
 /// The holding force's sensitivities from the walks out and in and their peaks.
@@ -450,5 +643,95 @@ impl Sensitivity {
             .collect();
         m.insert("skipped".into(), Json::Object(skipped));
         Json::Object(m)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Table III's grasp at Rph 140, Robj 20 (the paper's Fig. 5 finger, θ2ML 0.78) pushed in:
+    /// the force peaks where the finger leaves the limit and snaps.
+    fn pushed_in() -> (Design, Walk, Peak) {
+        let f = Design::from_sources(None, &["theta2_ml=0.78"]).unwrap();
+        let e = find_equilibria(&f)
+            .into_iter()
+            .find(Equilibrium::is_stable_grasp)
+            .unwrap();
+        let (out, inward) = (walk(&f, &e, Direction::Out), walk(&f, &e, Direction::In));
+        let peak = holding_of(&f, &out, &inward).inward;
+        assert_eq!(peak.stop, Stop::Snap);
+        (f, inward, peak)
+    }
+
+    #[test]
+    fn both_one_sided_forms_of_the_switch_derivative_agree_with_the_manifold_form() {
+        // The limit side's F_L = dV_L/dY is the limit energy of the solver (θ1 from the closed
+        // form of θ2 = θ2ML), the free side's F_f = V_Y at V_θ = 0 the free energy reduced on
+        // θ1: two formulations that meet only at the switch.
+        let (f, w, peak) = pushed_in();
+        let exact = peak_sensitivity(&f, &w, &peak);
+        let fc = Finger::new(&f);
+        let Relaxed::Limit(t) = finger_on(&fc, &w, peak.y) else {
+            panic!("not on the limit at the peak");
+        };
+        let (ts, ys) = switch_point(&f, t, peak.y).unwrap();
+        assert!((ys - peak.end).abs() < 1e-4, "{ys} vs {}", peak.end);
+        let ml = f.limit().unwrap();
+        let branch = nearest_branch(&f, ml, ys, ts).unwrap();
+        for param in PARAMS {
+            let st = switch_terms(&f, param, ts, ys).unwrap();
+            let dys = st.dz().unwrap()[1];
+            let hl = limit_hessian(&f, param, branch, ys).unwrap();
+            let from_limit = hl[(0, 1)] + hl[(0, 0)] * dys;
+            let hf = free_hessian(&f, param, ts, ys).unwrap();
+            let free_p = hf[(1, 2)] - hf[(1, 0)] * hf[(0, 2)] / hf[(0, 0)];
+            let free_y = hf[(1, 1)] - hf[(0, 1)] * hf[(0, 1)] / hf[(0, 0)];
+            let from_free = free_p + free_y * dys;
+            // Pushed in, the resisting force is -F.
+            let d = -exact.get(param).unwrap();
+            let tol = 1e-8 * (1.0 + d.abs());
+            assert!((from_limit - d).abs() < tol, "{param}: {from_limit} vs {d}");
+            assert!((from_free - d).abs() < tol, "{param}: {from_free} vs {d}");
+            // The two sides' slopes differ (a snap follows), the limit's is the solver's.
+            assert!((st.limit_stiffness() - hl[(0, 0)]).abs() < 1e-9 * hl[(0, 0)].abs());
+            assert!(st.limit_stiffness() > 0.0);
+        }
+    }
+
+    #[test]
+    fn the_switch_moves_as_its_derivative_says() {
+        // dY*/dp against central differences of the switch solved again on the perturbed
+        // design (Newton on the same two conditions, each design on its own).
+        let (f, w, peak) = pushed_in();
+        let fc = Finger::new(&f);
+        let t = finger_on(&fc, &w, peak.y).theta1().unwrap();
+        let (ts, ys) = switch_point(&f, t, peak.y).unwrap();
+        for param in PARAMS {
+            let x = value_of(&f, param).unwrap();
+            let h = 1e-5 * x.abs().max(0.1);
+            let at = |x: f64| {
+                let g = f.with(param, Value::Number(x)).ok()?;
+                let (t, y) = switch_point(&g, ts, ys).unwrap();
+                Some(Vector2::new(t, y))
+            };
+            // Central, or the one-sided second-order form where p - h is no design (K = 0).
+            let fd = match (at(x + h), at(x - h)) {
+                (Some(a), Some(b)) => (a - b) / (2.0 * h),
+                (Some(a), None) => {
+                    (at(x + 2.0 * h).unwrap() * -1.0 + a * 4.0 - at(x).unwrap() * 3.0) / (2.0 * h)
+                }
+                _ => panic!("{param}: no design at {x} + {h}"),
+            };
+            let dz = switch_terms(&f, param, ts, ys).unwrap().dz().unwrap();
+            for i in 0..2 {
+                assert!(
+                    (dz[i] - fd[i]).abs() < 1e-6 * (1.0 + dz[i].abs()),
+                    "{param} [{i}]: {} vs {}",
+                    dz[i],
+                    fd[i]
+                );
+            }
+        }
     }
 }

@@ -7,7 +7,9 @@
 //! valid grasp nearest the nominal one in Y, and its holding force is walked
 //! ([`holding_force`]). Beside the sampled worst case stands the linear prediction from the exact
 //! sensitivities ([`crate::analyses::sensitivity`]): Y ± Σ |dY/dp| δp and
-//! F - Σ |dF/dp| δp.
+//! F - Σ |dF/dp| δp, the smaller over the two directions; none where a direction's holding
+//! force is not differentiable (pushed in, a grasp against the limit is: its force peaks where
+//! the finger leaves the limit, [`crate::analyses::sensitivity::peak_sensitivity`]).
 
 use serde::Serialize;
 

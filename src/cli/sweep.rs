@@ -72,15 +72,11 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     })
 }
 
-/// A general design: `--over PATH=FROM:TO:N` with PATH a value of its file.
+/// A general design: `--over PATH=FROM:TO:N` with PATH a value of its file, and each
+/// `--series`/`--vary` design a labelled line.
 fn run_general(args: &SweepArgs, file: &std::path::Path) -> anyhow::Result<()> {
     use stablegrasp::general::report::GeneralSweepReport;
-    use stablegrasp::general::scan::{general_sweep, parse_general_range};
-    super::not_for_general(
-        "--series/--vary",
-        !args.variants.series.is_empty() || args.variants.vary.is_some(),
-        ": sweep one design",
-    )?;
+    use stablegrasp::general::scan::{general_sweep, general_variants, parse_general_range};
     let raw = super::general_raw(file, &args.design)?;
     stablegrasp::general::GeneralDesign::try_from(&raw)?;
     let over = parse_general_range(&raw, "--over", &args.over, 50)?;
@@ -94,18 +90,45 @@ fn run_general(args: &SweepArgs, file: &std::path::Path) -> anyhow::Result<()> {
         }
         .into());
     }
+    // The paths a series may not set: the swept one, those a --set fixes, and the objects.
+    let mut reserved = vec![
+        (
+            over.0.path().to_string(),
+            format!("--over {} sweeps", args.over),
+        ),
+        (
+            "Robj".to_string(),
+            "--objects gives (a list such as --objects 20,40)".to_string(),
+        ),
+    ];
+    for set in &args.design.sets {
+        if let Some((key, _)) = set.split_once('=') {
+            reserved.push((key.trim().to_string(), format!("`--set {set}` fixes")));
+        }
+    }
+    let variants = general_variants(
+        &raw,
+        &args.variants.series,
+        args.variants.vary.as_deref(),
+        &reserved,
+    )?;
     let objects = super::general_objects(&args.objects, &args.design, &raw, &args.size)?;
     args.size.check(
-        "the sweep (objects × --over)",
+        "the sweep (series × objects × --over)",
         "designs",
-        &[objects.len() as u64, over.1.points as u64],
+        &[
+            variants.len() as u64,
+            objects.len() as u64,
+            over.1.points as u64,
+        ],
     )?;
     let origin = stablegrasp::Origin::Flag {
         flag: "--over".into(),
         arg: args.over.clone(),
     };
-    let bar = super::progress_bar((objects.len() * over.1.points) as u64, "sweep");
-    let rows = general_sweep(&raw, &over, &origin, &objects, &|| bar.inc(1))?;
+    let total = variants.len() * objects.len() * over.1.points;
+    let bar = super::progress_bar(total as u64, "sweep");
+    let rows = general_sweep(&raw, &variants, &over, &origin, &objects, &|| bar.inc(1))?;
     bar.finish_and_clear();
     let report = GeneralSweepReport {
         over: &over.0,

@@ -377,9 +377,10 @@ impl Report for GeneralMapReport<'_> {
     }
 }
 
-/// `sweep` for a general design, in the shape of the paper form's: `{"over", "rows": [{"Robj",
-/// PATH: value, "valid_design", "class", "grasp_y", "equilibria": [...]}]}` (each equilibrium
-/// in the shape of `equilibria --json`), a tab-separated table, or CSV, one row per design.
+/// `sweep` for a general design, in the shape of the paper form's: `{"over", "rows":
+/// [{"series", "Robj", PATH: value, "valid_design", "class", "grasp_y", "equilibria": [...]}]}`
+/// (each equilibrium in the shape of `equilibria --json`; `series` the `--series`/`--vary`
+/// label, empty for the design alone), a tab-separated table, or CSV, one row per design.
 #[derive(Debug, Clone, Copy)]
 pub struct GeneralSweepReport<'a> {
     /// The swept path.
@@ -389,11 +390,12 @@ pub struct GeneralSweepReport<'a> {
 }
 
 impl GeneralSweepReport<'_> {
-    fn records(&self) -> Vec<[String; 6]> {
+    fn records(&self) -> Vec<[String; 7]> {
         self.rows
             .iter()
             .map(|r| {
                 [
+                    r.series.clone(),
                     r.robj.to_string(),
                     r.value.to_string(),
                     r.outcome
@@ -407,8 +409,9 @@ impl GeneralSweepReport<'_> {
             .collect()
     }
 
-    fn header(&self) -> [&str; 6] {
+    fn header(&self) -> [&str; 7] {
         [
+            "series",
             "Robj",
             self.over.path(),
             "grasp_y",
@@ -434,6 +437,7 @@ impl Report for GeneralSweepReport<'_> {
             .iter()
             .map(|r| {
                 let mut o = serde_json::Map::new();
+                o.insert("series".into(), r.series.clone().into());
                 o.insert("Robj".into(), r.robj.into());
                 o.insert(self.over.path().into(), r.value.into());
                 o.insert(

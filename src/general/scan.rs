@@ -315,9 +315,184 @@ pub fn general_map(
 
 // ---- the sweep -------------------------------------------------------------------------------
 
+/// One labelled design of a general sweep: the base design with these values set, as `--series`
+/// and `--vary` give them (the general form's counterpart of
+/// [`crate::finger::variants::Variant`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeneralVariant {
+    /// Legend text: the settings that distinguish it, `PATH=V, ...` as typed (empty for the
+    /// base design alone).
+    pub label: String,
+    /// The values, each with the flag and argument that set it.
+    pub values: Vec<(GeneralParam, f64, Origin)>,
+}
+
+impl GeneralVariant {
+    /// The base design alone.
+    pub fn base() -> GeneralVariant {
+        GeneralVariant {
+            label: String::new(),
+            values: Vec::new(),
+        }
+    }
+}
+
+/// One `PATH=V` setting of `--series` or `--vary` (`text` the whole argument, for messages):
+/// the path checked against `raw` and refused where `reserved` names it (the swept `--over`
+/// value, a `--set`, the objects: each path with the reason), the value a number.
+fn variant_setting(
+    raw: &RawGeneral,
+    option: &str,
+    text: &str,
+    path: &str,
+    value: &str,
+    reserved: &[(String, String)],
+) -> Result<(GeneralParam, f64)> {
+    let bad = |reason: String| Error::InvalidOption {
+        option: option.to_string(),
+        value: text.to_string(),
+        reason,
+    };
+    let param = GeneralParam::parse(raw, option, path, text)?;
+    if let Some((_, why)) = reserved.iter().find(|(p, _)| p == param.path()) {
+        return Err(bad(format!(
+            "sets `{}`, which {why}: drop one of them",
+            param.path()
+        )));
+    }
+    let v = value.trim();
+    let x = v
+        .parse::<f64>()
+        .ok()
+        .filter(|x| !x.is_nan())
+        .ok_or_else(|| {
+            bad(format!(
+                "the value `{v}` of `{}` is not a number",
+                param.path()
+            ))
+        })?;
+    Ok((param, x))
+}
+
+/// The labelled designs of a general sweep: one per `--series` spec (comma-separated
+/// `PATH=V` settings applied to the base), each crossed with every value of
+/// `--vary PATH=V1,V2,...`; without either, the base design alone. The same crossing and
+/// labels as the paper form's [`crate::finger::variants::expand`]; each value applied through
+/// [`design_with`], as `--set` and `--over` apply theirs. Refused (naming the argument): a path
+/// the design does not have, one in `reserved` (path and the reason it is taken), a value that
+/// is not a number, a path set twice in one design, a variant that makes no valid design.
+pub fn general_variants(
+    raw: &RawGeneral,
+    series: &[String],
+    vary: Option<&str>,
+    reserved: &[(String, String)],
+) -> Result<Vec<GeneralVariant>> {
+    let mut specs: Vec<GeneralVariant> = Vec::new();
+    for text in series {
+        let origin = Origin::Flag {
+            flag: "--series".into(),
+            arg: text.clone(),
+        };
+        let mut v = GeneralVariant::base();
+        let mut labels = Vec::new();
+        for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+            let (path, value) = part.split_once('=').ok_or_else(|| Error::InvalidOption {
+                option: "--series".to_string(),
+                value: text.clone(),
+                reason: format!(
+                    "`{part}` is not PATH=VALUE: expected PATH=V,PATH=V,..., e.g. --series \"phalanx.3.radius=60,tendon.force=10\""
+                ),
+            })?;
+            let (param, x) = variant_setting(raw, "--series", text, path, value, reserved)?;
+            if v.values.iter().any(|(p, _, _)| p == &param) {
+                return Err(Error::InvalidOption {
+                    option: "--series".to_string(),
+                    value: text.clone(),
+                    reason: format!("sets `{}` twice", param.path()),
+                });
+            }
+            labels.push(format!("{}={}", param.path(), value.trim()));
+            v.values.push((param, x, origin.clone()));
+        }
+        if v.values.is_empty() {
+            return Err(Error::InvalidOption {
+                option: "--series".to_string(),
+                value: text.clone(),
+                reason: "lists no setting".to_string(),
+            });
+        }
+        v.label = labels.join(", ");
+        specs.push(v);
+    }
+    if specs.is_empty() {
+        specs.push(GeneralVariant::base());
+    }
+    let varied: Vec<Option<(GeneralParam, f64, String)>> = match vary {
+        None => vec![None],
+        Some(text) => {
+            let (path, values) = text.split_once('=').ok_or_else(|| Error::InvalidOption {
+                option: "--vary".to_string(),
+                value: text.to_string(),
+                reason: "expected PATH=V1,V2,..., e.g. --vary phalanx.3.radius=60,80,120"
+                    .to_string(),
+            })?;
+            let mut out = Vec::new();
+            for value in values.split(',').map(str::trim).filter(|v| !v.is_empty()) {
+                let (param, x) = variant_setting(raw, "--vary", text, path, value, reserved)?;
+                out.push(Some((param, x, value.to_string())));
+            }
+            if out.is_empty() {
+                return Err(Error::InvalidOption {
+                    option: "--vary".to_string(),
+                    value: text.to_string(),
+                    reason: "lists no value".to_string(),
+                });
+            }
+            out
+        }
+    };
+    let vary_origin = Origin::Flag {
+        flag: "--vary".into(),
+        arg: vary.unwrap_or_default().to_string(),
+    };
+    let mut out = Vec::new();
+    for spec in &specs {
+        for extra in &varied {
+            let mut v = spec.clone();
+            if let Some((param, x, typed)) = extra {
+                if v.values.iter().any(|(p, _, _)| p == param) {
+                    return Err(Error::InvalidOption {
+                        option: "--vary".to_string(),
+                        value: vary.unwrap_or_default().to_string(),
+                        reason: format!(
+                            "varies `{}`, which `--series {}` sets: drop one of them",
+                            param.path(),
+                            v.label
+                        ),
+                    });
+                }
+                let item = format!("{}={typed}", param.path());
+                v.label = if v.label.is_empty() {
+                    item
+                } else {
+                    format!("{}, {item}", v.label)
+                };
+                v.values.push((param.clone(), *x, vary_origin.clone()));
+            }
+            let values: Vec<(&GeneralParam, f64, &Origin)> =
+                v.values.iter().map(|(p, x, o)| (p, *x, o)).collect();
+            design_with(raw, &values)?;
+            out.push(v);
+        }
+    }
+    Ok(out)
+}
+
 /// One design of a general sweep.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GeneralSweepRow {
+    /// The variant's label ([`GeneralVariant::label`]; empty for the base design alone).
+    pub series: String,
     /// The object radius (mm).
     pub robj: f64,
     /// The swept value.
@@ -326,10 +501,12 @@ pub struct GeneralSweepRow {
     pub outcome: GeneralOutcome,
 }
 
-/// Every equilibrium of the design as `over` runs through its grid, for each object radius, in
-/// parallel; `tick` is called once per design.
+/// Every equilibrium of each variant's design as `over` runs through its grid, for each object
+/// radius, in parallel (rows by variant, then object, then value); `tick` is called once per
+/// design.
 pub fn general_sweep(
     raw: &RawGeneral,
+    variants: &[GeneralVariant],
     over: &(GeneralParam, GridRange),
     origin: &Origin,
     objects: &[(f64, Origin)],
@@ -337,17 +514,25 @@ pub fn general_sweep(
 ) -> Result<Vec<GeneralSweepRow>> {
     let robj = GeneralParam::parse(raw, "--objects", "Robj", "Robj")?;
     let values = over.1.values();
-    let jobs: Vec<(usize, f64)> = (0..objects.len())
-        .flat_map(|k| values.iter().map(move |&v| (k, v)))
+    let jobs: Vec<(&GeneralVariant, usize, f64)> = variants
+        .iter()
+        .flat_map(|v| {
+            let values = &values;
+            (0..objects.len()).flat_map(move |k| values.iter().map(move |&x| (v, k, x)))
+        })
         .collect();
     Ok(jobs
         .par_iter()
-        .map(|&(k, value)| {
+        .map(|&(variant, k, value)| {
             let (r, ref r_origin) = objects[k];
-            let design = design_with(raw, &[(&robj, r, r_origin), (&over.0, value, origin)]).ok();
+            let mut set: Vec<(&GeneralParam, f64, &Origin)> = vec![(&robj, r, r_origin)];
+            set.extend(variant.values.iter().map(|(p, x, o)| (p, *x, o)));
+            set.push((&over.0, value, origin));
+            let design = design_with(raw, &set).ok();
             let outcome = GeneralOutcome::of(design.as_ref());
             tick();
             GeneralSweepRow {
+                series: variant.label.clone(),
                 robj: r,
                 value,
                 outcome,

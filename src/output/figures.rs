@@ -780,10 +780,24 @@ fn distinct(radii: impl Iterator<Item = f64>) -> Vec<f64> {
 /// The stable grasp's position against the swept value, one line per object: solid where the
 /// grasp is a precision grasp, dashed where it is a power grasp.
 pub fn general_sweep_chart(over: &GeneralParam, rows: &[GeneralSweepRow]) -> LineChart {
-    let objects = distinct(rows.iter().map(|r| r.robj));
+    // One colour per (series, object) line, in the order of the rows.
+    let mut keys: Vec<(&str, f64)> = Vec::new();
+    for r in rows {
+        if !keys.iter().any(|(s, o)| *s == r.series && same(*o, r.robj)) {
+            keys.push((&r.series, r.robj));
+        }
+    }
     let mut series = Vec::new();
-    for (c, &robj) in objects.iter().enumerate() {
-        let mine: Vec<&GeneralSweepRow> = rows.iter().filter(|r| same(r.robj, robj)).collect();
+    for (c, &(name, robj)) in keys.iter().enumerate() {
+        let mine: Vec<&GeneralSweepRow> = rows
+            .iter()
+            .filter(|r| r.series == name && same(r.robj, robj))
+            .collect();
+        let line = if name.is_empty() {
+            format!("Robj={robj}")
+        } else {
+            format!("Robj={robj}, {name}")
+        };
         let of = |class: GeneralClass| {
             pieces(
                 &mine,
@@ -792,7 +806,7 @@ pub fn general_sweep_chart(over: &GeneralParam, rows: &[GeneralSweepRow]) -> Lin
             )
         };
         series.push(Series {
-            label: format!("Robj={robj} precision"),
+            label: format!("{line} precision"),
             pieces: of(GeneralClass::Precision),
             dashed_pieces: Vec::new(),
             stroke: Stroke::Solid,
@@ -801,7 +815,7 @@ pub fn general_sweep_chart(over: &GeneralParam, rows: &[GeneralSweepRow]) -> Lin
         let power = of(GeneralClass::Power);
         if !power.is_empty() {
             series.push(Series {
-                label: format!("Robj={robj} power"),
+                label: format!("{line} power"),
                 pieces: power,
                 dashed_pieces: Vec::new(),
                 stroke: Stroke::Dashed,
