@@ -18,13 +18,18 @@
 //! F = dV/dY, ∂F/∂p = V_Yp of the limit energy. Where the force peaks at the kink where the
 //! contact, against the limit, reaches the tip and passes to the end corner, the switch Y_s(p)
 //! moves: dFmax/dp = F_p + F_Y dY_s/dp with Ψ(Y_s, p) = Ψtip(p). Where the force peaks where
-//! the finger leaves the limit (or reaches it), the limit's reaction vanishing there, the switch
-//! (θ1*, Y*)(p) moves on the switch manifold and the peak is the force there (see
-//! [`limit_switch`]): Table III's grasps pushed in, whether the finger then snaps (the end of the
-//! branch) or goes on free (a kink). Where the force peaks at the end of its branch for another
-//! reason (a snap of the free finger, the contact lost, the palm), at a switch to the end corner
-//! of the free finger, or with the end corner touching, the derivative is not given: such a
-//! direction reports `null` and the reason, never a number that might be wrong.
+//! the finger leaves the limit (or reaches it), Table III's grasps pushed in, whether the
+//! finger then snaps (the end of the branch) or goes on free (a kink), the switch
+//! z* = (θ1*, Y*)(p) is the root of θ2c(θ1, Y, p) = θ2ML(p) and ∂V/∂θ1 = 0 (the limit's
+//! reaction vanishes: it is the multiplier of that constraint, proportional to ∂V/∂θ1), and
+//! moves as dz*/dp = -(∂g/∂z)⁻¹ ∂g/∂p. The force is continuous there (against the limit
+//! F = V_θ dθ1/dY + V_Y, free F = V_Y, and V_θ = 0 at z*), so the peak is one smooth function
+//! on the switch manifold, Fmax(p) = V_Y(z*(p), p), and dFmax/dp = V_Yp + V_Yθ dθ1*/dp +
+//! V_YY dY*/dp; either state's one-sided form F_p + F_Y dY*/dp gives the same number (the
+//! derivation in full beside `limit_switch`). Where the force peaks at the end of its branch
+//! for another reason (a snap of the free finger, the contact lost, the palm), at a switch to
+//! the end corner of the free finger, or with the end corner touching, the derivative is not
+//! given: such a direction reports `null` and the reason, never a number that might be wrong.
 //!
 //! Units: dY/dp in mm per unit of p (mm/mm, mm/rad, mm/N, mm/(N·mm/rad)); dF/dp in N per unit.
 
