@@ -361,13 +361,24 @@ fn exceeds(f: &Design, theta2: f64) -> bool {
 fn limit_theta1(fc: &Finger, y: f64, near: f64) -> Option<f64> {
     let f = fc.f;
     let ml = f.limit()?;
-    theta1_at_limit(f, ml, 0.0, y)
+    let [a, b] = theta1_at_limit(f, ml, 0.0, y);
+    let [c, d] = corner_theta1_at_limit(fc, ml, y);
+    let mut roots = [a, b, c, d];
+    // Nearest first (a stable sort: of equally near roots the first listed), then the first
+    // that the contact confirms: the same root as confirming all and taking the nearest, with
+    // one or two evaluations of the contact instead of four (this runs at every step along a
+    // limit branch).
+    roots.sort_by(|x, y| match (x, y) {
+        (Some(x), Some(y)) => (x - near).abs().total_cmp(&(y - near).abs()),
+        (Some(_), None) => std::cmp::Ordering::Less,
+        (None, Some(_)) => std::cmp::Ordering::Greater,
+        (None, None) => std::cmp::Ordering::Equal,
+    });
+    roots
         .into_iter()
-        .chain(corner_theta1_at_limit(fc, ml, y))
         .flatten()
         .filter(|t| *t > 0.0 && *t < std::f64::consts::PI)
-        .filter(|t| probe(fc, y, *t).is_some_and(|p| (p.theta2 - ml).abs() < 1e-7))
-        .min_by(|a, b| (a - near).abs().total_cmp(&(b - near).abs()))
+        .find(|&t| touching_theta2(fc, t, y).is_some_and(|(t2, _)| (t2 - ml).abs() < 1e-7))
 }
 
 /// At the limit θ1 = `tb`: does the energy rise into the free side (the finger stays on the
