@@ -163,22 +163,13 @@ fn opening(fc: &Finger, theta1: f64, theta2: f64, y: f64) -> Option<f64> {
     touching_theta2(fc, theta1, y).map(|(t2, _)| theta2 - t2)
 }
 
-/// Whether the object at (0, y) overlaps the proximal phalanx at θ1 (the general model's
-/// profile of phalanx 1).
-fn touches_proximal(g: &GeneralDesign, theta1: f64, theta2: f64, y: f64) -> bool {
-    let (joints, phis) = chain(g, &[theta1, theta2]);
-    profile_distance(g, 0, joints[0], phis[0], y) < g.robj
-}
-
 /// Close the finger from `start` with the object held at `y0`: the joints move down the
 /// gradient of V (the tendon and spring torques) until the distal phalanx touches the object,
 /// then the finger relaxes on the contact to the local minimum of V it reaches. `Ok(None)` if
 /// it closes without touching; an error if the proximal phalanx reaches the object first (a
 /// power grasp, which the paper finger's model does not describe).
 fn closed_at(fc: &Finger, y0: f64, start: &Start) -> Result<Option<Relaxed>> {
-    let g = GeneralDesign::from_paper(fc.f);
-    let found = sweep(fc, y0, start, &|t1, t2| touches_proximal(&g, t1, t2, y0));
-    match found {
+    match sweep(fc, y0, start) {
         Sweep::Distal(r) => Ok(Some(r)),
         Sweep::Nothing => Ok(None),
         Sweep::Proximal(t1, t2) => {
@@ -196,73 +187,141 @@ enum Sweep {
     Nothing,
 }
 
-fn sweep(fc: &Finger, y0: f64, start: &Start, proximal: &dyn Fn(f64, f64) -> bool) -> Sweep {
+/// The closing path from `start` in closed form. With constant tendon torques and a linear
+/// spring, the torques ∂V/∂θ (Eq. 15) are g1 = Fa r1 (constant) and g2 = Fa r2 + K (θ2 - θ20),
+/// so the gradient flow dθ/dt = -∂V/∂θ gives θ1 = θ1s - Fa r1 t and θ2 relaxing exponentially
+/// to θ2* = θ20 - Fa r2 / K (linearly, θ2s - Fa r2 t, with K = 0), held at θ2ML once it reaches
+/// the limit (the flow toward θ2* is monotone, so the clamped path is min(θ2ML, free)).
+/// Parameterised by u = θ1s - θ1 (rad), it returns (θ1, θ2) and |dθ2/du| there, which bounds
+/// |dθ2/du| further along (the approach to θ2* slows down).
+#[derive(Debug, Clone, Copy)]
+struct ClosingPath {
+    theta1: f64,
+    theta2: f64,
+    /// Fa r1 (N·mm).
+    g1: f64,
+    /// Fa r2 + K (θ2s - θ20) (N·mm): the distal torque at the start.
+    g2: f64,
+    k: f64,
+    limit: Option<f64>,
+}
+
+impl ClosingPath {
+    fn new(f: &Design, start: &Start) -> ClosingPath {
+        ClosingPath {
+            theta1: start.theta1,
+            theta2: start.theta2,
+            g1: f.fa() * f.r1(),
+            g2: f.fa() * f.r2() + f.k() * (start.theta2 - f.theta2_0()),
+            k: f.k(),
+            limit: f.limit(),
+        }
+    }
+
+    /// (θ1, θ2, |dθ2/du|) at u.
+    fn at(&self, u: f64) -> (f64, f64, f64) {
+        // θ2 - θ2s = -(g2 / K) (1 - exp(-K u / g1)), written with expm1 so that a small K
+        // tends to the linear K = 0 path without cancellation.
+        let (free, rate) = if self.k > 0.0 {
+            let e = (-self.k * u / self.g1).exp_m1();
+            (
+                self.theta2 + self.g2 / self.k * e,
+                (self.g2 / self.g1 * (1.0 + e)).abs(),
+            )
+        } else {
+            (self.theta2 - self.g2 / self.g1 * u, (self.g2 / self.g1).abs())
+        };
+        match self.limit {
+            Some(ml) if free >= ml => (self.theta1 - u, ml, 0.0),
+            _ => (self.theta1 - u, free, rate),
+        }
+    }
+}
+
+/// Step along the closing path near the object (rad of path length): the resolution at which a
+/// touch or an overlap of the proximal phalanx is looked for.
+const SWEEP_STEP: f64 = 2e-3;
+
+/// Follow the closing path ([`ClosingPath`]) to its first event: the proximal phalanx overlaps
+/// the object (`Proximal`), the distal phalanx touches it (its opening θ2 - θ2c changes sign
+/// between two steps: the touch is bisected on the path and the finger relaxed from there), or
+/// the finger closes past θ1 = 0 or θ2 = -π without touching (`Nothing`). Far from the object the
+/// steps are as long as the distances allow without skipping a contact: a point of the proximal
+/// phalanx moves at most L1 per radian of u, one of the distal phalanx at most
+/// (L1 + ρ) + ρ |dθ2/du| (ρ the distance from its joint to its far corner, the farthest point
+/// of its profile), so while the object is at distance D from a profile (beyond Robj) a step of
+/// (D - Robj) / speed cannot reach it. Near the object the steps are [`SWEEP_STEP`] long.
+fn sweep(fc: &Finger, y0: f64, start: &Start) -> Sweep {
     let f = fc.f;
-    let h = 2e-3;
-    let (mut t1, mut t2) = (start.theta1, start.theta2);
+    let g = GeneralDesign::from_paper(f);
+    let path = ClosingPath::new(f, start);
+    let (a, b) = g.phalanges[1].corner();
+    let rho = a.hypot(b);
+    let l1 = f.l1();
+    let margins = |t1: f64, t2: f64| {
+        let j1 = [-f.l0(), 0.0];
+        let j2 = [j1[0] + l1 * t1.cos(), l1 * t1.sin()];
+        (
+            profile_distance(&g, 0, j1, t1, y0) - f.robj(),
+            profile_distance(&g, 1, j2, t1 + t2, y0) - f.robj(),
+        )
+    };
+    let (mut u, (mut t1, mut t2, mut rate)) = (0.0, path.at(0.0));
     let mut gap = opening(fc, t1, t2, y0);
-    for _ in 0..20_000 {
-        // The joint torques ∂V/∂θ (Eq. 15); the limit holds θ2 <= θ2ML.
-        let g1 = f.fa() * f.r1();
-        let g2 = f.fa() * f.r2() + f.k() * (t2 - f.theta2_0());
-        let mut d2 = -g2;
-        if f.limit().is_some_and(|ml| t2 >= ml - 1e-12) && d2 > 0.0 {
-            d2 = 0.0;
-        }
-        let norm = g1.hypot(d2);
-        if !(norm > 0.0) {
-            return Sweep::Nothing;
-        }
-        let (n1, n2) = (t1 - h * g1 / norm, t2 + h * d2 / norm);
-        let n2 = f.limit().map_or(n2, |ml| n2.min(ml));
+    loop {
+        let (m1, m2) = margins(t1, t2);
+        let fine = SWEEP_STEP / rate.hypot(1.0);
+        let safe = (m1 / l1).min(m2 / (l1 + rho + rho * rate));
+        let un = u + safe.clamp(fine, 0.1);
+        let (n1, n2, nrate) = path.at(un);
         if n1 <= 0.0 || n2 <= -PI {
             return Sweep::Nothing;
         }
-        if proximal(n1, n2) {
+        if margins(n1, n2).0 < 0.0 {
             return Sweep::Proximal(n1, n2);
         }
         let next = opening(fc, n1, n2, y0);
-        if let (Some(a), Some(b)) = (gap, next)
-            && a > 0.0
-            && b <= 0.0
+        if let (Some(o), Some(p)) = (gap, next)
+            && o > 0.0
+            && p <= 0.0
         {
-            // Touch between the two configurations: bisect on the opening.
-            let (mut lo, mut hi) = (0.0, 1.0);
-            for _ in 0..50 {
+            // Touch between the two configurations: bisect on the opening along the path, to
+            // 1e-9 rad (the finger then relaxes from there to its local minimum).
+            let (mut lo, mut hi) = (u, un);
+            while hi - lo > 1e-9 {
                 let m = 0.5 * (lo + hi);
-                let (m1, m2) = (t1 + m * (n1 - t1), t2 + m * (n2 - t2));
+                let (m1, m2, _) = path.at(m);
                 if opening(fc, m1, m2, y0).is_some_and(|o| o > 0.0) {
                     lo = m;
                 } else {
                     hi = m;
                 }
             }
-            let touch = t1 + hi * (n1 - t1);
-            return match relax(fc, y0, touch) {
+            return match relax(fc, y0, path.at(hi).0) {
                 Relaxed::NoContact => Sweep::Nothing,
                 r => Sweep::Distal(r),
             };
         }
-        (t1, t2, gap) = (n1, n2, next);
+        (u, t1, t2, rate, gap) = (un, n1, n2, nrate, next);
     }
-    Sweep::Nothing
 }
 
 /// Follow the released object from the relaxed finger `at` at `y0`: it moves in the direction of
 /// the force until the force changes sign (a grasp, refined by bisection), it reaches the palm,
 /// or the finger no longer touches it.
 fn release(fc: &Finger, y0: f64, at: Relaxed) -> (Vec<Sample>, Outcome) {
-    release_until(fc, y0, at, PATH_STEP, &|_| false)
+    release_until(fc, y0, at, PATH_STEP, &|_, _| None)
 }
 
-/// [`release`] with steps of `step` mm, stopped early as a grasp at Y0 = NaN as soon as a
-/// sample satisfies `arrived` (it lies on a branch known to lead to a grasp).
+/// [`release`] with steps of `step` mm, stopped early as soon as `known` tells how a sample (moving in direction ±1)
+/// ends: `Some(true)`, on a branch known to lead to the grasp, gives a grasp at Y = NaN;
+/// `Some(false)`, on a path known to end elsewhere, gives `Escaped` (for "not in the grasp").
 fn release_until(
     fc: &Finger,
     y0: f64,
     at: Relaxed,
     step: f64,
-    arrived: &dyn Fn(&Sample) -> bool,
+    known: &dyn Fn(&Sample, f64) -> Option<bool>,
 ) -> (Vec<Sample>, Outcome) {
     let f = fc.f;
     let (first, _) = sample(fc, y0, at);
@@ -295,9 +354,16 @@ fn release_until(
             path.push(sn);
             return (path, Outcome::Ejected);
         }
-        if arrived(&sn) {
-            path.push(sn);
-            return (path, Outcome::Grasp(f64::NAN));
+        match known(&sn, dir) {
+            Some(true) => {
+                path.push(sn);
+                return (path, Outcome::Grasp(f64::NAN));
+            }
+            Some(false) => {
+                path.push(sn);
+                return (path, Outcome::Escaped);
+            }
+            None => {}
         }
         if sn.force * s.force <= 0.0 {
             // The force changes sign between y and yn: the object stops where it vanishes.
@@ -790,10 +856,17 @@ impl Branch {
     }
 }
 
+/// Releases that did not end in the grasp: the smooth pieces of their paths (split where θ1
+/// jumps by more than 0.01 rad between samples, a snap) with their direction of motion (+Y).
+/// A later release that reaches one of these pieces (θ1 within 1e-3 rad of it, the rule of
+/// [`Branch::holds`]) moves on as that one did, so it does not end in the grasp either.
+type Lost = Vec<(Branch, bool)>;
+
 /// Whether closing at `y0` from the open hand and releasing ends in the grasp at `y` (within
 /// 1e-3 mm). The release stops early once the finger is on the grasp's branch (which leads to
-/// the grasp by construction: the force points toward it all along).
-fn ends_in(fc: &Finger, branch: &Branch, y0: f64, y: f64) -> bool {
+/// the grasp by construction: the force points toward it all along), or in a state that an
+/// earlier release passed through without ending in the grasp (`lost`, which it extends).
+fn ends_in(fc: &Finger, branch: &Branch, lost: &mut Lost, y0: f64, y: f64) -> bool {
     let f = fc.f;
     if y0 <= f.robj() {
         return false;
@@ -804,22 +877,54 @@ fn ends_in(fc: &Finger, branch: &Branch, y0: f64, y: f64) -> bool {
     if at.theta1().is_some_and(|t| branch.holds(y0, t)) {
         return true;
     }
-    let arrived = |s: &Sample| s.theta1.is_some_and(|t| branch.holds(s.y, t));
-    match release_until(fc, y0, at, WALK_STEP, &arrived).1 {
+    let known = |s: &Sample, dir: f64| {
+        let t = s.theta1?;
+        if branch.holds(s.y, t) {
+            return Some(true);
+        }
+        lost.iter()
+            .any(|(b, up)| *up == (dir > 0.0) && b.holds(s.y, t))
+            .then_some(false)
+    };
+    let (path, outcome) = release_until(fc, y0, at, WALK_STEP, &known);
+    let inside = match outcome {
         Outcome::Grasp(g) => g.is_nan() || (g - y).abs() < 1e-3,
         _ => false,
+    };
+    if !inside && path.len() > 2 {
+        // The samples before the last (where the path ended: it may have crossed into a grasp
+        // between it and the one before), in smooth pieces.
+        let up = path[0].force <= 0.0;
+        let pts: Vec<(f64, f64)> = path[..path.len() - 1]
+            .iter()
+            .filter_map(|s| s.theta1.map(|t| (s.y, t)))
+            .collect();
+        for piece in pts.chunk_by(|a, b| (a.1 - b.1).abs() <= 0.01) {
+            if piece.len() > 1 {
+                let mut piece = piece.to_vec();
+                piece.sort_by(|a, b| a.0.total_cmp(&b.0));
+                lost.push((Branch(piece), up));
+            }
+        }
     }
+    inside
 }
 
 /// One end of the basin: step away from the grasp by 1 mm until the outcome changes, then bisect
 /// to [`BASIN_TOL`]. The mechanism is read off the grasp's branch: the end of the walk in that
 /// direction when the basin's end lies on it (within 0.05 mm), a snap between finger states
 /// otherwise (closing puts the finger in another state there).
-fn basin_end(fc: &Finger, grasp: &Equilibrium, branch: &Branch, w: &Walk) -> BasinEnd {
+fn basin_end(
+    fc: &Finger,
+    grasp: &Equilibrium,
+    branch: &Branch,
+    lost: &mut Lost,
+    w: &Walk,
+) -> BasinEnd {
     let f = fc.f;
     let sign = w.direction.sign();
     let (lo_y, hi_y) = (f.robj() + 1e-6, y_max(f));
-    let inn = |y0: f64| ends_in(fc, branch, y0, grasp.y);
+    let mut inn = |y0: f64| ends_in(fc, branch, lost, y0, grasp.y);
     let mut inside = grasp.y;
     let step = 1.0;
     let mut out = grasp.y;
@@ -863,9 +968,10 @@ fn basin_end(fc: &Finger, grasp: &Equilibrium, branch: &Branch, w: &Walk) -> Bas
 fn basin_of(f: &Design, grasp: &Equilibrium, out: &Walk, inward: &Walk) -> Basin {
     let fc = Finger::new(f);
     let branch = Branch::of([out, inward]);
+    let mut lost = Lost::new();
     Basin {
-        lo: basin_end(&fc, grasp, &branch, inward),
-        hi: basin_end(&fc, grasp, &branch, out),
+        lo: basin_end(&fc, grasp, &branch, &mut lost, inward),
+        hi: basin_end(&fc, grasp, &branch, &mut lost, out),
     }
 }
 
@@ -913,4 +1019,203 @@ pub fn grasp_qualities(f: &Design) -> Vec<(Equilibrium, Quality)> {
             (e, q)
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A small deterministic generator (xorshift) for random designs.
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> f64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+        fn in_(&mut self, a: f64, b: f64) -> f64 {
+            a + (b - a) * self.next()
+        }
+    }
+
+    /// Random designs: half around Table III's (Rph, Robj, θ2ML), half with every parameter
+    /// varied as the property tests vary them (tests/oracle/designs.rs, `paperlike`), springs
+    /// and straight phalanges included.
+    fn designs(seed: u64, n: usize) -> Vec<Design> {
+        let mut rng = Rng(seed);
+        let mut out = Vec::new();
+        while out.len() < n {
+            let sets = if out.len() % 2 == 0 {
+                vec![
+                    format!("Rph={}", rng.in_(80.0, 200.0)),
+                    format!("Robj={}", rng.in_(15.0, 45.0)),
+                    format!("theta2_ml={}", rng.in_(0.7, 0.85)),
+                ]
+            } else {
+                let mut vary = |x: f64| x * rng.in_(0.7, 1.3);
+                let v = [40.0, 80.0, 85.0, 12.8, 4.7, 8.5].map(&mut vary);
+                let r1 = v[4] / rng.in_(0.15, 0.9);
+                let rph = if rng.next() < 0.15 {
+                    "inf".to_string()
+                } else {
+                    rng.in_(60.0, 300.0).to_string()
+                };
+                let ml = if rng.next() < 0.2 {
+                    "none".to_string()
+                } else {
+                    rng.in_(0.0, 1.3).to_string()
+                };
+                let (k, t20) = if rng.next() < 0.5 {
+                    (0.0, 0.0)
+                } else {
+                    (rng.in_(0.0, 150.0), rng.in_(-0.6, 0.6))
+                };
+                vec![
+                    format!("L0={}", v[0]),
+                    format!("L1={}", v[1]),
+                    format!("L2={}", v[2]),
+                    format!("Fa={}", v[3]),
+                    format!("r2={}", v[4]),
+                    format!("d={}", v[5]),
+                    format!("r1={r1}"),
+                    format!("Rph={rph}"),
+                    format!("theta2_ml={ml}"),
+                    format!("K={k}"),
+                    format!("theta2_0={t20}"),
+                    format!("Robj={}", rng.in_(10.0, 60.0)),
+                ]
+            };
+            if let Ok(f) = Design::from_sources(None, &sets) {
+                out.push(f);
+            }
+        }
+        out
+    }
+
+    /// One step of the gradient flow of V in the joints, normalised to length `h` (rad), the
+    /// distal joint held at its limit: the stepping the closing used before its closed form.
+    fn flow_step(f: &Design, t1: f64, t2: f64, h: f64) -> Option<(f64, f64)> {
+        let g1 = f.fa() * f.r1();
+        let g2 = f.fa() * f.r2() + f.k() * (t2 - f.theta2_0());
+        let mut d2 = -g2;
+        if f.limit().is_some_and(|ml| t2 >= ml - 1e-12) && d2 > 0.0 {
+            d2 = 0.0;
+        }
+        let norm = g1.hypot(d2);
+        let (n1, n2) = (t1 - h * g1 / norm, t2 + h * d2 / norm);
+        Some((n1, f.limit().map_or(n2, |ml| n2.min(ml))))
+    }
+
+    /// The closing as it was before the closed form: normalised gradient steps of 2e-3 rad, the
+    /// proximal phalanx and the opening checked at every step (a test-only copy).
+    fn old_sweep(fc: &Finger, y0: f64, start: &Start) -> Sweep {
+        let f = fc.f;
+        let g = GeneralDesign::from_paper(f);
+        let proximal = |t1: f64, t2: f64| {
+            let (joints, phis) = chain(&g, &[t1, t2]);
+            profile_distance(&g, 0, joints[0], phis[0], y0) < g.robj
+        };
+        let h = 2e-3;
+        let (mut t1, mut t2) = (start.theta1, start.theta2);
+        let mut gap = opening(fc, t1, t2, y0);
+        for _ in 0..20_000 {
+            let (n1, n2) = flow_step(f, t1, t2, h).unwrap();
+            if n1 <= 0.0 || n2 <= -PI {
+                return Sweep::Nothing;
+            }
+            if proximal(n1, n2) {
+                return Sweep::Proximal(n1, n2);
+            }
+            let next = opening(fc, n1, n2, y0);
+            if let (Some(a), Some(b)) = (gap, next)
+                && a > 0.0
+                && b <= 0.0
+            {
+                let (mut lo, mut hi) = (0.0, 1.0);
+                for _ in 0..50 {
+                    let m = 0.5 * (lo + hi);
+                    let (m1, m2) = (t1 + m * (n1 - t1), t2 + m * (n2 - t2));
+                    if opening(fc, m1, m2, y0).is_some_and(|o| o > 0.0) {
+                        lo = m;
+                    } else {
+                        hi = m;
+                    }
+                }
+                return match relax(fc, y0, t1 + hi * (n1 - t1)) {
+                    Relaxed::NoContact => Sweep::Nothing,
+                    r => Sweep::Distal(r),
+                };
+            }
+            (t1, t2, gap) = (n1, n2, next);
+        }
+        Sweep::Nothing
+    }
+
+    #[test]
+    fn the_closing_path_is_the_gradient_flow() {
+        // The closed form against a dense stepping of the flow (steps of 1e-5 rad): θ2 at the
+        // same θ1, from the open hand and from random starts below the limit.
+        let mut rng = Rng(0x00c1_05ed);
+        for f in designs(7, 40) {
+            let open = Start::open(&f);
+            let below = Start {
+                theta1: rng.in_(0.8, 2.5),
+                theta2: open.theta2 - rng.in_(0.0, 1.5),
+            };
+            for start in [open, below] {
+                let path = ClosingPath::new(&f, &start);
+                let (mut t1, mut t2) = (start.theta1, start.theta2);
+                let mut worst: f64 = 0.0;
+                while t1 > 0.05 && t2 > -PI {
+                    (t1, t2) = flow_step(&f, t1, t2, 1e-5).unwrap();
+                    let (p1, p2, _) = path.at(start.theta1 - t1);
+                    assert!((p1 - t1).abs() < 1e-12);
+                    worst = worst.max((p2 - t2).abs());
+                }
+                assert!(worst < 1e-4, "{f:?} from {start:?}: θ2 off by {worst}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_sweep_agrees_with_the_old_stepping() {
+        // On random designs and object positions, closing along the closed-form path ends where
+        // the old 2e-3 rad stepping ended: the same finger state, θ1 to 1e-6 rad (both relax from
+        // their touch to the same local minimum), or the same refusal.
+        let mut rng = Rng(0xc105_e000);
+        let (mut same, mut cases) = (0, 0);
+        for f in designs(11, 120) {
+            let fc = Finger::new(&f);
+            let start = Start::open(&f);
+            for _ in 0..10 {
+                let y0 = rng.in_(f.robj() + 1.0, y_max(&f));
+                if check_close(&f, y0, &start).is_err() {
+                    continue;
+                }
+                cases += 1;
+                let (new, old) = (sweep(&fc, y0, &start), old_sweep(&fc, y0, &start));
+                let ok = match (&new, &old) {
+                    (Sweep::Distal(a), Sweep::Distal(b)) => {
+                        std::mem::discriminant(a) == std::mem::discriminant(b)
+                            && (a.theta1().unwrap() - b.theta1().unwrap()).abs() < 1e-6
+                    }
+                    (Sweep::Proximal(..), Sweep::Proximal(..)) | (Sweep::Nothing, Sweep::Nothing) => true,
+                    _ => false,
+                };
+                if ok {
+                    same += 1;
+                } else {
+                    let show = |s: &Sweep| match s {
+                        Sweep::Distal(r) => format!("{r:?}"),
+                        Sweep::Proximal(a, b) => format!("proximal {a} {b}"),
+                        Sweep::Nothing => "nothing".into(),
+                    };
+                    eprintln!("{f:?} y0 {y0}: new {} old {}", show(&new), show(&old));
+                }
+            }
+        }
+        assert!(cases > 500, "{cases}");
+        assert_eq!(same, cases);
+    }
 }
