@@ -6,7 +6,7 @@
 
 use stablegrasp::analyses::pullout::{PathState, Pullout, PulloutOptions, try_pullout};
 use stablegrasp::analyses::quality::{
-    Direction, Outcome, Start, Stop, barrier, basin, close, holding_force, stiffness, walk,
+    Direction, Outcome, Start, Stop, WIDEN, barrier, basin, close, holding_force, stiffness, walk,
 };
 use stablegrasp::finger::energy::free_derivatives;
 use stablegrasp::general::model::Candidate;
@@ -485,6 +485,118 @@ fn limits_and_map_metrics_are_the_grasps_quality() {
             assert!((a - b).abs() <= 1e-6 * b.abs(), "{c}");
         } else {
             assert!(c["metric"].is_null(), "{c}");
+        }
+    }
+}
+
+#[test]
+fn a_grasp_near_the_end_of_its_branch_holds_what_the_pullout_curve_says() {
+    // Two grasps whose resisting part is shorter than a walk step (found by a random search over
+    // the property tests' ranges): the walk's first 0.5 mm step lies past it, and the walk used
+    // to go on to the palm or the tip with a holding force of ~1e-15 N. The independent check:
+    // the pull-out curve sampled every 1e-4 mm from the grasp to the first zero of the force,
+    // whose largest resisting force is the holding force and whose zero is the branch's end.
+    let pushed_in = design(&[
+        "L0=49.16483776131601",
+        "L1=101.60331489793016",
+        "L2=87.67117910617391",
+        "r1=18.97386623774356",
+        "r2=5.658704855702003",
+        "d=7.76258902940296",
+        "Rph=156.2167996239028",
+        "theta2_ml=0.2821681092177466",
+        "K=0",
+        "theta2_0=0",
+        "Fa=10.032616451848387",
+        "Robj=45.826028115555616",
+    ]);
+    let pulled_out = design(&[
+        "Rph=188.4188410490362",
+        "Robj=28.718003353959904",
+        "theta2_ml=0.7711242323518068",
+    ]);
+    for (f, sign) in [(pushed_in, -1.0), (pulled_out, 1.0)] {
+        let g = grasp(&f);
+        let h = holding_force(&f, &g);
+        let peak = if sign > 0.0 { h.out } else { h.inward };
+        let p = try_pullout(
+            &f,
+            &PulloutOptions {
+                from: g.y - 0.6,
+                to: g.y + 0.6,
+                step: 1e-4,
+                reverse: sign < 0.0,
+            },
+        )
+        .unwrap();
+        // From the grasp in the walk's direction to the first sample that no longer resists.
+        let along: Vec<_> = p
+            .samples
+            .iter()
+            .filter(|s| sign * (s.y - g.y) > 1e-3)
+            .take_while(|s| s.state.touches() && sign * s.force > 0.0)
+            .collect();
+        let (m, _) = along
+            .iter()
+            .map(|s| (sign * s.force, s.y))
+            .fold((0.0, 0.0), |a, b| if b.0 > a.0 { b } else { a });
+        let zero = along.last().unwrap().y;
+        assert!(m > 1e-5, "{f:?}: the curve resists {m} N");
+        assert!(
+            (peak.force - m).abs() <= 1e-3 * m,
+            "{f:?}: holding force {:?} vs the curve's {m}",
+            peak
+        );
+        assert!(
+            (peak.end - zero).abs() <= 2e-4,
+            "{peak:?} vs the zero at {zero}"
+        );
+        assert!(sign * (peak.end - g.y) < 0.5, "{peak:?}");
+    }
+}
+
+#[test]
+fn an_object_wider_than_the_open_hand_is_closed_on_from_a_wider_hand() {
+    // Rph 100, θ2ML 0.6, Robj 55: the open hand (θ1 = π/2, θ2 = θ2ML) overlaps the object
+    // wherever it is held, so no closing could start from it and the basin used to be the
+    // zero-width [Y, Y]. The hand now opens wider for such an object (Start::open_at): the
+    // proximal joint turns outward to just past the least angle at which the object clears it.
+    let f = design(&["Rph=100", "theta2_ml=0.6", "Robj=55"]);
+    let g = grasp(&f);
+    let open = Start::open(&f);
+    let e = close(&f, g.y, Some(open)).unwrap_err().to_string();
+    assert!(e.contains("inside the finger"), "{e}");
+    let wide = Start::open_at(&f, g.y).unwrap();
+    assert!(wide.theta1 > open.theta1 && (wide.theta2 - open.theta2).abs() < 1e-15);
+    // Just below the least clearing angle the object still overlaps the finger; the start
+    // itself clears it.
+    let below = Start {
+        theta1: wide.theta1 - WIDEN - 1e-6,
+        ..wide
+    };
+    assert!(close(&f, g.y, Some(below)).is_err());
+    assert!(close(&f, g.y, Some(wide)).is_ok());
+    // The basin is an interval around the grasp, and closing from the wider hand (the default
+    // start of `close`) on a 0.5 mm grid across it and just outside agrees with it.
+    let b = basin(&f, &g);
+    assert!(b.lo.y < g.y - 1.0 && b.hi.y > g.y + 1.0, "{b:?}");
+    // (Below the basin the proximal phalanx reaches the object first: `close` refuses that
+    // power grasp, which does not end in this one either.)
+    let ends_in = |y0: f64| {
+        close(&f, y0, None)
+            .ok()
+            .and_then(|c| c.outcome.y())
+            .is_some_and(|y| (y - g.y).abs() < 1e-3)
+    };
+    let mut y0 = b.lo.y + 0.02;
+    while y0 < b.hi.y - 0.02 {
+        assert!(ends_in(y0), "Y0 = {y0}: {b:?}");
+        y0 += 0.5;
+    }
+    assert!(ends_in(b.hi.y - 0.02), "{b:?}");
+    for (end, beyond) in [(b.lo, b.lo.y - 0.02), (b.hi, b.hi.y + 0.02)] {
+        if end.mechanism != "range_end" && beyond > f.robj() {
+            assert!(!ends_in(beyond), "Y0 = {beyond}: {b:?}");
         }
     }
 }

@@ -31,6 +31,10 @@ pub const PATH_STEP: f64 = 0.1;
 /// branch and the force's peak are refined below it (bisection, golden-section search).
 pub const WALK_STEP: f64 = 0.5;
 
+/// First step from a grasp (mm) when a whole [`WALK_STEP`] already passes the end of the force
+/// that resists the motion (the grasp lies that close to the end of its branch).
+pub const LEAVE_STEP: f64 = 1e-3;
+
 /// Tolerance of the basin's ends (mm): the bisection on the outcome stops below it.
 pub const BASIN_TOL: f64 = 0.01;
 
@@ -60,6 +64,49 @@ impl Start {
             theta2: f.limit().unwrap_or(f.theta2_0()),
         }
     }
+
+    /// The open hand for an object at `y0` (mm): [`Start::open`] where the object clears the
+    /// finger there. Where it does not (an object wider than the open hand admits), the hand
+    /// opens wider: the proximal joint turns outward, θ1 in (π/2, π) with θ2 unchanged, to
+    /// [`WIDEN`] rad beyond the least θ1 at which the object clears both phalanges (bisected to
+    /// 1e-9 rad). `None` where even the hand opened flat (θ1 → π) does not clear it.
+    pub fn open_at(f: &Design, y0: f64) -> Option<Start> {
+        let open = Start::open(f);
+        let g = GeneralDesign::from_paper(f);
+        let clear = |t1: f64| overlapped(f, &g, t1, open.theta2, y0).is_none();
+        if clear(open.theta1) {
+            return Some(open);
+        }
+        let (mut lo, mut hi) = (open.theta1, PI - 1e-6);
+        if !clear(hi) {
+            return None;
+        }
+        while hi - lo > 1e-9 {
+            let m = 0.5 * (lo + hi);
+            if clear(m) {
+                hi = m;
+            } else {
+                lo = m;
+            }
+        }
+        let wide = hi + WIDEN;
+        let theta1 = if wide < PI && clear(wide) { wide } else { hi };
+        Some(Start {
+            theta1,
+            theta2: open.theta2,
+        })
+    }
+}
+
+/// How much wider than the least clearing angle [`Start::open_at`] opens the hand (rad).
+pub const WIDEN: f64 = 0.01;
+
+/// The phalanx (0: proximal, 1: distal) that the object at (0, y0) overlaps with the finger at
+/// (θ1, θ2), by the general model's profiles (the proximal phalanx's axis, the distal phalanx's
+/// arc or line); `None` where it clears both.
+fn overlapped(f: &Design, g: &GeneralDesign, t1: f64, t2: f64, y0: f64) -> Option<usize> {
+    let (joints, phis) = chain(g, &[t1, t2]);
+    (0..2).find(|&i| profile_distance(g, i, joints[i], phis[i], y0) < f.robj() - 1e-9)
 }
 
 /// How a released object ends.
@@ -144,15 +191,12 @@ fn check_close(f: &Design, y0: f64, start: &Start) -> Result<()> {
     // The object must not overlap a phalanx (the general model's profiles: the proximal
     // phalanx's axis, the distal phalanx's arc or line).
     let g = GeneralDesign::from_paper(f);
-    let (joints, phis) = chain(&g, &[t1, t2]);
-    for i in 0..2 {
-        if profile_distance(&g, i, joints[i], phis[i], y0) < f.robj() - 1e-9 {
-            let reason = format!(
-                "puts the object inside the finger at the start configuration θ = ({t1}, {t2}) rad (it overlaps phalanx {})",
-                i + 1
-            );
-            return Err(bad("--y0", y0, &reason));
-        }
+    if let Some(i) = overlapped(f, &g, t1, t2, y0) {
+        let reason = format!(
+            "puts the object inside the finger at the start configuration θ = ({t1}, {t2}) rad (it overlaps phalanx {})",
+            i + 1
+        );
+        return Err(bad("--y0", y0, &reason));
     }
     Ok(())
 }
@@ -229,7 +273,10 @@ impl ClosingPath {
                 (self.g2 / self.g1 * (1.0 + e)).abs(),
             )
         } else {
-            (self.theta2 - self.g2 / self.g1 * u, (self.g2 / self.g1).abs())
+            (
+                self.theta2 - self.g2 / self.g1 * u,
+                (self.g2 / self.g1).abs(),
+            )
         };
         match self.limit {
             Some(ml) if free >= ml => (self.theta1 - u, ml, 0.0),
@@ -286,9 +333,9 @@ fn sweep(fc: &Finger, y0: f64, start: &Start) -> Sweep {
             && p <= 0.0
         {
             // Touch between the two configurations: bisect on the opening along the path, to
-            // 1e-9 rad (the finger then relaxes from there to its local minimum).
+            // 1e-10 rad (the finger then relaxes from there to its local minimum).
             let (mut lo, mut hi) = (u, un);
-            while hi - lo > 1e-9 {
+            while hi - lo > 1e-10 {
                 let m = 0.5 * (lo + hi);
                 let (m1, m2, _) = path.at(m);
                 if opening(fc, m1, m2, y0).is_some_and(|o| o > 0.0) {
@@ -402,11 +449,13 @@ fn settle(fc: &Finger, a: (f64, Relaxed, f64), b: (f64, f64)) -> f64 {
     0.5 * (ya + yb)
 }
 
-/// Close the finger on the object held at `y0` (from `start`, default [`Start::open`]), then
-/// release the object and follow it (issue 12, item 1). Errors name the value: Y0 inside the palm
-/// or the finger, a start outside the joints' bounds.
+/// Close the finger on the object held at `y0` (from `start`, default the open hand for an
+/// object there, [`Start::open_at`]), then release the object and follow it (issue 12, item 1).
+/// Errors name the value: Y0 inside the palm or the finger, a start outside the joints' bounds.
 pub fn close(f: &Design, y0: f64, start: Option<Start>) -> Result<Closing> {
-    let start = start.unwrap_or_else(|| Start::open(f));
+    let start = start
+        .or_else(|| y0.is_finite().then(|| Start::open_at(f, y0)).flatten())
+        .unwrap_or_else(|| Start::open(f));
     check_close(f, y0, &start)?;
     let fc = Finger::new(f);
     let Some(at) = closed_at(&fc, y0, &start)? else {
@@ -535,6 +584,24 @@ pub fn walk(f: &Design, grasp: &Equilibrium, direction: Direction) -> Walk {
         }
         let rn = step_to(&fc, Some(r), yn);
         let (sn, sl) = sample(&fc, yn, rn);
+        let ends = !sn.state.touches() || !sn.modelled || resisting(&sn) <= 0.0;
+        if !left && (ends || jumps(&s, &sn, slope.abs().min(sl.abs()), WALK_STEP)) {
+            // The first step already lies past the grasp's resisting part (shorter than a step:
+            // a grasp near the end of its branch) or past its end: start it
+            // [`LEAVE_STEP`] from the grasp, and step on from there (the next step then stops
+            // where the resisting part ends). Where the grasp resists nothing even that close,
+            // its branch ends at the grasp.
+            let yd = y + sign * LEAVE_STEP;
+            let rd = step_to(&fc, Some(r), yd);
+            let (sd, sld) = sample(&fc, yd, rd);
+            if !(sd.state.touches() && sd.modelled && resisting(&sd) > 0.0) {
+                return finish(samples, direction, y, Stop::UnstableEquilibrium);
+            }
+            samples.push(sd);
+            (y, r, s, slope) = (yd, rd, sd, sld);
+            left = true;
+            continue;
+        }
         if !sn.state.touches() || !sn.modelled {
             let past = |s: &Sample| !s.state.touches() || !s.modelled;
             let end = branch_end(&fc, (y, r), yn, &past, &mut samples);
@@ -862,7 +929,7 @@ impl Branch {
 /// [`Branch::holds`]) moves on as that one did, so it does not end in the grasp either.
 type Lost = Vec<(Branch, bool)>;
 
-/// Whether closing at `y0` from the open hand and releasing ends in the grasp at `y` (within
+/// Whether closing at `y0` from the open hand ([`Start::open_at`]) and releasing ends in the grasp at `y` (within
 /// 1e-3 mm). The release stops early once the finger is on the grasp's branch (which leads to
 /// the grasp by construction: the force points toward it all along), or in a state that an
 /// earlier release passed through without ending in the grasp (`lost`, which it extends).
@@ -871,7 +938,10 @@ fn ends_in(fc: &Finger, branch: &Branch, lost: &mut Lost, y0: f64, y: f64) -> bo
     if y0 <= f.robj() {
         return false;
     }
-    let Ok(Some(at)) = closed_at(fc, y0, &Start::open(f)) else {
+    let Some(start) = Start::open_at(f, y0) else {
+        return false;
+    };
+    let Ok(Some(at)) = closed_at(fc, y0, &start) else {
         return false;
     };
     if at.theta1().is_some_and(|t| branch.holds(y0, t)) {
@@ -976,7 +1046,8 @@ fn basin_of(f: &Design, grasp: &Equilibrium, out: &Walk, inward: &Walk) -> Basin
 }
 
 /// The basin of attraction of a stable grasp: the interval of Y0 from which the object, held
-/// while the finger closes from open ([`Start::open`]) and then released, ends in this grasp; its
+/// while the finger closes from open ([`Start::open_at`]: opened wider where the object would
+/// not fit the open hand) and then released, ends in this grasp; its
 /// ends found to [`BASIN_TOL`] by bisection on the outcome of [`close`].
 pub fn basin(f: &Design, grasp: &Equilibrium) -> Basin {
     let out = walk(f, grasp, Direction::Out);
@@ -1200,7 +1271,8 @@ mod tests {
                         std::mem::discriminant(a) == std::mem::discriminant(b)
                             && (a.theta1().unwrap() - b.theta1().unwrap()).abs() < 1e-6
                     }
-                    (Sweep::Proximal(..), Sweep::Proximal(..)) | (Sweep::Nothing, Sweep::Nothing) => true,
+                    (Sweep::Proximal(..), Sweep::Proximal(..))
+                    | (Sweep::Nothing, Sweep::Nothing) => true,
                     _ => false,
                 };
                 if ok {
