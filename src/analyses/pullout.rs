@@ -614,15 +614,17 @@ pub fn try_pullout(f: &Design, opts: &PulloutOptions) -> Result<Pullout> {
     let ys = opts.positions();
     let mut samples = Vec::with_capacity(ys.len());
     let mut slopes = Vec::with_capacity(ys.len());
+    let mut fingers = Vec::with_capacity(ys.len());
     let mut at: Option<Relaxed> = None;
     for &y in &ys {
         let r = step_to(&fc, at, y);
         let (s, slope) = sample(&fc, y, r);
         samples.push(s);
         slopes.push(slope);
+        fingers.push(r);
         at = Some(r);
     }
-    let snaps = find_snaps(&samples, &slopes, opts.step);
+    let snaps = find_snaps(&fc, &samples, &fingers, &slopes, opts.step);
     let crossings = find_crossings(&samples, &snaps);
     Ok(Pullout {
         samples,
@@ -631,23 +633,69 @@ pub fn try_pullout(f: &Design, opts: &PulloutOptions) -> Result<Pullout> {
     })
 }
 
-/// A jump of θ1 between neighbouring samples far larger than the smooth path allows: more than
-/// 0.01 rad plus three times what the slope dθ1/dY on either side predicts over the step (the
-/// smaller one: before a fold the slope diverges, after the jump it is ordinary again).
-fn find_snaps(samples: &[Sample], slopes: &[f64], step: f64) -> Vec<Snap> {
+/// Whether the path snaps between two neighbouring samples: `a` at `a.0` with the finger `a.1`
+/// and the sample `a.2`, and `b`, the next sample along the path, `step` mm away.
+///
+/// The test: θ1 jumps by more than 0.01 rad plus three times what the slope dθ1/dY on either side
+/// predicts over the step (`slope`, the smaller one: before a fold the slope diverges, after the
+/// jump it is ordinary again), *and* the jump survives bisection: the path followed from `a` is
+/// halved toward the half where θ1 changes most, down to 1e-7 mm, and a snap still jumps there by
+/// more than 5e-3 rad. A kink of the path (the finger leaving or reaching the joint limit) or a
+/// steep but continuous stretch changes θ1 in proportion to the interval and is no snap.
+pub(crate) fn snapped(
+    fc: &Finger,
+    a: (f64, Relaxed, &Sample),
+    b: &Sample,
+    slope: f64,
+    step: f64,
+) -> bool {
+    let (Some(t0), Some(t1)) = (a.2.theta1, b.theta1) else {
+        return false;
+    };
+    let smooth = if slope.is_finite() {
+        3.0 * slope.abs() * step
+    } else {
+        0.0
+    };
+    if (t1 - t0).abs() <= 0.01 + smooth {
+        return false;
+    }
+    let (mut ya, mut ra, mut ta) = (a.0, a.1, t0);
+    let (mut yb, mut tb) = (b.y, t1);
+    for _ in 0..40 {
+        if (yb - ya).abs() < 1e-7 {
+            break;
+        }
+        let ym = 0.5 * (ya + yb);
+        let rm = step_to(fc, Some(ra), ym);
+        let (Some(tm), Some(tn)) = (rm.theta1(), step_to(fc, Some(rm), yb).theta1()) else {
+            // The contact is lost in between: the path ends there, which is no smooth path.
+            return true;
+        };
+        if (tm - ta).abs() >= (tn - tm).abs() {
+            (yb, tb) = (ym, tm);
+        } else {
+            (ya, ra, ta, tb) = (ym, rm, tm, tn);
+        }
+    }
+    (tb - ta).abs() > 5e-3
+}
+
+/// The snaps of a pull-out run ([`snapped`] between neighbouring samples).
+fn find_snaps(
+    fc: &Finger,
+    samples: &[Sample],
+    fingers: &[Relaxed],
+    slopes: &[f64],
+    step: f64,
+) -> Vec<Snap> {
     let mut snaps = Vec::new();
     for i in 1..samples.len() {
         let (a, b) = (&samples[i - 1], &samples[i]);
-        let (Some(t0), Some(t1)) = (a.theta1, b.theta1) else {
-            continue;
-        };
         let slope = slopes[i - 1].abs().min(slopes[i].abs());
-        let smooth = if slope.is_finite() {
-            3.0 * slope * step
-        } else {
-            0.0
-        };
-        if (t1 - t0).abs() > 0.01 + smooth {
+        if snapped(fc, (a.y, fingers[i - 1], a), b, slope, step)
+            && let (Some(t0), Some(t1)) = (a.theta1, b.theta1)
+        {
             snaps.push(Snap {
                 y: b.y,
                 theta1_before: t0,

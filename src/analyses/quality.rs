@@ -16,7 +16,8 @@ use std::f64::consts::PI;
 use serde::Serialize;
 
 use crate::analyses::pullout::{
-    Finger, PathState, Relaxed, Sample, contact_energy, relax, sample, step_to, touching_theta2,
+    Finger, PathState, Relaxed, Sample, contact_energy, relax, sample, snapped, step_to,
+    touching_theta2,
 };
 use crate::error::{Error, Result};
 use crate::finger::design::Design;
@@ -544,22 +545,6 @@ fn at_grasp(fc: &Finger, grasp: &Equilibrium) -> Relaxed {
     }
 }
 
-/// Whether θ1 jumps between neighbouring samples more than the smooth path allows (the
-/// pull-out's snap rule: 0.01 rad plus three times the slope's prediction over the step).
-fn jumps(a: &Sample, b: &Sample, slope: f64, step: f64) -> bool {
-    match (a.theta1, b.theta1) {
-        (Some(t0), Some(t1)) => {
-            let smooth = if slope.is_finite() {
-                3.0 * slope.abs() * step
-            } else {
-                0.0
-            };
-            (t1 - t0).abs() > 0.01 + smooth
-        }
-        _ => false,
-    }
-}
-
 /// Walk from the grasp in one direction along its branch of the path, until the force (in that
 /// direction's sense: F out, -F in) vanishes, the finger snaps, the object reaches the palm or
 /// the contact is lost.
@@ -585,7 +570,7 @@ pub fn walk(f: &Design, grasp: &Equilibrium, direction: Direction) -> Walk {
         let rn = step_to(&fc, Some(r), yn);
         let (sn, sl) = sample(&fc, yn, rn);
         let ends = !sn.state.touches() || !sn.modelled || resisting(&sn) <= 0.0;
-        if !left && (ends || jumps(&s, &sn, slope.abs().min(sl.abs()), WALK_STEP)) {
+        if !left && (ends || snapped(&fc, (y, r, &s), &sn, slope.abs().min(sl.abs()), WALK_STEP)) {
             // The first step already lies past the grasp's resisting part (shorter than a step:
             // a grasp near the end of its branch) or past its end: start it
             // [`LEAVE_STEP`] from the grasp, and step on from there (the next step then stops
@@ -607,7 +592,7 @@ pub fn walk(f: &Design, grasp: &Equilibrium, direction: Direction) -> Walk {
             let end = branch_end(&fc, (y, r), yn, &past, &mut samples);
             return finish(samples, direction, end, Stop::LostContact);
         }
-        if jumps(&s, &sn, slope.abs().min(sl.abs()), WALK_STEP) {
+        if snapped(&fc, (y, r, &s), &sn, slope.abs().min(sl.abs()), WALK_STEP) {
             let jump = 0.01 + 3.0 * slope.abs() * WALK_STEP;
             let past = |t: &Sample| {
                 t.theta1
