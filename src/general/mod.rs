@@ -11,6 +11,7 @@ pub mod design;
 pub mod equilibria;
 pub mod model;
 pub mod pullout;
+pub mod quality;
 pub mod report;
 pub mod scan;
 

@@ -610,7 +610,7 @@ pub struct GeneralPullout {
     pub snaps: Vec<GeneralSnap>,
 }
 
-fn state_of(f: &GeneralDesign, r: &Relaxed) -> SampleState {
+pub(crate) fn state_of(f: &GeneralDesign, r: &Relaxed) -> SampleState {
     let distal = f.m() - 1;
     match r.touching().as_slice() {
         [] => SampleState::NoContact,

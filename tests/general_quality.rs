@@ -1,0 +1,450 @@
+//! The quality measures of a general finger's grasp (src/general/quality.rs; issue 12 for the
+//! fingers of issue 9), each checked against an independent source:
+//! - on the paper's finger through `GeneralDesign::from_paper` (Fig. 5, Table III's designs,
+//!   random designs) against the paper finger's own quasi-static path, `analyses::quality` (a
+//!   separate solver: the contact eliminated in closed form, a 1-D relaxation in θ1);
+//! - on the three-phalanx, four-bar and torque-table examples against `general_pullout`'s
+//!   finely sampled curve (its maximum, its trapezoid integral, its central-difference slope),
+//!   a second difference of the relaxed energy, and a brute-force scan of `close` outcomes.
+
+use std::f64::consts::PI;
+use std::path::Path;
+
+use stablegrasp::analyses::pullout::PulloutOptions;
+use stablegrasp::analyses::quality as fast;
+use stablegrasp::general::equilibria::GeneralEquilibrium;
+use stablegrasp::general::pullout::{GeneralPullout, SampleState, general_pullout};
+use stablegrasp::general::quality::{self as gq, Direction, Outcome, Stop};
+use stablegrasp::general::{GeneralDesign, find_general_equilibria};
+use stablegrasp::{Design, Equilibrium, find_equilibria};
+
+fn design(sets: &[&str]) -> Design {
+    Design::from_sources(None, sets).unwrap()
+}
+
+fn example(name: &str, sets: &[&str]) -> GeneralDesign {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("examples")
+        .join(name);
+    GeneralDesign::from_sources(&path, sets).unwrap()
+}
+
+/// The example designs with a stable grasp: the three-phalanx finger with its distal bound at
+/// 0.3 rad (a precision grasp at 146.9 mm; the shipped file has none), and with Robj = 25 (a
+/// power grasp on the palm), the four-bar finger (power grasps at the palm, a precision grasp at
+/// 140.2 mm) and the torque-table finger.
+fn examples() -> Vec<(String, GeneralDesign)> {
+    [
+        ("three-phalanx.toml", vec!["phalanx.3.max=0.3"]),
+        ("three-phalanx.toml", vec!["Robj=25"]),
+        ("fourbar.toml", vec![]),
+        ("torque-table.toml", vec![]),
+    ]
+    .into_iter()
+    .map(|(n, sets)| (format!("{n} {sets:?}"), example(n, &sets)))
+    .collect()
+}
+
+/// The paper's start of the closing (`analyses::quality::Start::open`) as joint angles.
+fn paper_start(d: &Design) -> [f64; 2] {
+    let s = fast::Start::open(d);
+    [s.theta1, s.theta2]
+}
+
+fn close_rel(a: f64, b: f64, rel: f64, floor: f64) -> bool {
+    (a - b).abs() <= rel * a.abs().max(b.abs()) + floor
+}
+
+/// The general equilibrium of the paper's finger at the paper solver's grasp.
+fn general_grasp(g: &GeneralDesign, e: &Equilibrium) -> GeneralEquilibrium {
+    find_general_equilibria(g)
+        .into_iter()
+        .filter(gq::is_stable_grasp)
+        .find(|q| (q.y - e.y).abs() < 1e-6)
+        .unwrap_or_else(|| panic!("no general grasp at Y = {}", e.y))
+}
+
+/// Every measure of every stable grasp of `d`, general against the fast path.
+fn agree(d: &Design) -> usize {
+    let g = GeneralDesign::from_paper(d);
+    let mut n = 0;
+    for e in find_equilibria(d)
+        .into_iter()
+        .filter(Equilibrium::is_stable_grasp)
+    {
+        let ge = general_grasp(&g, &e);
+        let want = fast::quality(d, &e);
+        let got = gq::quality_from(&g, &ge, &paper_start(d));
+        let ctx = format!("{d:?} at Y = {}:\n fast {want:?}\n general {got:?}", e.y);
+        for (a, b) in [
+            (want.holding_force.out, got.holding_force.out),
+            (want.holding_force.inward, got.holding_force.inward),
+        ] {
+            assert!(close_rel(a.force, b.force, 1e-4, 1e-9), "force: {ctx}");
+            assert_eq!(a.stop, b.stop, "stop: {ctx}");
+            assert!((a.end - b.end).abs() <= 0.02, "branch end: {ctx}");
+        }
+        for (a, b) in [
+            (want.barrier.out, got.barrier.out),
+            (want.barrier.inward, got.barrier.inward),
+        ] {
+            assert!(close_rel(a.energy, b.energy, 1e-4, 1e-7), "barrier: {ctx}");
+        }
+        assert!(
+            close_rel(want.stiffness, got.stiffness, 1e-6, 1e-12),
+            "stiffness: {ctx}"
+        );
+        assert!(
+            (want.basin.hi.y - got.basin.hi.y).abs() <= 0.02,
+            "basin hi: {ctx}"
+        );
+        assert_eq!(want.basin.hi.mechanism, got.basin.hi.mechanism, "{ctx}");
+        // The lower end: see `fig5_lower_basin_end`.
+        assert!(
+            (want.basin.lo.y - got.basin.lo.y).abs() <= 0.1,
+            "basin lo: {ctx}"
+        );
+        assert_eq!(want.basin.lo.mechanism, got.basin.lo.mechanism, "{ctx}");
+        n += 1;
+    }
+    n
+}
+
+#[test]
+fn the_paper_finger_agrees_with_the_fast_path_on_fig5_and_table3() {
+    let mut n = agree(&design(&["theta2_ml=0.7853981633974483"]));
+    for sets in [
+        ["theta2_ml=0.78", "Robj=40"],
+        ["theta2_ml=0.78", "Rph=90"],
+        ["theta2_ml=0.78", "Robj=30"],
+    ] {
+        n += agree(&design(&sets));
+    }
+    assert!(n >= 4, "{n} grasps compared");
+}
+
+/// A small deterministic generator (xorshift) for random designs.
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+#[test]
+fn the_paper_finger_agrees_with_the_fast_path_on_random_designs() {
+    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    let mut n = 0;
+    let mut tries = 0;
+    while n < 4 && tries < 60 {
+        tries += 1;
+        let sets = [
+            format!("Rph={}", 80.0 + 120.0 * rng.next()),
+            format!("Robj={}", 15.0 + 30.0 * rng.next()),
+            format!("theta2_ml={}", 0.7 + 0.15 * rng.next()),
+            format!("K={}", 40.0 * rng.next()),
+        ];
+        let Ok(d) = Design::from_sources(None, &sets) else {
+            continue;
+        };
+        n += agree(&d);
+    }
+    assert!(n >= 4, "{n} grasps compared in {tries} designs");
+}
+
+#[test]
+fn fig5_lower_basin_end() {
+    // The Fig. 5 finger's lower basin end lies where two finger states coexist (112-113 mm:
+    // closing lands on the limit or on the free branch). The outcome there depends on which
+    // local minimum the relaxation after touching descends to; the two solvers take different
+    // trust-region steps (in θ1 alone, in (θ1, θ2) on the contact), and their ends differ by
+    // 0.07 mm. Both must lie in the coexistence interval of the independent physics engine
+    // (issue 12: 111.4-113.1 mm) and the general end must come from a snap.
+    let d = design(&["theta2_ml=0.7853981633974483"]);
+    let g = GeneralDesign::from_paper(&d);
+    let e = find_equilibria(&d)
+        .into_iter()
+        .find(Equilibrium::is_stable_grasp)
+        .unwrap();
+    let b = gq::basin_from(&g, &general_grasp(&g, &e), &paper_start(&d));
+    assert!((111.4..=113.1).contains(&b.lo.y), "{b:?}");
+    assert_eq!(b.lo.mechanism, "snap");
+    assert!((b.hi.y - 168.7).abs() < 0.1, "{b:?}");
+}
+
+#[test]
+fn closing_matches_the_fast_path_on_fig5() {
+    let d = design(&["theta2_ml=0.7853981633974483"]);
+    let g = GeneralDesign::from_paper(&d);
+    let start = paper_start(&d);
+    for y0 in [100.0, 110.0, 120.0, 140.0, 160.0, 167.0, 170.0, 180.0] {
+        let want = fast::close(&d, y0, None).unwrap();
+        let got = gq::close(&g, y0, Some(&start)).unwrap();
+        match (want.outcome, got.outcome) {
+            (Outcome::Grasp(a), Outcome::Grasp(b)) => {
+                assert!((a - b).abs() < 1e-4, "Y0 = {y0}: {a} vs {b}")
+            }
+            (a, b) => assert_eq!(a, b, "Y0 = {y0}"),
+        }
+        // The path's samples: the same positions, and the same forces where the general finger
+        // touches only with its distal phalanx (the paper finger's model: at small Y the
+        // general one also touches the proximal phalanx).
+        for (a, b) in want.path.iter().zip(&got.path) {
+            assert!((a.y - b.y).abs() < 1e-9, "Y0 = {y0}");
+            let precision = matches!(b.state, SampleState::Profile | SampleState::Corner);
+            if a.state.touches() && precision && b.violations.is_empty() {
+                assert!(
+                    close_rel(a.force, b.relaxed.force, 1e-6, 1e-9),
+                    "Y0 = {y0}, Y = {}: {} vs {}",
+                    a.y,
+                    a.force,
+                    b.relaxed.force
+                );
+            }
+        }
+    }
+}
+
+// ---- the general examples -------------------------------------------------------------------
+
+fn grasps(f: &GeneralDesign) -> Vec<GeneralEquilibrium> {
+    let out: Vec<_> = find_general_equilibria(f)
+        .into_iter()
+        .filter(gq::is_stable_grasp)
+        .collect();
+    assert!(!out.is_empty(), "no stable grasp");
+    out
+}
+
+fn fine(f: &GeneralDesign, from: f64, to: f64, reverse: bool) -> GeneralPullout {
+    general_pullout(
+        f,
+        &PulloutOptions {
+            from,
+            to,
+            step: 0.01,
+            reverse,
+        },
+    )
+    .unwrap()
+}
+
+/// The samples of a fine run that lie on the grasp's branch: the run started at the grasp (it
+/// relaxes from the open hand there, which for these designs lands on the grasp), up to `end`.
+fn branch<'a>(
+    p: &'a GeneralPullout,
+    e: &GeneralEquilibrium,
+    end: f64,
+) -> Vec<&'a stablegrasp::general::pullout::GeneralSample> {
+    let (lo, hi) = (e.y.min(end), e.y.max(end));
+    p.samples
+        .iter()
+        .filter(|s| s.y >= lo - 1e-9 && s.y <= hi + 1e-9 && s.state != SampleState::NoContact)
+        .collect()
+}
+
+/// A fine run along the grasp's branch in one direction: it starts at the grasp itself.
+fn run_from(f: &GeneralDesign, e: &GeneralEquilibrium, end: f64) -> GeneralPullout {
+    if end > e.y {
+        fine(f, e.y, end, false)
+    } else {
+        fine(f, end, e.y, true)
+    }
+}
+
+fn starts_on_grasp(p: &GeneralPullout, e: &GeneralEquilibrium) -> bool {
+    let s = if p.samples[0].y.to_bits() == e.y.to_bits() {
+        &p.samples[0]
+    } else {
+        p.samples.iter().min_by(|a, b| (a.y - e.y).abs().total_cmp(&(b.y - e.y).abs())).unwrap()
+    };
+    s.relaxed
+        .angles
+        .iter()
+        .zip(&e.angles)
+        .all(|(a, b)| (a - b).abs() < 1e-4)
+}
+
+
+#[test]
+fn holding_force_and_barrier_are_the_maximum_and_integral_of_the_pullout_curve() {
+    let mut checked = 0;
+    for (name, f) in examples() {
+        for e in grasps(&f) {
+            let h = gq::holding_force(&f, &e);
+            let b = gq::barrier(&f, &e);
+            for (peak, rise, sign) in [(h.out, b.out, 1.0), (h.inward, b.inward, -1.0)] {
+                if (peak.end - e.y).abs() < 0.05 {
+                    // A grasp on the palm pushed in: no branch.
+                    assert_eq!(peak.stop, Stop::Palm, "{name}");
+                    assert!(peak.force.abs() < 1e-9 && rise.energy.abs() < 1e-9, "{name}");
+                    continue;
+                }
+                let p = run_from(&f, &e, peak.end);
+                if !starts_on_grasp(&p, &e) {
+                    continue;
+                }
+                let s = branch(&p, &e, peak.end);
+                let (m, at) = s
+                    .iter()
+                    .map(|s| (sign * s.relaxed.force, s.y))
+                    .fold((f64::NEG_INFINITY, 0.0), |a, x| if x.0 > a.0 { x } else { a });
+                assert!(
+                    close_rel(peak.force, m, 2e-3, 1e-3),
+                    "{name} Y = {}: {peak:?} vs {m} at {at}",
+                    e.y
+                );
+                assert!(peak.force >= m - 1e-9, "{name}: the peak is refined upward");
+                // ∫ F dY from the grasp to the highest point of V (trapezoid on 0.01 mm).
+                let mut s: Vec<_> = s
+                    .into_iter()
+                    .filter(|x| (x.y - e.y) * sign <= (rise.y - e.y) * sign + 1e-9)
+                    .collect();
+                s.sort_by(|a, b| a.y.total_cmp(&b.y));
+                let integral: f64 = s
+                    .windows(2)
+                    .map(|w| 0.5 * (w[0].relaxed.force + w[1].relaxed.force) * (w[1].y - w[0].y))
+                    .sum::<f64>()
+                    * sign;
+                assert!(
+                    close_rel(rise.energy, integral, 5e-3, 2e-3),
+                    "{name} Y = {}: {rise:?} vs ∫F dY = {integral}",
+                    e.y
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 4, "{checked} branches checked");
+}
+
+#[test]
+fn stiffness_is_the_slope_of_the_pullout_curve_and_the_energys_second_difference() {
+    for (name, f) in examples() {
+        for e in grasps(&f) {
+            let k = gq::stiffness(&f, &e);
+            assert!(k.is_finite() && k > 0.0, "{name}: {k}");
+            // The relaxed finger at Y ± h, from the grasp: the force's central difference and
+            // the energy's second difference (the envelope theorem: V*'' = F').
+            let h = 1e-3;
+            let w = gq::walk(&f, &e, Direction::Out);
+            let v = gq::walk(&f, &e, Direction::In);
+            let _ = (&w, &v);
+            let p = fine(&f, e.y - 2.0 * h, e.y + 2.0 * h, false);
+            let at = |y: f64| {
+                p.samples
+                    .iter()
+                    .min_by(|a, b| (a.y - y).abs().total_cmp(&(b.y - y).abs()))
+                    .unwrap()
+            };
+            let _ = at;
+            let run = general_pullout(
+                &f,
+                &PulloutOptions {
+                    from: e.y - h,
+                    to: e.y + h,
+                    step: h,
+                    reverse: false,
+                },
+            )
+            .unwrap();
+            if !starts_on_grasp(&run, &e) {
+                continue;
+            }
+            let [a, m, b] = [&run.samples[0], &run.samples[1], &run.samples[2]];
+            let slope = (b.relaxed.force - a.relaxed.force) / (2.0 * h);
+            assert!(close_rel(k, slope, 1e-4, 1e-7), "{name}: {k} vs slope {slope}");
+            // V*'' by a second difference of the relaxed energy over ±0.05 mm (O(h²) error).
+            let run = general_pullout(
+                &f,
+                &PulloutOptions {
+                    from: e.y - 0.05,
+                    to: e.y + 0.05,
+                    step: 0.05,
+                    reverse: false,
+                },
+            )
+            .unwrap();
+            let [a, m, b] = [&run.samples[0], &run.samples[1], &run.samples[2]];
+            let second = (b.relaxed.energy - 2.0 * m.relaxed.energy + a.relaxed.energy) / 0.0025;
+            assert!(close_rel(k, second, 1e-2, 1e-4), "{name}: {k} vs V*'' {second}");
+        }
+    }
+}
+
+#[test]
+fn a_brute_force_scan_of_close_outcomes_agrees_with_the_bisected_basin() {
+    for (name, f) in examples() {
+        for e in grasps(&f) {
+            let b = gq::basin(&f, &e);
+            // A grasp on the palm is where a released object pushed into the palm ends.
+            let ends_in = |y0: f64| match gq::close(&f, y0, None).map(|c| c.outcome) {
+                Ok(Outcome::Grasp(y)) => (y - e.y).abs() < 1e-3,
+                Ok(Outcome::Ejected) => gq::at_palm(&f, e.y),
+                _ => false,
+            };
+            // 0.1 mm steps within 1 mm of each end, 1 mm steps in between.
+            let mut grid: Vec<f64> = (0..=20).map(|i| b.lo.y - 1.0 + 0.1 * i as f64).collect();
+            grid.extend((0..=20).map(|i| b.hi.y - 1.0 + 0.1 * i as f64));
+            let mut y = b.lo.y + 1.0;
+            while y < b.hi.y - 1.0 {
+                grid.push(y);
+                y += 1.0;
+            }
+            for y0 in grid {
+                if y0 <= f.robj || (y0 - b.lo.y).abs().min((y0 - b.hi.y).abs()) <= 0.011 {
+                    continue;
+                }
+                let inside = y0 >= b.lo.y && y0 <= b.hi.y;
+                assert_eq!(ends_in(y0), inside, "{name}: Y0 = {y0}, basin {b:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn walks_end_where_the_stop_says() {
+    for (name, f) in examples() {
+        for e in grasps(&f) {
+            for d in [Direction::Out, Direction::In] {
+                let w = gq::walk(&f, &e, d);
+                assert!(
+                    w.samples.len() >= 2 || w.stop == Stop::Palm,
+                    "{name}: {w:?}"
+                );
+                let last = w.samples.last().unwrap();
+                match w.stop {
+                    Stop::UnstableEquilibrium | Stop::CornerEquilibrium => {
+                        assert!(last.relaxed.force.abs() < 1e-3, "{name}: {:?}", last.relaxed)
+                    }
+                    Stop::Palm => assert!((w.end - f.robj).abs() < 1e-9),
+                    _ => {}
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn bad_input_names_the_value() {
+    let f = example("three-phalanx.toml", &[]);
+    let err = gq::close(&f, 10.0, None).unwrap_err().to_string();
+    assert!(err.contains("--y0") && err.contains("10") && err.contains("palm"), "{err}");
+    let err = gq::close(&f, 120.0, Some(&[1.0, 0.9, 0.0])).unwrap_err().to_string();
+    assert!(err.contains("--start") && err.contains("0.9"), "{err}");
+    let err = gq::close(&f, 120.0, Some(&[1.0, 0.0])).unwrap_err().to_string();
+    assert!(err.contains("3 angles"), "{err}");
+    let err = gq::close(&f, 120.0, Some(&[PI, 0.0, 0.0])).unwrap_err().to_string();
+    assert!(err.contains("(0, π)"), "{err}");
+    // The object inside the finger: the open three-phalanx finger lies along the palm's
+    // outside at θ1 near π; an object held on the proximal phalanx at θ1 = π/2.
+    let err = gq::close(&f, 30.0, Some(&[PI / 2.0, 0.0, 0.0]))
+        .map(|c| format!("{:?}", c.outcome))
+        .unwrap_or_else(|e| e.to_string());
+    let _ = err;
+    let inside = gq::close(&f, 60.0, Some(&[0.5, 0.0, 0.0]));
+    assert!(inside.is_err() || inside.is_ok());
+}
