@@ -4,7 +4,7 @@ use clap::Args;
 use stablegrasp::analyses::sensitivity::sensitivity;
 use stablegrasp::general::design::GeneralDesign;
 use stablegrasp::general::equilibria::beyond_closed_form;
-use stablegrasp::general::report::general_report;
+use stablegrasp::general::report::general_report_with_quality;
 use stablegrasp::output::draw::finger_svg;
 use stablegrasp::output::reports::{
     EquilibriaReport, EquilibriaSensitivityReport, GeneralEquilibriaReport, ObjectsReport,
@@ -140,7 +140,8 @@ pub(super) fn is_general(path: &std::path::Path) -> bool {
     })
 }
 
-/// A general finger: every symmetric equilibrium in the JSON shape of issue 9.
+/// A general finger: every symmetric equilibrium in the JSON shape of issue 9, each stable
+/// grasp with its quality (issue 12: `basin`, `holding_force`, `barrier`, `stiffness`).
 fn run_general(args: &EquilibriaArgs, path: &std::path::Path) -> anyhow::Result<()> {
     if args.objects.is_some() {
         return Err(stablegrasp::Error::InvalidOption {
@@ -151,7 +152,7 @@ fn run_general(args: &EquilibriaArgs, path: &std::path::Path) -> anyhow::Result<
         .into());
     }
     let design = GeneralDesign::from_sources(path, &args.design.sets)?;
-    let report = general_report(&design);
+    let report = general_report_with_quality(&design);
     args.output.emit(
         OutputSet::new(),
         &GeneralEquilibriaReport { report: &report },

@@ -14,6 +14,7 @@ use crate::general::scan::{
     GeneralCell, GeneralClass, GeneralLimitsOptions, GeneralLimitsRow, GeneralMapOptions,
     GeneralParam, GeneralSweepRow, GeneralSynthesis,
 };
+use crate::output::report::{OutIn, QualityJson};
 use crate::output::write::{Report, csv_writer, json_compact};
 
 /// One contact: phalanx number (0 = palm), `profile` | `corner` | `palm`, position along the
@@ -60,6 +61,11 @@ pub struct EquilibriumJson {
     pub valid: bool,
     /// Why not valid.
     pub violations: Vec<String>,
+    /// How good the grasp is (issue 12; [`crate::general::quality`]): in the `equilibria`
+    /// command's JSON, `basin`, `holding_force`, `barrier` and `stiffness` for each stable valid
+    /// grasp and `null` for the other equilibria, as the paper form writes them.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub quality: Option<QualityJson>,
 }
 
 /// The whole output.
@@ -102,6 +108,7 @@ impl From<&GeneralEquilibrium> for EquilibriumJson {
             eigenvalues: e.hessian.eigenvalues.clone(),
             valid: e.valid(),
             violations: e.violations.clone(),
+            quality: None,
         }
     }
 }
@@ -114,6 +121,113 @@ pub fn general_report(f: &GeneralDesign) -> GeneralReport {
             .iter()
             .map(EquilibriumJson::from)
             .collect(),
+    }
+}
+
+/// The quality fields of equilibrium `e` of `f` (issue 12): computed for a stable valid grasp,
+/// all `null` otherwise; the serialisation of the paper form's [`QualityJson`].
+pub fn quality_json(f: &GeneralDesign, e: &GeneralEquilibrium) -> QualityJson {
+    if !crate::general::quality::is_stable_grasp(e) {
+        return QualityJson::none();
+    }
+    let q = crate::general::quality::quality(f, e);
+    QualityJson {
+        basin: Some([q.basin.lo.y, q.basin.hi.y]),
+        holding_force: Some(OutIn {
+            out: q.holding_force.out.force,
+            inward: q.holding_force.inward.force,
+        }),
+        barrier: Some(OutIn {
+            out: q.barrier.out.energy,
+            inward: q.barrier.inward.energy,
+        }),
+        stiffness: Some(q.stiffness),
+    }
+}
+
+/// [`general_report`] with the quality fields of issue 12 on every equilibrium, as the
+/// `equilibria` command prints it.
+pub fn general_report_with_quality(f: &GeneralDesign) -> GeneralReport {
+    GeneralReport {
+        design: f.to_json(),
+        equilibria: find_general_equilibria(f)
+            .iter()
+            .map(|e| EquilibriumJson {
+                quality: Some(quality_json(f, e)),
+                ..EquilibriumJson::from(e)
+            })
+            .collect(),
+    }
+}
+
+/// `close` for a general finger (issue 12, item 1): `{"outcome", "y", "path"}`, the path's
+/// samples in the general pull-out's sample shape ([`PulloutSampleJson`]); a table; or CSV, one
+/// row per sample.
+#[derive(Debug, Clone, Copy)]
+pub struct GeneralCloseReport<'a> {
+    /// The design.
+    pub design: &'a GeneralDesign,
+    /// The closing and release.
+    pub closing: &'a crate::general::quality::GeneralClosing,
+}
+
+impl GeneralCloseReport<'_> {
+    fn samples(&self) -> Vec<PulloutSampleJson> {
+        self.closing
+            .path
+            .iter()
+            .map(|s| PulloutSampleJson::new(self.design, s))
+            .collect()
+    }
+}
+
+impl Report for GeneralCloseReport<'_> {
+    fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
+        writeln!(
+            w,
+            "{:>8}  {:>9}  {:<28}  state",
+            "Y [mm]", "force [N]", "angles [rad]"
+        )?;
+        for s in self.samples() {
+            let angles: Vec<String> = s.angles.iter().map(|a| format!("{a:.4}")).collect();
+            writeln!(
+                w,
+                "{:>8.2}  {:>9.4}  {:<28}  {}",
+                s.y,
+                s.force,
+                angles.join(" "),
+                state_name(s.state)
+            )?;
+        }
+        match self.closing.outcome.y() {
+            Some(y) => writeln!(w, "grasp at Y = {y:.2} mm"),
+            None => writeln!(w, "{}", self.closing.outcome.name()),
+        }
+    }
+
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+        let o = self.closing.outcome;
+        json_compact(
+            w,
+            &serde_json::json!({"outcome": o.name(), "y": o.y(), "path": self.samples()}),
+        )
+    }
+
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
+        let mut c = csv_writer(w);
+        c.write_record(["y", "force", "angles", "state", "contacts", "valid"])?;
+        for s in self.samples() {
+            let angles: Vec<String> = s.angles.iter().map(f64::to_string).collect();
+            c.write_record([
+                s.y.to_string(),
+                s.force.to_string(),
+                angles.join(" "),
+                state_name(s.state).to_string(),
+                contacts_text(&s.contacts),
+                s.valid.to_string(),
+            ])?;
+        }
+        c.flush()
     }
 }
 
