@@ -490,6 +490,21 @@ fn commands() -> Vec<(Vec<&'static str>, Vec<Flag>)> {
             ),
         ),
         (
+            vec!["close", "--design", FOURBAR, "--y0", "130"],
+            with(
+                output(),
+                vec![
+                    flag("--y0", &["130", "150", "0", "-5", "1000", "nan", "20"]),
+                    flag("--start", &["1.5,0.7", "1.5", "9,9", "a,b", "1,-2", "3.1,0.5"]),
+                    flag("--set", GENERAL_SETS),
+                ],
+            ),
+        ),
+        (
+            vec!["equilibria", "--design", FOURBAR],
+            with(output(), vec![flag("--set", GENERAL_SETS)]),
+        ),
+        (
             vec!["gripper", "draw", "-o", "@tmp/gripper.svg"],
             with(
                 design(),

@@ -21,11 +21,15 @@ fn a_general_design_prints_the_issue_9_shape_and_the_papers_grasp() {
             keys,
             [
                 "angles",
+                "barrier",
+                "basin",
                 "contacts",
                 "eigenvalues",
                 "grasp",
+                "holding_force",
                 "limits",
                 "stable",
+                "stiffness",
                 "valid",
                 "violations",
                 "y"
