@@ -135,7 +135,6 @@ impl Rng {
 }
 
 #[test]
-#[ignore = "known discrepancy: on one random design (Rph 183, Robj 26.8, θ2ML 0.772, K 7.56) the outward holding force, which peaks at the profile-to-corner kink near the tip, is 0.026997 N on the general path and 0.026947 N on the fast path (2e-3 relative, above the 1e-4 asked); every other measure agrees"]
 fn the_paper_finger_agrees_with_the_fast_path_on_random_designs() {
     let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
     let mut n = 0;

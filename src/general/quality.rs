@@ -86,13 +86,47 @@ fn step_to(f: &GeneralDesign, s: &GeneralSample, y: f64) -> GeneralSample {
     // The relaxation switches a profile contact whose foot has passed the profile's end to the
     // end corner at its next iteration; one that converged just past the end is relaxed again
     // (on the extended arc or line the force is not the model's).
+    // A corner contact whose profile foot lies within the profile, by less than the
+    // relaxation's overlap tolerance (just before the kink where the contact passes the tip),
+    // is the profile's contact: relaxed again on the profile.
     for _ in 0..3 {
-        if !past_end(f, &r, y) {
+        let inside = corners_inside(f, &r, y);
+        if !past_end(f, &r, y) && inside.is_empty() {
             break;
         }
-        r = relax(f, y, &r.angles, &keys(&r), STEP_ITERATIONS);
+        let active: Vec<Active> = keys(&r)
+            .into_iter()
+            .map(|a| match a {
+                Active::Contact(Candidate::Corner(i)) if inside.contains(&i) => {
+                    Active::Contact(Candidate::Profile(i))
+                }
+                a => a,
+            })
+            .collect();
+        r = relax(f, y, &r.angles, &active, STEP_ITERATIONS);
     }
     sample(f, y, r)
+}
+
+/// The phalanges whose end corner touches while the profile's foot lies strictly within the
+/// profile.
+fn corners_inside(f: &GeneralDesign, r: &Relaxed, y: f64) -> Vec<usize> {
+    let (joints, phis) = chain(f, &r.angles);
+    r.touching()
+        .iter()
+        .filter_map(|c| match *c {
+            Candidate::Corner(i) => {
+                let p = &f.phalanges[i];
+                let (s, psi) = profile_position(f, i, joints[i], phis[i], y);
+                let inside = match (psi, p.end_angle()) {
+                    (Some(psi), Some(end)) => psi > 0.0 && psi < end,
+                    _ => s > 0.0 && s < p.length,
+                };
+                inside.then_some(i)
+            }
+            _ => None,
+        })
+        .collect()
 }
 
 /// Whether a profile contact's foot lies beyond the profile's far end.
@@ -607,9 +641,11 @@ fn peak(f: &GeneralDesign, w: &GeneralWalk) -> Peak {
     let (mut top, mut y) = (force(best), best.y);
     if k > 0 && k + 1 < w.samples.len() {
         let from = &w.samples[k - 1];
+        // Only a converged relaxation on the branch counts (a maximiser picks up the error of
+        // one that stopped early).
         let at = |yy: f64| {
             let s = step_to(f, from, yy);
-            if touches(&s) {
+            if touches(&s) && s.violations.is_empty() {
                 force(&s)
             } else {
                 f64::NEG_INFINITY
