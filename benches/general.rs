@@ -38,6 +38,22 @@ fn bench(c: &mut Criterion) {
     c.bench_function("general/pullout_three_phalanx_1000", |b| {
         b.iter(|| general_pullout(black_box(&three), black_box(&opts)))
     });
+    quality(c);
+}
+
+/// The four quality measures (basin, holding force, barrier, stiffness; issue 12) of the stable
+/// precision grasp of the three-phalanx finger with its distal bound at 0.3 rad (the shipped
+/// file has no stable grasp).
+fn quality(c: &mut Criterion) {
+    let path = format!("{}/examples/three-phalanx.toml", env!("CARGO_MANIFEST_DIR"));
+    let three = GeneralDesign::from_sources(Path::new(&path), &["phalanx.3.max=0.3"]).unwrap();
+    let grasp = find_general_equilibria(&three)
+        .into_iter()
+        .find(stablegrasp::general::quality::is_stable_grasp)
+        .expect("a stable grasp");
+    c.bench_function("general/quality_three_phalanx", |b| {
+        b.iter(|| stablegrasp::general::quality::quality(black_box(&three), black_box(&grasp)))
+    });
 }
 
 criterion_group!(benches, bench);

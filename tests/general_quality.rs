@@ -259,7 +259,10 @@ fn starts_on_grasp(p: &GeneralPullout, e: &GeneralEquilibrium) -> bool {
     let s = if p.samples[0].y.to_bits() == e.y.to_bits() {
         &p.samples[0]
     } else {
-        p.samples.iter().min_by(|a, b| (a.y - e.y).abs().total_cmp(&(b.y - e.y).abs())).unwrap()
+        p.samples
+            .iter()
+            .min_by(|a, b| (a.y - e.y).abs().total_cmp(&(b.y - e.y).abs()))
+            .unwrap()
     };
     s.relaxed
         .angles
@@ -267,7 +270,6 @@ fn starts_on_grasp(p: &GeneralPullout, e: &GeneralEquilibrium) -> bool {
         .zip(&e.angles)
         .all(|(a, b)| (a - b).abs() < 1e-4)
 }
-
 
 #[test]
 fn holding_force_and_barrier_are_the_maximum_and_integral_of_the_pullout_curve() {
@@ -280,7 +282,10 @@ fn holding_force_and_barrier_are_the_maximum_and_integral_of_the_pullout_curve()
                 if (peak.end - e.y).abs() < 0.05 {
                     // A grasp on the palm pushed in: no branch.
                     assert_eq!(peak.stop, Stop::Palm, "{name}");
-                    assert!(peak.force.abs() < 1e-9 && rise.energy.abs() < 1e-9, "{name}");
+                    assert!(
+                        peak.force.abs() < 1e-9 && rise.energy.abs() < 1e-9,
+                        "{name}"
+                    );
                     continue;
                 }
                 let p = run_from(&f, &e, peak.end);
@@ -288,10 +293,10 @@ fn holding_force_and_barrier_are_the_maximum_and_integral_of_the_pullout_curve()
                     continue;
                 }
                 let s = branch(&p, &e, peak.end);
-                let (m, at) = s
-                    .iter()
-                    .map(|s| (sign * s.relaxed.force, s.y))
-                    .fold((f64::NEG_INFINITY, 0.0), |a, x| if x.0 > a.0 { x } else { a });
+                let (m, at) = s.iter().map(|s| (sign * s.relaxed.force, s.y)).fold(
+                    (f64::NEG_INFINITY, 0.0),
+                    |a, x| if x.0 > a.0 { x } else { a },
+                );
                 assert!(
                     close_rel(peak.force, m, 2e-3, 1e-3),
                     "{name} Y = {}: {peak:?} vs {m} at {at}",
@@ -323,6 +328,7 @@ fn holding_force_and_barrier_are_the_maximum_and_integral_of_the_pullout_curve()
 
 #[test]
 fn stiffness_is_the_slope_of_the_pullout_curve_and_the_energys_second_difference() {
+    let mut checked = 0;
     for (name, f) in examples() {
         for e in grasps(&f) {
             let k = gq::stiffness(&f, &e);
@@ -332,20 +338,9 @@ fn stiffness_is_the_slope_of_the_pullout_curve_and_the_energys_second_difference
                 continue;
             }
             assert!(k.is_finite() && k > 0.0, "{name}: {k}");
-            // The relaxed finger at Y ± h, from the grasp: the force's central difference and
-            // the energy's second difference (the envelope theorem: V*'' = F').
+            // The pull-out run through the grasp (it closes from the open hand at Y - h onto
+            // the grasp's branch): the force's central difference over ±1e-3 mm.
             let h = 1e-3;
-            let w = gq::walk(&f, &e, Direction::Out);
-            let v = gq::walk(&f, &e, Direction::In);
-            let _ = (&w, &v);
-            let p = fine(&f, e.y - 2.0 * h, e.y + 2.0 * h, false);
-            let at = |y: f64| {
-                p.samples
-                    .iter()
-                    .min_by(|a, b| (a.y - y).abs().total_cmp(&(b.y - y).abs()))
-                    .unwrap()
-            };
-            let _ = at;
             let run = general_pullout(
                 &f,
                 &PulloutOptions {
@@ -359,9 +354,12 @@ fn stiffness_is_the_slope_of_the_pullout_curve_and_the_energys_second_difference
             if !starts_on_grasp(&run, &e) {
                 continue;
             }
-            let [a, m, b] = [&run.samples[0], &run.samples[1], &run.samples[2]];
+            let [a, b] = [&run.samples[0], &run.samples[2]];
             let slope = (b.relaxed.force - a.relaxed.force) / (2.0 * h);
-            assert!(close_rel(k, slope, 1e-4, 1e-7), "{name}: {k} vs slope {slope}");
+            assert!(
+                close_rel(k, slope, 1e-4, 1e-7),
+                "{name}: {k} vs slope {slope}"
+            );
             // V*'' by a second difference of the relaxed energy over ±0.05 mm (O(h²) error).
             let run = general_pullout(
                 &f,
@@ -375,9 +373,14 @@ fn stiffness_is_the_slope_of_the_pullout_curve_and_the_energys_second_difference
             .unwrap();
             let [a, m, b] = [&run.samples[0], &run.samples[1], &run.samples[2]];
             let second = (b.relaxed.energy - 2.0 * m.relaxed.energy + a.relaxed.energy) / 0.0025;
-            assert!(close_rel(k, second, 1e-2, 1e-4), "{name}: {k} vs V*'' {second}");
+            assert!(
+                close_rel(k, second, 1e-2, 1e-4),
+                "{name}: {k} vs V*'' {second}"
+            );
+            checked += 1;
         }
     }
+    assert!(checked >= 2, "{checked} grasps checked");
 }
 
 #[test]
@@ -423,7 +426,11 @@ fn walks_end_where_the_stop_says() {
                 let last = w.samples.last().unwrap();
                 match w.stop {
                     Stop::UnstableEquilibrium | Stop::CornerEquilibrium => {
-                        assert!(last.relaxed.force.abs() < 1e-3, "{name}: {:?}", last.relaxed)
+                        assert!(
+                            last.relaxed.force.abs() < 1e-3,
+                            "{name}: {:?}",
+                            last.relaxed
+                        )
                     }
                     Stop::Palm => assert!((w.end - f.robj).abs() < 1e-9),
                     _ => {}
@@ -437,12 +444,21 @@ fn walks_end_where_the_stop_says() {
 fn bad_input_names_the_value() {
     let f = example("three-phalanx.toml", &[]);
     let err = gq::close(&f, 10.0, None).unwrap_err().to_string();
-    assert!(err.contains("--y0") && err.contains("10") && err.contains("palm"), "{err}");
-    let err = gq::close(&f, 120.0, Some(&[1.0, 0.9, 0.0])).unwrap_err().to_string();
+    assert!(
+        err.contains("--y0") && err.contains("10") && err.contains("palm"),
+        "{err}"
+    );
+    let err = gq::close(&f, 120.0, Some(&[1.0, 0.9, 0.0]))
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("--start") && err.contains("0.9"), "{err}");
-    let err = gq::close(&f, 120.0, Some(&[1.0, 0.0])).unwrap_err().to_string();
+    let err = gq::close(&f, 120.0, Some(&[1.0, 0.0]))
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("3 angles"), "{err}");
-    let err = gq::close(&f, 120.0, Some(&[PI, 0.0, 0.0])).unwrap_err().to_string();
+    let err = gq::close(&f, 120.0, Some(&[PI, 0.0, 0.0]))
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("(0, π)"), "{err}");
     // The object inside the finger: the open three-phalanx finger lies along the palm's
     // outside at θ1 near π; an object held on the proximal phalanx at θ1 = π/2.

@@ -99,7 +99,14 @@ fn close_prints_the_outcome_and_the_path() {
     }
     // A start given explicitly.
     let v = json(&[
-        "close", "--design", THREE, "--y0", "140", "--start", "2.0,0.4,0.7", "--json",
+        "close",
+        "--design",
+        THREE,
+        "--y0",
+        "140",
+        "--start",
+        "2.0,0.4,0.7",
+        "--json",
     ]);
     assert!(["grasp", "ejected", "escaped"].contains(&v["outcome"].as_str().unwrap()));
 }
@@ -111,7 +118,9 @@ fn close_refuses_bad_input_with_exit_2() {
         &["--y0", "10", "palm"],
     );
     rejects(
-        &["close", "--design", THREE, "--y0", "140", "--start", "1,0.9,0"],
+        &[
+            "close", "--design", THREE, "--y0", "140", "--start", "1,0.9,0",
+        ],
         &["--start", "1,0.9,0", "upper bound"],
     );
     rejects(
@@ -119,11 +128,15 @@ fn close_refuses_bad_input_with_exit_2() {
         &["--start", "3 angles"],
     );
     rejects(
-        &["close", "--design", THREE, "--y0", "140", "--start", "1,x,0"],
+        &[
+            "close", "--design", THREE, "--y0", "140", "--start", "1,x,0",
+        ],
         &["--start", "`x`"],
     );
     rejects(
-        &["close", "--design", THREE, "--y0", "140", "--start", "3.5,0,0"],
+        &[
+            "close", "--design", THREE, "--y0", "140", "--start", "3.5,0,0",
+        ],
         &["--start", "(0, π)"],
     );
     // The object inside the finger: the proximal phalanx at θ1 = π/2 runs up x = -40 from
@@ -131,7 +144,15 @@ fn close_refuses_bad_input_with_exit_2() {
     // L0 = 10 it overlaps it.
     rejects(
         &[
-            "close", "--design", THREE, "--set", "L0=10", "--y0", "30", "--start", "1.5708,0,0",
+            "close",
+            "--design",
+            THREE,
+            "--set",
+            "L0=10",
+            "--y0",
+            "30",
+            "--start",
+            "1.5708,0,0",
         ],
         &["--y0", "30", "inside the finger", "phalanx 1"],
     );

@@ -22,8 +22,7 @@ pub use crate::analyses::quality::{
 use crate::error::{Error, Result};
 use crate::general::design::{GeneralDesign, Profile};
 use crate::general::equilibria::{
-    BoundKind, GeneralEquilibrium, find_general_equilibria, gap_derivatives, tangent_basis,
-    torques,
+    BoundKind, GeneralEquilibrium, find_general_equilibria, gap_derivatives, tangent_basis, torques,
 };
 use crate::general::model::{
     Candidate, chain, corner_point, energy, joint_domain, profile_distance, profile_position, rot,
@@ -328,13 +327,12 @@ fn closed_at(f: &GeneralDesign, y0: f64, start: &[f64]) -> Option<Relaxed> {
             return None;
         }
         let mut next: Vec<f64> = (0..m).map(|j| theta[j] + h * d[j] / norm).collect();
-        for j in 0..m {
-            let p = &f.phalanges[j];
+        for (t, p) in next.iter_mut().zip(&f.phalanges) {
             if let Some(max) = p.max {
-                next[j] = next[j].min(max);
+                *t = t.min(max);
             }
             if let Some(min) = p.min {
-                next[j] = next[j].max(min);
+                *t = t.max(min);
             }
         }
         // Past the edge of the domain (the proximal phalanx flat on the palm, a joint folded
@@ -543,7 +541,10 @@ pub fn walk(f: &GeneralDesign, grasp: &GeneralEquilibrium, direction: Direction)
     // Leave the equilibrium first: the resisting force is zero there.
     let mut left = false;
     loop {
-        let s = samples.last().expect("the walk starts at the grasp").clone();
+        let s = samples
+            .last()
+            .expect("the walk starts at the grasp")
+            .clone();
         let y = s.y;
         let yn = y + sgn * WALK_STEP;
         if yn <= f.robj {
@@ -627,8 +628,8 @@ fn branch_end(
 fn peak(f: &GeneralDesign, w: &GeneralWalk) -> Peak {
     let sgn = sign(w.direction);
     let force = |s: &GeneralSample| sgn * s.relaxed.force;
-    let k = (0..w.samples.len())
-        .max_by(|&a, &b| force(&w.samples[a]).total_cmp(&force(&w.samples[b])));
+    let k =
+        (0..w.samples.len()).max_by(|&a, &b| force(&w.samples[a]).total_cmp(&force(&w.samples[b])));
     let Some(k) = k else {
         return Peak {
             force: 0.0,
@@ -960,4 +961,3 @@ pub fn grasp_qualities(f: &GeneralDesign) -> Vec<(GeneralEquilibrium, Quality)> 
         })
         .collect()
 }
-
