@@ -235,6 +235,20 @@ pub enum Error {
         /// "forward (increasing Y)" or "backward (decreasing Y)".
         direction: String,
     },
+    /// The finger's relaxation (the local minimum of V with the object held) did not converge on a
+    /// quasi-static path: the path is not known beyond this object position, so no outcome is
+    /// reported.
+    #[error(
+        "{what}: the finger's relaxation did not converge at Y = {y} mm ({reason}): the quasi-static path cannot be followed beyond it"
+    )]
+    NotConverged {
+        /// Which path, e.g. "the release of the object held at Y0 = 29.1 mm".
+        what: String,
+        /// The object position (mm).
+        y: f64,
+        /// How the relaxation stopped.
+        reason: String,
+    },
     /// Standard output could not be written (a full disk, a closed pipe). A closed pipe
     /// (`stablegrasp ... | head`) is not a failure: the binary ends quietly with exit code 0.
     #[error("cannot write to standard output: {source}")]

@@ -389,10 +389,15 @@ fn a_brute_force_scan_of_close_outcomes_agrees_with_the_bisected_basin() {
         for e in grasps(&f) {
             let b = gq::basin(&f, &e);
             // A grasp on the palm is where a released object pushed into the palm ends.
+            // `None`: the relaxation does not converge on that release, its outcome is unknown.
             let ends_in = |y0: f64| match gq::close(&f, y0, None).map(|c| c.outcome) {
-                Ok(Outcome::Grasp(y)) => (y - e.y).abs() < 1e-3,
-                Ok(Outcome::Ejected) => gq::at_palm(&f, e.y),
-                _ => false,
+                Ok(Outcome::Grasp(y)) => Some((y - e.y).abs() < 1e-3),
+                Ok(Outcome::Ejected) => Some(gq::at_palm(&f, e.y)),
+                Ok(Outcome::Escaped) => Some(false),
+                Err(err) => {
+                    assert!(err.to_string().contains("did not converge"), "{err}");
+                    None
+                }
             };
             // 0.1 mm steps within 1 mm of each end, 1 mm steps in between.
             let mut grid: Vec<f64> = (0..=20).map(|i| b.lo.y - 1.0 + 0.1 * i as f64).collect();
@@ -407,7 +412,16 @@ fn a_brute_force_scan_of_close_outcomes_agrees_with_the_bisected_basin() {
                     continue;
                 }
                 let inside = y0 >= b.lo.y && y0 <= b.hi.y;
-                assert_eq!(ends_in(y0), inside, "{name}: Y0 = {y0}, basin {b:?}");
+                // Beyond an end where the path could not be followed, the basin is not known.
+                let unknown_beyond = (y0 < b.lo.y && b.lo.mechanism == "not_converged")
+                    || (y0 > b.hi.y && b.hi.mechanism == "not_converged");
+                match ends_in(y0) {
+                    Some(known) if !unknown_beyond => {
+                        assert_eq!(known, inside, "{name}: Y0 = {y0}, basin {b:?}")
+                    }
+                    Some(_) => {}
+                    None => assert!(!inside, "{name}: Y0 = {y0} unknown inside the basin {b:?}"),
+                }
             }
         }
     }
@@ -468,4 +482,45 @@ fn bad_input_names_the_value() {
     let _ = err;
     let inside = gq::close(&f, 60.0, Some(&[0.5, 0.0, 0.0]));
     assert!(inside.is_err() || inside.is_ok());
+}
+
+#[test]
+fn a_release_ends_only_in_an_equilibrium_or_says_it_cannot_follow_the_path() {
+    // Closing upright near the palm, this finger folds its middle joint onto its bound and the
+    // relaxation on three contacts does not converge (Y0 = 29.1 once ended in a made-up "grasp at
+    // 28.9" where the solver has no equilibrium). Every grasp a release reports must be a stable
+    // valid equilibrium of the solver (an independent search); a path the relaxation cannot
+    // follow is an error naming the position.
+    let f = example("three-phalanx.toml", &["Robj=25"]);
+    let ys: Vec<f64> = find_general_equilibria(&f)
+        .into_iter()
+        .filter(gq::is_stable_grasp)
+        .map(|e| e.y)
+        .collect();
+    let start = [PI / 2.0, 0.5, 0.8];
+    let (mut grasps, mut errors) = (0, 0);
+    for k in 0..=50 {
+        let y0 = 27.5 + 0.05 * k as f64;
+        match gq::close(&f, y0, Some(&start)) {
+            Ok(c) => {
+                if let Outcome::Grasp(y) = c.outcome {
+                    assert!(
+                        ys.iter().any(|e| (e - y).abs() < 1e-3),
+                        "Y0 = {y0}: a grasp at {y}, equilibria at {ys:?}"
+                    );
+                    grasps += 1;
+                }
+            }
+            Err(e) => {
+                let text = e.to_string();
+                assert!(text.contains("did not converge at Y = "), "{text}");
+                errors += 1;
+            }
+        }
+    }
+    eprintln!("{grasps} grasps, {errors} paths not followed");
+    assert!(
+        errors >= 1,
+        "the case this test was written for no longer fails to converge: check it still tests something"
+    );
 }

@@ -367,17 +367,29 @@ fn closed_at(f: &GeneralDesign, y0: f64, start: &[f64]) -> Option<Relaxed> {
 }
 
 /// Follow the released object from the finger `at` relaxed at `y0`, in steps of `step` mm,
-/// stopped early as a grasp at Y = NaN as soon as a sample satisfies `arrived`.
+/// stopped early as a grasp at Y = NaN as soon as a sample satisfies `arrived`. An error
+/// ([`Error::NotConverged`]) where the finger's relaxation did not converge: the path is not
+/// known beyond it, and no outcome is made up from the last iterate.
 fn release_until(
     f: &GeneralDesign,
     y0: f64,
     at: Relaxed,
     step: f64,
     arrived: &dyn Fn(&GeneralSample) -> bool,
-) -> (Vec<GeneralSample>, Outcome) {
+) -> Result<(Vec<GeneralSample>, Outcome)> {
+    let unknown = |s: &GeneralSample| {
+        (s.relaxed.stop != RelaxStop::Converged).then(|| Error::NotConverged {
+            what: format!("the release of the object held at Y0 = {y0} mm"),
+            y: s.y,
+            reason: format!("{:?}", s.relaxed.stop),
+        })
+    };
     let first = sample(f, y0, at);
+    if let Some(e) = unknown(&first) {
+        return Err(e);
+    }
     if !touches(&first) {
-        return (vec![first], Outcome::Escaped);
+        return Ok((vec![first], Outcome::Escaped));
     }
     let dir = if first.relaxed.force > 0.0 { -1.0 } else { 1.0 };
     let top = y0.max(y_max(f));
@@ -387,30 +399,33 @@ fn release_until(
         let y = s.y;
         let yn = y + dir * step;
         if yn <= f.robj {
-            return (path, Outcome::Ejected);
+            return Ok((path, Outcome::Ejected));
         }
         if yn > top {
-            return (path, Outcome::Escaped);
+            return Ok((path, Outcome::Escaped));
         }
         let sn = step_to(f, s, yn);
+        if let Some(e) = unknown(&sn) {
+            return Err(e);
+        }
         if !touches(&sn) {
             path.push(sn);
-            return (path, Outcome::Escaped);
+            return Ok((path, Outcome::Escaped));
         }
         if collapsed(f, &sn) {
             // The proximal phalanx has folded flat onto the palm: the finger collapses onto the
             // palm with the object, which is pushed into it.
             path.push(sn);
-            return (path, Outcome::Ejected);
+            return Ok((path, Outcome::Ejected));
         }
         if arrived(&sn) {
             path.push(sn);
-            return (path, Outcome::Grasp(f64::NAN));
+            return Ok((path, Outcome::Grasp(f64::NAN)));
         }
         if sn.relaxed.force * s.relaxed.force <= 0.0 {
             let stop = settle(f, s, yn);
             path.push(sn);
-            return (path, Outcome::Grasp(stop));
+            return Ok((path, Outcome::Grasp(stop)));
         }
         path.push(sn);
     }
@@ -456,7 +471,7 @@ pub fn close(f: &GeneralDesign, y0: f64, start: Option<&[f64]>) -> Result<Genera
             outcome: Outcome::Escaped,
         });
     };
-    let (path, outcome) = release_until(f, y0, at, PATH_STEP, &|_| false);
+    let (path, outcome) = release_until(f, y0, at, PATH_STEP, &|_| false)?;
     Ok(GeneralClosing { y0, path, outcome })
 }
 
@@ -821,22 +836,25 @@ impl Branch {
 /// Whether closing at `y0` from `start` and releasing ends in the grasp at `y` (within 1e-3 mm).
 /// The release stops early once the finger is on the grasp's branch (which leads to the grasp by
 /// construction: the force points toward it all along).
-fn ends_in(f: &GeneralDesign, start: &[f64], branch: &Branch, y0: f64, y: f64) -> bool {
+/// `None` where the model cannot follow the path (a relaxation that does not converge): the
+/// outcome is unknown there.
+fn ends_in(f: &GeneralDesign, start: &[f64], branch: &Branch, y0: f64, y: f64) -> Option<bool> {
     if check_close(f, y0, start).is_err() {
-        return false;
+        return Some(false);
     }
     let Some(at) = closed_at(f, y0, start) else {
-        return false;
+        return Some(false);
     };
-    if branch.holds(y0, &at.angles) {
-        return true;
+    if at.stop == RelaxStop::Converged && branch.holds(y0, &at.angles) {
+        return Some(true);
     }
     let arrived = |s: &GeneralSample| branch.holds(s.y, &s.relaxed.angles);
-    match release_until(f, y0, at, WALK_STEP, &arrived).1 {
+    let (_, outcome) = release_until(f, y0, at, WALK_STEP, &arrived).ok()?;
+    Some(match outcome {
         Outcome::Grasp(g) => g.is_nan() || (g - y).abs() < 1e-3,
         Outcome::Ejected => at_palm(f, y),
         Outcome::Escaped => false,
-    }
+    })
 }
 
 /// Whether a grasp at `y` rests on the palm (Y = Robj): an object that reaches the palm
@@ -847,7 +865,8 @@ pub fn at_palm(f: &GeneralDesign, y: f64) -> bool {
 
 /// One end of the basin: step away from the grasp by 1 mm until the outcome changes, then bisect
 /// to [`BASIN_TOL`]. The mechanism is the end of the walk in that direction when the basin's end
-/// lies on it (within 0.05 mm), a snap between finger states otherwise.
+/// lies on it (within 0.05 mm), a snap between finger states otherwise, and `not_converged`
+/// where the next probe's path cannot be followed (the basin is known up to there only).
 fn basin_end(
     f: &GeneralDesign,
     start: &[f64],
@@ -857,7 +876,12 @@ fn basin_end(
 ) -> BasinEnd {
     let sgn = sign(w.direction);
     let (lo_y, hi_y) = (f.robj + 1e-6, y_max(f));
-    let inn = |y0: f64| ends_in(f, start, branch, y0, grasp.y);
+    let unknown = std::cell::Cell::new(false);
+    let inn = |y0: f64| {
+        let known = ends_in(f, start, branch, y0, grasp.y);
+        unknown.set(known.is_none());
+        known.unwrap_or(false)
+    };
     let mut inside = grasp.y;
     let mut out = grasp.y;
     loop {
@@ -878,15 +902,19 @@ fn basin_end(
         }
         inside = out;
     }
+    let mut unknown_out = unknown.get();
     while (out - inside).abs() > BASIN_TOL {
         let mid = 0.5 * (inside + out);
         if inn(mid) {
             inside = mid;
         } else {
             out = mid;
+            unknown_out = unknown.get();
         }
     }
-    let mechanism = if (w.end - inside).abs() <= 0.05 {
+    let mechanism = if unknown_out {
+        "not_converged"
+    } else if (w.end - inside).abs() <= 0.05 {
         w.stop.name()
     } else {
         "snap"
