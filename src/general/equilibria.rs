@@ -57,7 +57,7 @@ use crate::finger::stability::{Hessian, Stability};
 use crate::general::design::{Actuation, GeneralDesign, Profile};
 use crate::general::model::{
     Candidate, P2, assembly_margin, atan2, chain, corner_point, energy, gap, joint_domain,
-    joint_energy, profile_distance, profile_position, rot, table_torque,
+    joint_energy, profile_distance_at, profile_position_at, rot, table_torque,
 };
 use crate::numerics::roots::all_roots;
 
@@ -1315,34 +1315,7 @@ fn classify(
     }
     let (joints, phis) = chain(f, theta);
     let mut violations = Vec::new();
-    // Where each contact lies.
-    let mut positions = Vec::new();
-    for &c in &set.contacts {
-        let pos = match c {
-            Candidate::Palm => f.l0,
-            Candidate::Corner(i) => f.phalanges[i].corner().0,
-            Candidate::Profile(i) => {
-                let p = &f.phalanges[i];
-                let (s, psi) = profile_position(f, i, joints[i], phis[i], y);
-                let ahead = match psi {
-                    Some(psi) => psi > 0.0 && psi < PI,
-                    None => s > 0.0,
-                };
-                if !ahead {
-                    return None;
-                }
-                let beyond = match (psi, p.end_angle()) {
-                    (Some(psi), Some(end)) => psi > end,
-                    _ => s > p.length,
-                };
-                if beyond && !violations.iter().any(|v| v == "beyond_tip") {
-                    violations.push("beyond_tip".to_string());
-                }
-                s
-            }
-        };
-        positions.push(pos);
-    }
+    let positions = contact_positions(f, &set.contacts, &joints, &phis, [0.0, y], &mut violations)?;
     // KKT multipliers.
     let n = m + 1;
     let mut z = theta.to_vec();
@@ -1398,40 +1371,7 @@ fn classify(
         violations.push("leaves_limit".to_string());
     }
     let limited: Vec<usize> = set.limits.iter().map(|l| l.0).collect();
-    for (j, p) in f.phalanges.iter().enumerate() {
-        if limited.contains(&j) {
-            continue;
-        }
-        let t = theta[j];
-        if p.max.is_some_and(|b| t > b + 1e-12) || p.min.is_some_and(|b| t < b - 1e-12) {
-            violations.push("exceeds_limit".to_string());
-        }
-    }
-    // No penetration elsewhere.
-    let tol = 1e-7 * (1.0 + f.robj);
-    // The finger stays above the palm: no joint and no end corner below y = 0 (θ1 in (0, π)
-    // keeps the proximal phalanx there; a curled distal chain can pass below).
-    let below = joints.iter().skip(1).any(|j| j[1] < -tol)
-        || (0..m).any(|i| corner_point(&f.phalanges[i], &joints[i], &phis[i])[1] < -tol);
-    if below {
-        violations.push("finger_below_palm".to_string());
-    }
-    if !set.contacts.contains(&Candidate::Palm) && y < f.robj - tol {
-        violations.push("penetrates_palm".to_string());
-    }
-    for i in 0..m {
-        if !set.contacts.contains(&Candidate::Profile(i))
-            && profile_distance(f, i, joints[i], phis[i], y) < f.robj - tol
-        {
-            violations.push(format!("penetrates_profile_{}", i + 1));
-        }
-        if !set.contacts.contains(&Candidate::Corner(i)) {
-            let e = corner_point(&f.phalanges[i], &joints[i], &phis[i]);
-            if e[0].hypot(e[1] - y) < f.robj - tol {
-                violations.push(format!("penetrates_corner_{}", i + 1));
-            }
-        }
-    }
+    placement_violations(f, &set.contacts, &limited, theta, [0.0, y], &mut violations);
     // Reduced Hessian of the Lagrangian.
     let mut hl = hess_v.clone();
     for (k, h) in curvatures.iter().enumerate() {
@@ -1454,6 +1394,98 @@ fn classify(
         hessian,
         violations,
     })
+}
+
+/// Where each contact of `contacts` lies, the object at O = (x, y) in the finger's own frame
+/// (mm along the phalanx from its joint; the palm's L0), pushing `beyond_tip` to `violations`
+/// when a profile contact lies past the profile's far end; `None` when one lies behind its joint
+/// (no equilibrium in the physical domain).
+pub(crate) fn contact_positions(
+    f: &GeneralDesign,
+    contacts: &[Candidate],
+    joints: &[P2<f64>],
+    phis: &[f64],
+    o: P2<f64>,
+    violations: &mut Vec<String>,
+) -> Option<Vec<f64>> {
+    let mut positions = Vec::new();
+    for &c in contacts {
+        let pos = match c {
+            Candidate::Palm => f.l0,
+            Candidate::Corner(i) => f.phalanges[i].corner().0,
+            Candidate::Profile(i) => {
+                let p = &f.phalanges[i];
+                let (s, psi) = profile_position_at(f, i, joints[i], phis[i], o);
+                let ahead = match psi {
+                    Some(psi) => psi > 0.0 && psi < PI,
+                    None => s > 0.0,
+                };
+                if !ahead {
+                    return None;
+                }
+                let beyond = match (psi, p.end_angle()) {
+                    (Some(psi), Some(end)) => psi > end,
+                    _ => s > p.length,
+                };
+                if beyond && !violations.iter().any(|v| v == "beyond_tip") {
+                    violations.push("beyond_tip".to_string());
+                }
+                s
+            }
+        };
+        positions.push(pos);
+    }
+    Some(positions)
+}
+
+/// The violations of one finger's placement at θ with the object at O = (x, y) in its own frame,
+/// `contacts` touching and the joints `limited` on a bound: `exceeds_limit` (another joint past a
+/// bound), `finger_below_palm`, `penetrates_palm`, `penetrates_profile_N`, `penetrates_corner_N`.
+pub(crate) fn placement_violations(
+    f: &GeneralDesign,
+    contacts: &[Candidate],
+    limited: &[usize],
+    theta: &[f64],
+    o: P2<f64>,
+    violations: &mut Vec<String>,
+) {
+    let m = f.m();
+    let [x, y] = o;
+    let (joints, phis) = chain(f, theta);
+    for (j, p) in f.phalanges.iter().enumerate() {
+        if limited.contains(&j) {
+            continue;
+        }
+        let t = theta[j];
+        if p.max.is_some_and(|b| t > b + 1e-12) || p.min.is_some_and(|b| t < b - 1e-12) {
+            violations.push("exceeds_limit".to_string());
+        }
+    }
+    // No penetration elsewhere.
+    let tol = 1e-7 * (1.0 + f.robj);
+    // The finger stays above the palm: no joint and no end corner below y = 0 (θ1 in (0, π)
+    // keeps the proximal phalanx there; a curled distal chain can pass below).
+    let below = joints.iter().skip(1).any(|j| j[1] < -tol)
+        || (0..m).any(|i| corner_point(&f.phalanges[i], &joints[i], &phis[i])[1] < -tol);
+    if below {
+        violations.push("finger_below_palm".to_string());
+    }
+    if !contacts.contains(&Candidate::Palm) && y < f.robj - tol {
+        violations.push("penetrates_palm".to_string());
+    }
+    for i in 0..m {
+        if !contacts.contains(&Candidate::Profile(i))
+            && profile_distance_at(f, i, joints[i], phis[i], o) < f.robj - tol
+        {
+            violations.push(format!("penetrates_profile_{}", i + 1));
+        }
+        if !contacts.contains(&Candidate::Corner(i)) {
+            let e = corner_point(&f.phalanges[i], &joints[i], &phis[i]);
+            if (e[0] - x).hypot(e[1] - y) < f.robj - tol {
+                violations.push(format!("penetrates_corner_{}", i + 1));
+            }
+        }
+    }
 }
 
 /// An orthonormal basis (columns) of the null space of `jac` (r × n).
@@ -1482,7 +1514,8 @@ pub(crate) fn tangent_basis(jac: &DMatrix<f64>) -> DMatrix<f64> {
     }
 }
 
-fn analyse(h: &DMatrix<f64>) -> Hessian {
+/// The reduced Hessian `h` analysed: eigenvalues and definiteness.
+pub(crate) fn analyse(h: &DMatrix<f64>) -> Hessian {
     fn fixed<const N: usize>(h: &DMatrix<f64>) -> Hessian {
         Hessian::from_matrix(SMatrix::<f64, N, N>::from_fn(|a, b| h[(a, b)]))
     }

@@ -82,10 +82,8 @@ impl Candidate {
     }
 }
 
-/// The gap (mm) between the object at O = (0, y) and one candidate: positive when apart, zero
-/// at contact, and of unit gradient in O so that its KKT multiplier is the contact force (N).
-/// For a profile this is the gap to the whole line (straight) or circle (arc) that carries it;
-/// where along the profile the contact lies is checked separately.
+/// The gap (mm) between the object at O = (0, y) and one candidate: [`gap_at`] with X = 0, the
+/// symmetric case of two mirrored fingers.
 pub fn gap<D: DualNum<Primitive = f64>>(
     f: &GeneralDesign,
     c: Candidate,
@@ -93,24 +91,41 @@ pub fn gap<D: DualNum<Primitive = f64>>(
     phis: &[D],
     y: &D,
 ) -> D {
+    gap_at(f, c, joints, phis, &D::from(0.0), y)
+}
+
+/// The gap (mm) between the object at O = (x, y) (in the finger's own frame) and one
+/// candidate: positive when apart, zero at contact, and of unit gradient in O so that its KKT
+/// multiplier is the contact force (N). For a profile this is the gap to the whole line
+/// (straight) or circle (arc) that carries it; where along the profile the contact lies is
+/// checked separately. X = 0 gives [`gap`]'s values bit for bit (0 - a = -a, a - 0 = a).
+pub fn gap_at<D: DualNum<Primitive = f64>>(
+    f: &GeneralDesign,
+    c: Candidate,
+    joints: &[P2<D>],
+    phis: &[D],
+    x: &D,
+    y: &D,
+) -> D {
     match c {
         Candidate::Palm => y.clone() - f.robj,
         Candidate::Corner(i) => {
             let e = corner_point(&f.phalanges[i], &joints[i], &phis[i]);
-            (e[0].clone().powi(2) + (e[1].clone() - y.clone()).powi(2)).sqrt() - f.robj
+            ((e[0].clone() - x.clone()).powi(2) + (e[1].clone() - y.clone()).powi(2)).sqrt()
+                - f.robj
         }
         Candidate::Profile(i) => {
             let p = &f.phalanges[i];
             match p.profile {
                 Profile::Straight => {
                     let n = rot(&phis[i], [0.0, -1.0]);
-                    let ox = -joints[i][0].clone();
+                    let ox = x.clone() - joints[i][0].clone();
                     let oy = y.clone() - joints[i][1].clone();
                     ox * n[0].clone() + oy * n[1].clone() - (p.thickness + f.robj)
                 }
                 Profile::Arc { radius } => {
                     let c = rot(&phis[i], [0.0, -(radius + p.thickness)]);
-                    let cx = joints[i][0].clone() + c[0].clone();
+                    let cx = joints[i][0].clone() + c[0].clone() - x.clone();
                     let cy = joints[i][1].clone() + c[1].clone() - y.clone();
                     -(cx.clone() * cx + cy.clone() * cy).sqrt() + (radius - f.robj)
                 }
@@ -136,8 +151,19 @@ pub fn profile_position(
     phi: f64,
     y: f64,
 ) -> (f64, Option<f64>) {
+    profile_position_at(f, i, joint, phi, [0.0, y])
+}
+
+/// [`profile_position`] with the object at O = (x, y) in the finger's own frame.
+pub fn profile_position_at(
+    f: &GeneralDesign,
+    i: usize,
+    joint: P2<f64>,
+    phi: f64,
+    o: P2<f64>,
+) -> (f64, Option<f64>) {
     let p = &f.phalanges[i];
-    let o = local(joint, phi, [0.0, y]);
+    let o = local(joint, phi, o);
     match p.profile {
         Profile::Straight => (o[0], None),
         Profile::Arc { radius } => {
@@ -158,8 +184,13 @@ pub fn local(j: P2<f64>, phi: f64, q: P2<f64>) -> P2<f64> {
 /// The distance (mm) from O = (0, y) to phalanx i's finite profile (the segment or arc between
 /// the joint end and the corner), for the no-penetration check.
 pub fn profile_distance(f: &GeneralDesign, i: usize, joint: P2<f64>, phi: f64, y: f64) -> f64 {
+    profile_distance_at(f, i, joint, phi, [0.0, y])
+}
+
+/// [`profile_distance`] with the object at O = (x, y) in the finger's own frame.
+pub fn profile_distance_at(f: &GeneralDesign, i: usize, joint: P2<f64>, phi: f64, o: P2<f64>) -> f64 {
     let p = &f.phalanges[i];
-    let o = local(joint, phi, [0.0, y]);
+    let o = local(joint, phi, o);
     match (p.profile, p.end_angle()) {
         (Profile::Arc { radius }, Some(end)) => {
             let (cx, cy) = (0.0, -(radius + p.thickness));
@@ -330,4 +361,52 @@ pub fn joint_domain(f: &GeneralDesign, i: usize) -> (f64, f64) {
         p.min.map_or(lo, |m| m.max(lo)),
         p.max.map_or(hi, |m| m.min(hi)),
     )
+}
+
+/// The gap of candidate `c` (mm, [`gap_at`]) with its gradient and Hessian in z = (θ1..θM, X, Y),
+/// the object at O = (X, Y) in the finger's own frame: exact (num-dual), with fixed-size dual
+/// numbers for the usual sizes.
+pub fn gap_jet(
+    f: &GeneralDesign,
+    c: Candidate,
+    theta: &[f64],
+    x: f64,
+    y: f64,
+) -> Option<(f64, nalgebra::DVector<f64>, nalgebra::DMatrix<f64>)> {
+    use nalgebra::{DMatrix, DVector, SVector};
+    use num_dual::{Dual2DVec64, Dual2SVec64, hessian};
+    fn eval<D: DualNum<Primitive = f64>>(f: &GeneralDesign, c: Candidate, s: &[D]) -> D {
+        let m = s.len() - 2;
+        let (jj, ph) = chain(f, &s[..m]);
+        gap_at(f, c, &jj, &ph, &s[m], &s[m + 1])
+    }
+    fn fixed<const N: usize>(
+        f: &GeneralDesign,
+        c: Candidate,
+        z: &[f64],
+    ) -> Option<(f64, DVector<f64>, DMatrix<f64>)> {
+        let q = SVector::<f64, N>::from_column_slice(z);
+        let (v, g, h) = hessian(
+            |q: SVector<Dual2SVec64<N>, N>| Some(eval(f, c, q.as_slice())),
+            &q,
+        )?;
+        Some((
+            v,
+            DVector::from_column_slice(g.as_slice()),
+            DMatrix::from_column_slice(N, N, h.as_slice()),
+        ))
+    }
+    let mut z = theta.to_vec();
+    z.push(x);
+    z.push(y);
+    match z.len() {
+        4 => fixed::<4>(f, c, &z),
+        5 => fixed::<5>(f, c, &z),
+        6 => fixed::<6>(f, c, &z),
+        7 => fixed::<7>(f, c, &z),
+        _ => hessian(
+            |q: DVector<Dual2DVec64>| Some(eval(f, c, q.as_slice())),
+            &DVector::from_column_slice(&z),
+        ),
+    }
 }

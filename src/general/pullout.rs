@@ -22,9 +22,10 @@ use serde::Serialize;
 use crate::analyses::pullout::{Crossing, PulloutOptions};
 use crate::error::{Error, Result};
 use crate::general::design::GeneralDesign;
-use crate::general::equilibria::{BoundKind, gap_derivatives, tangent_basis, torques};
+use crate::general::equilibria::{BoundKind, tangent_basis, torques};
 use crate::general::model::{
-    Candidate, P2, chain, corner_point, energy, joint_domain, profile_distance, profile_position,
+    Candidate, P2, chain, corner_point, energy, gap_at, gap_jet, joint_domain, profile_distance_at,
+    profile_position, profile_position_at,
 };
 
 /// A constraint that can hold during the relaxation.
@@ -88,23 +89,30 @@ const TOL: f64 = 1e-10;
 /// where the object faces its inside (the foot within the profile, the centre not past the
 /// surface), else +∞. An overlap the model has no contact for (the back of a phalanx, the knuckle
 /// at a profile's joint end) is no constraint; [`overlaps`] reports it.
-fn clearance(f: &GeneralDesign, c: Candidate, theta: &[f64], y: f64) -> f64 {
+fn clearance(f: &GeneralDesign, c: Candidate, theta: &[f64], o: P2<f64>) -> f64 {
     let (joints, phis) = chain(f, theta);
-    clearance_on(f, c, &joints, &phis, y)
+    clearance_on(f, c, &joints, &phis, o)
 }
 
 /// [`clearance`] on the chain's joints and directions, computed once for all candidates.
-fn clearance_on(f: &GeneralDesign, c: Candidate, joints: &[P2<f64>], phis: &[f64], y: f64) -> f64 {
+fn clearance_on(
+    f: &GeneralDesign,
+    c: Candidate,
+    joints: &[P2<f64>],
+    phis: &[f64],
+    o: P2<f64>,
+) -> f64 {
+    let [x, y] = o;
     match c {
         Candidate::Palm => y - f.robj,
         Candidate::Profile(i) => {
             let p = &f.phalanges[i];
-            let (s, psi) = profile_position(f, i, joints[i], phis[i], y);
+            let (s, psi) = profile_position_at(f, i, joints[i], phis[i], o);
             let within = match (psi, p.end_angle()) {
                 (Some(psi), Some(end)) => (0.0..=end).contains(&psi),
                 _ => (0.0..=p.length).contains(&s),
             };
-            let gap = crate::general::model::gap(f, c, joints, phis, &y);
+            let gap = gap_at(f, c, joints, phis, &x, &y);
             if within && gap > -f.robj {
                 gap
             } else {
@@ -113,7 +121,7 @@ fn clearance_on(f: &GeneralDesign, c: Candidate, joints: &[P2<f64>], phis: &[f64
         }
         Candidate::Corner(i) => {
             let e = corner_point(&f.phalanges[i], &joints[i], &phis[i]);
-            e[0].hypot(e[1] - y) - f.robj
+            (e[0] - x).hypot(e[1] - y) - f.robj
         }
     }
 }
@@ -122,41 +130,44 @@ fn clearance_on(f: &GeneralDesign, c: Candidate, joints: &[P2<f64>], phis: &[f64
 /// (`penetrates_profile_N`, `penetrates_corner_N`): the finite profile's distance (or the
 /// corner's) below Robj.
 pub fn overlaps(f: &GeneralDesign, r: &Relaxed, y: f64) -> Vec<String> {
+    overlaps_at(f, r, [0.0, y])
+}
+
+/// [`overlaps`] with the object at O = (x, y) in the finger's own frame.
+pub fn overlaps_at(f: &GeneralDesign, r: &Relaxed, o: P2<f64>) -> Vec<String> {
+    let [x, y] = o;
     let (joints, phis) = chain(f, &r.angles);
     let tol = 1e-7 * (1.0 + f.robj);
     let touching = |c: Candidate| r.active.iter().any(|(a, _)| *a == Active::Contact(c));
     let mut out = Vec::new();
     for i in 0..f.m() {
         let touches = touching(Candidate::Profile(i)) || touching(Candidate::Corner(i));
-        if !touches && profile_distance(f, i, joints[i], phis[i], y) < f.robj - tol {
+        if !touches && profile_distance_at(f, i, joints[i], phis[i], o) < f.robj - tol {
             out.push(format!("penetrates_profile_{}", i + 1));
         }
         let e = corner_point(&f.phalanges[i], &joints[i], &phis[i]);
-        if !touches && e[0].hypot(e[1] - y) < f.robj - tol {
+        if !touches && (e[0] - x).hypot(e[1] - y) < f.robj - tol {
             out.push(format!("penetrates_corner_{}", i + 1));
         }
     }
     out
 }
 
-/// The value (>= 0 when satisfied), gradient and Hessian in θ, and ∂/∂Y of a constraint.
+/// The value (>= 0 when satisfied), gradient and Hessian in θ, and ∂/∂Y of a constraint, the
+/// object at O = (x, y).
 fn linearize(
     f: &GeneralDesign,
     a: Active,
     theta: &[f64],
-    y: f64,
+    o: P2<f64>,
 ) -> Option<(f64, DVector<f64>, DMatrix<f64>, f64)> {
     let m = theta.len();
     match a {
         Active::Contact(c) => {
-            let mut z = theta.to_vec();
-            z.push(y);
-            let (g, h) = gap_derivatives(f, c, &z)?;
-            let (joints, phis) = chain(f, theta);
-            let value = crate::general::model::gap(f, c, &joints, &phis, &y);
+            let (value, g, h) = gap_jet(f, c, theta, o[0], o[1])?;
             let grad = g.rows(0, m).into_owned();
             let hess = h.view((0, 0), (m, m)).into_owned();
-            Some((value, grad, hess, g[m]))
+            Some((value, grad, hess, g[m + 1]))
         }
         Active::Bound(j, kind) => {
             let p = &f.phalanges[j];
@@ -183,7 +194,7 @@ fn inactive_values(
     f: &GeneralDesign,
     active: &[Active],
     theta: &[f64],
-    y: f64,
+    o: P2<f64>,
 ) -> Vec<(Active, f64)> {
     let m = f.m();
     let (joints, phis) = chain(f, theta);
@@ -196,13 +207,13 @@ fn inactive_values(
             .any(|c| active.contains(&Active::Contact(*c)));
         if !touching {
             for c in [Candidate::Profile(i), Candidate::Corner(i)] {
-                out.push((Active::Contact(c), clearance_on(f, c, &joints, &phis, y)));
+                out.push((Active::Contact(c), clearance_on(f, c, &joints, &phis, o)));
             }
         }
         for kind in [BoundKind::Max, BoundKind::Min] {
             let a = Active::Bound(i, kind);
             if !active.contains(&a) {
-                out.push((a, inactive_value(f, a, theta, y)));
+                out.push((a, inactive_value(f, a, theta, o)));
             }
         }
     }
@@ -210,9 +221,9 @@ fn inactive_values(
 }
 
 /// One inactive constraint's value, as [`inactive_values`] gives it.
-fn inactive_value(f: &GeneralDesign, a: Active, theta: &[f64], y: f64) -> f64 {
+fn inactive_value(f: &GeneralDesign, a: Active, theta: &[f64], o: P2<f64>) -> f64 {
     match a {
-        Active::Contact(c) => clearance(f, c, theta, y),
+        Active::Contact(c) => clearance(f, c, theta, o),
         Active::Bound(i, kind) => {
             let (lo, hi) = joint_domain(f, i);
             match kind {
@@ -226,17 +237,17 @@ fn inactive_value(f: &GeneralDesign, a: Active, theta: &[f64], y: f64) -> f64 {
 /// Profile contacts whose foot has left the profile: past the far end the end corner takes
 /// over; behind the joint the contact is released. A corner contact whose object has rolled
 /// back onto the profile (it overlaps the profile's inside) becomes a profile contact.
-fn slide(f: &GeneralDesign, active: &mut Vec<Active>, theta: &[f64], y: f64) {
+fn slide(f: &GeneralDesign, active: &mut Vec<Active>, theta: &[f64], o: P2<f64>) {
     let (joints, phis) = chain(f, theta);
     for a in active.iter_mut() {
         if let Active::Contact(Candidate::Corner(i)) = *a {
             let p = &f.phalanges[i];
-            let (s, psi) = profile_position(f, i, joints[i], phis[i], y);
+            let (s, psi) = profile_position_at(f, i, joints[i], phis[i], o);
             let inside = match (psi, p.end_angle()) {
                 (Some(psi), Some(end)) => psi > 0.0 && psi < end,
                 _ => s > 0.0 && s < p.length,
             };
-            let overlap = clearance_on(f, Candidate::Profile(i), &joints, &phis, y);
+            let overlap = clearance_on(f, Candidate::Profile(i), &joints, &phis, o);
             if inside && overlap < -1e-9 * (1.0 + f.robj) {
                 *a = Active::Contact(Candidate::Profile(i));
             }
@@ -252,7 +263,7 @@ fn slide(f: &GeneralDesign, active: &mut Vec<Active>, theta: &[f64], y: f64) {
     while k < active.len() {
         if let Active::Contact(Candidate::Profile(i)) = active[k] {
             let p = &f.phalanges[i];
-            let (s, psi) = profile_position(f, i, joints[i], phis[i], y);
+            let (s, psi) = profile_position_at(f, i, joints[i], phis[i], o);
             let past = match (psi, p.end_angle()) {
                 (Some(psi), Some(end)) => psi > end,
                 _ => s > p.length,
@@ -287,6 +298,18 @@ pub fn relax(
     active: &[Active],
     max_iterations: usize,
 ) -> Relaxed {
+    relax_at(f, [0.0, y], start, active, max_iterations)
+}
+
+/// [`relax`] with the object held at O = (x, y) in the finger's own frame (mm): the finger of a
+/// gripper, whose object is off the line of symmetry. `force` stays dV*/dY.
+pub fn relax_at(
+    f: &GeneralDesign,
+    o: P2<f64>,
+    start: &[f64],
+    active: &[Active],
+    max_iterations: usize,
+) -> Relaxed {
     let m = f.m();
     let mut theta = start.to_vec();
     let mut active: Vec<Active> = active.to_vec();
@@ -301,10 +324,10 @@ pub fn relax(
         stop: Stop::Undefined,
     };
     for _ in 0..max_iterations {
-        slide(f, &mut active, &theta, y);
+        slide(f, &mut active, &theta, o);
         // Any candidate or bound already violated joins the active set (the object was moved
         // into the finger): the restoration step below resolves it.
-        for (a, v) in inactive_values(f, &active, &theta, y) {
+        for (a, v) in inactive_values(f, &active, &theta, o) {
             if v < -1e-9 * scale && !ignored.contains(&a) {
                 active.push(a);
             }
@@ -314,7 +337,7 @@ pub fn relax(
         };
         let mut rows = Vec::with_capacity(active.len());
         for &a in &active {
-            match linearize(f, a, &theta, y) {
+            match linearize(f, a, &theta, o) {
                 Some(l) => rows.push(l),
                 None => return undefined(&theta),
             }
@@ -416,7 +439,7 @@ pub fn relax(
             radius *= 0.5;
             continue;
         }
-        let after = inactive_values(f, &active, &next, y);
+        let after = inactive_values(f, &active, &next, o);
         let mut alpha = 1.0;
         let mut hit: Option<Active> = None;
         for (a, v) in after {
@@ -425,7 +448,7 @@ pub fn relax(
             }
             let value = |t: f64| {
                 let th: Vec<f64> = theta.iter().zip(p.iter()).map(|(x, d)| x + t * d).collect();
-                inactive_value(f, a, &th, y)
+                inactive_value(f, a, &th, o)
             };
             if value(0.0) < 0.0 {
                 continue;
@@ -451,7 +474,7 @@ pub fn relax(
             // Reached where the constraint's value jumps (the object enters a profile's inside
             // past its joint end, overlapping the knuckle the model has no contact for) rather
             // than where it vanishes: no contact to hold; [`overlaps`] reports the overlap.
-            match linearize(f, a, &theta, y) {
+            match linearize(f, a, &theta, o) {
                 Some((value, ..)) if value.abs() <= 1e-6 * scale => active.push(a),
                 _ => ignored.push(a),
             }
@@ -460,7 +483,7 @@ pub fn relax(
     }
     let rows: Vec<_> = active
         .iter()
-        .filter_map(|&a| linearize(f, a, &theta, y))
+        .filter_map(|&a| linearize(f, a, &theta, o))
         .collect();
     let Some((tau, _)) = torques(f, &theta) else {
         return undefined(&theta);
@@ -628,7 +651,7 @@ pub fn general_pullout(f: &GeneralDesign, opts: &PulloutOptions) -> Result<Gener
     let ys = opts.positions();
     let open = open_configuration(f);
     if let Some(&y) = ys.first() {
-        let overlapping: Vec<String> = inactive_values(f, &[], &open, y)
+        let overlapping: Vec<String> = inactive_values(f, &[], &open, [0.0, y])
             .into_iter()
             .filter_map(|(a, v)| match a {
                 Active::Contact(c) if v < 0.0 => Some(format!("{} {}", c.at(), c.phalanx_number())),

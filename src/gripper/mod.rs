@@ -20,6 +20,7 @@
 pub mod curves;
 pub mod energy;
 pub mod equilibrium;
+pub mod general;
 pub mod map;
 pub mod pullout;
 pub mod quality;
