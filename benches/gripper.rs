@@ -59,5 +59,34 @@ fn quality(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, sweep, equilibria, quality);
+/// Every equilibrium of a gripper of two general fingers (issue 9, item 3): the paper's Fig. 5
+/// fingers through the general model, and a three-phalanx finger facing a four-bar finger.
+fn general(c: &mut Criterion) {
+    use stablegrasp::general::GeneralDesign;
+    use stablegrasp::gripper::general::{GeneralGripper, find_general_gripper_equilibria};
+    let example = |name: &str| {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("examples")
+            .join(name);
+        GeneralDesign::from_sources(&path, &[] as &[&str]).unwrap()
+    };
+    let paper = GeneralGripper::from_paper(&Gripper::symmetric(Design::default()));
+    let mixed = GeneralGripper::try_new(
+        example("three-phalanx.toml"),
+        example("fourbar.toml"),
+        stablegrasp::error::Origin::Program,
+    )
+    .unwrap();
+    let mut group = c.benchmark_group("general gripper");
+    group.sample_size(10);
+    group.bench_function("every equilibrium, Fig. 5 fingers (general path)", |b| {
+        b.iter(|| find_general_gripper_equilibria(std::hint::black_box(&paper)))
+    });
+    group.bench_function("every equilibrium, three-phalanx + four-bar", |b| {
+        b.iter(|| find_general_gripper_equilibria(std::hint::black_box(&mixed)))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, sweep, equilibria, quality, general);
 criterion_main!(benches);

@@ -523,3 +523,19 @@ fn random_three_phalanx_pairs_match_a_penalty_relaxation() {
     }
     assert!(matched >= 3, "{matched}");
 }
+
+#[test]
+#[ignore]
+fn timing() {
+    let f = example("three-phalanx.toml");
+    let t = std::time::Instant::now();
+    let eqs = find_general_gripper_equilibria(&identical(&f));
+    eprintln!("{} in {:?}", eqs.len(), t.elapsed());
+    let mut counts = std::collections::BTreeMap::new();
+    for e in &eqs {
+        let key = format!("{:?} {:?} {:?} {:?} palm {}", e.fingers[0].contacts.iter().map(|c| c.candidate).collect::<Vec<_>>(), e.fingers[0].limits.iter().map(|l| (l.joint, l.bound)).collect::<Vec<_>>(), e.fingers[1].contacts.iter().map(|c| c.candidate).collect::<Vec<_>>(), e.fingers[1].limits.iter().map(|l| (l.joint, l.bound)).collect::<Vec<_>>(), e.palm.is_some());
+        *counts.entry(key).or_insert(0) += 1;
+    }
+    for (k, v) in counts { eprintln!("{v} {k}"); }
+    for e in eqs.iter().take(5) { eprintln!("{} {} {:?}", e.x, e.y, e.hessian.eigenvalues); }
+}

@@ -1,11 +1,19 @@
 //! `stablegrasp gripper ...`: the two-finger gripper (equilibria, the Section II.A sweep, the
 //! pull-out curve, the quality of its grasps).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use clap::{Args, Subcommand};
 use stablegrasp::Error;
+use stablegrasp::error::Origin;
+use stablegrasp::finger::design::{Design, Param, RawDesign};
+use stablegrasp::general::GeneralDesign;
+use stablegrasp::gripper::general::{
+    GeneralGripper, GeneralGripperEquilibrium, find_general_gripper_equilibria,
+};
+use stablegrasp::gripper::report::GeneralGripperReport;
+use stablegrasp::output::draw::{ContactMark, GeneralFingerPose, general_scene_svg};
 use stablegrasp::gripper::equilibrium::GripperEquilibrium;
 use stablegrasp::gripper::map::{MapSpec, class_map_svg};
 use stablegrasp::gripper::pullout::{PulloutSpec, pullout};
@@ -14,7 +22,7 @@ use stablegrasp::gripper::quality::{
 };
 use stablegrasp::gripper::report::GripperQualityReport;
 use stablegrasp::gripper::sweep::{Range, SweepParam, SweepSpec, run_sweep};
-use stablegrasp::gripper::{Gripper, find_gripper_equilibria};
+use stablegrasp::gripper::{Gripper, Side, find_gripper_equilibria};
 use stablegrasp::numerics::range::{DEFAULT_MAX_GRIPPER_DESIGNS, check_size};
 use stablegrasp::output::draw::{FingerPose, scene_svg};
 use stablegrasp::output::figures::polar_chart;
@@ -84,10 +92,91 @@ struct GripperDesignArgs {
     /// Override one parameter of the right finger only (repeatable).
     #[arg(long = "right-set", value_name = "KEY=VALUE")]
     right_sets: Vec<String>,
+    /// The left finger's design file (paper parameters or the general form of GENERAL.md);
+    /// default `--design`.
+    #[arg(long, value_name = "FILE")]
+    left: Option<PathBuf>,
+    /// The right finger's design file (in its own, mirrored, frame); default `--design`.
+    #[arg(long, value_name = "FILE")]
+    right: Option<PathBuf>,
 }
 
 impl GripperDesignArgs {
+    /// Whether the fingers go through the general model: a general design file, or a design
+    /// per finger (`--left`, `--right`; a paper one converted by `GeneralDesign::from_paper`).
+    fn is_general(&self) -> bool {
+        let general = |p: &Option<PathBuf>| p.as_deref().is_some_and(super::equilibria::is_general);
+        self.left.is_some()
+            || self.right.is_some()
+            || general(&self.design.design)
+    }
+
+    /// The gripper of two general fingers, when [`Self::is_general`].
+    fn general(&self) -> stablegrasp::Result<Option<GeneralGripper>> {
+        if !self.is_general() {
+            return Ok(None);
+        }
+        let (l, _) = self.side(self.left.as_deref(), "--left-set", &self.left_sets)?;
+        let (r, origin) = self.side(self.right.as_deref(), "--right-set", &self.right_sets)?;
+        GeneralGripper::try_new(l, r, origin).map(Some)
+    }
+
+    /// One finger: its file (else `--design`, else the paper's default finger), `--set`, then its
+    /// own `--left-set` / `--right-set`; with where its Robj came from.
+    fn side(
+        &self,
+        file: Option<&Path>,
+        flag: &str,
+        sets: &[String],
+    ) -> stablegrasp::Result<(GeneralDesign, Origin)> {
+        let file = file.or(self.design.design.as_deref());
+        fn split_at_eq<'s>(arg: &'s str, flag: &str) -> stablegrasp::Result<(&'s str, &'s str)> {
+            arg.split_once('=').ok_or_else(|| Error::InvalidOption {
+                option: flag.to_string(),
+                value: arg.to_string(),
+                reason: format!("expected KEY=VALUE, e.g. {flag} phalanx.2.max=0.6"),
+            })
+        }
+        let split = |arg| split_at_eq(arg, flag);
+        let origin = |arg: &str| Origin::Flag {
+            flag: flag.to_string(),
+            arg: arg.to_string(),
+        };
+        match file.filter(|p| super::equilibria::is_general(p)) {
+            Some(path) => {
+                let mut raw = super::general_raw(path, &self.design)?;
+                for arg in sets {
+                    let (k, v) = split(arg)?;
+                    raw.apply_setting(k, v, origin(arg))?;
+                }
+                let o = raw.robj.as_ref().map_or(Origin::Program, |r| r.origin.clone());
+                Ok((GeneralDesign::try_from(&raw)?, o))
+            }
+            None => {
+                let mut raw = RawDesign::from_sources(file, &self.design.sets)?;
+                for arg in sets {
+                    let (k, v) = split(arg)?;
+                    raw.apply_setting(k, v, origin(arg))?;
+                }
+                let o = raw.get(Param::Robj).origin.clone();
+                Ok((GeneralDesign::from_paper(&Design::try_from(&raw)?), o))
+            }
+        }
+    }
+
     fn load(&self) -> stablegrasp::Result<Gripper> {
+        if self.is_general() {
+            let value = [&self.left, &self.right, &self.design.design]
+                .into_iter()
+                .flatten()
+                .next()
+                .map_or("-".to_string(), |p| p.display().to_string());
+            return Err(Error::InvalidOption {
+                option: "--design".to_string(),
+                value,
+                reason: "general finger designs (and --left/--right) are supported by `gripper equilibria` and `gripper draw` only".to_string(),
+            });
+        }
         Gripper::from_sources(
             self.design.design.as_deref(),
             &self.design.sets,
@@ -221,6 +310,13 @@ fn quality(args: &QualityArgs) -> anyhow::Result<()> {
 }
 
 fn draw(args: &DrawArgs) -> anyhow::Result<()> {
+    if let Some(g) = args.design.general()? {
+        let eqs = find_general_gripper_equilibria(&g);
+        let svg = general_scene(&g, &eqs, args.equilibrium)
+            .with_context(|| format!("--output {}", args.output.display()))?;
+        write_atomic(&args.output, |w| w.write_all(svg.as_bytes()))?;
+        return Ok(());
+    }
     let g = args.design.load()?;
     let svg = scene(&g, &find_gripper_equilibria(&g), args.equilibrium)
         .with_context(|| format!("--output {}", args.output.display()))?;
@@ -276,7 +372,91 @@ fn scene(g: &Gripper, eqs: &[GripperEquilibrium], n: Option<usize>) -> stablegra
     scene_svg(&caption, &fingers, (e.x, e.y), g.robj())
 }
 
+/// Both general fingers and the object at the `n`-th equilibrium (1-based; default the first
+/// valid stable one, else the first), as SVG.
+fn general_scene(
+    g: &GeneralGripper,
+    eqs: &[GeneralGripperEquilibrium],
+    n: Option<usize>,
+) -> stablegrasp::Result<String> {
+    let invalid = |value: String, reason: String| Error::InvalidOption {
+        option: "--equilibrium".to_string(),
+        value,
+        reason,
+    };
+    if eqs.is_empty() {
+        return Err(invalid(
+            "-".into(),
+            "the gripper has no equilibrium to draw".into(),
+        ));
+    }
+    let index = match n {
+        Some(n) if n >= 1 && n <= eqs.len() => n - 1,
+        Some(n) => {
+            let reason = format!(
+                "must be between 1 and {} (the gripper's equilibria)",
+                eqs.len()
+            );
+            return Err(invalid(n.to_string(), reason));
+        }
+        None => eqs
+            .iter()
+            .position(|e| e.valid() && e.stable())
+            .unwrap_or(0),
+    };
+    let e = &eqs[index];
+    let fingers: Vec<GeneralFingerPose> = e
+        .fingers
+        .iter()
+        .map(|f| {
+            let mut contacts: Vec<ContactMark> = f
+                .contacts
+                .iter()
+                .map(|c| ContactMark {
+                    candidate: c.candidate,
+                    force: Some(c.force),
+                })
+                .collect();
+            if f.side == Side::Left
+                && let Some(p) = e.palm
+            {
+                contacts.push(ContactMark {
+                    candidate: stablegrasp::general::model::Candidate::Palm,
+                    force: Some(p),
+                });
+            }
+            GeneralFingerPose {
+                design: g.finger(f.side),
+                angles: f.angles.clone(),
+                contacts,
+                mirrored: f.side == Side::Right,
+            }
+        })
+        .collect();
+    let kind = if e.stable() { "stable" } else { "unstable" };
+    let valid = if e.valid() { "valid" } else { "invalid" };
+    let caption = format!(
+        "gripper equilibrium {} ({kind}, {valid}) at X = {:.1}, Y = {:.1} mm",
+        index + 1,
+        e.x,
+        e.y
+    );
+    general_scene_svg(&caption, &fingers, (e.x, e.y), g.robj())
+}
+
 fn equilibria(args: &EquilibriaArgs) -> anyhow::Result<()> {
+    if let Some(g) = args.design.general()? {
+        let bar = spinner("gripper equilibria");
+        let eqs = find_general_gripper_equilibria(&g);
+        bar.finish_and_clear();
+        let report = GeneralGripperReport {
+            gripper: &g,
+            equilibria: &eqs,
+        };
+        return args
+            .output
+            .emit(OutputSet::new(), &report, || general_scene(&g, &eqs, None));
+    }
     let g = args.design.load()?;
     let eqs = find_gripper_equilibria(&g);
     let report = GripperEquilibriaReport {

@@ -492,9 +492,14 @@ pub fn relax_at(
         return undefined(&theta);
     }
     let jac = DMatrix::from_fn(rows.len(), m, |r, c| rows[r].1[c]);
-    let multipliers: Vec<f64> = match jac.transpose().svd(true, true).solve(&tau, 1e-14) {
-        Ok(l) if !rows.is_empty() => l.iter().copied().collect(),
-        _ => vec![0.0; rows.len()],
+    // No SVD of an empty matrix (nalgebra panics): without constraints there is no multiplier.
+    let multipliers: Vec<f64> = if rows.is_empty() {
+        Vec::new()
+    } else {
+        match jac.transpose().svd(true, true).solve(&tau, 1e-14) {
+            Ok(l) => l.iter().copied().collect(),
+            Err(_) => vec![0.0; rows.len()],
+        }
     };
     finish(f, theta, &active, &multipliers, &rows, Stop::MaxIterations)
 }

@@ -587,7 +587,7 @@ pub struct SearchGrid {
 
 impl Default for SearchGrid {
     fn default() -> Self {
-        SearchGrid { nx: 41, ny: 41 }
+        SearchGrid { nx: 31, ny: 31 }
     }
 }
 
@@ -654,42 +654,50 @@ pub fn find_general_gripper_equilibria_on(
     let ys: Vec<f64> = (0..ny)
         .map(|j| robj * (1.0 + 1e-9) + (ytop - robj) * j as f64 / (ny - 1) as f64)
         .collect();
-    // Each finger's branches on every grid point, rows in parallel, continuation along X.
+    // Each finger's branches on every grid point, rows in parallel: relaxed from the open
+    // configuration, then continued along X in both directions (each point restarted from the
+    // branches its neighbour reached), so that the search is the same for a mirrored gripper.
     let rows: Vec<Vec<[Vec<Branch>; 2]>> = ys
         .par_iter()
         .map(|&y| {
-            let mut row: Vec<[Vec<Branch>; 2]> = Vec::with_capacity(nx);
-            for (i, &x) in xs.iter().enumerate() {
-                let mut cell: [Vec<Branch>; 2] = [Vec::new(), Vec::new()];
-                for (s, side) in Side::BOTH.into_iter().enumerate() {
-                    let f = g.finger(side);
-                    let mut starts: Vec<(Vec<f64>, Vec<Active>)> =
-                        vec![(open_configuration(f), Vec::new())];
-                    if i > 0 {
-                        for b in &row[i - 1][s] {
-                            let act: Vec<Active> = b.active.iter().map(|a| a.0).collect();
-                            starts.push((b.angles.clone(), act));
-                        }
+            let mut row: Vec<[Vec<Branch>; 2]> = vec![[Vec::new(), Vec::new()]; nx];
+            for (s, side) in Side::BOTH.into_iter().enumerate() {
+                let f = g.finger(side);
+                let open = open_configuration(f);
+                let add = |cell: &mut Vec<Branch>, start: &[f64], act: &[Active], x: f64| {
+                    let r = relax_at(f, [side.sign() * x, y], start, act, 3000);
+                    if r.stop != Stop::Converged {
+                        return;
                     }
+                    let b = branch_of(side, &r);
+                    let dup = cell.iter().any(|o| {
+                        o.label == b.label
+                            && o
+                                .angles
+                                .iter()
+                                .zip(&b.angles)
+                                .all(|(p, q)| (p - q).abs() < 1e-6)
+                    });
+                    if !dup {
+                        cell.push(b);
+                    }
+                };
+                for (i, &x) in xs.iter().enumerate() {
+                    add(&mut row[i][s], &open, &[], x);
+                }
+                let order: Vec<(usize, usize)> = (1..nx)
+                    .map(|i| (i - 1, i))
+                    .chain((1..nx).rev().map(|i| (i, i - 1)))
+                    .collect();
+                for (from, to) in order {
+                    let starts: Vec<(Vec<f64>, Vec<Active>)> = row[from][s]
+                        .iter()
+                        .map(|b| (b.angles.clone(), b.active.iter().map(|a| a.0).collect()))
+                        .collect();
                     for (start, act) in starts {
-                        let r = relax_at(f, [side.sign() * x, y], &start, &act, 3000);
-                        if r.stop != Stop::Converged {
-                            continue;
-                        }
-                        let b = branch_of(side, &r);
-                        let dup = cell[s].iter().any(|o| {
-                            o.label == b.label
-                                && o.angles
-                                    .iter()
-                                    .zip(&b.angles)
-                                    .all(|(p, q)| (p - q).abs() < 1e-6)
-                        });
-                        if !dup {
-                            cell[s].push(b);
-                        }
+                        add(&mut row[to][s], &start, &act, xs[to]);
                     }
                 }
-                row.push(cell);
             }
             row
         })
@@ -725,35 +733,27 @@ pub fn find_general_gripper_equilibria_on(
             for a in &rows[j][i][0] {
                 for b in &rows[j][i][1] {
                     let label = pair_label(a, b);
-                    let has_contact = label
-                        .iter()
-                        .any(|c| matches!(c, GripperConstraint::Contact(..)));
-                    if !has_contact {
+                    let touches = |b: &Branch| {
+                        b.label
+                            .iter()
+                            .any(|c| matches!(c, GripperConstraint::Contact(..)))
+                    };
+                    // Both fingers must touch, except on the palm's row (the palm may balance one).
+                    if !(touches(a) && touches(b) || j == 0 && (touches(a) || touches(b))) {
                         continue;
                     }
                     let Some(r) = residual(j, i, a, b) else {
                         continue;
                     };
-                    let mut seed = true;
-                    for (dj, di) in [(-1i64, 0i64), (1, 0), (0, -1), (0, 1)] {
+                    // A local minimum of |F| over the grid neighbours with the same active sets.
+                    let seed = [(-1i64, 0i64), (1, 0), (0, -1), (0, 1)].iter().all(|(dj, di)| {
                         let (jj, ii) = (j as i64 + dj, i as i64 + di);
                         if jj < 0 || ii < 0 || jj >= ny as i64 || ii >= nx as i64 {
-                            continue;
+                            return true;
                         }
-                        match best_at(jj as usize, ii as usize, &label) {
-                            Some(rn) if rn < r => seed = false,
-                            _ => {}
-                        }
-                    }
-                    let boundary = [(-1i64, 0i64), (1, 0), (0, -1), (0, 1)].iter().any(|(dj, di)| {
-                        let (jj, ii) = (j as i64 + dj, i as i64 + di);
-                        jj >= 0
-                            && ii >= 0
-                            && jj < ny as i64
-                            && ii < nx as i64
-                            && best_at(jj as usize, ii as usize, &label).is_none()
+                        best_at(jj as usize, ii as usize, &label).is_none_or(|rn| rn >= r)
                     });
-                    if !(seed || boundary) {
+                    if !seed {
                         continue;
                     }
                     let mut z = a.angles.clone();
@@ -789,13 +789,24 @@ pub fn find_general_gripper_equilibria_on(
             }
         }
     }
-    // The symmetric equilibria of each finger, paired.
+    // The symmetric equilibria of each finger, paired: each with its mirror image when both
+    // fingers are alike (the gripper's equilibria on the line of symmetry), else the valid ones
+    // of the left finger with the valid ones of the right.
     let sym = [
         find_general_equilibria(&g.left),
         find_general_equilibria(&g.right),
     ];
-    for a in &sym[0] {
-        for b in &sym[1] {
+    let alike = g.left == g.right;
+    let mut sym_pairs = Vec::new();
+    for (ia, a) in sym[0].iter().enumerate() {
+        for (ib, b) in sym[1].iter().enumerate() {
+            if (alike && ia == ib) || (!alike && a.valid() && b.valid()) {
+                sym_pairs.push((a, b));
+            }
+        }
+    }
+    for (a, b) in sym_pairs {
+        {
             let mut z = a.angles.clone();
             z.extend(&b.angles);
             z.push(0.0);

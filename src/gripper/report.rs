@@ -808,3 +808,209 @@ impl crate::output::write::Report for GripperQualityReport<'_> {
         c.flush()
     }
 }
+
+// ---- the gripper of two general fingers (issue 9, item 3) ----------------------------------
+
+/// One finger at a general gripper equilibrium in JSON: `{"side", "angles", "contacts":
+/// [{"phalanx", "at", "position", "force"}], "limits": [{"joint", "bound"}], "grasp"}` (the
+/// single-finger general shape of issue 9, item 5; `grasp` is `none` without a contact).
+#[derive(Debug, Clone, Serialize)]
+pub struct GeneralFingerJson {
+    /// `left` or `right`.
+    pub side: &'static str,
+    /// θ1..θM (rad), in the finger's own frame.
+    pub angles: Vec<f64>,
+    /// Its contacts (phalanx numbers from 1).
+    pub contacts: Vec<crate::general::report::ContactJson>,
+    /// Its joints on a bound (joint numbers from 1).
+    pub limits: Vec<crate::general::report::LimitJson>,
+    /// `precision`, `power` or `none`.
+    pub grasp: &'static str,
+}
+
+/// One general gripper equilibrium in JSON: `{"x", "y", "fingers", "stable", "eigenvalues",
+/// "valid", "violations"}` and the object's `palm` force (N or null), `object_stiffness`
+/// (2×2, N/mm, or null) and `object_eigenvalues` (N/mm, ascending, or null).
+#[derive(Debug, Clone, Serialize)]
+pub struct GeneralGripperEquilibriumJson {
+    /// X (mm).
+    pub x: f64,
+    /// Y (mm).
+    pub y: f64,
+    /// Left, then right.
+    pub fingers: Vec<GeneralFingerJson>,
+    /// Positive definite reduced Hessian.
+    pub stable: bool,
+    /// The reduced Hessian's eigenvalues, ascending.
+    pub eigenvalues: Vec<f64>,
+    /// No violation.
+    pub valid: bool,
+    /// Why not valid.
+    pub violations: Vec<String>,
+    /// The palm's force (N) when it touches.
+    pub palm: Option<f64>,
+    /// The object's stiffness in (X, Y) with the fingers relaxed (N/mm).
+    pub object_stiffness: Option<[[f64; 2]; 2]>,
+    /// Its eigenvalues (N/mm), ascending.
+    pub object_eigenvalues: Option<[f64; 2]>,
+}
+
+impl From<&crate::gripper::general::GeneralGripperEquilibrium> for GeneralGripperEquilibriumJson {
+    fn from(e: &crate::gripper::general::GeneralGripperEquilibrium) -> Self {
+        use crate::general::equilibria::Grasp;
+        use crate::general::report::{ContactJson, LimitJson};
+        let fingers = e
+            .fingers
+            .iter()
+            .map(|f| GeneralFingerJson {
+                side: f.side.name(),
+                angles: f.angles.clone(),
+                contacts: f
+                    .contacts
+                    .iter()
+                    .map(|c| ContactJson {
+                        phalanx: c.candidate.phalanx_number(),
+                        at: c.candidate.at(),
+                        position: c.position,
+                        force: c.force,
+                    })
+                    .collect(),
+                limits: f
+                    .limits
+                    .iter()
+                    .map(|l| LimitJson {
+                        joint: l.joint + 1,
+                        bound: l.bound.name(),
+                    })
+                    .collect(),
+                grasp: match f.grasp {
+                    Some(Grasp::Precision) => "precision",
+                    Some(Grasp::Power) => "power",
+                    None => "none",
+                },
+            })
+            .collect();
+        GeneralGripperEquilibriumJson {
+            x: e.x,
+            y: e.y,
+            fingers,
+            stable: e.stable(),
+            eigenvalues: e.hessian.eigenvalues.clone(),
+            valid: e.valid(),
+            violations: e.violations.clone(),
+            palm: e.palm,
+            object_stiffness: e.object_stiffness,
+            object_eigenvalues: e.object_eigenvalues(),
+        }
+    }
+}
+
+/// `gripper equilibria` for two general fingers: `{"left": {design}, "right": {design},
+/// "equilibria": [...]}` (JSON), one row per equilibrium (table, CSV).
+pub struct GeneralGripperReport<'a> {
+    /// The gripper.
+    pub gripper: &'a crate::gripper::general::GeneralGripper,
+    /// Its equilibria, by increasing Y then X.
+    pub equilibria: &'a [crate::gripper::general::GeneralGripperEquilibrium],
+}
+
+impl GeneralGripperReport<'_> {
+    fn rows(&self) -> Vec<GeneralGripperEquilibriumJson> {
+        self.equilibria
+            .iter()
+            .map(GeneralGripperEquilibriumJson::from)
+            .collect()
+    }
+}
+
+fn finger_contacts_text(f: &GeneralFingerJson) -> String {
+    let c: Vec<String> = f
+        .contacts
+        .iter()
+        .map(|c| format!("{} {}", c.at, c.phalanx))
+        .collect();
+    if c.is_empty() {
+        "-".to_string()
+    } else {
+        c.join("+")
+    }
+}
+
+impl crate::output::write::Report for GeneralGripperReport<'_> {
+    fn write_table(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        writeln!(
+            w,
+            "Every equilibrium of the gripper of two general fingers (object free in X and Y)"
+        )?;
+        writeln!(
+            w,
+            "{:>3} {:>10} {:>10} {:>18} {:>18} {:>9} {:>8} {:>6}  violations",
+            "#", "X (mm)", "Y (mm)", "left contacts", "right contacts", "F (N)", "stable", "valid"
+        )?;
+        for (k, e) in self.rows().iter().enumerate() {
+            let force = e.fingers[0]
+                .contacts
+                .first()
+                .or(e.fingers[1].contacts.first())
+                .map_or(f64::NAN, |c| c.force);
+            writeln!(
+                w,
+                "{:>3} {:>10.3} {:>10.3} {:>18} {:>18} {:>9.4} {:>8} {:>6}  {}",
+                k + 1,
+                e.x,
+                e.y,
+                finger_contacts_text(&e.fingers[0]),
+                finger_contacts_text(&e.fingers[1]),
+                force,
+                e.stable,
+                e.valid,
+                e.violations.join(",")
+            )?;
+        }
+        Ok(())
+    }
+
+    fn write_json(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        let value = serde_json::json!({
+            "left": self.gripper.finger(Side::Left).to_json(),
+            "right": self.gripper.finger(Side::Right).to_json(),
+            "equilibria": self.rows(),
+        });
+        crate::output::write::json_compact(w, &value)
+    }
+
+    fn write_csv(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        let mut c = crate::output::write::csv_writer(w);
+        c.write_record([
+            "x",
+            "y",
+            "left_angles",
+            "left_contacts",
+            "right_angles",
+            "right_contacts",
+            "stable",
+            "valid",
+            "violations",
+        ])?;
+        let angles = |a: &[f64]| {
+            a.iter()
+                .map(|t| t.to_string())
+                .collect::<Vec<_>>()
+                .join(";")
+        };
+        for e in self.rows() {
+            c.write_record([
+                e.x.to_string(),
+                e.y.to_string(),
+                angles(&e.fingers[0].angles),
+                finger_contacts_text(&e.fingers[0]),
+                angles(&e.fingers[1].angles),
+                finger_contacts_text(&e.fingers[1]),
+                e.stable.to_string(),
+                e.valid.to_string(),
+                e.violations.join(";"),
+            ])?;
+        }
+        c.flush()
+    }
+}
