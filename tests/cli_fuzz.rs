@@ -119,6 +119,8 @@ const RANGES: &[&str] = &[
 ];
 /// A cheap general design (a four-bar finger), by absolute path: the fuzz runs in a scratch folder.
 const FOURBAR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/fourbar.toml");
+const THREE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/three-phalanx.toml");
+const FIG5: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/paper-fig5.toml");
 const TABLE3_90: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/table3-rph90.toml");
 const TABLE3_140: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/table3-rph140.toml");
 const GENERAL_RANGES: &[&str] = &[
@@ -320,6 +322,29 @@ fn commands() -> Vec<(Vec<&'static str>, Vec<Flag>)> {
                     output(),
                     vec![flag("--left-set", SETS), flag("--right-set", SETS)],
                 ),
+            ),
+        ),
+        (
+            vec!["gripper", "equilibria", "--left", THREE],
+            with(
+                output(),
+                vec![
+                    flag("--right", &[FOURBAR, FIG5, "/nonexistent.toml"]),
+                    flag(
+                        "--left-set",
+                        &[
+                            "phalanx.3.max=0.6",
+                            "phalanx.3.max",
+                            "phalanx.9.max=1",
+                            "Robj=-1",
+                            "L0=nan",
+                        ],
+                    ),
+                    flag(
+                        "--right-set",
+                        &["Rph=90", "phalanx.2.radius=90", "Robj=30", "tendon.force=0"],
+                    ),
+                ],
             ),
         ),
         (

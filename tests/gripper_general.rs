@@ -22,7 +22,9 @@ fn paper(both: &[&str], left: &[&str], right: &[&str]) -> Gripper {
 }
 
 fn example(name: &str) -> GeneralDesign {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples").join(name);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("examples")
+        .join(name);
     GeneralDesign::from_sources(&path, &[] as &[&str]).expect("valid example")
 }
 
@@ -113,9 +115,9 @@ fn identical_fingers_reproduce_the_symmetric_solver() {
 
 fn distal_profile_only(e: &GeneralGripperEquilibrium) -> bool {
     e.palm.is_none()
-        && e.fingers.iter().all(|f| {
-            f.contacts.len() == 1 && f.contacts[0].candidate == Candidate::Profile(1)
-        })
+        && e.fingers
+            .iter()
+            .all(|f| f.contacts.len() == 1 && f.contacts[0].candidate == Candidate::Profile(1))
 }
 
 /// Paper fingers written in the general form: every valid equilibrium of the paper-form
@@ -159,9 +161,9 @@ fn paper_fingers_reproduce_the_paper_form_gripper() {
         }
         for e in eqs.iter().filter(|e| e.valid() && distal_profile_only(e)) {
             assert!(
-                reference.iter().any(|r| (e.x - r.x).abs() < 1e-7
-                    && (e.y - r.y).abs() < 1e-7
-                    && r.valid()),
+                reference
+                    .iter()
+                    .any(|r| (e.x - r.x).abs() < 1e-7 && (e.y - r.y).abs() < 1e-7 && r.valid()),
                 "general {e:#?} is not a paper-form equilibrium: {reference:#?}"
             );
         }
@@ -250,7 +252,10 @@ fn kkt_and_hessian_match_finite_differences_on_the_manifold() {
         let cs = constraints(&g, e);
         let v = |z: &[f64]| total_energy(&g, z);
         let gv = fd_gradient(&v, &z, 1e-6);
-        let rows: Vec<DVector<f64>> = cs.iter().map(|c| fd_gradient(c.as_ref(), &z, 1e-6)).collect();
+        let rows: Vec<DVector<f64>> = cs
+            .iter()
+            .map(|c| fd_gradient(c.as_ref(), &z, 1e-6))
+            .collect();
         let k = rows.len();
         let jac = DMatrix::from_fn(k, n, |a, b| rows[a][b]);
         let lambda = jac.transpose().svd(true, true).solve(&gv, 1e-12).unwrap();
@@ -290,8 +295,10 @@ fn kkt_and_hessian_match_finite_differences_on_the_manifold() {
                 if vals.norm() < 1e-13 {
                     break;
                 }
-                let jr: Vec<DVector<f64>> =
-                    cs.iter().map(|c| fd_gradient(c.as_ref(), q.as_slice(), 1e-7)).collect();
+                let jr: Vec<DVector<f64>> = cs
+                    .iter()
+                    .map(|c| fd_gradient(c.as_ref(), q.as_slice(), 1e-7))
+                    .collect();
                 let j = DMatrix::from_fn(k, n, |a, b| jr[a][b]);
                 let step = j.clone().svd(true, true).solve(&vals, 1e-14).unwrap();
                 q -= step;
@@ -304,7 +311,12 @@ fn kkt_and_hessian_match_finite_differences_on_the_manifold() {
         for a in 0..r {
             for b in 0..r {
                 let mut s = 0.0;
-                for (sa, sb, w) in [(1.0, 1.0, 1.0), (1.0, -1.0, -1.0), (-1.0, 1.0, -1.0), (-1.0, -1.0, 1.0)] {
+                for (sa, sb, w) in [
+                    (1.0, 1.0, 1.0),
+                    (1.0, -1.0, -1.0),
+                    (-1.0, 1.0, -1.0),
+                    (-1.0, -1.0, 1.0),
+                ] {
                     let mut t = DVector::zeros(r);
                     t[a] += sa * h;
                     t[b] += sb * h;
@@ -319,7 +331,10 @@ fn kkt_and_hessian_match_finite_differences_on_the_manifold() {
         assert_eq!(fd.len(), reported.len(), "{e:#?}");
         let big = reported.iter().fold(1.0f64, |m, x| m.max(x.abs()));
         for (a, b) in fd.iter().zip(reported) {
-            assert!((a - b).abs() < 1e-3 * big, "FD {fd:?} vs {reported:?}: {e:#?}");
+            assert!(
+                (a - b).abs() < 1e-3 * big,
+                "FD {fd:?} vs {reported:?}: {e:#?}"
+            );
         }
         checked += 1;
     }
@@ -358,7 +373,13 @@ fn random_finger(rng: &mut Rng, robj: f64) -> GeneralDesign {
         robj,
         phalanges: vec![
             ph(rng.range(50.0, 70.0), 0.0, Profile::Straight, None, 0.0),
-            ph(rng.range(35.0, 50.0), 2.0, Profile::Straight, Some(0.6), rng.range(0.0, 40.0)),
+            ph(
+                rng.range(35.0, 50.0),
+                2.0,
+                Profile::Straight,
+                Some(0.6),
+                rng.range(0.0, 40.0),
+            ),
             ph(
                 rng.range(35.0, 50.0),
                 rng.range(2.0, 8.0),
@@ -371,7 +392,11 @@ fn random_finger(rng: &mut Rng, robj: f64) -> GeneralDesign {
         ],
         actuation: Actuation::Tendon {
             force: 10.0,
-            pulleys: vec![rng.range(12.0, 16.0), rng.range(4.0, 9.0), rng.range(2.0, 5.0)],
+            pulleys: vec![
+                rng.range(12.0, 16.0),
+                rng.range(4.0, 9.0),
+                rng.range(2.0, 5.0),
+            ],
         },
     }
 }
@@ -395,7 +420,8 @@ fn penalty(g: &GeneralGripper, z: &[f64], k: f64) -> f64 {
         let (joints, phis) = chain(f, theta);
         let ox = side.sign() * x;
         for i in 0..f.m() {
-            let d = stablegrasp::general::model::profile_distance_at(f, i, joints[i], phis[i], [ox, y]);
+            let d =
+                stablegrasp::general::model::profile_distance_at(f, i, joints[i], phis[i], [ox, y]);
             p += 0.5 * k * sq(robj - d);
             let e = corner_point(&f.phalanges[i], &joints[i], &phis[i]);
             p += 0.5 * k * sq(robj - (e[0] - ox).hypot(e[1] - y));
@@ -472,8 +498,10 @@ fn random_three_phalanx_pairs_match_a_penalty_relaxation() {
             let z = z_of(e);
             let cs = constraints(&g, e);
             let gv = fd_gradient(&|z: &[f64]| total_energy(&g, z), &z, 1e-6);
-            let rows: Vec<DVector<f64>> =
-                cs.iter().map(|c| fd_gradient(c.as_ref(), &z, 1e-6)).collect();
+            let rows: Vec<DVector<f64>> = cs
+                .iter()
+                .map(|c| fd_gradient(c.as_ref(), &z, 1e-6))
+                .collect();
             let jac = DMatrix::from_fn(rows.len(), z.len(), |a, b| rows[a][b]);
             let lambda = jac.transpose().svd(true, true).solve(&gv, 1e-12).unwrap();
             let resid = (&gv - jac.transpose() * &lambda).norm();
@@ -517,7 +545,12 @@ fn random_three_phalanx_pairs_match_a_penalty_relaxation() {
             let hit = eqs.iter().any(|e| {
                 (e.x - m[n - 2]).abs() < 0.05 && (e.y - m[n - 1]).abs() < 0.05 && e.stable()
             });
-            assert!(hit, "penalty minimum at ({}, {}) missed: {eqs:#?}", m[n - 2], m[n - 1]);
+            assert!(
+                hit,
+                "penalty minimum at ({}, {}) missed: {eqs:#?}",
+                m[n - 2],
+                m[n - 1]
+            );
             matched += 1;
         }
     }
@@ -533,9 +566,36 @@ fn timing() {
     eprintln!("{} in {:?}", eqs.len(), t.elapsed());
     let mut counts = std::collections::BTreeMap::new();
     for e in &eqs {
-        let key = format!("{:?} {:?} {:?} {:?} palm {}", e.fingers[0].contacts.iter().map(|c| c.candidate).collect::<Vec<_>>(), e.fingers[0].limits.iter().map(|l| (l.joint, l.bound)).collect::<Vec<_>>(), e.fingers[1].contacts.iter().map(|c| c.candidate).collect::<Vec<_>>(), e.fingers[1].limits.iter().map(|l| (l.joint, l.bound)).collect::<Vec<_>>(), e.palm.is_some());
+        let key = format!(
+            "{:?} {:?} {:?} {:?} palm {}",
+            e.fingers[0]
+                .contacts
+                .iter()
+                .map(|c| c.candidate)
+                .collect::<Vec<_>>(),
+            e.fingers[0]
+                .limits
+                .iter()
+                .map(|l| (l.joint, l.bound))
+                .collect::<Vec<_>>(),
+            e.fingers[1]
+                .contacts
+                .iter()
+                .map(|c| c.candidate)
+                .collect::<Vec<_>>(),
+            e.fingers[1]
+                .limits
+                .iter()
+                .map(|l| (l.joint, l.bound))
+                .collect::<Vec<_>>(),
+            e.palm.is_some()
+        );
         *counts.entry(key).or_insert(0) += 1;
     }
-    for (k, v) in counts { eprintln!("{v} {k}"); }
-    for e in eqs.iter().take(5) { eprintln!("{} {} {:?}", e.x, e.y, e.hessian.eigenvalues); }
+    for (k, v) in counts {
+        eprintln!("{v} {k}");
+    }
+    for e in eqs.iter().take(5) {
+        eprintln!("{} {} {:?}", e.x, e.y, e.hessian.eigenvalues);
+    }
 }

@@ -9,21 +9,21 @@ use stablegrasp::Error;
 use stablegrasp::error::Origin;
 use stablegrasp::finger::design::{Design, Param, RawDesign};
 use stablegrasp::general::GeneralDesign;
+use stablegrasp::gripper::equilibrium::GripperEquilibrium;
 use stablegrasp::gripper::general::{
     GeneralGripper, GeneralGripperEquilibrium, find_general_gripper_equilibria,
 };
-use stablegrasp::gripper::report::GeneralGripperReport;
-use stablegrasp::output::draw::{ContactMark, GeneralFingerPose, general_scene_svg};
-use stablegrasp::gripper::equilibrium::GripperEquilibrium;
 use stablegrasp::gripper::map::{MapSpec, class_map_svg};
 use stablegrasp::gripper::pullout::{PulloutSpec, pullout};
 use stablegrasp::gripper::quality::{
     DEFAULT_DIRECTIONS, PolarHolding, check_directions, grasp_qualities,
 };
+use stablegrasp::gripper::report::GeneralGripperReport;
 use stablegrasp::gripper::report::GripperQualityReport;
 use stablegrasp::gripper::sweep::{Range, SweepParam, SweepSpec, run_sweep};
 use stablegrasp::gripper::{Gripper, Side, find_gripper_equilibria};
 use stablegrasp::numerics::range::{DEFAULT_MAX_GRIPPER_DESIGNS, check_size};
+use stablegrasp::output::draw::{ContactMark, GeneralFingerPose, general_scene_svg};
 use stablegrasp::output::draw::{FingerPose, scene_svg};
 use stablegrasp::output::figures::polar_chart;
 use stablegrasp::output::plot::line_chart_svg;
@@ -106,9 +106,7 @@ impl GripperDesignArgs {
     /// per finger (`--left`, `--right`; a paper one converted by `GeneralDesign::from_paper`).
     fn is_general(&self) -> bool {
         let general = |p: &Option<PathBuf>| p.as_deref().is_some_and(super::equilibria::is_general);
-        self.left.is_some()
-            || self.right.is_some()
-            || general(&self.design.design)
+        self.left.is_some() || self.right.is_some() || general(&self.design.design)
     }
 
     /// The gripper of two general fingers, when [`Self::is_general`].
@@ -149,7 +147,10 @@ impl GripperDesignArgs {
                     let (k, v) = split(arg)?;
                     raw.apply_setting(k, v, origin(arg))?;
                 }
-                let o = raw.robj.as_ref().map_or(Origin::Program, |r| r.origin.clone());
+                let o = raw
+                    .robj
+                    .as_ref()
+                    .map_or(Origin::Program, |r| r.origin.clone());
                 Ok((GeneralDesign::try_from(&raw)?, o))
             }
             None => {

@@ -188,7 +188,13 @@ pub fn profile_distance(f: &GeneralDesign, i: usize, joint: P2<f64>, phi: f64, y
 }
 
 /// [`profile_distance`] with the object at O = (x, y) in the finger's own frame.
-pub fn profile_distance_at(f: &GeneralDesign, i: usize, joint: P2<f64>, phi: f64, o: P2<f64>) -> f64 {
+pub fn profile_distance_at(
+    f: &GeneralDesign,
+    i: usize,
+    joint: P2<f64>,
+    phi: f64,
+    o: P2<f64>,
+) -> f64 {
     let p = &f.phalanges[i];
     let o = local(joint, phi, o);
     match (p.profile, p.end_angle()) {

@@ -379,7 +379,9 @@ fn classify(
         let o = g.offset(side);
         let theta = &z[o..o + f.m()];
         if !(theta[0] > 0.0 && theta[0] < std::f64::consts::PI)
-            || theta.iter().any(|t| !(t.abs() < std::f64::consts::PI + 1e-12))
+            || theta
+                .iter()
+                .any(|t| !(t.abs() < std::f64::consts::PI + 1e-12))
         {
             return None;
         }
@@ -404,14 +406,7 @@ fn classify(
         if palm {
             with_palm.push(Candidate::Palm);
         }
-        placement_violations(
-            f,
-            &with_palm,
-            &limited,
-            theta,
-            [side.sign() * x, y],
-            &mut v,
-        );
+        placement_violations(f, &with_palm, &limited, theta, [side.sign() * x, y], &mut v);
         for s in v {
             let s = if s == "penetrates_palm" {
                 s
@@ -533,7 +528,8 @@ pub(crate) fn schur_onto_object(h: &DMatrix<f64>, jac: &DMatrix<f64>) -> Option<
     let q = n - 2;
     let k = jac.nrows();
     let mut a = DMatrix::zeros(q + k, q + k);
-    a.view_mut((0, 0), (q, q)).copy_from(&h.view((0, 0), (q, q)));
+    a.view_mut((0, 0), (q, q))
+        .copy_from(&h.view((0, 0), (q, q)));
     for r in 0..k {
         for c in 0..q {
             a[(c, q + r)] = -jac[(r, c)];
@@ -672,8 +668,7 @@ pub fn find_general_gripper_equilibria_on(
                     let b = branch_of(side, &r);
                     let dup = cell.iter().any(|o| {
                         o.label == b.label
-                            && o
-                                .angles
+                            && o.angles
                                 .iter()
                                 .zip(&b.angles)
                                 .all(|(p, q)| (p - q).abs() < 1e-6)
@@ -746,13 +741,15 @@ pub fn find_general_gripper_equilibria_on(
                         continue;
                     };
                     // A local minimum of |F| over the grid neighbours with the same active sets.
-                    let seed = [(-1i64, 0i64), (1, 0), (0, -1), (0, 1)].iter().all(|(dj, di)| {
-                        let (jj, ii) = (j as i64 + dj, i as i64 + di);
-                        if jj < 0 || ii < 0 || jj >= ny as i64 || ii >= nx as i64 {
-                            return true;
-                        }
-                        best_at(jj as usize, ii as usize, &label).is_none_or(|rn| rn >= r)
-                    });
+                    let seed = [(-1i64, 0i64), (1, 0), (0, -1), (0, 1)]
+                        .iter()
+                        .all(|(dj, di)| {
+                            let (jj, ii) = (j as i64 + dj, i as i64 + di);
+                            if jj < 0 || ii < 0 || jj >= ny as i64 || ii >= nx as i64 {
+                                return true;
+                            }
+                            best_at(jj as usize, ii as usize, &label).is_none_or(|rn| rn >= r)
+                        });
                     if !seed {
                         continue;
                     }
@@ -824,7 +821,10 @@ pub fn find_general_gripper_equilibria_on(
                     }
                 }
                 for l in &e.limits {
-                    pairs.push((GripperConstraint::Bound(side, l.joint, l.bound), l.multiplier));
+                    pairs.push((
+                        GripperConstraint::Bound(side, l.joint, l.bound),
+                        l.multiplier,
+                    ));
                 }
             }
             pairs.sort_by(|p, q| p.0.cmp(&q.0));
