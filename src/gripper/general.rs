@@ -385,6 +385,14 @@ fn classify(
         {
             return None;
         }
+        // A joint past one of its bounds is outside the physical domain (the symmetric solver
+        // searches within the bounds only): no equilibrium.
+        let past = f.phalanges.iter().zip(theta).any(|(p, &t)| {
+            p.max.is_some_and(|b| t > b + 1e-9) || p.min.is_some_and(|b| t < b - 1e-9)
+        });
+        if past {
+            return None;
+        }
         let contacts: Vec<Candidate> = active
             .iter()
             .filter_map(|c| match c {
