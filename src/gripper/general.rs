@@ -775,7 +775,7 @@ pub fn find_general_gripper_equilibria_on(
                                 .map(|(x, l)| (to_constraint(Side::Right, *x), *l)),
                         )
                         .collect();
-                    pairs.sort_by(|p, q| p.0.cmp(&q.0));
+                    pairs.sort_by_key(|p| p.0);
                     let act: Vec<GripperConstraint> = pairs.iter().map(|p| p.0).collect();
                     let mult: Vec<f64> = pairs.iter().map(|p| p.1).collect();
                     seeds.push((z.clone(), act.clone(), mult.clone()));
@@ -835,7 +835,7 @@ pub fn find_general_gripper_equilibria_on(
                     ));
                 }
             }
-            pairs.sort_by(|p, q| p.0.cmp(&q.0));
+            pairs.sort_by_key(|p| p.0);
             seeds.push((
                 z,
                 pairs.iter().map(|p| p.0).collect(),
