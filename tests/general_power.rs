@@ -176,3 +176,449 @@ fn two_contacts_next_to_a_gap_in_the_manifold() {
         "missed"
     );
 }
+
+// ---- several contacts on three-phalanx fingers: a brute-force scan of the KKT system ---------
+
+mod kkt_scan {
+    //! Completeness of the multi-contact search (issue 9, item 2) on random three-phalanx tendon
+    //! fingers, against a scan that shares nothing with the solver's eliminations: the
+    //! configuration space z = (θ1, θ2, θ3, Y) (less the coordinates a bound or the palm fixes)
+    //! is sampled on a grid; the points where every active contact's gap (the model's
+    //! [`gap`]) is within what its gradient can change over the cell and where the KKT residual
+    //! ∇V - Jᵀλ (least-squares λ) is a local minimum among those points seed Newton's method on
+    //! the full, square KKT system in (z, λ) with exact derivatives (num-dual). The torques are
+    //! written here from GENERAL.md (τj = Fa rj + Kj (θj - θj0)). The scan keeps the solver's
+    //! domain: θ1 in (0, π), θ2, θ3 in (-π, π) (relative angles, the seam ±π excluded), Y in
+    //! (Robj, the height above which no profile can reach the object), each profile contact
+    //! ahead of its joint.
+
+    use std::collections::HashMap;
+    use std::f64::consts::PI;
+
+    use nalgebra::{DMatrix, DVector};
+    use num_dual::{Dual2DVec64, hessian};
+    use rand::rngs::ChaCha8Rng;
+    use rand::{RngExt, SeedableRng};
+    use rayon::prelude::*;
+    use stablegrasp::general::design::{Actuation, GeneralDesign, Phalanx, Profile};
+    use stablegrasp::general::equilibria::{
+        ActiveSet, BoundKind, GeneralEquilibrium, active_sets, equilibria_of,
+    };
+    use stablegrasp::general::model::{Candidate, chain, gap, profile_position};
+
+    /// A random three-phalanx tendon finger: straight proximal and middle phalanges, the distal
+    /// one an arc or straight; with probability 1/2 a bound on joint 2 or 3.
+    pub fn random_three(rng: &mut ChaCha8Rng) -> GeneralDesign {
+        let mut u = |lo: f64, hi: f64| lo + (hi - lo) * rng.random::<f64>();
+        let l0 = u(20.0, 50.0);
+        let robj = u(10.0, 30.0);
+        let arc = u(0.0, 1.0) < 0.7;
+        let mut phalanges = Vec::new();
+        let mut pulleys = Vec::new();
+        for i in 0..3 {
+            let stiffness = if u(0.0, 1.0) < 0.3 { 0.0 } else { u(0.0, 80.0) };
+            phalanges.push(Phalanx {
+                length: u(35.0, 75.0),
+                thickness: if i == 2 { u(0.0, 10.0) } else { u(0.0, 3.0) },
+                profile: if i == 2 && arc {
+                    Profile::Arc {
+                        radius: u(60.0, 250.0),
+                    }
+                } else {
+                    Profile::Straight
+                },
+                min: None,
+                max: None,
+                stiffness,
+                rest: u(-0.5, 0.5),
+            });
+            pulleys.push(u(2.0, 16.0));
+        }
+        let bound = u(0.0, 1.0);
+        if bound < 0.25 {
+            phalanges[1].max = Some(u(0.2, 1.2));
+        } else if bound < 0.5 {
+            phalanges[2].min = Some(u(-1.2, -0.2));
+        }
+        GeneralDesign {
+            l0,
+            robj,
+            phalanges,
+            actuation: Actuation::Tendon {
+                force: 10.0,
+                pulleys,
+            },
+        }
+    }
+
+    /// The highest object position of the solver's domain (mm): no profile point (each within
+    /// its length and its depth below its joint's line) can reach the object above it.
+    fn y_top(g: &GeneralDesign) -> f64 {
+        g.phalanges
+            .iter()
+            .map(|p| p.length + p.thickness + p.corner().1)
+            .sum::<f64>()
+            + 2.0 * g.robj
+    }
+
+    /// ∂V/∂θj (N·mm) and ∂²V/∂θj² of the tendon finger, from GENERAL.md.
+    fn torque(g: &GeneralDesign, j: usize, t: f64) -> (f64, f64) {
+        let Actuation::Tendon { force, pulleys } = &g.actuation else {
+            unreachable!()
+        };
+        let p = &g.phalanges[j];
+        (force * pulleys[j] + p.stiffness * (t - p.rest), p.stiffness)
+    }
+
+    fn gap_at(g: &GeneralDesign, c: Candidate, z: &[f64]) -> f64 {
+        let (j, p) = chain(g, &z[..3]);
+        gap(g, c, &j, &p, &z[3])
+    }
+
+    /// The gap of `c`, its gradient and its Hessian in z, exact (num-dual).
+    fn gap_derivatives(g: &GeneralDesign, c: Candidate, z: &[f64]) -> (f64, DVector<f64>, DMatrix<f64>) {
+        hessian(
+            |q: DVector<Dual2DVec64>| {
+                let s = q.as_slice();
+                let (j, p) = chain(g, &s[..3]);
+                gap(g, c, &j, &p, &s[3])
+            },
+            &DVector::from_column_slice(z),
+        )
+    }
+
+    /// The constraints of an active set: (the gradient row, the curvature) of each, the
+    /// contacts' gaps first, then each bound as ±(θj - bound).
+    struct Kkt {
+        values: Vec<f64>,
+        rows: Vec<DVector<f64>>,
+        curv: Vec<DMatrix<f64>>,
+    }
+
+    fn constraints(g: &GeneralDesign, set: &ActiveSet, z: &[f64]) -> Kkt {
+        let mut k = Kkt {
+            values: vec![],
+            rows: vec![],
+            curv: vec![],
+        };
+        for &c in &set.contacts {
+            let (v, d, h) = gap_derivatives(g, c, z);
+            k.values.push(v);
+            k.rows.push(d);
+            k.curv.push(h);
+        }
+        for &(j, b) in &set.limits {
+            let p = &g.phalanges[j];
+            let (bound, sign) = match b {
+                BoundKind::Min => (p.min.unwrap(), 1.0),
+                BoundKind::Max => (p.max.unwrap(), -1.0),
+            };
+            k.values.push(sign * (z[j] - bound));
+            k.rows
+                .push(DVector::from_fn(4, |i, _| if i == j { sign } else { 0.0 }));
+            k.curv.push(DMatrix::zeros(4, 4));
+        }
+        k
+    }
+
+    fn grad_v(g: &GeneralDesign, z: &[f64]) -> DVector<f64> {
+        DVector::from_fn(4, |i, _| if i < 3 { torque(g, i, z[i]).0 } else { 0.0 })
+    }
+
+    /// Least-squares multipliers of ∇V = Jᵀλ and the residual.
+    fn residual(g: &GeneralDesign, rows: &[DVector<f64>], z: &[f64]) -> (DVector<f64>, DVector<f64>) {
+        let jac = DMatrix::from_fn(rows.len(), 4, |a, b| rows[a][b]);
+        let gv = grad_v(g, z);
+        let lambda = jac
+            .transpose()
+            .svd(true, true)
+            .solve(&gv, 1e-14)
+            .unwrap_or_else(|_| DVector::zeros(rows.len()));
+        let r = &gv - jac.transpose() * &lambda;
+        (lambda, r)
+    }
+
+    /// Newton's method on the square KKT system F(z, λ) = (constraints, ∇V - Σ λ ∇c) = 0.
+    fn polish(g: &GeneralDesign, set: &ActiveSet, start: &[f64]) -> Option<[f64; 4]> {
+        let mut z = DVector::from_column_slice(start);
+        let k0 = constraints(g, set, start);
+        let (mut lambda, _) = residual(g, &k0.rows, start);
+        let nc = lambda.len();
+        for _ in 0..60 {
+            let zs = z.as_slice().to_vec();
+            let k = constraints(g, set, &zs);
+            let gv = grad_v(g, &zs);
+            let mut f = DVector::zeros(4 + nc);
+            let mut jac = DMatrix::zeros(4 + nc, 4 + nc);
+            let mut hl = DMatrix::from_fn(4, 4, |a, b| {
+                if a == b && a < 3 {
+                    torque(g, a, zs[a]).1
+                } else {
+                    0.0
+                }
+            });
+            let mut stat = gv;
+            for c in 0..nc {
+                stat -= &k.rows[c] * lambda[c];
+                hl -= &k.curv[c] * lambda[c];
+                f[4 + c] = k.values[c];
+                for q in 0..4 {
+                    jac[(4 + c, q)] = k.rows[c][q];
+                    jac[(q, 4 + c)] = -k.rows[c][q];
+                }
+            }
+            for q in 0..4 {
+                f[q] = stat[q];
+                for p in 0..4 {
+                    jac[(q, p)] = hl[(q, p)];
+                }
+            }
+            let step = jac.lu().solve(&f)?;
+            for q in 0..4 {
+                z[q] -= step[q];
+            }
+            for c in 0..nc {
+                lambda[c] -= step[4 + c];
+            }
+            if !z.iter().all(|x| x.is_finite()) {
+                return None;
+            }
+            if step.norm() < 1e-12 * (1.0 + z.norm() + lambda.norm()) {
+                return Some([z[0], z[1], z[2], z[3]]);
+            }
+        }
+        None
+    }
+
+    /// The solver's domain (module documentation), with a margin of 1e-7 at its ends where
+    /// the two cannot be told apart.
+    fn inside(g: &GeneralDesign, set: &ActiveSet, z: &[f64; 4]) -> bool {
+        let eps = 1e-7;
+        if !(z[0] > eps && z[0] < PI - eps && z[1].abs() < PI - eps && z[2].abs() < PI - eps) {
+            return false;
+        }
+        let palm = set.contacts.contains(&Candidate::Palm);
+        if !palm && !(z[3] > g.robj + eps && z[3] < y_top(g) - eps) {
+            return false;
+        }
+        let (joints, phis) = chain(g, &z[..3]);
+        set.contacts.iter().all(|&c| match c {
+            Candidate::Profile(i) => match profile_position(g, i, joints[i], phis[i], z[3]) {
+                (_, Some(psi)) => psi > eps && psi < PI - eps,
+                (s, None) => s > eps,
+            },
+            _ => true,
+        })
+    }
+
+    /// Every KKT point of the active set the scan finds, `n` grid cells along each coordinate.
+    pub fn scan(g: &GeneralDesign, set: &ActiveSet, n: usize) -> Vec<[f64; 4]> {
+        let palm = set.contacts.contains(&Candidate::Palm);
+        let fixed = |q: usize| -> Option<f64> {
+            if q == 3 {
+                return palm.then_some(g.robj);
+            }
+            set.limits.iter().find(|l| l.0 == q).map(|&(j, b)| match b {
+                BoundKind::Min => g.phalanges[j].min.unwrap(),
+                BoundKind::Max => g.phalanges[j].max.unwrap(),
+            })
+        };
+        let range = |q: usize| match q {
+            0 => (0.0, PI),
+            3 => (g.robj, y_top(g)),
+            _ => (-PI, PI),
+        };
+        let free: Vec<usize> = (0..4).filter(|&q| fixed(q).is_none()).collect();
+        let h: Vec<f64> = free
+            .iter()
+            .map(|&q| (range(q).1 - range(q).0) / n as f64)
+            .collect();
+        let contacts: Vec<Candidate> = set
+            .contacts
+            .iter()
+            .copied()
+            .filter(|c| *c != Candidate::Palm)
+            .collect();
+        let total = (n + 1).pow(free.len() as u32);
+        let point = |idx: usize| -> (Vec<usize>, [f64; 4]) {
+            let mut z = [0.0; 4];
+            let mut ix = Vec::with_capacity(free.len());
+            let mut rest = idx;
+            for (k, &q) in free.iter().enumerate() {
+                let i = rest % (n + 1);
+                rest /= n + 1;
+                ix.push(i);
+                z[q] = range(q).0 + 1e-6 + (h[k] * n as f64 - 2e-6) * i as f64 / n as f64;
+            }
+            for q in 0..4 {
+                if let Some(v) = fixed(q) {
+                    z[q] = v;
+                }
+            }
+            (ix, z)
+        };
+        // The gaps' tube: |g| at most what its gradient (central differences) changes over
+        // a cell, with a factor 1.5 for its curvature.
+        let tube: Vec<(Vec<usize>, [f64; 4], f64)> = (0..total)
+            .into_par_iter()
+            .filter_map(|idx| {
+                let (ix, z) = point(idx);
+                for &c in &contacts {
+                    let v = gap_at(g, c, &z);
+                    // A cheap bound first: no gradient exceeds the reach of the chain.
+                    if v.abs() > 2.0 * y_top(g) * h.iter().sum::<f64>() {
+                        return None;
+                    }
+                    let mut slack = 0.0;
+                    for (k, &q) in free.iter().enumerate() {
+                        let (mut a, mut b) = (z, z);
+                        a[q] += 1e-6;
+                        b[q] -= 1e-6;
+                        let d = (gap_at(g, c, &a) - gap_at(g, c, &b)) / 2e-6;
+                        slack += d.abs() * h[k];
+                    }
+                    if v.abs() > 0.75 * slack {
+                        return None;
+                    }
+                }
+                let k = constraints(g, set, &z);
+                let (_, r) = residual(g, &k.rows, &z);
+                // Y's residual (N) on the scale of the angles' (N·mm).
+                let norm = (0..4)
+                    .map(|q| if q == 3 { r[q] * 100.0 } else { r[q] })
+                    .map(|x| x * x)
+                    .sum::<f64>()
+                    .sqrt();
+                Some((ix, z, norm))
+            })
+            .collect();
+        let map: HashMap<Vec<usize>, f64> =
+            tube.iter().map(|(ix, _, r)| (ix.clone(), *r)).collect();
+        let d = free.len();
+        let offsets: Vec<Vec<i64>> = (0..3usize.pow(d as u32))
+            .map(|mut c| {
+                (0..d)
+                    .map(|_| {
+                        let o = (c % 3) as i64 - 1;
+                        c /= 3;
+                        o
+                    })
+                    .collect()
+            })
+            .filter(|o: &Vec<i64>| o.iter().any(|&x| x != 0))
+            .collect();
+        let seeds: Vec<[f64; 4]> = tube
+            .iter()
+            .filter(|(ix, _, r)| {
+                offsets.iter().all(|o| {
+                    let nb: Option<Vec<usize>> = ix
+                        .iter()
+                        .zip(o)
+                        .map(|(&i, &d)| usize::try_from(i as i64 + d).ok())
+                        .collect();
+                    nb.and_then(|nb| map.get(&nb)).is_none_or(|s| s >= r)
+                })
+            })
+            .map(|(_, z, _)| *z)
+            .collect();
+        let polished: Vec<[f64; 4]> = seeds
+            .par_iter()
+            .filter_map(|z| polish(g, set, z))
+            .collect();
+        let mut found: Vec<[f64; 4]> = Vec::new();
+        for z in polished {
+            if inside(g, set, &z)
+                && !found
+                    .iter()
+                    .any(|u| (0..4).all(|q| (u[q] - z[q]).abs() < 1e-7))
+            {
+                found.push(z);
+            }
+        }
+        found
+    }
+
+    /// Nothing invented: the solver's equilibrium satisfies the KKT system written here.
+    pub fn check_kkt(g: &GeneralDesign, set: &ActiveSet, e: &GeneralEquilibrium) -> Result<(), String> {
+        let mut z = e.angles.clone();
+        z.push(e.y);
+        let k = constraints(g, set, &z);
+        let (_, r) = residual(g, &k.rows, &z);
+        let gv = grad_v(g, &z).norm();
+        for v in &k.values {
+            if v.abs() > 1e-7 * (1.0 + g.robj) {
+                return Err(format!("a constraint is off by {v}"));
+            }
+        }
+        if r.norm() > 1e-6 * (1.0 + gv) {
+            return Err(format!("KKT residual {r}"));
+        }
+        Ok(())
+    }
+
+    /// The multi-contact active sets of a design: two or more contacts, the palm counted.
+    pub fn multi_sets(g: &GeneralDesign) -> Vec<ActiveSet> {
+        active_sets(g)
+            .into_iter()
+            .filter(|s| s.contacts.len() >= 2)
+            .collect()
+    }
+
+    /// Compare the solver with the scan on every multi-contact active set of one design; the
+    /// number of scan equilibria compared.
+    pub fn compare(g: &GeneralDesign, n: usize, label: &str) -> usize {
+        let mut checked = 0;
+        for set in multi_sets(g) {
+            let solver = equilibria_of(g, &set);
+            for e in &solver {
+                if let Err(why) = check_kkt(g, &set, e) {
+                    panic!("{label}: {set:?}: the solver's {e:?} is not a KKT point: {why}");
+                }
+            }
+            let found = scan(g, &set, n);
+            for z in &found {
+                assert!(
+                    solver.iter().any(|e| (0..3).all(|q| (e.angles[q] - z[q]).abs() < 1e-6)
+                        && (e.y - z[3]).abs() < 1e-6),
+                    "{label}: {set:?}: the scan found θ = {:?}, Y = {} which the solver \
+                     missed: {solver:#?}\n{g:?}",
+                    &z[..3],
+                    z[3]
+                );
+                checked += 1;
+            }
+        }
+        checked
+    }
+}
+
+/// On random three-phalanx fingers, every multi-contact active set (two or three phalanges,
+/// the palm with one or more, each with or without a bound) has exactly the solver's equilibria
+/// as far as a brute-force KKT scan can tell (see `kkt_scan`). CI runs a fixed seed and a few
+/// designs; run more with
+/// `KKT_SCAN_CASES=40 KKT_SCAN_SEED=7 cargo test --release --test general_power multi_contact -- --nocapture`.
+#[test]
+fn multi_contact_equilibria_match_a_kkt_scan_on_three_phalanx_fingers() {
+    use rand::SeedableRng;
+    let cases: usize = std::env::var("KKT_SCAN_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(3);
+    let seed: u64 = std::env::var("KKT_SCAN_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(9);
+    let n: usize = std::env::var("KKT_SCAN_CELLS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(24);
+    let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(seed);
+    let mut checked = 0;
+    for case in 0..cases {
+        let g = kkt_scan::random_three(&mut rng);
+        let k = kkt_scan::compare(&g, n, &format!("seed {seed}, case {case}"));
+        eprintln!("seed {seed}, case {case}: {k} scan equilibria compared");
+        checked += k;
+    }
+    assert!(checked >= 3, "only {checked} scan equilibria");
+}

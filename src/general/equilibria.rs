@@ -181,6 +181,9 @@ struct Plan {
     decoupled: Vec<usize>,
     /// Number of eliminations (2^n branch combinations).
     elims: usize,
+    /// The joints solved for by the eliminations: each is a wrapped angle, (-π, π], so the
+    /// reduced energy jumps where one crosses ±π (see [`Search::full_runs`]).
+    eliminated: Vec<usize>,
     /// Each elimination's rigid piece of the chain, in order (none for a straight fold).
     rigid: Vec<Rigid>,
 }
@@ -243,7 +246,7 @@ fn plan(f: &GeneralDesign, set: &ActiveSet) -> Option<Plan> {
             elims.push((c, j));
             low = i + 1;
         }
-        let eliminated = elims.iter().map(|e| e.1).collect();
+        let eliminated: Vec<usize> = elims.iter().map(|e| e.1).collect();
         (Kind::Multi { elims, palm }, eliminated, !palm)
     };
     let top = finger.iter().filter_map(|&c| phalanx_of(c)).max()?;
@@ -270,6 +273,7 @@ fn plan(f: &GeneralDesign, set: &ActiveSet) -> Option<Plan> {
         y_param,
         decoupled,
         elims,
+        eliminated,
         rigid,
     })
 }
@@ -519,6 +523,44 @@ fn margin_along(
     Some([m, d1, d2])
 }
 
+/// Π over the eliminated joints of sin θj at the parameters `at(x)` (a line through parameter
+/// space), with its first two derivatives in x. It is smooth where the manifold is defined (sin
+/// does not see the wrap of θj into (-π, π]) and vanishes where an eliminated joint crosses 0 or
+/// the seam ±π; [`at_seam`] tells the two apart.
+fn seam_along(
+    f: &GeneralDesign,
+    plan: &Plan,
+    branches: u32,
+    at: impl Fn(Dual2_64) -> Vec<Dual2_64>,
+    x: f64,
+) -> Option<[f64; 3]> {
+    let (v, d1, d2) = second_derivative(
+        |x| {
+            let (theta, _) = configure(f, plan, &at(x), branches)?;
+            Some(
+                plan.eliminated
+                    .iter()
+                    .fold(Dual2_64::from(1.0), |acc, &j| acc * theta[j].sin()),
+            )
+        },
+        x,
+    )?;
+    Some([v, d1, d2])
+}
+
+/// Whether the manifold point at `params` has an eliminated joint on the seam θj = ±π: of the
+/// factors of [`seam_along`], the one nearest zero belongs to a joint with cos θj < 0.
+fn at_seam(f: &GeneralDesign, plan: &Plan, branches: u32, params: &[f64]) -> bool {
+    let Some((theta, _)) = configure::<f64>(f, plan, params, branches) else {
+        return false;
+    };
+    plan.eliminated
+        .iter()
+        .map(|&j| theta[j])
+        .min_by(|a, b| a.sin().abs().total_cmp(&b.sin().abs()))
+        .is_some_and(|t| t.cos() < 0.0)
+}
+
 /// V on the manifold at `params`.
 fn reduced_energy<D: DualNum<Primitive = f64>>(
     f: &GeneralDesign,
@@ -624,15 +666,20 @@ fn roots_1d(
     roots_in_runs(&defined_runs(&margin, count, lo, hi), eval)
 }
 
+/// The runs searched by [`roots_in_runs`]: each kept 1e-10 of its length clear of its ends,
+/// where a margin vanishes (the eliminations' acos is singular there) or the seam is.
+fn padded(runs: &[(f64, f64)]) -> impl Iterator<Item = (f64, f64)> + '_ {
+    runs.iter().filter_map(|&(a, b)| {
+        let pad = 1e-10 * (b - a).max(1e-12);
+        let (a, b) = (a + pad, b - pad);
+        (b > a).then_some((a, b))
+    })
+}
+
 /// Every root of g in the runs (complete 1-D search in each); `eval` gives [g, g', g''].
 fn roots_in_runs(runs: &[(f64, f64)], eval: impl Fn(f64) -> Option<[f64; 3]>) -> Vec<f64> {
     let mut out = Vec::new();
-    for &(a, b) in runs {
-        let pad = 1e-10 * (b - a).max(1e-12);
-        let (a, b) = (a + pad, b - pad);
-        if !(b > a) {
-            continue;
-        }
+    for (a, b) in padded(runs) {
         let scale = [a, 0.5 * (a + b), b]
             .into_iter()
             .filter_map(&eval)
@@ -721,13 +768,65 @@ impl Search<'_> {
         runs
     }
 
+    /// The runs of parameter `prefix.len()` (the others held at `prefix`) where the manifold is
+    /// defined (every margin holds), cut where an eliminated joint crosses the seam θj = ±π.
+    ///
+    /// The joint angles live in (-π, π] (GENERAL.md: relative angles; [`joint_domain`]), so an
+    /// eliminated angle is wrapped, and where it crosses ±π the reduced energy jumps (the spring's
+    /// ½ K (θ - θ0)² and the tendon's Fa r θ see θ jump by 2π) along with its derivatives. The
+    /// seam is a boundary of the parameter domain like the margins' roots: the crossings (roots of
+    /// the smooth Π sin θj with cos θj < 0, by the complete 1-D search) cut the runs, and each side
+    /// is searched up to the seam (the 1e-10 relative pad of [`roots_in_runs`]), so that no root of
+    /// V' is lost to a bracket across the jump and no jump is taken for a root.
+    fn full_runs(&self, prefix: &[f64]) -> Rc<Vec<(f64, f64)>> {
+        let level = margin_count(self.f, self.plan);
+        let key = (
+            prefix.iter().map(|x| x.to_bits()).collect::<Vec<u64>>(),
+            level + 1,
+            self.branches,
+        );
+        if let Some(r) = self.cache.0.borrow().get(&key) {
+            return r.clone();
+        }
+        let parent = self.runs(prefix, level);
+        let seam = |x: f64| {
+            seam_along(self.f, self.plan, self.branches, |x| point(prefix, &[x]), x)
+                .unwrap_or([f64::NAN; 3])
+        };
+        let mut runs = Vec::with_capacity(parent.len());
+        for &(lo, hi) in parent.iter() {
+            let pad = 1e-12 * (hi - lo).max(1e-12);
+            let (a, b) = (lo + pad, hi - pad);
+            if !(b > a) {
+                continue;
+            }
+            let scale = [a, 0.5 * (a + b), b]
+                .into_iter()
+                .map(seam)
+                .filter(|v| v[0].is_finite())
+                .map(|v| v[0].abs() + v[1].abs() * (b - a))
+                .fold(1e-300, f64::max);
+            let mut start = lo;
+            for r in all_roots(seam, a, b, CELLS, 1e-14 * (1.0 + a.abs()), 1e-14 * scale) {
+                if at_seam(self.f, self.plan, self.branches, &point(prefix, &[r.x])) {
+                    runs.push((start, r.x));
+                    start = r.x;
+                }
+            }
+            runs.push((start, hi));
+        }
+        let runs = Rc::new(runs);
+        self.cache.0.borrow_mut().insert(key, runs.clone());
+        runs
+    }
+
     /// Every critical point of V on the manifold with the leading parameters held at `prefix`
     /// (full parameter vectors).
     fn critical_points(&self, prefix: &[f64]) -> Vec<Vec<f64>> {
         match self.plan.dim() - prefix.len() {
             0 => vec![prefix.to_vec()],
             1 => {
-                let runs = self.runs(prefix, margin_count(self.f, self.plan));
+                let runs = self.full_runs(prefix);
                 let eval = |x: f64| {
                     let (_, d1, d2, d3) = third_derivative(|x| self.energy(prefix, &[x]), x)?;
                     Some([d1, d2, d3])
@@ -755,7 +854,18 @@ impl Search<'_> {
                 .map_or(0.0, |(_, d)| d.signum())
         };
         let inner = |u: f64| -> Line {
-            let edges = [edge_sign(u, vlo + vpad), edge_sign(u, vhi - vpad)];
+            let mut line = prefix.to_vec();
+            line.push(u);
+            let runs = self.full_runs(&line);
+            // The sign of ∂V/∂v at both ends of v's range and at both sides of every cut (a
+            // margin's root or the seam) inside it: a root curve that leaves or enters through
+            // one of them changes it.
+            let mut edges = vec![edge_sign(u, vlo + vpad)];
+            for (a, b) in padded(&runs) {
+                edges.push(edge_sign(u, a));
+                edges.push(edge_sign(u, b));
+            }
+            edges.push(edge_sign(u, vhi - vpad));
             let eval = |v: f64| {
                 let (_, d1, d2, d3) = third_derivative(
                     |v| self.energy(prefix, &[num_dual::Dual3_64::from(u), v]),
@@ -763,9 +873,6 @@ impl Search<'_> {
                 )?;
                 Some([d1, d2, d3])
             };
-            let mut line = prefix.to_vec();
-            line.push(u);
-            let runs = self.runs(&line, margin_count(f, plan));
             let roots = roots_in_runs(&runs, eval)
                 .into_iter()
                 .filter_map(|v| {
@@ -959,7 +1066,7 @@ fn critical_points(
 /// ∂V/∂v at the two ends of v's range.
 struct Line {
     roots: Vec<(f64, f64)>,
-    edges: [f64; 2],
+    edges: Vec<f64>,
 }
 
 /// Newton seeds between two grid lines of the outer parameter. Where both lines carry as many
