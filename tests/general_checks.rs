@@ -447,12 +447,21 @@ fn scan(g: &GeneralDesign) -> Vec<([f64; 3], f64)> {
     found
 }
 
+/// A number from the environment variable `name`, or `default`.
+fn env_or(name: &str, default: u64) -> u64 {
+    std::env::var(name)
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
+}
+
 proptest! {
     // A fixed seed: the same 24 fingers on every run, so that CI is reproducible. A random run
-    // found the miss that `a_miss_at_the_wrap_seam` below records.
+    // found the miss that `a_miss_at_the_wrap_seam` below records. Run more with, e.g.,
+    // `PROPTEST_CASES=500 DENSE_SCAN_SEED=1 cargo test --release --test general_checks dense_scan`.
     #![proptest_config(ProptestConfig {
-        cases: 24,
-        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5EED_0009),
+        cases: env_or("PROPTEST_CASES", 24) as u32,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(env_or("DENSE_SCAN_SEED", 0x5EED_0009)),
         failure_persistence: None,
         ..ProptestConfig::default()
     })]
@@ -489,14 +498,14 @@ proptest! {
     }
 }
 
-/// KNOWN DEFECT (issue 9, open): the solver misses this equilibrium of the distal arc contact,
-/// found by the dense scan in a random run of the test above. θ3 = -3.116 rad lies 0.026 rad from
-/// the wrap seam θ3 = ±π, where the reduced energy's derivative jumps (the spring term
-/// K3 (θ3 - θ30) jumps with θ3 by 2π). The search treats the reduced energy as smooth there. The
-/// equilibrium folds the distal phalanx back onto the middle one (physically excluded), but the
-/// search must still find it or rule it out by a stated rule. Run with `--ignored` to see it.
+/// A regression (issue 9): the dense scan above, in a random run, found this equilibrium of the
+/// distal arc contact that the solver missed. θ3 = -3.116 rad lies 0.026 rad from the wrap seam
+/// θ3 = ±π, where the reduced energy jumps (the spring's ½ K3 (θ3 - θ30)² and the tendon's
+/// Fa r3 θ3 see θ3 jump by 2π) and the search treated it as smooth. The seam now cuts the search's
+/// runs like a boundary of the domain. The distal phalanx folds back over the middle one; the
+/// model judges no phalanx against its neighbour (docs/general-model.md, "Joint domain"), so it
+/// is reported, here invalid only because the contact lies past the distal tip.
 #[test]
-#[ignore = "known miss at the θ3 = ±π wrap seam, issue 9"]
 fn a_miss_at_the_wrap_seam() {
     let v = [
         20.0,
@@ -527,6 +536,14 @@ fn a_miss_at_the_wrap_seam() {
             && (e.y - y).abs() < 1e-5
     });
     assert!(found, "the solver misses the equilibrium at Y = {y}");
+    let e = find_general_equilibria(&g)
+        .into_iter()
+        .find(|e| (e.y - y).abs() < 1e-5 && e.contacts.len() == 1)
+        .unwrap();
+    // The independent formulation's θ3 (wrapped into (-π, π]) is the solver's.
+    let (_, ts, _) = scan_residual(&g, e.angles[0], e.angles[1]).unwrap();
+    assert!((ts[2] - e.angles[2]).abs() < 1e-9 && (e.angles[2] + 3.1157).abs() < 1e-3);
+    assert_eq!(e.violations, ["beyond_tip"]);
 }
 
 #[test]
