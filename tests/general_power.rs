@@ -197,8 +197,8 @@ mod kkt_scan {
 
     use nalgebra::{DMatrix, DVector};
     use num_dual::{Dual2DVec64, hessian};
+    use rand::RngExt;
     use rand::rngs::ChaCha8Rng;
-    use rand::{RngExt, SeedableRng};
     use rayon::prelude::*;
     use stablegrasp::general::design::{Actuation, GeneralDesign, Phalanx, Profile};
     use stablegrasp::general::equilibria::{
@@ -429,6 +429,12 @@ mod kkt_scan {
             _ => (-PI, PI),
         };
         let free: Vec<usize> = (0..4).filter(|&q| fixed(q).is_none()).collect();
+        // Finer where there are fewer coordinates: about as many points for every set.
+        let n = match free.len() {
+            4 => n,
+            3 => 2 * n,
+            _ => 6 * n,
+        };
         let h: Vec<f64> = free
             .iter()
             .map(|&q| (range(q).1 - range(q).0) / n as f64)
@@ -465,16 +471,11 @@ mod kkt_scan {
                 let (ix, z) = point(idx);
                 for &c in &contacts {
                     let v = gap_at(g, c, &z);
-                    // A cheap bound first: no gradient exceeds the reach of the chain.
-                    if v.abs() > 2.0 * y_top(g) * h.iter().sum::<f64>() {
-                        return None;
-                    }
                     let mut slack = 0.0;
                     for (k, &q) in free.iter().enumerate() {
-                        let (mut a, mut b) = (z, z);
+                        let mut a = z;
                         a[q] += 1e-6;
-                        b[q] -= 1e-6;
-                        let d = (gap_at(g, c, &a) - gap_at(g, c, &b)) / 2e-6;
+                        let d = (gap_at(g, c, &a) - v) / 1e-6;
                         slack += d.abs() * h[k];
                     }
                     if v.abs() > 0.75 * slack {

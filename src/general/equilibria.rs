@@ -184,6 +184,10 @@ struct Plan {
     /// The joints solved for by the eliminations: each is a wrapped angle, (-π, π], so the
     /// reduced energy jumps where one crosses ±π (see [`Search::full_runs`]).
     eliminated: Vec<usize>,
+    /// A contact no joint is solved for (it shares a rigid piece of the chain with the contact
+    /// below it: every joint between them on a bound): its gap is an equation left on the
+    /// manifold of the other constraints.
+    extra: Option<Candidate>,
     /// Each elimination's rigid piece of the chain, in order (none for a straight fold).
     rigid: Vec<Rigid>,
 }
@@ -222,6 +226,7 @@ fn plan(f: &GeneralDesign, set: &ActiveSet) -> Option<Plan> {
     if finger.is_empty() {
         return None;
     }
+    let mut extra = None;
     let (kind, eliminated, y_param) = if !palm && finger.len() == 1 {
         let c = finger[0];
         let i = phalanx_of(c)?;
@@ -242,8 +247,14 @@ fn plan(f: &GeneralDesign, set: &ActiveSet) -> Option<Plan> {
         let mut low = 0;
         for &c in &finger {
             let i = phalanx_of(c)?;
-            let j = (low..=i).rev().find(|&j| free(j))?;
-            elims.push((c, j));
+            // Every joint from the contact below up to this phalanx on a bound: the two contacts
+            // lie on one rigid piece, and no joint is left to solve this one for. Its gap is
+            // then an extra equation on the manifold of the others (see `constrained_points`).
+            match (low..=i).rev().find(|&j| free(j)) {
+                Some(j) => elims.push((c, j)),
+                None if extra.is_none() => extra = Some(c),
+                None => return None,
+            }
             low = i + 1;
         }
         let eliminated: Vec<usize> = elims.iter().map(|e| e.1).collect();
@@ -274,6 +285,7 @@ fn plan(f: &GeneralDesign, set: &ActiveSet) -> Option<Plan> {
         decoupled,
         elims,
         eliminated,
+        extra,
         rigid,
     })
 }
@@ -1062,6 +1074,153 @@ fn critical_points(
     .critical_points(&[])
 }
 
+/// The critical points of V on the manifold of `plan` restricted to the extra contact `c`'s
+/// gap = 0 (see [`Plan::extra`]). With one parameter, the restriction leaves isolated points:
+/// every root of the gap along it (complete 1-D search). With two, the nested search of
+/// [`Search::critical_points_2d`] with the gap in the place of ∂V/∂v: on a grid of the first
+/// parameter u, every root of the gap in v traces the curve gap = 0, along which V is stationary
+/// where w = V_u g_v - V_v g_u changes sign (∇V parallel to ∇g, the Lagrange condition); such a
+/// change between grid lines seeds Newton's method on (g, w) = 0. More parameters (four or more
+/// phalanges with such a set) are not searched.
+fn constrained_points(
+    f: &GeneralDesign,
+    plan: &Plan,
+    c: Candidate,
+    branches: u32,
+    cache: &RunCache,
+) -> Vec<Vec<f64>> {
+    let s = Search {
+        f,
+        plan,
+        branches,
+        cache,
+    };
+    let gap_at = |params: &[Dual2_64]| -> Option<Dual2_64> {
+        let (theta, y) = configure(f, plan, params, branches)?;
+        let (jj, ph) = chain(f, &theta);
+        Some(gap(f, c, &jj, &ph, &y?))
+    };
+    match plan.dim() {
+        1 => {
+            let runs = s.full_runs(&[]);
+            let eval = |x: f64| {
+                let (g, d1, d2) = second_derivative(|x| gap_at(&[x]), x)?;
+                Some([g, d1, d2])
+            };
+            roots_in_runs(&runs, eval)
+                .into_iter()
+                .map(|x| vec![x])
+                .collect()
+        }
+        2 => {
+            // g, ∇g, ∇²g and ∇V, ∇²V in the two parameters.
+            let both = |x: [f64; 2]| -> Option<(f64, [f64; 2], [f64; 4], [f64; 2], [f64; 4])> {
+                let at = SVector::<f64, 2>::from(x);
+                let (g, gg, gh) = hessian(
+                    |p: SVector<Dual2SVec64<2>, 2>| {
+                        let (theta, y) = configure(f, plan, &[p[0], p[1]], branches)?;
+                        let (jj, ph) = chain(f, &theta);
+                        Some(gap(f, c, &jj, &ph, &y?))
+                    },
+                    &at,
+                )?;
+                let (_, vg, vh) = hessian(
+                    |p: SVector<Dual2SVec64<2>, 2>| s.energy(&[], &[p[0], p[1]]),
+                    &at,
+                )?;
+                Some((
+                    g,
+                    [gg[0], gg[1]],
+                    [gh[(0, 0)], gh[(0, 1)], gh[(1, 0)], gh[(1, 1)]],
+                    [vg[0], vg[1]],
+                    [vh[(0, 0)], vh[(0, 1)], vh[(1, 0)], vh[(1, 1)]],
+                ))
+            };
+            let w_of = |gg: [f64; 2], vg: [f64; 2]| vg[0] * gg[1] - vg[1] * gg[0];
+            let (ulo, uhi) = param_domain(f, plan, 0);
+            let (vlo, vhi) = param_domain(f, plan, 1);
+            let pad = 1e-9 * (uhi - ulo);
+            let gap_sign = |u: f64, v: f64| {
+                gap_at(&[Dual2_64::from(u), Dual2_64::from(v)]).map_or(0.0, |g| g.re.signum())
+            };
+            let inner = |u: f64| -> Line {
+                let runs = s.full_runs(&[u]);
+                let mut edges = Vec::new();
+                for (a, b) in padded(&runs) {
+                    edges.push(gap_sign(u, a));
+                    edges.push(gap_sign(u, b));
+                }
+                let eval = |v: f64| {
+                    let (g, d1, d2) = second_derivative(|v| gap_at(&[Dual2_64::from(u), v]), v)?;
+                    Some([g, d1, d2])
+                };
+                let roots = roots_in_runs(&runs, eval)
+                    .into_iter()
+                    .filter_map(|v| {
+                        let (_, gg, _, vg, _) = both([u, v])?;
+                        Some((v, w_of(gg, vg)))
+                    })
+                    .collect();
+                Line { roots, edges }
+            };
+            let us: Vec<f64> = (0..=OUTER)
+                .map(|k| ulo + pad + (uhi - ulo - 2.0 * pad) * k as f64 / OUTER as f64)
+                .collect();
+            let lines: Vec<Line> = us.iter().map(|&u| inner(u)).collect();
+            let mut seeds = Vec::new();
+            for k in 0..OUTER {
+                seed_between(
+                    &inner,
+                    (us[k], &lines[k]),
+                    (us[k + 1], &lines[k + 1]),
+                    0,
+                    &mut seeds,
+                );
+            }
+            let mut out: Vec<Vec<f64>> = Vec::new();
+            'seed: for seed in seeds {
+                let mut x = seed;
+                for _ in 0..40 {
+                    let Some((g, gg, gh, vg, vh)) = both(x) else {
+                        continue 'seed;
+                    };
+                    let w = w_of(gg, vg);
+                    let wu = vh[0] * gg[1] + vg[0] * gh[1] - vh[1] * gg[0] - vg[1] * gh[0];
+                    let wv = vh[2] * gg[1] + vg[0] * gh[3] - vh[3] * gg[0] - vg[1] * gh[2];
+                    let det = gg[0] * wv - gg[1] * wu;
+                    if !(det.abs() > 0.0) {
+                        continue 'seed;
+                    }
+                    let step = [(g * wv - gg[1] * w) / det, (gg[0] * w - wu * g) / det];
+                    x = [x[0] - step[0], x[1] - step[1]];
+                    if !(x[0] > ulo && x[0] < uhi && x[1] > vlo && x[1] < vhi) {
+                        continue 'seed;
+                    }
+                    if step[0].abs() + step[1].abs() < 1e-13 * (1.0 + x[0].abs() + x[1].abs()) {
+                        break;
+                    }
+                }
+                let Some((g, gg, _, vg, _)) = both(x) else {
+                    continue;
+                };
+                let scale = 1.0 + f.robj;
+                let ok = g.abs() < 1e-9 * scale
+                    && w_of(gg, vg).abs()
+                        < 1e-7 * scale * (1.0 + gg[0].hypot(gg[1]) * vg[0].hypot(vg[1]));
+                if ok
+                    && !out
+                        .iter()
+                        .any(|o| (o[0] - x[0]).abs() < 1e-9 && (o[1] - x[1]).abs() < 1e-9)
+                {
+                    out.push(x.to_vec());
+                }
+            }
+            out
+        }
+        _ => Vec::new(),
+    }
+}
+
 /// The roots (v, ∂V/∂u) of ∂V/∂v on one grid line of the outer parameter u, and the sign of
 /// ∂V/∂v at the two ends of v's range.
 struct Line {
@@ -1308,7 +1467,11 @@ fn search(f: &GeneralDesign, set: &ActiveSet, plan: &Plan, out: &mut Vec<General
     let plan = plan.clone();
     let cache = RunCache::default();
     for branches in 0..(1u32 << plan.elims) {
-        for params in critical_points(f, &plan, branches, &cache) {
+        let points = match plan.extra {
+            Some(c) => constrained_points(f, &plan, c, branches, &cache),
+            None => critical_points(f, &plan, branches, &cache),
+        };
+        for params in points {
             let Some((theta, y)) = configure::<f64>(f, &plan, &params, branches) else {
                 continue;
             };
