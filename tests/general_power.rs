@@ -623,3 +623,53 @@ fn multi_contact_equilibria_match_a_kkt_scan_on_three_phalanx_fingers() {
     }
     assert!(checked >= 3, "only {checked} scan equilibria");
 }
+
+/// A regression the KKT scan found (seed 9, case 1): with joint 3 on its lower bound, the palm
+/// and the profiles of phalanges 2 and 3 touch the object at θ = (1.2486, -1.1740, θ3,min),
+/// Y = Robj. Phalanges 2 and 3 are one rigid piece there, so no joint was left to solve the
+/// distal contact for, and the solver skipped the set.
+#[test]
+fn two_contacts_on_one_rigid_piece() {
+    use stablegrasp::general::design::{Actuation, Phalanx, Profile};
+    use stablegrasp::general::equilibria::{ActiveSet, BoundKind, equilibria_of};
+    let ph = |length: f64, thickness: f64, stiffness: f64, rest: f64, min: Option<f64>| Phalanx {
+        length,
+        thickness,
+        profile: Profile::Straight,
+        min,
+        max: None,
+        stiffness,
+        rest,
+    };
+    let g = GeneralDesign {
+        l0: 38.83622710559307,
+        robj: 19.63276198034209,
+        phalanges: vec![
+            ph(42.1092286026791, 2.774423181075607, 75.88019025469504, 0.43752408722028213, None),
+            ph(43.48177526403465, 2.5202763085726194, 54.1183059098121, -0.05198836012657593, None),
+            ph(66.33578638218899, 9.83937294663524, 0.0, 0.284998521273112, Some(-0.7983668134847802)),
+        ],
+        actuation: Actuation::Tendon {
+            force: 10.0,
+            pulleys: vec![7.023393344211543, 13.724270444079773, 4.986815937828527],
+        },
+    };
+    let set = ActiveSet {
+        contacts: vec![Candidate::Palm, Candidate::Profile(1), Candidate::Profile(2)],
+        limits: vec![(2, BoundKind::Min)],
+    };
+    let t = [1.2485888931520042, -1.174014918159935];
+    // The scan (independent of the solver) sees it ...
+    let found = kkt_scan::scan(&g, &set, 24);
+    assert!(found.iter().any(|z| (z[0] - t[0]).abs() < 1e-6 && (z[1] - t[1]).abs() < 1e-6));
+    // ... and so does the solver now, a KKT point of the scan's formulation.
+    let solver = equilibria_of(&g, &set);
+    let e = solver
+        .iter()
+        .find(|e| (e.angles[0] - t[0]).abs() < 1e-6 && (e.angles[1] - t[1]).abs() < 1e-6)
+        .unwrap_or_else(|| panic!("missed: {solver:#?}"));
+    assert!((e.y - g.robj).abs() < 1e-9);
+    kkt_scan::check_kkt(&g, &set, e).unwrap();
+    // Through the whole search too.
+    assert!(find_general_equilibria(&g).iter().any(|x| x == e));
+}
