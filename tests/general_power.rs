@@ -276,7 +276,11 @@ mod kkt_scan {
     }
 
     /// The gap of `c`, its gradient and its Hessian in z, exact (num-dual).
-    fn gap_derivatives(g: &GeneralDesign, c: Candidate, z: &[f64]) -> (f64, DVector<f64>, DMatrix<f64>) {
+    fn gap_derivatives(
+        g: &GeneralDesign,
+        c: Candidate,
+        z: &[f64],
+    ) -> (f64, DVector<f64>, DMatrix<f64>) {
         hessian(
             |q: DVector<Dual2DVec64>| {
                 let s = q.as_slice();
@@ -326,7 +330,11 @@ mod kkt_scan {
     }
 
     /// Least-squares multipliers of ∇V = Jᵀλ and the residual.
-    fn residual(g: &GeneralDesign, rows: &[DVector<f64>], z: &[f64]) -> (DVector<f64>, DVector<f64>) {
+    fn residual(
+        g: &GeneralDesign,
+        rows: &[DVector<f64>],
+        z: &[f64],
+    ) -> (DVector<f64>, DVector<f64>) {
         let jac = DMatrix::from_fn(rows.len(), 4, |a, b| rows[a][b]);
         let gv = grad_v(g, z);
         let lambda = jac
@@ -398,7 +406,8 @@ mod kkt_scan {
             return false;
         }
         let palm = set.contacts.contains(&Candidate::Palm);
-        if !palm && !(z[3] > g.robj + eps && z[3] < y_top(g) - eps) {
+        let y_inside = z[3] > g.robj + eps && z[3] < y_top(g) - eps;
+        if !palm && !y_inside {
             return false;
         }
         let (joints, phis) = chain(g, &z[..3]);
@@ -456,15 +465,15 @@ mod kkt_scan {
                 ix.push(i);
                 z[q] = range(q).0 + 1e-6 + (h[k] * n as f64 - 2e-6) * i as f64 / n as f64;
             }
-            for q in 0..4 {
+            for (q, zq) in z.iter_mut().enumerate() {
                 if let Some(v) = fixed(q) {
-                    z[q] = v;
+                    *zq = v;
                 }
             }
             (ix, z)
         };
-        // The gaps' tube: |g| at most what its gradient (central differences) changes over
-        // a cell, with a factor 1.5 for its curvature.
+        // The gaps' tube: |g| at most 0.75 of what its gradient (forward differences) can
+        // change it over a cell: every point within half a cell of the manifold passes.
         let tube: Vec<(Vec<usize>, [f64; 4], f64)> = (0..total)
             .into_par_iter()
             .filter_map(|idx| {
@@ -522,10 +531,7 @@ mod kkt_scan {
             })
             .map(|(_, z, _)| *z)
             .collect();
-        let polished: Vec<[f64; 4]> = seeds
-            .par_iter()
-            .filter_map(|z| polish(g, set, z))
-            .collect();
+        let polished: Vec<[f64; 4]> = seeds.par_iter().filter_map(|z| polish(g, set, z)).collect();
         let mut found: Vec<[f64; 4]> = Vec::new();
         for z in polished {
             if inside(g, set, &z)
@@ -540,7 +546,11 @@ mod kkt_scan {
     }
 
     /// Nothing invented: the solver's equilibrium satisfies the KKT system written here.
-    pub fn check_kkt(g: &GeneralDesign, set: &ActiveSet, e: &GeneralEquilibrium) -> Result<(), String> {
+    pub fn check_kkt(
+        g: &GeneralDesign,
+        set: &ActiveSet,
+        e: &GeneralEquilibrium,
+    ) -> Result<(), String> {
         let mut z = e.angles.clone();
         z.push(e.y);
         let k = constraints(g, set, &z);
@@ -579,8 +589,10 @@ mod kkt_scan {
             let found = scan(g, &set, n);
             for z in &found {
                 assert!(
-                    solver.iter().any(|e| (0..3).all(|q| (e.angles[q] - z[q]).abs() < 1e-6)
-                        && (e.y - z[3]).abs() < 1e-6),
+                    solver
+                        .iter()
+                        .any(|e| (0..3).all(|q| (e.angles[q] - z[q]).abs() < 1e-6)
+                            && (e.y - z[3]).abs() < 1e-6),
                     "{label}: {set:?}: the scan found θ = {:?}, Y = {} which the solver \
                      missed: {solver:#?}\n{g:?}",
                     &z[..3],
@@ -645,9 +657,27 @@ fn two_contacts_on_one_rigid_piece() {
         l0: 38.83622710559307,
         robj: 19.63276198034209,
         phalanges: vec![
-            ph(42.1092286026791, 2.774423181075607, 75.88019025469504, 0.43752408722028213, None),
-            ph(43.48177526403465, 2.5202763085726194, 54.1183059098121, -0.05198836012657593, None),
-            ph(66.33578638218899, 9.83937294663524, 0.0, 0.284998521273112, Some(-0.7983668134847802)),
+            ph(
+                42.1092286026791,
+                2.774423181075607,
+                75.88019025469504,
+                0.43752408722028213,
+                None,
+            ),
+            ph(
+                43.48177526403465,
+                2.5202763085726194,
+                54.1183059098121,
+                -0.05198836012657593,
+                None,
+            ),
+            ph(
+                66.33578638218899,
+                9.83937294663524,
+                0.0,
+                0.284998521273112,
+                Some(-0.7983668134847802),
+            ),
         ],
         actuation: Actuation::Tendon {
             force: 10.0,
@@ -655,13 +685,21 @@ fn two_contacts_on_one_rigid_piece() {
         },
     };
     let set = ActiveSet {
-        contacts: vec![Candidate::Palm, Candidate::Profile(1), Candidate::Profile(2)],
+        contacts: vec![
+            Candidate::Palm,
+            Candidate::Profile(1),
+            Candidate::Profile(2),
+        ],
         limits: vec![(2, BoundKind::Min)],
     };
     let t = [1.2485888931520042, -1.174014918159935];
     // The scan (independent of the solver) sees it ...
     let found = kkt_scan::scan(&g, &set, 24);
-    assert!(found.iter().any(|z| (z[0] - t[0]).abs() < 1e-6 && (z[1] - t[1]).abs() < 1e-6));
+    assert!(
+        found
+            .iter()
+            .any(|z| (z[0] - t[0]).abs() < 1e-6 && (z[1] - t[1]).abs() < 1e-6)
+    );
     // ... and so does the solver now, a KKT point of the scan's formulation.
     let solver = equilibria_of(&g, &set);
     let e = solver

@@ -17,6 +17,17 @@
 //!   envelope theorem: ∂V/∂Y vanishes there).
 //! - Several contacts: each eliminates a joint; the remaining joint angles and Y (unless the palm
 //!   fixes Y = Robj) parametrize the manifold, and equilibria are critical points of V on it.
+//!   A contact on the same rigid piece as the contact below it (every joint between on a bound)
+//!   has no joint to eliminate: its gap is left as one equation on the others' manifold, and the
+//!   equilibria are its roots there (one parameter) or the critical points of V along it (two;
+//!   see `constrained_points`).
+//!
+//! The domain (docs/general-model.md, "Joint domain"): θ1 in (0, π), the relative angles in
+//! (-π, π], Y in (Robj, Ytop). An eliminated joint's angle is wrapped into (-π, π], so the
+//! reduced energy jumps where it crosses the seam ±π; the seam cuts the 1-D search's runs like a
+//! boundary of the domain (`Search::full_runs`). A phalanx folded onto its neighbour is
+//! reported and judged by the violations below only: the phalanges are their profiles, with no
+//! body to test one against another.
 //!
 //! Free joints above every contact enter no constraint, and V is separable: each sits at a root of
 //! its own torque, found alone (complete 1-D search) and then held. With one parameter left, the
@@ -605,6 +616,9 @@ fn y_top(f: &GeneralDesign) -> f64 {
 
 /// Sampling cells of each 1-D search; the dense-scan tests check this resolution.
 const CELLS: usize = 48;
+/// Sampling cells of the test for where an eliminated angle may cross the seam ±π
+/// (`Search::full_runs`).
+const SEAM_CELLS: usize = 12;
 /// Grid lines of the outer parameter of a 2-D search.
 const OUTER: usize = 64;
 
@@ -787,7 +801,8 @@ impl Search<'_> {
     /// eliminated angle is wrapped, and where it crosses ±π the reduced energy jumps (the spring's
     /// ½ K (θ - θ0)² and the tendon's Fa r θ see θ jump by 2π) along with its derivatives. The
     /// seam is a boundary of the parameter domain like the margins' roots: the crossings (roots of
-    /// the smooth Π sin θj with cos θj < 0, by the complete 1-D search) cut the runs, and each side
+    /// the smooth Π sin θj with cos θj < 0, by the complete 1-D search in every cell of the
+    /// sampling grid that an angle could cross the seam in) cut the runs, and each side
     /// is searched up to the seam (the 1e-10 relative pad of [`roots_in_runs`]), so that no root of
     /// V' is lost to a bracket across the jump and no jump is taken for a root.
     fn full_runs(&self, prefix: &[f64]) -> Rc<Vec<(f64, f64)>> {
@@ -805,6 +820,22 @@ impl Search<'_> {
             seam_along(self.f, self.plan, self.branches, |x| point(prefix, &[x]), x)
                 .unwrap_or([f64::NAN; 3])
         };
+        let angles = |x: f64| -> Option<Vec<f64>> {
+            let (theta, _) =
+                configure::<f64>(self.f, self.plan, &point(prefix, &[x]), self.branches)?;
+            Some(self.plan.eliminated.iter().map(|&j| theta[j]).collect())
+        };
+        // A cell of the sampling grid whose ends keep every eliminated angle further from the
+        // seam than twice (plus 0.02 rad) what it moves between them cannot reach the seam
+        // unless the angle turns back within the cell after travelling that far; the other cells
+        // get the complete 1-D search for the seam.
+        let clear = |p: &Option<Vec<f64>>, q: &Option<Vec<f64>>| match (p, q) {
+            (Some(p), Some(q)) => p.iter().zip(q).all(|(s, t)| {
+                let moved = (t - s).abs();
+                (PI - s.abs()).min(PI - t.abs()) > 2.0 * moved + 0.02
+            }),
+            _ => false,
+        };
         let mut runs = Vec::with_capacity(parent.len());
         for &(lo, hi) in parent.iter() {
             let pad = 1e-12 * (hi - lo).max(1e-12);
@@ -812,17 +843,29 @@ impl Search<'_> {
             if !(b > a) {
                 continue;
             }
-            let scale = [a, 0.5 * (a + b), b]
-                .into_iter()
-                .map(seam)
-                .filter(|v| v[0].is_finite())
-                .map(|v| v[0].abs() + v[1].abs() * (b - a))
-                .fold(1e-300, f64::max);
+            let xs: Vec<f64> = (0..=SEAM_CELLS)
+                .map(|i| a + (b - a) * i as f64 / SEAM_CELLS as f64)
+                .collect();
+            let samples: Vec<Option<Vec<f64>>> = xs.iter().map(|&x| angles(x)).collect();
             let mut start = lo;
-            for r in all_roots(seam, a, b, CELLS, 1e-14 * (1.0 + a.abs()), 1e-14 * scale) {
-                if at_seam(self.f, self.plan, self.branches, &point(prefix, &[r.x])) {
-                    runs.push((start, r.x));
-                    start = r.x;
+            for i in 0..SEAM_CELLS {
+                if clear(&samples[i], &samples[i + 1]) {
+                    continue;
+                }
+                let (p, q) = (xs[i], xs[i + 1]);
+                let scale = [p, 0.5 * (p + q), q]
+                    .into_iter()
+                    .map(seam)
+                    .filter(|v| v[0].is_finite())
+                    .map(|v| v[0].abs() + v[1].abs() * (q - p))
+                    .fold(1e-300, f64::max);
+                for r in all_roots(seam, p, q, 2, 1e-14 * (1.0 + p.abs()), 1e-14 * scale) {
+                    if r.x > start
+                        && at_seam(self.f, self.plan, self.branches, &point(prefix, &[r.x]))
+                    {
+                        runs.push((start, r.x));
+                        start = r.x;
+                    }
                 }
             }
             runs.push((start, hi));
@@ -1074,6 +1117,9 @@ fn critical_points(
     .critical_points(&[])
 }
 
+/// g, ∇g, ∇²g (row-major) and ∇V, ∇²V in two parameters.
+type GapAndEnergy = (f64, [f64; 2], [f64; 4], [f64; 2], [f64; 4]);
+
 /// The critical points of V on the manifold of `plan` restricted to the extra contact `c`'s
 /// gap = 0 (see [`Plan::extra`]). With one parameter, the restriction leaves isolated points:
 /// every root of the gap along it (complete 1-D search). With two, the nested search of
@@ -1114,7 +1160,7 @@ fn constrained_points(
         }
         2 => {
             // g, ∇g, ∇²g and ∇V, ∇²V in the two parameters.
-            let both = |x: [f64; 2]| -> Option<(f64, [f64; 2], [f64; 4], [f64; 2], [f64; 4])> {
+            let both = |x: [f64; 2]| -> Option<GapAndEnergy> {
                 let at = SVector::<f64, 2>::from(x);
                 let (g, gg, gh) = hessian(
                     |p: SVector<Dual2SVec64<2>, 2>| {
