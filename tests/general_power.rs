@@ -711,3 +711,76 @@ fn two_contacts_on_one_rigid_piece() {
     // Through the whole search too.
     assert!(find_general_equilibria(&g).iter().any(|x| x == e));
 }
+
+/// Found by the KKT scan with `KKT_SCAN_SEED=1` (case 0): the palm and the distal end corner
+/// touch the object with θ3 = -3.0249 rad, 0.117 rad from the wrap seam (and past θ3's lower
+/// bound, so invalid: `exceeds_limit`). KNOWN DEFECT (issue 9, open): the solver still misses
+/// it; not the seam cut (searching every sampling cell for the seam misses it too), so probably
+/// the 2-D search's pairing of root curves or its Newton step. Run with `--ignored` to see it.
+#[test]
+#[ignore = "known miss of the palm + distal corner search, issue 9"]
+fn palm_and_distal_corner_near_the_seam() {
+    use stablegrasp::general::design::{Actuation, Phalanx, Profile};
+    use stablegrasp::general::equilibria::{ActiveSet, equilibria_of};
+    let ph = |length: f64, thickness: f64, profile: Profile, stiffness: f64, rest: f64| Phalanx {
+        length,
+        thickness,
+        profile,
+        min: None,
+        max: None,
+        stiffness,
+        rest,
+    };
+    let mut g = GeneralDesign {
+        l0: 32.07456990994544,
+        robj: 11.607674178595639,
+        phalanges: vec![
+            ph(
+                46.34762365214951,
+                2.131830671043326,
+                Profile::Straight,
+                0.0,
+                -0.03891182679308425,
+            ),
+            ph(
+                54.330286253500084,
+                1.7316274114011239,
+                Profile::Straight,
+                56.52992576684494,
+                -0.4005404771688904,
+            ),
+            ph(
+                74.64129493605984,
+                9.123549281413304,
+                Profile::Arc {
+                    radius: 239.95232061232517,
+                },
+                22.41829802191699,
+                -0.366756087574692,
+            ),
+        ],
+        actuation: Actuation::Tendon {
+            force: 10.0,
+            pulleys: vec![4.137137749684179, 5.694845953878748, 6.8115775577867055],
+        },
+    };
+    g.phalanges[2].min = Some(-0.8026655637746937);
+    let set = ActiveSet {
+        contacts: vec![Candidate::Palm, Candidate::Corner(2)],
+        limits: vec![],
+    };
+    let t = [0.12717271931511803, 0.2539818791832753, -3.0249171988914254];
+    let found = kkt_scan::scan(&g, &set, 24);
+    assert!(
+        found
+            .iter()
+            .any(|z| (0..3).all(|q| (z[q] - t[q]).abs() < 1e-6))
+    );
+    let solver = equilibria_of(&g, &set);
+    let e = solver
+        .iter()
+        .find(|e| (0..3).all(|q| (e.angles[q] - t[q]).abs() < 1e-6))
+        .unwrap_or_else(|| panic!("missed: {solver:#?}"));
+    kkt_scan::check_kkt(&g, &set, e).unwrap();
+    assert!(e.violations.iter().any(|v| v == "exceeds_limit"), "{e:?}");
+}
