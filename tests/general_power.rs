@@ -717,6 +717,9 @@ fn two_contacts_on_one_rigid_piece() {
 /// bound, so invalid: `exceeds_limit`). KNOWN DEFECT (issue 9, open): the solver still misses
 /// it; not the seam cut (searching every sampling cell for the seam misses it too), so probably
 /// the 2-D search's pairing of root curves or its Newton step. Run with `--ignored` to see it.
+/// The same set misses elsewhere, far from the seam too: `KKT_SCAN_SEED=2` case 2 ({palm, corner
+/// 3}, θ = (1.5485, 2.7013, 2.2400)) and `KKT_SCAN_SEED=3` case 3 ({palm, profile 1, corner 3},
+/// θ3 = -3.0343).
 #[test]
 #[ignore = "known miss of the palm + distal corner search, issue 9"]
 fn palm_and_distal_corner_near_the_seam() {
