@@ -17,6 +17,17 @@
 //!   envelope theorem: ∂V/∂Y vanishes there).
 //! - Several contacts: each eliminates a joint; the remaining joint angles and Y (unless the palm
 //!   fixes Y = Robj) parametrize the manifold, and equilibria are critical points of V on it.
+//!   A contact on the same rigid piece as the contact below it (every joint between on a bound)
+//!   has no joint to eliminate: its gap is left as one equation on the others' manifold, and the
+//!   equilibria are its roots there (one parameter) or the critical points of V along it (two;
+//!   see `constrained_points`).
+//!
+//! The domain (docs/general-model.md, "Joint domain"): θ1 in (0, π), the relative angles in
+//! (-π, π], Y in (Robj, Ytop). An eliminated joint's angle is wrapped into (-π, π], so the
+//! reduced energy jumps where it crosses the seam ±π; the seam cuts the 1-D search's runs like a
+//! boundary of the domain (`Search::full_runs`). A phalanx folded onto its neighbour is
+//! reported and judged by the violations below only: the phalanges are their profiles, with no
+//! body to test one against another.
 //!
 //! Free joints above every contact enter no constraint, and V is separable: each sits at a root of
 //! its own torque, found alone (complete 1-D search) and then held. With one parameter left, the
@@ -181,6 +192,13 @@ struct Plan {
     decoupled: Vec<usize>,
     /// Number of eliminations (2^n branch combinations).
     elims: usize,
+    /// The joints solved for by the eliminations: each is a wrapped angle, (-π, π], so the
+    /// reduced energy jumps where one crosses ±π (see [`Search::full_runs`]).
+    eliminated: Vec<usize>,
+    /// A contact no joint is solved for (it shares a rigid piece of the chain with the contact
+    /// below it: every joint between them on a bound): its gap is an equation left on the
+    /// manifold of the other constraints.
+    extra: Option<Candidate>,
     /// Each elimination's rigid piece of the chain, in order (none for a straight fold).
     rigid: Vec<Rigid>,
 }
@@ -219,6 +237,7 @@ fn plan(f: &GeneralDesign, set: &ActiveSet) -> Option<Plan> {
     if finger.is_empty() {
         return None;
     }
+    let mut extra = None;
     let (kind, eliminated, y_param) = if !palm && finger.len() == 1 {
         let c = finger[0];
         let i = phalanx_of(c)?;
@@ -239,11 +258,17 @@ fn plan(f: &GeneralDesign, set: &ActiveSet) -> Option<Plan> {
         let mut low = 0;
         for &c in &finger {
             let i = phalanx_of(c)?;
-            let j = (low..=i).rev().find(|&j| free(j))?;
-            elims.push((c, j));
+            // Every joint from the contact below up to this phalanx on a bound: the two contacts
+            // lie on one rigid piece, and no joint is left to solve this one for. Its gap is
+            // then an extra equation on the manifold of the others (see `constrained_points`).
+            match (low..=i).rev().find(|&j| free(j)) {
+                Some(j) => elims.push((c, j)),
+                None if extra.is_none() => extra = Some(c),
+                None => return None,
+            }
             low = i + 1;
         }
-        let eliminated = elims.iter().map(|e| e.1).collect();
+        let eliminated: Vec<usize> = elims.iter().map(|e| e.1).collect();
         (Kind::Multi { elims, palm }, eliminated, !palm)
     };
     let top = finger.iter().filter_map(|&c| phalanx_of(c)).max()?;
@@ -270,6 +295,8 @@ fn plan(f: &GeneralDesign, set: &ActiveSet) -> Option<Plan> {
         y_param,
         decoupled,
         elims,
+        eliminated,
+        extra,
         rigid,
     })
 }
@@ -519,6 +546,44 @@ fn margin_along(
     Some([m, d1, d2])
 }
 
+/// Π over the eliminated joints of sin θj at the parameters `at(x)` (a line through parameter
+/// space), with its first two derivatives in x. It is smooth where the manifold is defined (sin
+/// does not see the wrap of θj into (-π, π]) and vanishes where an eliminated joint crosses 0 or
+/// the seam ±π; [`at_seam`] tells the two apart.
+fn seam_along(
+    f: &GeneralDesign,
+    plan: &Plan,
+    branches: u32,
+    at: impl Fn(Dual2_64) -> Vec<Dual2_64>,
+    x: f64,
+) -> Option<[f64; 3]> {
+    let (v, d1, d2) = second_derivative(
+        |x| {
+            let (theta, _) = configure(f, plan, &at(x), branches)?;
+            Some(
+                plan.eliminated
+                    .iter()
+                    .fold(Dual2_64::from(1.0), |acc, &j| acc * theta[j].sin()),
+            )
+        },
+        x,
+    )?;
+    Some([v, d1, d2])
+}
+
+/// Whether the manifold point at `params` has an eliminated joint on the seam θj = ±π: of the
+/// factors of [`seam_along`], the one nearest zero belongs to a joint with cos θj < 0.
+fn at_seam(f: &GeneralDesign, plan: &Plan, branches: u32, params: &[f64]) -> bool {
+    let Some((theta, _)) = configure::<f64>(f, plan, params, branches) else {
+        return false;
+    };
+    plan.eliminated
+        .iter()
+        .map(|&j| theta[j])
+        .min_by(|a, b| a.sin().abs().total_cmp(&b.sin().abs()))
+        .is_some_and(|t| t.cos() < 0.0)
+}
+
 /// V on the manifold at `params`.
 fn reduced_energy<D: DualNum<Primitive = f64>>(
     f: &GeneralDesign,
@@ -551,6 +616,9 @@ fn y_top(f: &GeneralDesign) -> f64 {
 
 /// Sampling cells of each 1-D search; the dense-scan tests check this resolution.
 const CELLS: usize = 48;
+/// Sampling cells of the test for where an eliminated angle may cross the seam ±π
+/// (`Search::full_runs`).
+const SEAM_CELLS: usize = 12;
 /// Grid lines of the outer parameter of a 2-D search.
 const OUTER: usize = 64;
 
@@ -624,15 +692,20 @@ fn roots_1d(
     roots_in_runs(&defined_runs(&margin, count, lo, hi), eval)
 }
 
+/// The runs searched by [`roots_in_runs`]: each kept 1e-10 of its length clear of its ends,
+/// where a margin vanishes (the eliminations' acos is singular there) or the seam is.
+fn padded(runs: &[(f64, f64)]) -> impl Iterator<Item = (f64, f64)> + '_ {
+    runs.iter().filter_map(|&(a, b)| {
+        let pad = 1e-10 * (b - a).max(1e-12);
+        let (a, b) = (a + pad, b - pad);
+        (b > a).then_some((a, b))
+    })
+}
+
 /// Every root of g in the runs (complete 1-D search in each); `eval` gives [g, g', g''].
 fn roots_in_runs(runs: &[(f64, f64)], eval: impl Fn(f64) -> Option<[f64; 3]>) -> Vec<f64> {
     let mut out = Vec::new();
-    for &(a, b) in runs {
-        let pad = 1e-10 * (b - a).max(1e-12);
-        let (a, b) = (a + pad, b - pad);
-        if !(b > a) {
-            continue;
-        }
+    for (a, b) in padded(runs) {
         let scale = [a, 0.5 * (a + b), b]
             .into_iter()
             .filter_map(&eval)
@@ -721,13 +794,94 @@ impl Search<'_> {
         runs
     }
 
+    /// The runs of parameter `prefix.len()` (the others held at `prefix`) where the manifold is
+    /// defined (every margin holds), cut where an eliminated joint crosses the seam θj = ±π.
+    ///
+    /// The joint angles live in (-π, π] (GENERAL.md: relative angles; [`joint_domain`]), so an
+    /// eliminated angle is wrapped, and where it crosses ±π the reduced energy jumps (the spring's
+    /// ½ K (θ - θ0)² and the tendon's Fa r θ see θ jump by 2π) along with its derivatives. The
+    /// seam is a boundary of the parameter domain like the margins' roots: the crossings (roots of
+    /// the smooth Π sin θj with cos θj < 0, by the complete 1-D search in every cell of the
+    /// sampling grid that an angle could cross the seam in) cut the runs, and each side
+    /// is searched up to the seam (the 1e-10 relative pad of [`roots_in_runs`]), so that no root of
+    /// V' is lost to a bracket across the jump and no jump is taken for a root.
+    fn full_runs(&self, prefix: &[f64]) -> Rc<Vec<(f64, f64)>> {
+        let level = margin_count(self.f, self.plan);
+        let key = (
+            prefix.iter().map(|x| x.to_bits()).collect::<Vec<u64>>(),
+            level + 1,
+            self.branches,
+        );
+        if let Some(r) = self.cache.0.borrow().get(&key) {
+            return r.clone();
+        }
+        let parent = self.runs(prefix, level);
+        let seam = |x: f64| {
+            seam_along(self.f, self.plan, self.branches, |x| point(prefix, &[x]), x)
+                .unwrap_or([f64::NAN; 3])
+        };
+        let angles = |x: f64| -> Option<Vec<f64>> {
+            let (theta, _) =
+                configure::<f64>(self.f, self.plan, &point(prefix, &[x]), self.branches)?;
+            Some(self.plan.eliminated.iter().map(|&j| theta[j]).collect())
+        };
+        // A cell of the sampling grid whose ends keep every eliminated angle further from the
+        // seam than twice (plus 0.02 rad) what it moves between them cannot reach the seam
+        // unless the angle turns back within the cell after travelling that far; the other cells
+        // get the complete 1-D search for the seam.
+        let clear = |p: &Option<Vec<f64>>, q: &Option<Vec<f64>>| match (p, q) {
+            (Some(p), Some(q)) => p.iter().zip(q).all(|(s, t)| {
+                let moved = (t - s).abs();
+                (PI - s.abs()).min(PI - t.abs()) > 2.0 * moved + 0.02
+            }),
+            _ => false,
+        };
+        let mut runs = Vec::with_capacity(parent.len());
+        for &(lo, hi) in parent.iter() {
+            let pad = 1e-12 * (hi - lo).max(1e-12);
+            let (a, b) = (lo + pad, hi - pad);
+            if !(b > a) {
+                continue;
+            }
+            let xs: Vec<f64> = (0..=SEAM_CELLS)
+                .map(|i| a + (b - a) * i as f64 / SEAM_CELLS as f64)
+                .collect();
+            let samples: Vec<Option<Vec<f64>>> = xs.iter().map(|&x| angles(x)).collect();
+            let mut start = lo;
+            for i in 0..SEAM_CELLS {
+                if clear(&samples[i], &samples[i + 1]) {
+                    continue;
+                }
+                let (p, q) = (xs[i], xs[i + 1]);
+                let scale = [p, 0.5 * (p + q), q]
+                    .into_iter()
+                    .map(seam)
+                    .filter(|v| v[0].is_finite())
+                    .map(|v| v[0].abs() + v[1].abs() * (q - p))
+                    .fold(1e-300, f64::max);
+                for r in all_roots(seam, p, q, 2, 1e-14 * (1.0 + p.abs()), 1e-14 * scale) {
+                    if r.x > start
+                        && at_seam(self.f, self.plan, self.branches, &point(prefix, &[r.x]))
+                    {
+                        runs.push((start, r.x));
+                        start = r.x;
+                    }
+                }
+            }
+            runs.push((start, hi));
+        }
+        let runs = Rc::new(runs);
+        self.cache.0.borrow_mut().insert(key, runs.clone());
+        runs
+    }
+
     /// Every critical point of V on the manifold with the leading parameters held at `prefix`
     /// (full parameter vectors).
     fn critical_points(&self, prefix: &[f64]) -> Vec<Vec<f64>> {
         match self.plan.dim() - prefix.len() {
             0 => vec![prefix.to_vec()],
             1 => {
-                let runs = self.runs(prefix, margin_count(self.f, self.plan));
+                let runs = self.full_runs(prefix);
                 let eval = |x: f64| {
                     let (_, d1, d2, d3) = third_derivative(|x| self.energy(prefix, &[x]), x)?;
                     Some([d1, d2, d3])
@@ -755,7 +909,18 @@ impl Search<'_> {
                 .map_or(0.0, |(_, d)| d.signum())
         };
         let inner = |u: f64| -> Line {
-            let edges = [edge_sign(u, vlo + vpad), edge_sign(u, vhi - vpad)];
+            let mut line = prefix.to_vec();
+            line.push(u);
+            let runs = self.full_runs(&line);
+            // The sign of ∂V/∂v at both ends of v's range and at both sides of every cut (a
+            // margin's root or the seam) inside it: a root curve that leaves or enters through
+            // one of them changes it.
+            let mut edges = vec![edge_sign(u, vlo + vpad)];
+            for (a, b) in padded(&runs) {
+                edges.push(edge_sign(u, a));
+                edges.push(edge_sign(u, b));
+            }
+            edges.push(edge_sign(u, vhi - vpad));
             let eval = |v: f64| {
                 let (_, d1, d2, d3) = third_derivative(
                     |v| self.energy(prefix, &[num_dual::Dual3_64::from(u), v]),
@@ -763,9 +928,6 @@ impl Search<'_> {
                 )?;
                 Some([d1, d2, d3])
             };
-            let mut line = prefix.to_vec();
-            line.push(u);
-            let runs = self.runs(&line, margin_count(f, plan));
             let roots = roots_in_runs(&runs, eval)
                 .into_iter()
                 .filter_map(|v| {
@@ -955,11 +1117,161 @@ fn critical_points(
     .critical_points(&[])
 }
 
+/// g, ∇g, ∇²g (row-major) and ∇V, ∇²V in two parameters.
+type GapAndEnergy = (f64, [f64; 2], [f64; 4], [f64; 2], [f64; 4]);
+
+/// The critical points of V on the manifold of `plan` restricted to the extra contact `c`'s
+/// gap = 0 (see [`Plan::extra`]). With one parameter, the restriction leaves isolated points:
+/// every root of the gap along it (complete 1-D search). With two, the nested search of
+/// [`Search::critical_points_2d`] with the gap in the place of ∂V/∂v: on a grid of the first
+/// parameter u, every root of the gap in v traces the curve gap = 0, along which V is stationary
+/// where w = V_u g_v - V_v g_u changes sign (∇V parallel to ∇g, the Lagrange condition); such a
+/// change between grid lines seeds Newton's method on (g, w) = 0. More parameters (four or more
+/// phalanges with such a set) are not searched.
+fn constrained_points(
+    f: &GeneralDesign,
+    plan: &Plan,
+    c: Candidate,
+    branches: u32,
+    cache: &RunCache,
+) -> Vec<Vec<f64>> {
+    let s = Search {
+        f,
+        plan,
+        branches,
+        cache,
+    };
+    let gap_at = |params: &[Dual2_64]| -> Option<Dual2_64> {
+        let (theta, y) = configure(f, plan, params, branches)?;
+        let (jj, ph) = chain(f, &theta);
+        Some(gap(f, c, &jj, &ph, &y?))
+    };
+    match plan.dim() {
+        1 => {
+            let runs = s.full_runs(&[]);
+            let eval = |x: f64| {
+                let (g, d1, d2) = second_derivative(|x| gap_at(&[x]), x)?;
+                Some([g, d1, d2])
+            };
+            roots_in_runs(&runs, eval)
+                .into_iter()
+                .map(|x| vec![x])
+                .collect()
+        }
+        2 => {
+            // g, ∇g, ∇²g and ∇V, ∇²V in the two parameters.
+            let both = |x: [f64; 2]| -> Option<GapAndEnergy> {
+                let at = SVector::<f64, 2>::from(x);
+                let (g, gg, gh) = hessian(
+                    |p: SVector<Dual2SVec64<2>, 2>| {
+                        let (theta, y) = configure(f, plan, &[p[0], p[1]], branches)?;
+                        let (jj, ph) = chain(f, &theta);
+                        Some(gap(f, c, &jj, &ph, &y?))
+                    },
+                    &at,
+                )?;
+                let (_, vg, vh) = hessian(
+                    |p: SVector<Dual2SVec64<2>, 2>| s.energy(&[], &[p[0], p[1]]),
+                    &at,
+                )?;
+                Some((
+                    g,
+                    [gg[0], gg[1]],
+                    [gh[(0, 0)], gh[(0, 1)], gh[(1, 0)], gh[(1, 1)]],
+                    [vg[0], vg[1]],
+                    [vh[(0, 0)], vh[(0, 1)], vh[(1, 0)], vh[(1, 1)]],
+                ))
+            };
+            let w_of = |gg: [f64; 2], vg: [f64; 2]| vg[0] * gg[1] - vg[1] * gg[0];
+            let (ulo, uhi) = param_domain(f, plan, 0);
+            let (vlo, vhi) = param_domain(f, plan, 1);
+            let pad = 1e-9 * (uhi - ulo);
+            let gap_sign = |u: f64, v: f64| {
+                gap_at(&[Dual2_64::from(u), Dual2_64::from(v)]).map_or(0.0, |g| g.re.signum())
+            };
+            let inner = |u: f64| -> Line {
+                let runs = s.full_runs(&[u]);
+                let mut edges = Vec::new();
+                for (a, b) in padded(&runs) {
+                    edges.push(gap_sign(u, a));
+                    edges.push(gap_sign(u, b));
+                }
+                let eval = |v: f64| {
+                    let (g, d1, d2) = second_derivative(|v| gap_at(&[Dual2_64::from(u), v]), v)?;
+                    Some([g, d1, d2])
+                };
+                let roots = roots_in_runs(&runs, eval)
+                    .into_iter()
+                    .filter_map(|v| {
+                        let (_, gg, _, vg, _) = both([u, v])?;
+                        Some((v, w_of(gg, vg)))
+                    })
+                    .collect();
+                Line { roots, edges }
+            };
+            let us: Vec<f64> = (0..=OUTER)
+                .map(|k| ulo + pad + (uhi - ulo - 2.0 * pad) * k as f64 / OUTER as f64)
+                .collect();
+            let lines: Vec<Line> = us.iter().map(|&u| inner(u)).collect();
+            let mut seeds = Vec::new();
+            for k in 0..OUTER {
+                seed_between(
+                    &inner,
+                    (us[k], &lines[k]),
+                    (us[k + 1], &lines[k + 1]),
+                    0,
+                    &mut seeds,
+                );
+            }
+            let mut out: Vec<Vec<f64>> = Vec::new();
+            'seed: for seed in seeds {
+                let mut x = seed;
+                for _ in 0..40 {
+                    let Some((g, gg, gh, vg, vh)) = both(x) else {
+                        continue 'seed;
+                    };
+                    let w = w_of(gg, vg);
+                    let wu = vh[0] * gg[1] + vg[0] * gh[1] - vh[1] * gg[0] - vg[1] * gh[0];
+                    let wv = vh[2] * gg[1] + vg[0] * gh[3] - vh[3] * gg[0] - vg[1] * gh[2];
+                    let det = gg[0] * wv - gg[1] * wu;
+                    if !(det.abs() > 0.0) {
+                        continue 'seed;
+                    }
+                    let step = [(g * wv - gg[1] * w) / det, (gg[0] * w - wu * g) / det];
+                    x = [x[0] - step[0], x[1] - step[1]];
+                    if !(x[0] > ulo && x[0] < uhi && x[1] > vlo && x[1] < vhi) {
+                        continue 'seed;
+                    }
+                    if step[0].abs() + step[1].abs() < 1e-13 * (1.0 + x[0].abs() + x[1].abs()) {
+                        break;
+                    }
+                }
+                let Some((g, gg, _, vg, _)) = both(x) else {
+                    continue;
+                };
+                let scale = 1.0 + f.robj;
+                let ok = g.abs() < 1e-9 * scale
+                    && w_of(gg, vg).abs()
+                        < 1e-7 * scale * (1.0 + gg[0].hypot(gg[1]) * vg[0].hypot(vg[1]));
+                if ok
+                    && !out
+                        .iter()
+                        .any(|o| (o[0] - x[0]).abs() < 1e-9 && (o[1] - x[1]).abs() < 1e-9)
+                {
+                    out.push(x.to_vec());
+                }
+            }
+            out
+        }
+        _ => Vec::new(),
+    }
+}
+
 /// The roots (v, ∂V/∂u) of ∂V/∂v on one grid line of the outer parameter u, and the sign of
 /// ∂V/∂v at the two ends of v's range.
 struct Line {
     roots: Vec<(f64, f64)>,
-    edges: [f64; 2],
+    edges: Vec<f64>,
 }
 
 /// Newton seeds between two grid lines of the outer parameter. Where both lines carry as many
@@ -1201,7 +1513,11 @@ fn search(f: &GeneralDesign, set: &ActiveSet, plan: &Plan, out: &mut Vec<General
     let plan = plan.clone();
     let cache = RunCache::default();
     for branches in 0..(1u32 << plan.elims) {
-        for params in critical_points(f, &plan, branches, &cache) {
+        let points = match plan.extra {
+            Some(c) => constrained_points(f, &plan, c, branches, &cache),
+            None => critical_points(f, &plan, branches, &cache),
+        };
+        for params in points {
             let Some((theta, y)) = configure::<f64>(f, &plan, &params, branches) else {
                 continue;
             };
