@@ -94,8 +94,8 @@ fn every_number_is_what_the_design_alone_gives() {
                 }
                 grasps_seen += 1;
                 // Released inside its basin (halfway to its upper end), the object settles in
-                // this grasp. (A basin of no width, where closing from the open hand already
-                // overlaps the object, has no such start.)
+                // this grasp. (A grasp within 0.02 mm of its basin's upper end has no room for
+                // such a start.)
                 let y = g["y"].as_f64().unwrap();
                 let hi = g["basin"][1].as_f64().unwrap();
                 if hi - y < 0.02 {

@@ -20,7 +20,8 @@ pub struct CloseArgs {
     #[arg(long, value_name = "Y0", allow_negative_numbers = true)]
     y0: f64,
     /// The finger's configuration before it closes, θ1,θ2 [rad] (default: θ1 = π/2, θ2 at its
-    /// limit θ2ML, or at the spring's rest angle without a limit); for a general design one
+    /// limit θ2ML, or at the spring's rest angle without a limit; where that hand overlaps the
+    /// object, θ1 turned outward 0.01 rad past where it clears); for a general design one
     /// angle per joint, θ1,...,θM (default: every joint at its upper bound, else at its rest
     /// angle, an unbounded proximal joint just below π).
     #[arg(long, value_name = "θ1,θ2", allow_hyphen_values = true)]
