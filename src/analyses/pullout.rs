@@ -677,6 +677,10 @@ pub(crate) fn snapped(
         } else {
             (ya, ra, ta, tb) = (ym, rm, tm, tn);
         }
+        if (tb - ta).abs() <= 5e-3 {
+            // The larger half already changes θ1 by less than a snap jumps: no jump.
+            return false;
+        }
     }
     (tb - ta).abs() > 5e-3
 }
