@@ -24,6 +24,7 @@ use crate::finger::design::Design;
 use crate::finger::equilibrium::{Equilibrium, State, find_equilibria};
 use crate::general::design::GeneralDesign;
 use crate::general::model::{chain, profile_distance};
+use crate::numerics::optimize::golden_max;
 
 /// Step of the object along Y when it is released (mm), as `close` prints the path.
 pub const PATH_STEP: f64 = 0.1;
@@ -718,23 +719,7 @@ fn peak(f: &Design, w: &Walk) -> Peak {
                 f64::NEG_INFINITY
             }
         };
-        let (mut a, mut b) = (from.y, w.samples[k + 1].y);
-        let phi = 0.5 * (5f64.sqrt() - 1.0);
-        let (mut c, mut d) = (b - phi * (b - a), a + phi * (b - a));
-        let (mut fc_, mut fd) = (at(c), at(d));
-        while (b - a).abs() > 1e-5 {
-            if fc_ >= fd {
-                (b, d, fd) = (d, c, fc_);
-                c = b - phi * (b - a);
-                fc_ = at(c);
-            } else {
-                (a, c, fc_) = (c, d, fd);
-                d = a + phi * (b - a);
-                fd = at(d);
-            }
-        }
-        let m = 0.5 * (a + b);
-        let fm = at(m);
+        let (m, fm) = golden_max(at, from.y, w.samples[k + 1].y, 1e-5);
         if fm > force {
             (force, y) = (fm, m);
         }

@@ -31,6 +31,7 @@ use crate::general::pullout::{
     Active, GeneralSample, Relaxed, SampleState, Stop as RelaxStop, open_configuration, overlaps,
     relax, state_of,
 };
+use crate::numerics::optimize::golden_max;
 
 /// Iterations of one relaxation along a path (as the general pull-out's sub-steps).
 const STEP_ITERATIONS: usize = 2_000;
@@ -667,23 +668,7 @@ fn peak(f: &GeneralDesign, w: &GeneralWalk) -> Peak {
                 f64::NEG_INFINITY
             }
         };
-        let (mut a, mut b) = (from.y, w.samples[k + 1].y);
-        let phi = 0.5 * (5f64.sqrt() - 1.0);
-        let (mut c, mut d) = (b - phi * (b - a), a + phi * (b - a));
-        let (mut fc, mut fd) = (at(c), at(d));
-        while (b - a).abs() > 1e-5 {
-            if fc >= fd {
-                (b, d, fd) = (d, c, fc);
-                c = b - phi * (b - a);
-                fc = at(c);
-            } else {
-                (a, c, fc) = (c, d, fd);
-                d = a + phi * (b - a);
-                fd = at(d);
-            }
-        }
-        let mid = 0.5 * (a + b);
-        let fm = at(mid);
+        let (mid, fm) = golden_max(at, from.y, w.samples[k + 1].y, 1e-5);
         if fm > top {
             (top, y) = (fm, mid);
         }
