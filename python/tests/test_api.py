@@ -64,9 +64,11 @@ def test_from_toml_reads_the_repository_examples(cli_json):
     general = sg.Design.from_toml(REPO / "examples" / "three-phalanx.toml")
     assert isinstance(general, sg.GeneralDesign)
     out = cli_json("equilibria", "--design", str(REPO / "examples" / "three-phalanx.toml"))
-    assert general.equilibria() == out["equilibria"]
+    # The CLI adds each stable grasp's quality (issue 12); the Python list does not carry it.
+    cli = [without_quality(e) for e in out["equilibria"]]
+    assert general.equilibria() == cli
     assert general.to_dict() == out["design"]
-    assert pickle.loads(pickle.dumps(general)).equilibria() == out["equilibria"]
+    assert pickle.loads(pickle.dumps(general)).equilibria() == cli
 
 
 def test_equilibrium_fields_and_types():
