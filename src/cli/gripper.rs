@@ -325,31 +325,41 @@ fn draw(args: &DrawArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Both fingers and the object at the `n`-th equilibrium (1-based; default the first stable
-/// grasp, else the first), as SVG.
-fn scene(g: &Gripper, eqs: &[GripperEquilibrium], n: Option<usize>) -> stablegrasp::Result<String> {
+/// The 0-based index of the equilibrium `--equilibrium n` names among `len` (1-based), or by
+/// default the one `default` finds, else the first; an error if there is none or `n` is out of
+/// range.
+fn pick(
+    len: usize,
+    n: Option<usize>,
+    default: impl FnOnce() -> Option<usize>,
+) -> stablegrasp::Result<usize> {
     let invalid = |value: String, reason: String| Error::InvalidOption {
         option: "--equilibrium".to_string(),
         value,
         reason,
     };
-    if eqs.is_empty() {
+    if len == 0 {
         return Err(invalid(
             "-".into(),
             "the gripper has no equilibrium to draw".into(),
         ));
     }
-    let index = match n {
-        Some(n) if n >= 1 && n <= eqs.len() => n - 1,
+    match n {
+        Some(n) if n >= 1 && n <= len => Ok(n - 1),
         Some(n) => {
-            let reason = format!(
-                "must be between 1 and {} (the gripper's equilibria)",
-                eqs.len()
-            );
-            return Err(invalid(n.to_string(), reason));
+            let reason = format!("must be between 1 and {len} (the gripper's equilibria)");
+            Err(invalid(n.to_string(), reason))
         }
-        None => eqs.iter().position(|e| e.is_stable_grasp()).unwrap_or(0),
-    };
+        None => Ok(default().unwrap_or(0)),
+    }
+}
+
+/// Both fingers and the object at the `n`-th equilibrium (1-based; default the first stable
+/// grasp, else the first), as SVG.
+fn scene(g: &Gripper, eqs: &[GripperEquilibrium], n: Option<usize>) -> stablegrasp::Result<String> {
+    let index = pick(eqs.len(), n, || {
+        eqs.iter().position(|e| e.is_stable_grasp())
+    })?;
     let e = &eqs[index];
     let finger = |at: &stablegrasp::gripper::equilibrium::FingerAt, design, mirrored| FingerPose {
         design,
@@ -380,31 +390,9 @@ fn general_scene(
     eqs: &[GeneralGripperEquilibrium],
     n: Option<usize>,
 ) -> stablegrasp::Result<String> {
-    let invalid = |value: String, reason: String| Error::InvalidOption {
-        option: "--equilibrium".to_string(),
-        value,
-        reason,
-    };
-    if eqs.is_empty() {
-        return Err(invalid(
-            "-".into(),
-            "the gripper has no equilibrium to draw".into(),
-        ));
-    }
-    let index = match n {
-        Some(n) if n >= 1 && n <= eqs.len() => n - 1,
-        Some(n) => {
-            let reason = format!(
-                "must be between 1 and {} (the gripper's equilibria)",
-                eqs.len()
-            );
-            return Err(invalid(n.to_string(), reason));
-        }
-        None => eqs
-            .iter()
-            .position(|e| e.valid() && e.stable())
-            .unwrap_or(0),
-    };
+    let index = pick(eqs.len(), n, || {
+        eqs.iter().position(|e| e.valid() && e.stable())
+    })?;
     let e = &eqs[index];
     let fingers: Vec<GeneralFingerPose> = e
         .fingers
