@@ -940,20 +940,7 @@ impl Search<'_> {
                 .collect();
             Line { roots, edges }
         };
-        let us: Vec<f64> = (0..=OUTER)
-            .map(|k| ulo + pad + (uhi - ulo - 2.0 * pad) * k as f64 / OUTER as f64)
-            .collect();
-        let lines: Vec<Line> = us.iter().map(|&u| inner(u)).collect();
-        let mut seeds = Vec::new();
-        for k in 0..OUTER {
-            seed_between(
-                &inner,
-                (us[k], &lines[k]),
-                (us[k + 1], &lines[k + 1]),
-                0,
-                &mut seeds,
-            );
-        }
+        let seeds = grid_seeds(&inner, (ulo, uhi), pad);
         let mut out: Vec<Vec<f64>> = Vec::new();
         for s in seeds {
             if let Some(x) = self.newton_2d(prefix, s, (ulo, uhi), (vlo, vhi))
@@ -1209,20 +1196,7 @@ fn constrained_points(
                     .collect();
                 Line { roots, edges }
             };
-            let us: Vec<f64> = (0..=OUTER)
-                .map(|k| ulo + pad + (uhi - ulo - 2.0 * pad) * k as f64 / OUTER as f64)
-                .collect();
-            let lines: Vec<Line> = us.iter().map(|&u| inner(u)).collect();
-            let mut seeds = Vec::new();
-            for k in 0..OUTER {
-                seed_between(
-                    &inner,
-                    (us[k], &lines[k]),
-                    (us[k + 1], &lines[k + 1]),
-                    0,
-                    &mut seeds,
-                );
-            }
+            let seeds = grid_seeds(&inner, (ulo, uhi), pad);
             let mut out: Vec<Vec<f64>> = Vec::new();
             'seed: for seed in seeds {
                 let mut x = seed;
@@ -1272,6 +1246,26 @@ fn constrained_points(
 struct Line {
     roots: Vec<(f64, f64)>,
     edges: Vec<f64>,
+}
+
+/// Newton seeds of the nested 2-D search: the lines of `inner` on a grid of OUTER cells of the
+/// outer parameter over `[lo + pad, hi - pad]`, and [`seed_between`] on each cell.
+fn grid_seeds(inner: &impl Fn(f64) -> Line, (lo, hi): (f64, f64), pad: f64) -> Vec<[f64; 2]> {
+    let us: Vec<f64> = (0..=OUTER)
+        .map(|k| lo + pad + (hi - lo - 2.0 * pad) * k as f64 / OUTER as f64)
+        .collect();
+    let lines: Vec<Line> = us.iter().map(|&u| inner(u)).collect();
+    let mut seeds = Vec::new();
+    for k in 0..OUTER {
+        seed_between(
+            inner,
+            (us[k], &lines[k]),
+            (us[k + 1], &lines[k + 1]),
+            0,
+            &mut seeds,
+        );
+    }
+    seeds
 }
 
 /// Newton seeds between two grid lines of the outer parameter. Where both lines carry as many
