@@ -27,7 +27,7 @@ use crate::finger::geometry::{
     tip_angle, wrap,
 };
 use crate::general::design::GeneralDesign;
-use crate::general::model::atan2;
+use crate::numerics::angle::atan2;
 
 /// Where the finger is at one sample of the path.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -208,12 +208,20 @@ pub(crate) struct Finger<'a> {
     pub(crate) f: &'a Design,
     /// The end corner in the distal phalanx's frame (mm): the corner is J + Rot(φ) `corner`.
     corner: [f64; 2],
+    /// The distal phalanx's reach from its joint (mm): no point of its profile ahead of the
+    /// joint and up to the corner is farther from J than the corner (along the arc both of the
+    /// corner's coordinates grow from the joint end).
+    reach: f64,
 }
 
 impl<'a> Finger<'a> {
     pub(crate) fn new(f: &'a Design) -> Finger<'a> {
         let (a, b) = GeneralDesign::from_paper(f).phalanges[1].corner();
-        Finger { f, corner: [a, -b] }
+        Finger {
+            f,
+            corner: [a, -b],
+            reach: a.hypot(b),
+        }
     }
 }
 
@@ -493,16 +501,28 @@ pub(crate) fn relax(fc: &Finger, y: f64, start: f64) -> Relaxed {
 /// edge of its reach, V falls the other way: the finger slides off there, not onto the object.)
 pub(crate) fn first_touch(fc: &Finger, y: f64) -> Option<f64> {
     let n = 400;
-    let grid = || {
-        (1..n)
-            .rev()
-            .map(|i| std::f64::consts::PI * i as f64 / n as f64)
-    };
-    let touches = |t: f64| probe(fc, y, t).filter(|p| !exceeds(fc.f, p.theta2));
-    grid()
-        .find(|&t| touches(t).is_some_and(|p| p.dv > 0.0))
-        .or_else(|| grid().find(|&t| touches(t).is_some()))
-        .or_else(|| limit_theta1(fc, y, std::f64::consts::FRAC_PI_2))
+    // The most open θ1 of the grid that touches, should none of them lower V on closing.
+    let mut touching = None;
+    for i in (1..n).rev() {
+        let t = std::f64::consts::PI * i as f64 / n as f64;
+        // Out of the distal phalanx's reach from its joint J(θ1) the object touches nothing.
+        let (jx, jy) = (-fc.f.l0() + fc.f.l1() * t.cos(), fc.f.l1() * t.sin());
+        if jx.hypot(y - jy) > fc.f.robj() + fc.reach + 1e-6 {
+            continue;
+        }
+        // The contact in f64 first (most of the grid misses the object, and a pull-out past
+        // the escape misses it everywhere); the second-order probe only where it touches.
+        if touching_theta2(fc, t, y).is_none_or(|(t2, _)| exceeds(fc.f, t2)) {
+            continue;
+        }
+        if let Some(p) = probe(fc, y, t).filter(|p| !exceeds(fc.f, p.theta2)) {
+            if p.dv > 0.0 {
+                return Some(t);
+            }
+            touching.get_or_insert(t);
+        }
+    }
+    touching.or_else(|| limit_theta1(fc, y, std::f64::consts::FRAC_PI_2))
 }
 
 /// Whether the end corner's push on the object, along O - corner, points toward the line of

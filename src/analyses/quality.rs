@@ -1080,6 +1080,48 @@ mod tests {
         }
     }
 
+    /// `pullout::first_touch`'s single pass (the contact in f64, the second-order probe only
+    /// where it touches) finds the same θ1 as the plain definition it replaced, written here as
+    /// it was: the grid from open, first the most open touch where closing lowers V, then the
+    /// most open touch, then the limit's root (on random designs and Y from 20 to 220 mm).
+    #[test]
+    fn first_touch_is_the_two_scans_of_its_definition() {
+        use crate::analyses::pullout::{Finger, first_touch, touching_theta2};
+        use num_dual::{Dual2_64, DualStruct};
+        let definition = |fc: &Finger, y: f64| -> Option<f64> {
+            let n = 400;
+            let grid = || {
+                (1..n)
+                    .rev()
+                    .map(|i| std::f64::consts::PI * i as f64 / n as f64)
+            };
+            let exceeds = |t2: f64| fc.f.limit().is_some_and(|ml| t2 > ml);
+            let touch = |t: f64| {
+                let d = Dual2_64::from_re(t).derivative();
+                let (t2, _) = touching_theta2(fc, d, Dual2_64::from(y))?;
+                let v = crate::finger::energy::potential(fc.f, d, t2);
+                (!exceeds(t2.re())).then_some(v.v1)
+            };
+            grid()
+                .find(|&t| touch(t).is_some_and(|dv| dv > 0.0))
+                .or_else(|| grid().find(|&t| touch(t).is_some()))
+                .or_else(|| {
+                    crate::analyses::pullout::limit_bound(fc.f, y, std::f64::consts::FRAC_PI_2)
+                })
+        };
+        let mut compared = 0;
+        for f in designs(0x0f1a_57ed, 60) {
+            let fc = Finger::new(&f);
+            for i in 0..290 {
+                let y = 20.0 + 0.69 * i as f64;
+                let (a, b) = (first_touch(&fc, y), definition(&fc, y));
+                assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "{f:?} at Y = {y}");
+                compared += a.is_some() as usize;
+            }
+        }
+        assert!(compared > 3000, "only {compared} touches compared");
+    }
+
     /// Random designs: half around Table III's (Rph, Robj, θ2ML), half with every parameter
     /// varied as the property tests vary them (tests/oracle/designs.rs, `paperlike`), springs
     /// and straight phalanges included.

@@ -15,6 +15,7 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use num_dual::{DualNum, DualStruct};
 
 use crate::finger::design::{Design, Over, Phalanx, View};
+use crate::numerics::angle::atan2;
 
 /// The multiple of 2π to subtract from `angle` to bring it into (-π, π].
 fn wrap_shift(angle: f64) -> f64 {
@@ -175,7 +176,8 @@ pub fn contact_angle<F: View, D: Over<F::N>>(f: &F, theta1: D, theta2: D, x: D, 
     let oy = y - s1 * f.l1();
     let s = ox.clone() * cp.clone() + oy.clone() * sp.clone();
     let t = -(ox * sp - oy * cp) + (radius + f.d());
-    Some(s.atan2(t))
+    // Exact derivatives at t = 0 too (Ψ = ±π/2, a tip with Rph < L2): num-dual's atan2 gives NaN.
+    Some(atan2(s, t))
 }
 
 /// How far the contact condition is from holding (mm): |C - O| - (Rph - Robj) for a curved

@@ -15,19 +15,8 @@ use crate::general::design::{Actuation, FourBar, GeneralDesign, Phalanx, Profile
 /// A 2-D point or vector.
 pub type P2<D> = [D; 2];
 
-/// atan2(y, x) with exact derivatives everywhere but the origin (num-dual's `atan2` divides by
-/// x, so its derivatives are NaN where x = 0): atan(y/x) or -atan(x/y), whichever is bounded, shifted
-/// to atan2's value; the two differ by a constant.
-pub fn atan2<D: DualNum<Primitive = f64>>(y: D, x: D) -> D {
-    let value = y.re().atan2(x.re());
-    let base = if x.re().abs() >= y.re().abs() {
-        (y / x).atan()
-    } else {
-        -(x / y).atan()
-    };
-    let shift = value - base.re();
-    base + shift
-}
+/// atan2 with exact derivatives (at x = 0 too) and f64's value: [`crate::numerics::angle::atan2`].
+pub use crate::numerics::angle::atan2;
 
 /// Rot(φ) p for a dual angle and a constant p.
 pub fn rot<D: DualNum<Primitive = f64>>(phi: &D, p: [f64; 2]) -> P2<D> {
