@@ -7,6 +7,13 @@
 //! Nothing here is a second model: the equilibria are [`find_equilibria`]'s, the quality is
 //! [`quality`]'s, the limits are [`intervals`] over [`default_scan`], as `equilibria --json` and
 //! `limits` compute them for each design alone.
+//!
+//! A design in the general form (GENERAL.md, issue 9) is compared through the general model:
+//! its equilibria are [`find_general_equilibria`]'s, every stable valid grasp (precision or
+//! power) with the quality of [`crate::general::quality::quality`], its verdict the class of
+//! [`GeneralOutcome`] (as `map` and `sweep` judge it), and its pull-out curve
+//! [`general_pullout`]'s. It has no margins: the general form has no Table I ranges to scan, and
+//! `limits --param PATH --range FROM:TO:N` gives a general design's intervals.
 
 use rayon::prelude::*;
 
@@ -16,6 +23,11 @@ use crate::analyses::quality::{Quality, quality};
 use crate::error::{Error, Result};
 use crate::finger::design::{Design, Param, RawDesign, Value};
 use crate::finger::equilibrium::{Equilibrium, Verdict, find_equilibria};
+use crate::general::design::{GeneralDesign, RawGeneral};
+use crate::general::equilibria::{GeneralEquilibrium, Grasp, find_general_equilibria};
+use crate::general::model::Candidate;
+use crate::general::pullout::{GeneralPullout, general_pullout};
+use crate::general::scan::{GeneralClass, GeneralOutcome};
 
 /// Most designs one comparison takes (one colour each in the figure's palette).
 pub const MAX_DESIGNS: usize = 8;
@@ -106,6 +118,132 @@ pub struct GraspQuality {
     pub quality: Quality,
 }
 
+/// One stable valid grasp of a general design and its quality.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeneralGraspQuality {
+    /// The equilibrium.
+    pub equilibrium: GeneralEquilibrium,
+    /// Its basin, holding force, barrier and stiffness ([`crate::general::quality::quality`]).
+    pub quality: Quality,
+}
+
+/// The name of a general grasp's state in the paper form's words: `free` or `limit` for a
+/// precision grasp on the distal profile (`limit` when a joint rests on a bound), `corner` on
+/// the distal end corner, `power` for any other contacts.
+pub fn general_state(e: &GeneralEquilibrium) -> &'static str {
+    match (e.grasp, e.contacts.as_slice()) {
+        (Grasp::Precision, [c]) if matches!(c.candidate, Candidate::Corner(_)) => "corner",
+        (Grasp::Precision, _) if e.limits.is_empty() => "free",
+        (Grasp::Precision, _) => "limit",
+        (Grasp::Power, _) => "power",
+    }
+}
+
+/// A design file of a comparison as read, before its object is set: the paper's parameter form
+/// or the general form (GENERAL.md).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Input {
+    /// The paper's parameter form.
+    Paper(RawDesign),
+    /// The general form.
+    General(RawGeneral),
+}
+
+/// A checked design of a comparison: the paper's finger or a general finger.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Compared {
+    /// The paper's finger.
+    Paper(Design),
+    /// A general finger.
+    General(GeneralDesign),
+}
+
+impl Compared {
+    /// The object radius (mm).
+    pub fn robj(&self) -> f64 {
+        match self {
+            Compared::Paper(d) => d.robj(),
+            Compared::General(g) => g.robj,
+        }
+    }
+
+    /// The paper's design, if the design is in that form.
+    pub fn paper(&self) -> Option<&Design> {
+        match self {
+            Compared::Paper(d) => Some(d),
+            Compared::General(_) => None,
+        }
+    }
+}
+
+/// A design's pull-out curve in a comparison's figure.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Curve {
+    /// The paper finger's ([`try_pullout`]).
+    Paper(Pullout),
+    /// A general finger's ([`general_pullout`]).
+    General(GeneralPullout),
+}
+
+/// One stable grasp of a case, whichever the design's form.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum GraspRef<'a> {
+    /// A paper-form grasp.
+    Paper(&'a GraspQuality),
+    /// A general grasp.
+    General(&'a GeneralGraspQuality),
+}
+
+impl GraspRef<'_> {
+    /// The object's position Y (mm).
+    pub fn y(&self) -> f64 {
+        match self {
+            GraspRef::Paper(g) => g.equilibrium.y,
+            GraspRef::General(g) => g.equilibrium.y,
+        }
+    }
+
+    /// The grasp's quality.
+    pub fn quality(&self) -> &Quality {
+        match self {
+            GraspRef::Paper(g) => &g.quality,
+            GraspRef::General(g) => &g.quality,
+        }
+    }
+
+    /// The state's name (`free`, `limit`; for a general grasp also `corner`, `power`:
+    /// [`general_state`]).
+    pub fn state(&self) -> &'static str {
+        match self {
+            GraspRef::Paper(g) => g.equilibrium.state.name(),
+            GraspRef::General(g) => general_state(&g.equilibrium),
+        }
+    }
+
+    /// `precision` or `power` (the paper finger's grasps are precision grasps).
+    pub fn kind(&self) -> &'static str {
+        match self {
+            GraspRef::General(g) if g.equilibrium.grasp == Grasp::Power => "power",
+            _ => "precision",
+        }
+    }
+
+    /// The contacts as `PHALANX:AT` words (phalanx numbers from 1, 0 the palm; AT `profile`,
+    /// `corner` or `palm`), joined by spaces: `2:profile` for the paper finger's grasps.
+    pub fn contacts(&self) -> String {
+        match self {
+            GraspRef::Paper(_) => "2:profile".to_string(),
+            GraspRef::General(g) => g
+                .equilibrium
+                .contacts
+                .iter()
+                .map(|c| format!("{}:{}", c.candidate.phalanx_number(), c.candidate.at()))
+                .collect::<Vec<_>>()
+                .join(" "),
+        }
+    }
+}
+
 /// What one design does with one object.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Case {
@@ -122,14 +260,61 @@ pub enum Case {
         /// The margins to the design limits ([`margins`]); empty without a grasp.
         margins: Vec<Margin>,
     },
+    /// A valid general design.
+    General {
+        /// The design at this object.
+        design: Box<GeneralDesign>,
+        /// Its class ([`GeneralOutcome`]: a precision grasp, only a power grasp, or why none).
+        class: GeneralClass,
+        /// Where the class's grasp is (mm): the lowest precision grasp, else the lowest power
+        /// grasp; `None` without one.
+        grasp_y: Option<f64>,
+        /// Every stable valid grasp (precision and power), by increasing Y, with its quality.
+        grasps: Vec<GeneralGraspQuality>,
+    },
 }
 
 impl Case {
-    /// The first stable grasp (the verdict's), if any.
+    /// The first stable grasp of a paper-form design (the verdict's), if any.
     pub fn grasp(&self) -> Option<&GraspQuality> {
         match self {
             Case::Valid { grasps, .. } => grasps.first(),
+            Case::Invalid(_) | Case::General { .. } => None,
+        }
+    }
+
+    /// Every stable grasp, by increasing Y.
+    pub fn grasps(&self) -> Vec<GraspRef<'_>> {
+        match self {
+            Case::Valid { grasps, .. } => grasps.iter().map(GraspRef::Paper).collect(),
+            Case::General { grasps, .. } => grasps.iter().map(GraspRef::General).collect(),
+            Case::Invalid(_) => Vec::new(),
+        }
+    }
+
+    /// The verdict's grasp: the paper form's first stable grasp, or the general class's grasp
+    /// (the lowest precision grasp, else the lowest power grasp).
+    pub fn verdict_grasp(&self) -> Option<GraspRef<'_>> {
+        match self {
+            Case::Valid { grasps, .. } => grasps.first().map(GraspRef::Paper),
+            Case::General {
+                grasps, grasp_y, ..
+            } => {
+                let y = (*grasp_y)?;
+                grasps
+                    .iter()
+                    .find(|g| (g.equilibrium.y - y).abs() < 1e-12)
+                    .map(GraspRef::General)
+            }
             Case::Invalid(_) => None,
+        }
+    }
+
+    /// The margins to the design limits (none for a general design or an invalid one).
+    pub fn margins(&self) -> &[Margin] {
+        match self {
+            Case::Valid { margins, .. } => margins,
+            Case::Invalid(_) | Case::General { .. } => &[],
         }
     }
 }
@@ -160,26 +345,63 @@ pub fn evaluate(f: &Design) -> Case {
     }
 }
 
-/// The design `raw` holding the object of radius `robj` (mm), set by `origin`: `Ok(Err(message))`
-/// where only the radius makes the design invalid (a case of the comparison, as
-/// `equilibria --objects` keeps it), `Err` for any other fault of the design (the command
-/// refuses it).
+/// The comparison of one general design with one object ([`Case::General`]): its class, and
+/// its stable valid grasps with their quality, as `equilibria --json` gives them for the design
+/// alone.
+pub fn evaluate_general(f: &GeneralDesign) -> Case {
+    let outcome = GeneralOutcome::from_equilibria(find_general_equilibria(f));
+    let grasp_y = outcome.grasp_y();
+    let grasps = outcome
+        .equilibria
+        .into_iter()
+        .filter(crate::general::quality::is_stable_grasp)
+        .map(|e| GeneralGraspQuality {
+            quality: crate::general::quality::quality(f, &e),
+            equilibrium: e,
+        })
+        .collect();
+    Case::General {
+        design: Box::new(f.clone()),
+        class: outcome.class,
+        grasp_y,
+        grasps,
+    }
+}
+
+/// The design `input` holding the object of radius `robj` (mm), set by `origin`:
+/// `Ok(Err(message))` where only the radius makes the design invalid (a case of the comparison,
+/// as `equilibria --objects` keeps it), `Err` for any other fault of the design (the command
+/// refuses it). A general design is checked at its own object first: a fault there is the
+/// design's, a fault only at `robj` is the radius's.
 pub fn with_object(
-    raw: &RawDesign,
+    input: &Input,
     robj: f64,
     origin: crate::error::Origin,
-) -> Result<std::result::Result<Design, String>> {
-    let mut raw = raw.clone();
-    raw.set(Param::Robj, Value::Number(robj), origin);
-    match Design::try_from(&raw) {
-        Ok(d) => Ok(Ok(d)),
-        Err(Error::InvalidDesign {
-            param: Param::Robj,
-            value,
-            reason,
-            ..
-        }) => Ok(Err(format!("Robj = {value} {reason}"))),
-        Err(e) => Err(e),
+) -> Result<std::result::Result<Compared, String>> {
+    match input {
+        Input::Paper(raw) => {
+            let mut raw = raw.clone();
+            raw.set(Param::Robj, Value::Number(robj), origin);
+            match Design::try_from(&raw) {
+                Ok(d) => Ok(Ok(Compared::Paper(d))),
+                Err(Error::InvalidDesign {
+                    param: Param::Robj,
+                    value,
+                    reason,
+                    ..
+                }) => Ok(Err(format!("Robj = {value} {reason}"))),
+                Err(e) => Err(e),
+            }
+        }
+        Input::General(raw) => {
+            GeneralDesign::try_from(raw)?;
+            let mut at = raw.clone();
+            at.apply_setting("Robj", &format!("{robj:e}"), origin)?;
+            match GeneralDesign::try_from(&at) {
+                Ok(g) => Ok(Ok(Compared::General(g))),
+                Err(e) => Ok(Err(format!("Robj = {robj}: {e}"))),
+            }
+        }
     }
 }
 
@@ -187,7 +409,7 @@ pub fn with_object(
 /// design at that object, or why it is invalid there), computed in parallel (the results do not
 /// depend on the number of threads). `progress` is called once per finished case.
 pub fn compare(
-    designs: &[Vec<std::result::Result<Design, String>>],
+    designs: &[Vec<std::result::Result<Compared, String>>],
     progress: &(dyn Fn() + Sync),
 ) -> Vec<Vec<Case>> {
     designs
@@ -196,7 +418,8 @@ pub fn compare(
             row.par_iter()
                 .map(|d| {
                     let case = match d {
-                        Ok(f) => evaluate(f),
+                        Ok(Compared::Paper(f)) => evaluate(f),
+                        Ok(Compared::General(g)) => evaluate_general(g),
                         Err(msg) => Case::Invalid(msg.clone()),
                     };
                     progress();
@@ -210,11 +433,15 @@ pub fn compare(
 /// The pull-out range a comparison's figure shows for an object of radius `robj` (mm): from
 /// Robj + 20 mm (40 mm for the paper's 20 mm object, as Figs. 7-9 start; below it the object
 /// wedges against the proximal phalanx and the force's spike would flatten every curve) to past
-/// the reach of the longest finger (L1 + L2 + d + Robj), in 0.5 mm steps.
-pub fn pullout_range(designs: &[&Design], robj: f64) -> PulloutOptions {
+/// the reach of the longest finger (L1 + L2 + d + Robj for the paper's finger, the chain's
+/// reach from J1 ([`GeneralDesign::reach`]) + Robj for a general one), in 0.5 mm steps.
+pub fn pullout_range(designs: &[&Compared], robj: f64) -> PulloutOptions {
     let reach = designs
         .iter()
-        .map(|f| f.l1() + f.l2() + f.d() + robj)
+        .map(|c| match c {
+            Compared::Paper(f) => f.l1() + f.l2() + f.d() + robj,
+            Compared::General(g) => g.reach() + robj,
+        })
         .fold(robj + 20.0, f64::max);
     PulloutOptions {
         from: robj + 20.0,
@@ -225,9 +452,15 @@ pub fn pullout_range(designs: &[&Design], robj: f64) -> PulloutOptions {
 }
 
 /// The pull-out curve of each design over the common range of [`pullout_range`], in parallel.
-pub fn pullouts(designs: &[&Design], robj: f64) -> Result<Vec<Pullout>> {
+pub fn pullouts(designs: &[&Compared], robj: f64) -> Result<Vec<Curve>> {
     let opts = pullout_range(designs, robj);
-    designs.par_iter().map(|f| try_pullout(f, &opts)).collect()
+    designs
+        .par_iter()
+        .map(|c| match c {
+            Compared::Paper(f) => try_pullout(f, &opts).map(Curve::Paper),
+            Compared::General(g) => general_pullout(g, &opts).map(Curve::General),
+        })
+        .collect()
 }
 
 /// Check the list of design files: between two and [`MAX_DESIGNS`], none twice (the same file

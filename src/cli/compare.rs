@@ -5,7 +5,10 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use stablegrasp::analyses::compare::{Case, check_files, compare, names, pullouts, with_object};
+use stablegrasp::analyses::compare::{
+    Compared, Input, check_files, compare, names, pullouts, with_object,
+};
+use stablegrasp::general::design::{GeneralDesign, RawGeneral};
 use stablegrasp::numerics::range::{DEFAULT_MAX_CELLS, parse_objects};
 use stablegrasp::output::figures::compare_figure;
 use stablegrasp::output::reports::CompareReport;
@@ -17,11 +20,14 @@ use super::{ObjectsArgs, OutputArgs, SizeArgs, note, progress_bar};
 /// Compare 2 to 8 designs side by side, object by object.
 #[derive(Args, Debug)]
 pub struct CompareArgs {
-    /// The design files (TOML, the paper's parameter form, as `--design` takes), 2 to 8; each
-    /// is named by its file stem in the table, the JSON and the figure.
+    /// The design files (TOML), 2 to 8: the paper's parameter form (as `--design` takes it) or
+    /// the general form of GENERAL.md ([[phalanx]] tables), mixed as you like; each is named by
+    /// its file stem in the table, the JSON and the figure.
     #[arg(value_name = "DESIGN.toml")]
     files: Vec<PathBuf>,
-    /// Override one parameter in every design, after its file, e.g. --set Fa=10 (repeatable).
+    /// Override one value in every design, after its file, e.g. --set Fa=10 (repeatable); a
+    /// general design takes its own paths (--set tendon.force=10), so a key must exist in every
+    /// design's form (Robj does).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     sets: Vec<String>,
     /// Every design is evaluated at each object; default: the designs' own Robj (each distinct
@@ -36,48 +42,90 @@ pub struct CompareArgs {
     size: SizeArgs,
 }
 
-/// Read one design file (the paper's form; a general design is refused by name).
-fn read(path: &std::path::Path, sets: &[String]) -> stablegrasp::Result<RawDesign> {
+/// Read one design file, in the paper's form or the general one, with the `--set` overrides;
+/// an invalid design is refused now, naming its file and line.
+fn read(path: &std::path::Path, sets: &[String]) -> stablegrasp::Result<Input> {
     if super::equilibria::is_general(path) {
-        return Err(stablegrasp::Error::InvalidOption {
-            option: "DESIGN".into(),
-            value: path.display().to_string(),
-            reason: "is a general design ([[phalanx]] tables): compare takes designs in the paper's parameter form".into(),
-        });
+        let mut raw = RawGeneral::from_file(path)?;
+        for s in sets {
+            raw.apply_set(s)?;
+        }
+        GeneralDesign::try_from(&raw)?;
+        return Ok(Input::General(raw));
     }
     let raw = RawDesign::from_sources(Some(path), sets)?;
-    // Refuse an invalid design now, naming its file and line.
     Design::try_from(&raw)?;
-    Ok(raw)
+    Ok(Input::Paper(raw))
+}
+
+/// The design as read (at its own object).
+fn checked(input: &Input) -> stablegrasp::Result<Compared> {
+    Ok(match input {
+        Input::Paper(raw) => Compared::Paper(Design::try_from(raw)?),
+        Input::General(raw) => Compared::General(GeneralDesign::try_from(raw)?),
+    })
 }
 
 /// The objects: `--objects` for every design (overriding the files' Robj, with a note), or each
 /// design's own (as the other commands take them), every distinct radius once.
-fn objects(args: &CompareArgs, raws: &[RawDesign]) -> stablegrasp::Result<Vec<f64>> {
+fn objects(args: &CompareArgs, inputs: &[Input]) -> stablegrasp::Result<Vec<f64>> {
+    let robj_set = args.sets.iter().find(|s| {
+        s.split_once('=')
+            .is_some_and(|(k, _)| k.trim() == "Robj")
+    });
     if let Some(text) = &args.objects.objects {
-        for raw in raws {
-            match raw.explicit(Param::Robj) {
-                Some(origin @ Origin::Set { .. }) => {
-                    return Err(stablegrasp::Error::InvalidOption {
-                        option: "--objects".into(),
-                        value: text.clone(),
-                        reason: format!(
-                            "sets the object radii, which {origin} fixes: drop one of them"
-                        ),
-                    });
+        for input in inputs {
+            match input {
+                Input::Paper(raw) => match raw.explicit(Param::Robj) {
+                    Some(origin @ Origin::Set { .. }) => {
+                        return Err(stablegrasp::Error::InvalidOption {
+                            option: "--objects".into(),
+                            value: text.clone(),
+                            reason: format!(
+                                "sets the object radii, which {origin} fixes: drop one of them"
+                            ),
+                        });
+                    }
+                    Some(origin) => note(&format!(
+                        "objects: --objects {text} replaces Robj = {} from {origin}",
+                        Design::try_from(raw)?.robj()
+                    )),
+                    None => {}
+                },
+                Input::General(raw) => {
+                    if let Some(set) = robj_set {
+                        return Err(stablegrasp::Error::InvalidOption {
+                            option: "--objects".into(),
+                            value: text.clone(),
+                            reason: format!(
+                                "sets the object radii, which `--set {set}` fixes: drop one of them"
+                            ),
+                        });
+                    }
+                    if let Some(r) = &raw.robj {
+                        note(&format!(
+                            "objects: --objects {text} replaces Robj = {} from {}",
+                            GeneralDesign::try_from(raw)?.robj,
+                            r.origin
+                        ));
+                    }
                 }
-                Some(origin) => note(&format!(
-                    "objects: --objects {text} replaces Robj = {} from {origin}",
-                    Design::try_from(raw)?.robj()
-                )),
-                None => {}
             }
         }
         return parse_objects("--objects", text, args.size.cap(DEFAULT_MAX_CELLS));
     }
     let mut all: Vec<f64> = Vec::new();
-    for raw in raws {
-        for r in args.objects.values(raw, &args.size)? {
+    for input in inputs {
+        let own = match input {
+            Input::Paper(raw) => args.objects.values(raw, &args.size)?,
+            Input::General(raw) => {
+                let robj = GeneralDesign::try_from(raw)?.robj;
+                let origin = raw.robj.as_ref().map_or(Origin::Program, |r| r.origin.clone());
+                note(&format!("objects: Robj = {robj} mm from {origin}"));
+                vec![robj]
+            }
+        };
+        for r in own {
             if !all.iter().any(|a| (a - r).abs() < 1e-9) {
                 all.push(r);
             }
@@ -89,35 +137,36 @@ fn objects(args: &CompareArgs, raws: &[RawDesign]) -> stablegrasp::Result<Vec<f6
 /// Run the command.
 pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
     check_files(&args.files)?;
-    let raws: Vec<RawDesign> = args
+    let inputs: Vec<Input> = args
         .files
         .iter()
         .map(|p| read(p, &args.sets))
         .collect::<stablegrasp::Result<_>>()?;
-    let designs: Vec<Design> = raws
+    let designs: Vec<Compared> = inputs
         .iter()
-        .map(Design::try_from)
+        .map(checked)
         .collect::<stablegrasp::Result<_>>()?;
     let names = names(&args.files);
-    let objects = objects(args, &raws)?;
+    let objects = objects(args, &inputs)?;
     args.size.check(
         "the comparison (objects × designs)",
         "cases",
-        &[objects.len() as u64, raws.len() as u64],
+        &[objects.len() as u64, inputs.len() as u64],
     )?;
     let origin = Origin::flag(
         "--objects",
         args.objects.objects.as_deref().unwrap_or_default(),
     );
-    let cells: Vec<Vec<Result<Design, String>>> = objects
+    let cells: Vec<Vec<Result<Compared, String>>> = objects
         .iter()
         .map(|&r| {
-            raws.iter()
-                .map(|raw| with_object(raw, r, origin.clone()))
+            inputs
+                .iter()
+                .map(|input| with_object(input, r, origin.clone()))
                 .collect::<stablegrasp::Result<_>>()
         })
         .collect::<stablegrasp::Result<_>>()?;
-    let bar = progress_bar((objects.len() * raws.len()) as u64, "compare");
+    let bar = progress_bar((objects.len() * inputs.len()) as u64, "compare");
     let cases = compare(&cells, &|| bar.inc(1));
     bar.finish_and_clear();
     let report = CompareReport {
@@ -130,15 +179,9 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
     args.output.emit(OutputSet::new(), &report, || {
         let curves = objects
             .iter()
-            .zip(&cases)
+            .zip(&cells)
             .map(|(&robj, row)| {
-                let valid: Vec<&Design> = row
-                    .iter()
-                    .filter_map(|c| match c {
-                        Case::Valid { design, .. } => Some(design.as_ref()),
-                        Case::Invalid(_) => None,
-                    })
-                    .collect();
+                let valid: Vec<&Compared> = row.iter().filter_map(|c| c.as_ref().ok()).collect();
                 pullouts(&valid, robj)
             })
             .collect::<stablegrasp::Result<Vec<_>>>()?;

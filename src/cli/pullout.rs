@@ -3,9 +3,14 @@
 use clap::Args;
 use stablegrasp::analyses::pullout::{Pullout, PulloutOptions, try_pullout};
 use stablegrasp::general::design::GeneralDesign;
-use stablegrasp::general::pullout::general_pullout;
-use stablegrasp::general::report::GeneralPulloutReport;
-use stablegrasp::output::figures::{figure_title, general_pullout_chart, pullout_chart};
+use stablegrasp::general::pullout::{GeneralPullout, general_pullout};
+use stablegrasp::general::report::{
+    GeneralPulloutReport, GeneralPulloutSeries, GeneralPulloutSeriesReport,
+};
+use stablegrasp::general::scan::{design_with, general_variants};
+use stablegrasp::output::figures::{
+    figure_title, general_pullout_chart, general_pullout_runs_chart, pullout_chart,
+};
 use stablegrasp::output::plot::line_chart_svg;
 use stablegrasp::output::reports::{PulloutReport, PulloutSeries};
 use stablegrasp::output::write::OutputSet;
@@ -106,38 +111,94 @@ pub fn run(args: &PulloutArgs) -> anyhow::Result<()> {
 }
 
 /// A general finger (docs/general-model.md): one run with the contact switching between
-/// profiles, end corners and bounds.
+/// profiles, end corners and bounds; with `--vary`/`--series` one labelled run per variant
+/// ([`general_variants`], as `sweep` makes them), each the run of the design with those values
+/// set.
 fn run_general(
     args: &PulloutArgs,
     path: &std::path::Path,
     opts: &PulloutOptions,
 ) -> anyhow::Result<()> {
-    if !args.variants.series.is_empty() || args.variants.vary.is_some() {
-        return Err(stablegrasp::Error::InvalidOption {
-            option: "--vary/--series".into(),
-            value: path.display().to_string(),
-            reason: "is not yet supported for a general design: run one design per file".into(),
-        }
-        .into());
-    }
-    let design = GeneralDesign::from_sources(path, &args.design.sets)?;
     let samples = (opts.to - opts.from) / opts.step;
-    if samples.is_finite() && samples > 0.0 {
-        args.size
-            .check("the pull-out run", "samples", &[samples.floor() as u64 + 1])?;
+    let what = if opts.reverse {
+        "Push-in force (reverse run)"
+    } else {
+        "Pull-out force"
+    };
+    let title = format!("{what}: {}", path.display());
+    if args.variants.series.is_empty() && args.variants.vary.is_none() {
+        let design = GeneralDesign::from_sources(path, &args.design.sets)?;
+        if samples.is_finite() && samples > 0.0 {
+            args.size
+                .check("the pull-out run", "samples", &[samples.floor() as u64 + 1])?;
+        }
+        let run = general_pullout(&design, opts)?;
+        let report = GeneralPulloutReport {
+            design: &design,
+            run: &run,
+        };
+        return args.output.emit(OutputSet::new(), &report, || {
+            line_chart_svg(&general_pullout_chart(&title, &run))
+        });
     }
-    let run = general_pullout(&design, opts)?;
-    let report = GeneralPulloutReport {
-        design: &design,
-        run: &run,
+    let raw = super::general_raw(path, &args.design)?;
+    GeneralDesign::try_from(&raw)?;
+    // A variant may not set what a --set fixes.
+    let reserved: Vec<(String, String)> = args
+        .design
+        .sets
+        .iter()
+        .filter_map(|set| {
+            set.split_once('=')
+                .map(|(key, _)| (key.trim().to_string(), format!("`--set {set}` fixes")))
+        })
+        .collect();
+    let variants = general_variants(
+        &raw,
+        &args.variants.series,
+        args.variants.vary.as_deref(),
+        &reserved,
+    )?;
+    if samples.is_finite() && samples > 0.0 {
+        args.size.check(
+            "the pull-out runs (series × samples)",
+            "samples",
+            &[variants.len() as u64, samples.floor() as u64 + 1],
+        )?;
+    }
+    opts.validate()?;
+    let designs: Vec<GeneralDesign> = variants
+        .iter()
+        .map(|v| {
+            let values: Vec<_> = v.values.iter().map(|(p, x, o)| (p, *x, o)).collect();
+            design_with(&raw, &values)
+        })
+        .collect::<stablegrasp::Result<_>>()?;
+    let bar = super::progress_bar(variants.len() as u64, "pull-out runs");
+    let runs: Vec<GeneralPullout> = designs
+        .iter()
+        .map(|d| {
+            let run = general_pullout(d, opts);
+            bar.inc(1);
+            run
+        })
+        .collect::<stablegrasp::Result<_>>()?;
+    bar.finish_and_clear();
+    let report = GeneralPulloutSeriesReport {
+        series: variants
+            .iter()
+            .zip(&designs)
+            .zip(&runs)
+            .map(|((v, design), run)| GeneralPulloutSeries {
+                label: &v.label,
+                design,
+                run,
+            })
+            .collect(),
     };
     args.output.emit(OutputSet::new(), &report, || {
-        let what = if opts.reverse {
-            "Push-in force (reverse run)"
-        } else {
-            "Pull-out force"
-        };
-        let title = format!("{what}: {}", path.display());
-        line_chart_svg(&general_pullout_chart(&title, &run))
+        let labelled: Vec<(String, &GeneralPullout)> =
+            variants.iter().map(|v| v.label.clone()).zip(&runs).collect();
+        line_chart_svg(&general_pullout_runs_chart(&title, &labelled))
     })
 }

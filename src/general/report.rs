@@ -14,7 +14,7 @@ use crate::general::scan::{
     GeneralCell, GeneralClass, GeneralLimitsOptions, GeneralLimitsRow, GeneralMapOptions,
     GeneralParam, GeneralSweepRow, GeneralSynthesis,
 };
-use crate::output::report::{OutIn, QualityJson};
+use crate::output::report::QualityJson;
 use crate::output::write::{Report, csv_writer, json_compact};
 
 /// One contact: phalanx number (0 = palm), `profile` | `corner` | `palm`, position along the
@@ -130,19 +130,7 @@ pub fn quality_json(f: &GeneralDesign, e: &GeneralEquilibrium) -> QualityJson {
     if !crate::general::quality::is_stable_grasp(e) {
         return QualityJson::none();
     }
-    let q = crate::general::quality::quality(f, e);
-    QualityJson {
-        basin: Some([q.basin.lo.y, q.basin.hi.y]),
-        holding_force: Some(OutIn {
-            out: q.holding_force.out.force,
-            inward: q.holding_force.inward.force,
-        }),
-        barrier: Some(OutIn {
-            out: q.barrier.out.energy,
-            inward: q.barrier.inward.energy,
-        }),
-        stiffness: Some(q.stiffness),
-    }
+    QualityJson::from_quality(&crate::general::quality::quality(f, e))
 }
 
 /// [`general_report`] with the quality fields of issue 12 on every equilibrium, as the
@@ -314,48 +302,89 @@ fn contacts_text(contacts: &[ContactJson]) -> String {
         .join(" ")
 }
 
-impl Report for GeneralPulloutReport<'_> {
-    fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
+/// The table of one general pull-out run.
+fn general_pullout_table(
+    w: &mut dyn Write,
+    samples: &[PulloutSampleJson],
+    run: &GeneralPullout,
+) -> io::Result<()> {
+    writeln!(
+        w,
+        "{:>8}  {:>9}  {:<28}  {:<10}  contacts (phalanx at position [mm]: force [N])",
+        "Y [mm]", "force [N]", "angles [rad]", "state"
+    )?;
+    for s in samples {
+        let angles = s
+            .angles
+            .iter()
+            .map(|a| format!("{a:.4}"))
+            .collect::<Vec<_>>()
+            .join(" ");
+        let contacts = s
+            .contacts
+            .iter()
+            .map(|c| format!("{} {} {:.2}: {:.3}", c.phalanx, c.at, c.position, c.force))
+            .collect::<Vec<_>>()
+            .join("; ");
+        let note = if s.valid {
+            String::new()
+        } else {
+            format!("  ({})", s.violations.join(", "))
+        };
         writeln!(
             w,
-            "{:>8}  {:>9}  {:<28}  {:<10}  contacts (phalanx at position [mm]: force [N])",
-            "Y [mm]", "force [N]", "angles [rad]", "state"
+            "{:>8.2}  {:>9.4}  {:<28}  {:<10}  {contacts}{note}",
+            s.y,
+            s.force,
+            angles,
+            state_name(s.state),
         )?;
-        for s in self.samples() {
-            let angles = s
-                .angles
-                .iter()
-                .map(|a| format!("{a:.4}"))
-                .collect::<Vec<_>>()
-                .join(" ");
-            let contacts = s
-                .contacts
-                .iter()
-                .map(|c| format!("{} {} {:.2}: {:.3}", c.phalanx, c.at, c.position, c.force))
-                .collect::<Vec<_>>()
-                .join("; ");
-            let note = if s.valid {
-                String::new()
-            } else {
-                format!("  ({})", s.violations.join(", "))
-            };
-            writeln!(
-                w,
-                "{:>8.2}  {:>9.4}  {:<28}  {:<10}  {contacts}{note}",
-                s.y,
-                s.force,
-                angles,
-                state_name(s.state),
-            )?;
-        }
-        for c in &self.run.crossings {
-            let kind = if c.stable { "stable" } else { "unstable" };
-            writeln!(w, "equilibrium at Y = {:.2} mm ({kind})", c.y)?;
-        }
-        for s in &self.run.snaps {
-            writeln!(w, "snap at Y = {:.2} mm", s.y)?;
-        }
-        Ok(())
+    }
+    for c in &run.crossings {
+        let kind = if c.stable { "stable" } else { "unstable" };
+        writeln!(w, "equilibrium at Y = {:.2} mm ({kind})", c.y)?;
+    }
+    for s in &run.snaps {
+        writeln!(w, "snap at Y = {:.2} mm", s.y)?;
+    }
+    Ok(())
+}
+
+/// The CSV columns of a general pull-out sample.
+const SAMPLE_COLUMNS: [&str; 8] = [
+    "y",
+    "force",
+    "angles",
+    "state",
+    "contacts",
+    "limits",
+    "valid",
+    "violations",
+];
+
+/// One sample's CSV record, in [`SAMPLE_COLUMNS`] order.
+fn sample_record(s: &PulloutSampleJson) -> [String; 8] {
+    let angles: Vec<String> = s.angles.iter().map(f64::to_string).collect();
+    let limits: Vec<String> = s
+        .limits
+        .iter()
+        .map(|l| format!("{}:{}", l.joint, l.bound))
+        .collect();
+    [
+        s.y.to_string(),
+        s.force.to_string(),
+        angles.join(" "),
+        state_name(s.state).to_string(),
+        contacts_text(&s.contacts),
+        limits.join(" "),
+        s.valid.to_string(),
+        s.violations.join(" "),
+    ]
+}
+
+impl Report for GeneralPulloutReport<'_> {
+    fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
+        general_pullout_table(w, &self.samples(), self.run)
     }
 
     fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
@@ -372,33 +401,91 @@ impl Report for GeneralPulloutReport<'_> {
 
     fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
         let mut c = csv_writer(w);
-        c.write_record([
-            "y",
-            "force",
-            "angles",
-            "state",
-            "contacts",
-            "limits",
-            "valid",
-            "violations",
-        ])?;
+        c.write_record(SAMPLE_COLUMNS)?;
         for s in self.samples() {
-            let angles: Vec<String> = s.angles.iter().map(f64::to_string).collect();
-            let limits: Vec<String> = s
-                .limits
-                .iter()
-                .map(|l| format!("{}:{}", l.joint, l.bound))
-                .collect();
-            c.write_record([
-                s.y.to_string(),
-                s.force.to_string(),
-                angles.join(" "),
-                state_name(s.state).to_string(),
-                contacts_text(&s.contacts),
-                limits.join(" "),
-                s.valid.to_string(),
-                s.violations.join(" "),
-            ])?;
+            c.write_record(sample_record(&s))?;
+        }
+        c.flush()
+    }
+}
+
+/// One labelled run of `pullout --vary/--series` on a general design.
+#[derive(Debug, Clone, Copy)]
+pub struct GeneralPulloutSeries<'a> {
+    /// The variant's label (`PATH=V, ...` as typed; [`crate::general::scan::GeneralVariant`]).
+    pub label: &'a str,
+    /// The variant's design.
+    pub design: &'a GeneralDesign,
+    /// Its run.
+    pub run: &'a GeneralPullout,
+}
+
+/// `pullout --vary/--series` on a general design, in the paper form's shapes for variants: one
+/// run alone is [`GeneralPulloutReport`]'s JSON; several are `{"series": [{"label", "design",
+/// "samples", "crossings", "snaps"}]}`; the table prints each run under `== label`; the CSV
+/// has a `series` column (the label) before [`GeneralPulloutReport`]'s columns.
+#[derive(Debug, Clone)]
+pub struct GeneralPulloutSeriesReport<'a> {
+    /// The runs, in the order of the variants.
+    pub series: Vec<GeneralPulloutSeries<'a>>,
+}
+
+impl GeneralPulloutSeries<'_> {
+    fn samples(&self) -> Vec<PulloutSampleJson> {
+        GeneralPulloutReport {
+            design: self.design,
+            run: self.run,
+        }
+        .samples()
+    }
+}
+
+impl Report for GeneralPulloutSeriesReport<'_> {
+    fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
+        for s in &self.series {
+            if !s.label.is_empty() {
+                writeln!(w, "== {}", s.label)?;
+            }
+            general_pullout_table(w, &s.samples(), s.run)?;
+        }
+        Ok(())
+    }
+
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+        if let [one] = self.series.as_slice() {
+            return GeneralPulloutReport {
+                design: one.design,
+                run: one.run,
+            }
+            .write_json(w);
+        }
+        let series: Vec<serde_json::Value> = self
+            .series
+            .iter()
+            .map(|s| {
+                serde_json::json!({
+                    "label": s.label,
+                    "design": s.design.to_json(),
+                    "samples": s.samples(),
+                    "crossings": s.run.crossings,
+                    "snaps": s.run.snaps,
+                })
+            })
+            .collect();
+        json_compact(w, &serde_json::json!({ "series": series }))
+    }
+
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
+        let mut c = csv_writer(w);
+        let mut header = vec!["series"];
+        header.extend(SAMPLE_COLUMNS);
+        c.write_record(&header)?;
+        for s in &self.series {
+            for x in s.samples() {
+                let mut rec = vec![s.label.to_string()];
+                rec.extend(sample_record(&x));
+                c.write_record(&rec)?;
+            }
         }
         c.flush()
     }

@@ -794,38 +794,104 @@ fn scene_layer(
     (layer, legend)
 }
 
+/// A design of an overlay drawing and the grasp to draw it at (`None` when it has none: listed
+/// in the legend, not drawn).
+#[derive(Debug, Clone, PartialEq)]
+pub enum OverlayPose<'a> {
+    /// The paper's finger (at the drawing's object).
+    Paper {
+        /// The design.
+        design: &'a Design,
+        /// Its grasp.
+        grasp: Option<&'a Equilibrium>,
+    },
+    /// A general finger (GENERAL.md; at the drawing's object).
+    General {
+        /// The design.
+        design: &'a GeneralDesign,
+        /// Its grasp.
+        grasp: Option<&'a GeneralEquilibrium>,
+    },
+}
+
 /// One design of an overlay drawing ([`overlay_svg`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct OverlayFinger<'a> {
     /// Its name in the legend.
     pub label: &'a str,
-    /// The design (at the drawing's object).
-    pub design: &'a Design,
-    /// The grasp to draw it at; `None` when it has none (listed in the legend, not drawn).
-    pub grasp: Option<&'a Equilibrium>,
+    /// The design and its grasp.
+    pub pose: OverlayPose<'a>,
     /// Why it has no grasp, for the legend.
     pub note: String,
     /// Its colour, an index into [`crate::output::plot::PALETTE`].
     pub color: usize,
 }
 
+/// A drawn grasp of an overlay: Y (mm), its state's name and the finger's shape.
+struct Drawn {
+    y: f64,
+    state: &'static str,
+    shape: Shape,
+}
+
 /// Several designs' fingers overlaid, each at its own grasp with its own object (of radius
-/// `robj`, mm) and contact, each in its own colour (the colour of its pull-out curve), to scale
+/// `robj`, mm) and contacts, each in its own colour (the colour of its pull-out curve), to scale
 /// in mm, as an SVG document. Each phalanx is a group of class `phalanx`.
 pub fn overlay_svg(caption: &str, fingers: &[OverlayFinger], robj: f64) -> Result<String> {
     use crate::output::plot::PALETTE;
     let color = |k: usize| PALETTE[k % PALETTE.len()];
-    let mut drawn = Vec::new();
+    let mut drawn: Vec<(&OverlayFinger, Drawn)> = Vec::new();
     for f in fingers {
-        if let Some(e) = f.grasp {
-            let pose = FingerPose {
-                design: f.design,
-                theta1: e.theta1,
-                theta2: e.theta2,
-                contact_force: Some(e.contact_force),
-                mirrored: false,
-            };
-            drawn.push((f, e, shape(&Finger::paper(&pose), (0.0, e.y))?));
+        match f.pose {
+            OverlayPose::Paper {
+                design,
+                grasp: Some(e),
+            } => {
+                let pose = FingerPose {
+                    design,
+                    theta1: e.theta1,
+                    theta2: e.theta2,
+                    contact_force: Some(e.contact_force),
+                    mirrored: false,
+                };
+                let shape = shape(&Finger::paper(&pose), (0.0, e.y))?;
+                drawn.push((
+                    f,
+                    Drawn {
+                        y: e.y,
+                        state: e.state.name(),
+                        shape,
+                    },
+                ));
+            }
+            OverlayPose::General {
+                design,
+                grasp: Some(e),
+            } => {
+                let pose = GeneralFingerPose {
+                    design,
+                    angles: e.angles.clone(),
+                    contacts: e
+                        .contacts
+                        .iter()
+                        .map(|c| ContactMark {
+                            candidate: c.candidate,
+                            force: Some(c.force),
+                        })
+                        .collect(),
+                    mirrored: false,
+                };
+                let shape = shape(&Finger::general(&pose), (0.0, e.y))?;
+                drawn.push((
+                    f,
+                    Drawn {
+                        y: e.y,
+                        state: crate::analyses::compare::general_state(e),
+                        shape,
+                    },
+                ));
+            }
+            _ => {}
         }
     }
     let mut legend = vec![
@@ -839,13 +905,15 @@ pub fn overlay_svg(caption: &str, fingers: &[OverlayFinger], robj: f64) -> Resul
         },
     ];
     for f in fingers {
-        let (label, dash) = match f.grasp {
-            Some(e) => (
+        let grasp = drawn
+            .iter()
+            .find(|(g, _)| std::ptr::eq(*g, f))
+            .map(|(_, d)| d);
+        let (label, dash) = match grasp {
+            Some(d) => (
                 format!(
                     "{}: grasp at Y = {:.1} mm ({}), its object and contact",
-                    f.label,
-                    e.y,
-                    e.state.name()
+                    f.label, d.y, d.state
                 ),
                 Dash::Solid,
             ),
@@ -862,7 +930,7 @@ pub fn overlay_svg(caption: &str, fingers: &[OverlayFinger], robj: f64) -> Resul
     });
     let room = LEGEND_WIDTH.max(legend_size(&legend).0 + 24.0);
     let top = drawn.iter().map(|d| d.1.y).fold(robj + 10.0, f64::max);
-    let shapes: Vec<&Shape> = drawn.iter().map(|d| &d.2).collect();
+    let shapes: Vec<&Shape> = drawn.iter().map(|d| &d.1.shape).collect();
     let view = View::new_of(&shapes, (0.0, top), robj, room);
     let mut framed = None;
     let svg = render_svg(view.canvas, |root| {
@@ -877,7 +945,7 @@ pub fn overlay_svg(caption: &str, fingers: &[OverlayFinger], robj: f64) -> Resul
     // The palm between the leftmost proximal joint and its mirror image.
     let x0 = drawn
         .iter()
-        .map(|d| d.2.joints[0].0)
+        .map(|d| d.1.shape.joints[0].0)
         .fold(f64::INFINITY, f64::min);
     let x0 = if x0.is_finite() { x0 } else { -40.0 };
     let palm = [
@@ -894,7 +962,8 @@ pub fn overlay_svg(caption: &str, fingers: &[OverlayFinger], robj: f64) -> Resul
         Dash::Dashed,
         false,
     );
-    for (f, e, s) in &drawn {
+    for (f, d) in &drawn {
+        let (s, y) = (&d.shape, d.y);
         let c = color(f.color);
         for outline in &s.outlines {
             layer.svg.push_str("<g class=\"phalanx\">\n");
@@ -908,13 +977,13 @@ pub fn overlay_svg(caption: &str, fingers: &[OverlayFinger], robj: f64) -> Resul
             layer.circle_px(frame.px(m.at), 4.5, c, true);
         }
         layer.polyline_px(
-            &px(&circle_points((0.0, e.y), robj)),
+            &px(&circle_points((0.0, y), robj)),
             c,
             2.0,
             Dash::Dashed,
             true,
         );
-        layer.circle_px(frame.px((0.0, e.y)), 2.5, c, true);
+        layer.circle_px(frame.px((0.0, y)), 2.5, c, true);
     }
     let (w, _) = legend_size(&legend);
     let at = (frame.right - w - 8.0, frame.top + 8.0);

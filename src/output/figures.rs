@@ -102,37 +102,95 @@ fn pieces<T>(
     out
 }
 
-/// Pull-out force against object position, one line per run (Figs. 7-9): solid where the
-/// contact is on the profile, thin dashed where the end corner touches; equilibria marked
+/// The line of one paper-form pull-out run on a chart of several: solid where the contact is
+/// on the profile, dashed where the end corner touches, in colour `color`; and its equilibria
 /// (filled = stable).
-pub fn pullout_chart(title: &str, runs: &[(String, &Pullout)]) -> LineChart {
-    let mut series = Vec::new();
-    let mut markers = Vec::new();
-    for (i, (label, run)) in runs.iter().enumerate() {
-        let on = pieces(&run.samples, |s| s.state.on_phalanx(), |s| (s.y, s.force));
-        let off = pieces(
-            &run.samples,
-            |s| s.state == crate::analyses::pullout::PathState::Corner,
-            |s| (s.y, s.force),
-        );
-        let label = if label.is_empty() {
-            "model".to_string()
-        } else {
-            label.clone()
-        };
-        series.push(Series {
-            label,
-            pieces: on,
-            dashed_pieces: off,
-            stroke: Stroke::Solid,
-            color: i,
-        });
-        markers.extend(run.crossings.iter().map(|c| Marker {
+fn pullout_series(label: &str, run: &Pullout, color: usize) -> (Series, Vec<Marker>) {
+    let on = pieces(&run.samples, |s| s.state.on_phalanx(), |s| (s.y, s.force));
+    let off = pieces(
+        &run.samples,
+        |s| s.state == crate::analyses::pullout::PathState::Corner,
+        |s| (s.y, s.force),
+    );
+    let label = if label.is_empty() {
+        "model".to_string()
+    } else {
+        label.to_string()
+    };
+    let series = Series {
+        label,
+        pieces: on,
+        dashed_pieces: off,
+        stroke: Stroke::Solid,
+        color,
+    };
+    let markers = run
+        .crossings
+        .iter()
+        .map(|c| Marker {
             x: c.y,
             y: 0.0,
             filled: c.stable,
-            color: i,
-        }));
+            color,
+        })
+        .collect();
+    (series, markers)
+}
+
+/// The line of one general pull-out run on a chart of several, as [`pullout_series`] draws a
+/// paper-form run: solid over the valid samples with the distal profile or several contacts
+/// (power), dashed over those with the distal end corner alone (past the tip); its equilibria
+/// (filled = stable).
+fn general_pullout_series(
+    label: &str,
+    run: &crate::general::pullout::GeneralPullout,
+    color: usize,
+) -> (Series, Vec<Marker>) {
+    use crate::general::pullout::SampleState;
+    let on = pieces(
+        &run.samples,
+        |s| {
+            s.violations.is_empty() && matches!(s.state, SampleState::Profile | SampleState::Power)
+        },
+        |s| (s.y, s.relaxed.force),
+    );
+    let off = pieces(
+        &run.samples,
+        |s| s.violations.is_empty() && s.state == SampleState::Corner,
+        |s| (s.y, s.relaxed.force),
+    );
+    let label = if label.is_empty() {
+        "model".to_string()
+    } else {
+        label.to_string()
+    };
+    let series = Series {
+        label,
+        pieces: on,
+        dashed_pieces: off,
+        stroke: Stroke::Solid,
+        color,
+    };
+    let markers = run
+        .crossings
+        .iter()
+        .map(|c| Marker {
+            x: c.y,
+            y: 0.0,
+            filled: c.stable,
+            color,
+        })
+        .collect();
+    (series, markers)
+}
+
+/// A pull-out chart of the given lines.
+fn pullout_lines(title: &str, lines: Vec<(Series, Vec<Marker>)>) -> LineChart {
+    let mut series = Vec::new();
+    let mut markers = Vec::new();
+    for (s, m) in lines {
+        series.push(s);
+        markers.extend(m);
     }
     LineChart {
         title: title.to_string(),
@@ -145,6 +203,34 @@ pub fn pullout_chart(title: &str, runs: &[(String, &Pullout)]) -> LineChart {
             "equilibrium: filled = stable, open = unstable; dashed = beyond the tip".to_string(),
         ),
     }
+}
+
+/// Pull-out force against object position, one line per run (Figs. 7-9): solid where the
+/// contact is on the profile, thin dashed where the end corner touches; equilibria marked
+/// (filled = stable).
+pub fn pullout_chart(title: &str, runs: &[(String, &Pullout)]) -> LineChart {
+    let lines = runs
+        .iter()
+        .enumerate()
+        .map(|(i, (label, run))| pullout_series(label, run, i))
+        .collect();
+    pullout_lines(title, lines)
+}
+
+/// The pull-out force of general fingers, one line per run (`pullout --vary/--series` on a
+/// general design): each run in its own colour, solid on the distal profile or in a power
+/// grasp, dashed on the distal end corner (past the tip), its equilibria marked (filled =
+/// stable).
+pub fn general_pullout_runs_chart(
+    title: &str,
+    runs: &[(String, &crate::general::pullout::GeneralPullout)],
+) -> LineChart {
+    let lines = runs
+        .iter()
+        .enumerate()
+        .map(|(i, (label, run))| general_pullout_series(label, run, i))
+        .collect();
+    pullout_lines(title, lines)
 }
 
 /// The pull-out force of a general finger (issue 9, item 4): one curve per kind of contact — the
@@ -944,17 +1030,21 @@ pub fn general_synthesis_chart(
 
 /// The pull-out curves of several designs on one chart (`compare --plot`): each design in its
 /// own colour (`runs`: its name, its colour index into [`crate::output::plot::PALETTE`], its
-/// curve), its equilibria marked in that colour (filled = stable: the grasp).
-pub fn compare_pullout_chart(title: &str, runs: &[(String, usize, &Pullout)]) -> LineChart {
-    let plain: Vec<(String, &Pullout)> = runs.iter().map(|r| (r.0.clone(), r.2)).collect();
-    let mut chart = pullout_chart(title, &plain);
-    for s in &mut chart.series {
-        s.color = runs[s.color].1;
-    }
-    for m in &mut chart.markers {
-        m.color = runs[m.color].1;
-    }
-    chart
+/// curve, of the paper's finger or a general one), its equilibria marked in that colour
+/// (filled = stable: the grasp).
+pub fn compare_pullout_chart(
+    title: &str,
+    runs: &[(String, usize, &crate::analyses::compare::Curve)],
+) -> LineChart {
+    use crate::analyses::compare::Curve;
+    let lines = runs
+        .iter()
+        .map(|(label, color, curve)| match curve {
+            Curve::Paper(p) => pullout_series(label, p, *color),
+            Curve::General(g) => general_pullout_series(label, g, *color),
+        })
+        .collect();
+    pullout_lines(title, lines)
 }
 
 /// Panels (complete SVG documents) laid out in rows, each row's panels side by side, as one
@@ -1001,21 +1091,22 @@ pub fn tile_svg(rows: &[Vec<String>]) -> crate::error::Result<String> {
 /// of the designs valid at that object, in the designs' order.
 pub fn compare_figure(
     names: &[String],
-    designs: &[Design],
+    designs: &[crate::analyses::compare::Compared],
     objects: &[f64],
     cases: &[Vec<crate::analyses::compare::Case>],
-    curves: &[Vec<Pullout>],
+    curves: &[Vec<crate::analyses::compare::Curve>],
 ) -> crate::error::Result<String> {
-    use crate::analyses::compare::Case;
-    use crate::output::draw::{OverlayFinger, overlay_svg};
+    use crate::analyses::compare::{Case, Compared, Curve, GraspRef};
+    use crate::output::draw::{OverlayFinger, OverlayPose, overlay_svg};
     use crate::output::plot::line_chart_svg;
-    let all: Vec<&Design> = designs.iter().collect();
+    // The caption lists the paper-form designs' values (a general design has its own file).
+    let all: Vec<&Design> = designs.iter().filter_map(Compared::paper).collect();
     let mut rows = Vec::new();
     for ((robj, row), runs) in objects.iter().zip(cases).zip(curves) {
         let valid: Vec<usize> = (0..row.len())
-            .filter(|&k| matches!(row[k], Case::Valid { .. }))
+            .filter(|&k| !matches!(row[k], Case::Invalid(_)))
             .collect();
-        let labelled: Vec<(String, usize, &Pullout)> = valid
+        let labelled: Vec<(String, usize, &Curve)> = valid
             .iter()
             .zip(runs)
             .map(|(&k, p)| (names[k].clone(), k, p))
@@ -1031,18 +1122,40 @@ pub fn compare_figure(
                     design, verdict, ..
                 } => OverlayFinger {
                     label: &names[k],
-                    design,
-                    grasp: c.grasp().map(|g| &g.equilibrium),
+                    pose: OverlayPose::Paper {
+                        design,
+                        grasp: c.grasp().map(|g| &g.equilibrium),
+                    },
                     note: format!(
                         "no stable grasp ({})",
                         verdict.reason.map_or("unstable", |r| r.name())
                     ),
                     color: k,
                 },
+                Case::General { design, class, .. } => OverlayFinger {
+                    label: &names[k],
+                    pose: OverlayPose::General {
+                        design,
+                        grasp: match c.verdict_grasp() {
+                            Some(GraspRef::General(g)) => Some(&g.equilibrium),
+                            _ => None,
+                        },
+                    },
+                    note: format!("no stable grasp ({})", class.name()),
+                    color: k,
+                },
                 Case::Invalid(_) => OverlayFinger {
                     label: &names[k],
-                    design: &designs[k],
-                    grasp: None,
+                    pose: match &designs[k] {
+                        Compared::Paper(d) => OverlayPose::Paper {
+                            design: d,
+                            grasp: None,
+                        },
+                        Compared::General(g) => OverlayPose::General {
+                            design: g,
+                            grasp: None,
+                        },
+                    },
                     note: "invalid design for this object".to_string(),
                     color: k,
                 },

@@ -94,7 +94,11 @@ impl QualityJson {
         if !e.is_stable_grasp() {
             return QualityJson::none();
         }
-        let q = crate::analyses::quality::quality(f, e);
+        QualityJson::from_quality(&crate::analyses::quality::quality(f, e))
+    }
+
+    /// The fields of a computed quality (of a paper-form or a general grasp).
+    pub fn from_quality(q: &crate::analyses::quality::Quality) -> QualityJson {
         QualityJson {
             basin: Some([q.basin.lo.y, q.basin.hi.y]),
             holding_force: Some(OutIn {

@@ -1283,7 +1283,10 @@ impl Report for CloseReport<'_> {
 }
 
 /// `compare`: several designs side by side (issue 12, item 6): per object and design the stable
-/// grasps with their quality, or why there is none, and the margins to the design limits.
+/// grasps with their quality, or why there is none, and the margins to the design limits. A
+/// general design (GENERAL.md) has its own verdict (its class), its grasps in the shape of its
+/// `equilibria --json` (with `state` and `contact_force` added) and no margins; with a general
+/// design among them the table and the CSV add each grasp's kind and contacts.
 #[derive(Debug, Clone, Copy)]
 pub struct CompareReport<'a> {
     /// The designs' names (file stems, told apart).
@@ -1291,47 +1294,121 @@ pub struct CompareReport<'a> {
     /// The design files, as given.
     pub files: &'a [std::path::PathBuf],
     /// The designs as read (each with its own Robj).
-    pub designs: &'a [Design],
+    pub designs: &'a [crate::analyses::compare::Compared],
     /// The object radii (mm).
     pub objects: &'a [f64],
     /// `cases[object][design]`.
     pub cases: &'a [Vec<crate::analyses::compare::Case>],
 }
 
-/// The verdict of one case of a comparison.
-fn case_verdict(case: &crate::analyses::compare::Case) -> Verdict {
+/// The verdict of one paper-form case of a comparison (`None` for a general design).
+fn case_verdict(case: &crate::analyses::compare::Case) -> Option<Verdict> {
     use crate::analyses::compare::Case;
     match case {
-        Case::Invalid(_) => Verdict::invalid_design(),
-        Case::Valid { verdict, .. } => *verdict,
+        Case::Invalid(_) => Some(Verdict::invalid_design()),
+        Case::Valid { verdict, .. } => Some(*verdict),
+        Case::General { .. } => None,
     }
 }
 
-/// The `g`-th stable grasp (0-based) of one case of a comparison.
-fn nth_grasp(
-    c: &crate::analyses::compare::Case,
-    g: usize,
-) -> Option<&crate::analyses::compare::GraspQuality> {
-    match c {
-        crate::analyses::compare::Case::Valid { grasps, .. } => grasps.get(g),
-        crate::analyses::compare::Case::Invalid(_) => None,
+/// A general case's reason for having no stable precision grasp: its class's name (`power`:
+/// only a power grasp; `unstable_only`, `no_valid`, `no_equilibrium`); `None` with one.
+fn general_reason(class: crate::general::scan::GeneralClass) -> Option<&'static str> {
+    use crate::general::scan::GeneralClass;
+    (class != GeneralClass::Precision).then(|| class.name())
+}
+
+/// What a general design's class says, for the table.
+fn general_explain(class: crate::general::scan::GeneralClass) -> &'static str {
+    use crate::general::scan::GeneralClass;
+    match class {
+        GeneralClass::Precision => "a stable precision grasp",
+        GeneralClass::Power => "only a power grasp (several contacts) is stable",
+        GeneralClass::UnstableOnly => "every valid equilibrium is unstable",
+        GeneralClass::NoValid => "no equilibrium is valid",
+        GeneralClass::NoEquilibrium => "no equilibrium at all",
+        GeneralClass::Invalid => "the design is invalid",
     }
 }
 
-/// The JSON of one grasp of a comparison: as `equilibria --json` names its fields.
-fn compare_grasp_json(g: &crate::analyses::compare::GraspQuality) -> serde_json::Value {
-    let (e, q) = (&g.equilibrium, &g.quality);
-    serde_json::json!({
-        "y": e.y,
-        "state": e.state.name(),
-        "theta1": e.theta1,
-        "theta2": e.theta2,
-        "contact_force": e.contact_force,
-        "basin": [q.basin.lo.y, q.basin.hi.y],
-        "holding_force": {"out": q.holding_force.out.force, "in": q.holding_force.inward.force},
-        "barrier": {"out": q.barrier.out.energy, "in": q.barrier.inward.energy},
-        "stiffness": q.stiffness,
-    })
+/// Whether a case has a stable precision grasp, and the reason's name when it has none.
+fn case_verdict_parts(case: &crate::analyses::compare::Case) -> (bool, Option<&'static str>) {
+    use crate::analyses::compare::Case;
+    match case {
+        Case::General { class, .. } => (
+            *class == crate::general::scan::GeneralClass::Precision,
+            general_reason(*class),
+        ),
+        _ => {
+            let v = case_verdict(case).unwrap_or_else(Verdict::invalid_design);
+            (v.stable_grasp, v.reason.map(Reason::name))
+        }
+    }
+}
+
+/// The JSON verdict of one case: the paper form's `{"stable_grasp", "y", "reason"}`; for a
+/// general design the same keys (`stable_grasp` a stable valid precision grasp, `y` the lowest,
+/// `reason` [`general_reason`]) and its `class`.
+fn case_verdict_json(case: &crate::analyses::compare::Case) -> serde_json::Value {
+    use crate::analyses::compare::Case;
+    match case {
+        Case::General {
+            class,
+            grasp_y,
+            ..
+        } => {
+            let precision = *class == crate::general::scan::GeneralClass::Precision;
+            serde_json::json!({
+                "stable_grasp": precision,
+                "y": if precision { *grasp_y } else { None },
+                "reason": general_reason(*class),
+                "class": class.name(),
+            })
+        }
+        _ => serde_json::json!(case_verdict(case)),
+    }
+}
+
+/// The JSON of one grasp of a comparison: as `equilibria --json` names its fields (a general
+/// grasp: its element of `equilibria --json` with `state` and `contact_force`, the distal
+/// phalanx's contact force, added).
+fn compare_grasp_json(g: &crate::analyses::compare::GraspRef) -> serde_json::Value {
+    use crate::analyses::compare::GraspRef;
+    match g {
+        GraspRef::Paper(g) => {
+            let (e, q) = (&g.equilibrium, &g.quality);
+            serde_json::json!({
+                "y": e.y,
+                "state": e.state.name(),
+                "theta1": e.theta1,
+                "theta2": e.theta2,
+                "contact_force": e.contact_force,
+                "basin": [q.basin.lo.y, q.basin.hi.y],
+                "holding_force": {"out": q.holding_force.out.force, "in": q.holding_force.inward.force},
+                "barrier": {"out": q.barrier.out.energy, "in": q.barrier.inward.energy},
+                "stiffness": q.stiffness,
+            })
+        }
+        GraspRef::General(gq) => {
+            let e = &gq.equilibrium;
+            let json = crate::general::report::EquilibriumJson {
+                quality: Some(super::report::QualityJson::from_quality(&gq.quality)),
+                ..crate::general::report::EquilibriumJson::from(e)
+            };
+            let mut v = serde_json::to_value(json).unwrap_or(serde_json::Value::Null);
+            if let Some(o) = v.as_object_mut() {
+                let distal = e.angles.len();
+                let force = e
+                    .contacts
+                    .iter()
+                    .find(|c| c.candidate.phalanx_number() == distal)
+                    .map(|c| c.force);
+                o.insert("state".into(), g.state().into());
+                o.insert("contact_force".into(), force.into());
+            }
+            v
+        }
+    }
 }
 
 fn margin_end_json(m: &crate::analyses::compare::MarginEnd) -> serde_json::Value {
@@ -1340,21 +1417,29 @@ fn margin_end_json(m: &crate::analyses::compare::MarginEnd) -> serde_json::Value
 
 /// The parameters with a margin in any case, in [`Param::ALL`] order.
 fn margin_params(cases: &[Vec<crate::analyses::compare::Case>]) -> Vec<Param> {
-    use crate::analyses::compare::Case;
     Param::ALL
         .into_iter()
         .filter(|p| {
-            cases.iter().flatten().any(|c| match c {
-                Case::Valid { margins, .. } => margins.iter().any(|m| m.param == *p),
-                Case::Invalid(_) => false,
-            })
+            cases
+                .iter()
+                .flatten()
+                .any(|c| c.margins().iter().any(|m| m.param == *p))
         })
         .collect()
 }
 
+/// Whether any case of a comparison is a general design's.
+fn any_general(cases: &[Vec<crate::analyses::compare::Case>]) -> bool {
+    cases
+        .iter()
+        .flatten()
+        .any(|c| matches!(c, crate::analyses::compare::Case::General { .. }))
+}
+
 impl Report for CompareReport<'_> {
     fn write_table(&self, w: &mut dyn Write) -> io::Result<()> {
-        use crate::analyses::compare::Case;
+        use crate::analyses::compare::{Case, GraspRef};
+        let general = any_general(self.cases);
         let width = self
             .names
             .iter()
@@ -1375,64 +1460,62 @@ impl Report for CompareReport<'_> {
             // The margin rows of the parameters some design has a margin of, at this object.
             let params = margin_params(std::slice::from_ref(cases));
             row(w, &format!("Robj = {robj} mm"), self.names)?;
-            let most = cases
-                .iter()
-                .map(|c| match c {
-                    Case::Valid { grasps, .. } => grasps.len(),
-                    Case::Invalid(_) => 0,
-                })
-                .max()
-                .unwrap_or(0)
-                .max(1);
+            let grasps: Vec<Vec<GraspRef>> = cases.iter().map(Case::grasps).collect();
+            let most = grasps.iter().map(Vec::len).max().unwrap_or(0).max(1);
             for g in 0..most {
                 let prefix = if most > 1 {
                     format!("grasp {}: ", g + 1)
                 } else {
                     String::new()
                 };
-                let cell =
-                    |c: &Case, f: &dyn Fn(&crate::analyses::compare::GraspQuality) -> String| {
-                        nth_grasp(c, g).map_or("-".to_string(), f)
-                    };
                 let ys: Vec<String> = cases
                     .iter()
-                    .map(|c| match (c, nth_grasp(c, g)) {
-                        (_, Some(q)) => format!("{:.3}", q.equilibrium.y),
+                    .zip(&grasps)
+                    .map(|(c, gs)| match (c, gs.get(g)) {
+                        (_, Some(q)) => format!("{:.3}", q.y()),
                         (Case::Invalid(_), _) => "invalid design".to_string(),
                         (Case::Valid { verdict, .. }, None) if g == 0 => {
                             format!("none: {}", verdict.reason.map_or("unstable", Reason::name))
+                        }
+                        (Case::General { class, .. }, None) if g == 0 => {
+                            format!("none: {}", class.name())
                         }
                         _ => "-".to_string(),
                     })
                     .collect();
                 row(w, &format!("{prefix}grasp Y [mm]"), &ys)?;
-                type Field<'f> = (
-                    &'f str,
-                    &'f dyn Fn(&crate::analyses::compare::GraspQuality) -> String,
-                );
-                let fields: [Field; 7] = [
+                type Field<'f> = (&'f str, &'f dyn Fn(&GraspRef) -> String);
+                let mut fields: Vec<Field> = vec![
                     ("holding force out [N]", &|q| {
-                        format!("{:.4}", q.quality.holding_force.out.force)
+                        format!("{:.4}", q.quality().holding_force.out.force)
                     }),
                     ("holding force in [N]", &|q| {
-                        format!("{:.4}", q.quality.holding_force.inward.force)
+                        format!("{:.4}", q.quality().holding_force.inward.force)
                     }),
                     ("basin [mm]", &|q| {
-                        format!("{:.2}..{:.2}", q.quality.basin.lo.y, q.quality.basin.hi.y)
+                        let b = &q.quality().basin;
+                        format!("{:.2}..{:.2}", b.lo.y, b.hi.y)
                     }),
                     ("stiffness [N/mm]", &|q| {
-                        format!("{:.5}", q.quality.stiffness)
+                        format!("{:.5}", q.quality().stiffness)
                     }),
                     ("barrier out [N·mm]", &|q| {
-                        format!("{:.3}", q.quality.barrier.out.energy)
+                        format!("{:.3}", q.quality().barrier.out.energy)
                     }),
                     ("barrier in [N·mm]", &|q| {
-                        format!("{:.3}", q.quality.barrier.inward.energy)
+                        format!("{:.3}", q.quality().barrier.inward.energy)
                     }),
-                    ("state", &|q| q.equilibrium.state.name().to_string()),
+                    ("state", &|q| q.state().to_string()),
                 ];
+                if general {
+                    fields.push(("grasp", &|q| q.kind().to_string()));
+                    fields.push(("contacts", &|q| q.contacts()));
+                }
                 for (label, f) in fields {
-                    let cells: Vec<String> = cases.iter().map(|c| cell(c, f)).collect();
+                    let cells: Vec<String> = grasps
+                        .iter()
+                        .map(|gs| gs.get(g).map_or("-".to_string(), f))
+                        .collect();
                     row(w, &format!("{prefix}{label}"), &cells)?;
                 }
             }
@@ -1440,15 +1523,14 @@ impl Report for CompareReport<'_> {
                 for below in [true, false] {
                     let cells: Vec<String> = cases
                         .iter()
-                        .map(|c| match c {
-                            Case::Valid { margins, .. } => margins
-                                .iter()
-                                .find(|m| m.param == *p)
-                                .map_or("-".to_string(), |m| {
+                        .map(|c| {
+                            c.margins().iter().find(|m| m.param == *p).map_or(
+                                "-".to_string(),
+                                |m| {
                                     let e = if below { &m.below } else { &m.above };
                                     format!("{:.4} {}", e.distance, e.reason.name())
-                                }),
-                            Case::Invalid(_) => "-".to_string(),
+                                },
+                            )
                         })
                         .collect();
                     let side = if below { "-" } else { "+" };
@@ -1456,12 +1538,24 @@ impl Report for CompareReport<'_> {
                 }
             }
             for (name, c) in self.names.iter().zip(cases) {
-                if let Case::Invalid(msg) = c {
-                    writeln!(w, "{name}: invalid design: {msg}")?;
-                } else if let (Case::Valid { verdict, .. }, None) = (c, c.grasp())
-                    && let Some(r) = verdict.reason
-                {
-                    writeln!(w, "{name}: no stable grasp: {}", r.explain())?;
+                match c {
+                    Case::Invalid(msg) => writeln!(w, "{name}: invalid design: {msg}")?,
+                    Case::Valid { verdict, .. } => {
+                        if c.grasp().is_none()
+                            && let Some(r) = verdict.reason
+                        {
+                            writeln!(w, "{name}: no stable grasp: {}", r.explain())?;
+                        }
+                    }
+                    Case::General { class, .. } => {
+                        if general_reason(*class).is_some() {
+                            writeln!(
+                                w,
+                                "{name}: no stable precision grasp: {}",
+                                general_explain(*class)
+                            )?;
+                        }
+                    }
                 }
             }
         }
@@ -1469,15 +1563,19 @@ impl Report for CompareReport<'_> {
     }
 
     fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
-        use crate::analyses::compare::Case;
+        use crate::analyses::compare::{Case, Compared};
         let designs: Vec<serde_json::Value> = self
             .names
             .iter()
             .zip(self.files)
             .zip(self.designs)
             .map(|((n, f), d)| {
+                let design = match d {
+                    Compared::Paper(d) => serde_json::json!(DesignJson::from(d)),
+                    Compared::General(g) => g.to_json(),
+                };
                 serde_json::json!({"name": n, "file": f.display().to_string(),
-                                   "design": DesignJson::from(d)})
+                                   "design": design})
             })
             .collect();
         let comparison: Vec<serde_json::Value> = self
@@ -1490,29 +1588,27 @@ impl Report for CompareReport<'_> {
                     .iter()
                     .zip(cases)
                     .map(|(name, c)| {
-                        let (grasps, margins, error) = match c {
-                            Case::Invalid(msg) => (Vec::new(), Vec::new(), Some(msg.clone())),
-                            Case::Valid {
-                                grasps, margins, ..
-                            } => (
-                                grasps.iter().map(compare_grasp_json).collect(),
-                                margins
-                                    .iter()
-                                    .map(|m| {
-                                        serde_json::json!({
-                                            "param": m.param.symbol(),
-                                            "value": m.value,
-                                            "below": margin_end_json(&m.below),
-                                            "above": margin_end_json(&m.above),
-                                        })
-                                    })
-                                    .collect(),
-                                None,
-                            ),
+                        let error = match c {
+                            Case::Invalid(msg) => Some(msg.clone()),
+                            _ => None,
                         };
+                        let grasps: Vec<serde_json::Value> =
+                            c.grasps().iter().map(compare_grasp_json).collect();
+                        let margins: Vec<serde_json::Value> = c
+                            .margins()
+                            .iter()
+                            .map(|m| {
+                                serde_json::json!({
+                                    "param": m.param.symbol(),
+                                    "value": m.value,
+                                    "below": margin_end_json(&m.below),
+                                    "above": margin_end_json(&m.above),
+                                })
+                            })
+                            .collect();
                         serde_json::json!({
                             "name": name,
-                            "verdict": case_verdict(c),
+                            "verdict": case_verdict_json(c),
                             "error": error,
                             "grasps": grasps,
                             "margins": margins,
@@ -1532,11 +1628,13 @@ impl Report for CompareReport<'_> {
         )
     }
 
-    /// One row per (design, object): the first stable grasp's quantities (the verdict's), the
-    /// number of stable grasps, and each parameter's margins below and above with their reasons.
+    /// One row per (design, object): the verdict's grasp's quantities (the paper form's first
+    /// stable grasp, a general design's class grasp), the number of stable grasps, and each
+    /// parameter's margins below and above with their reasons; with a general design among them,
+    /// that grasp's kind (`precision` | `power`) and contacts last.
     fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
-        use crate::analyses::compare::Case;
         let params = margin_params(self.cases);
+        let general = any_general(self.cases);
         let mut header: Vec<String> = [
             "design",
             "Robj",
@@ -1561,46 +1659,47 @@ impl Report for CompareReport<'_> {
                 header.push(format!("margin_{p}_{side}_reason"));
             }
         }
+        if general {
+            header.push("grasp".into());
+            header.push("contacts".into());
+        }
         let mut c = csv_writer(w);
         c.write_record(&header)?;
         for (d, name) in self.names.iter().enumerate() {
             for (robj, cases) in self.objects.iter().zip(self.cases) {
                 let case = &cases[d];
-                let v = case_verdict(case);
-                let g = case.grasp();
-                let q = |f: &dyn Fn(&crate::analyses::compare::GraspQuality) -> f64| {
-                    g.map_or(String::new(), |g| f(g).to_string())
-                };
-                let count = match case {
-                    Case::Valid { grasps, .. } => grasps.len(),
-                    Case::Invalid(_) => 0,
+                let (stable, reason) = case_verdict_parts(case);
+                let g = case.verdict_grasp();
+                let q = |f: &dyn Fn(&crate::analyses::quality::Quality) -> f64| {
+                    g.map_or(String::new(), |g| f(g.quality()).to_string())
                 };
                 let mut rec = vec![
                     name.clone(),
                     robj.to_string(),
-                    v.stable_grasp.to_string(),
-                    v.reason.map_or(String::new(), |r| r.name().to_string()),
-                    count.to_string(),
-                    q(&|g| g.equilibrium.y),
-                    g.map_or(String::new(), |g| g.equilibrium.state.name().to_string()),
-                    q(&|g| g.quality.holding_force.out.force),
-                    q(&|g| g.quality.holding_force.inward.force),
-                    q(&|g| g.quality.basin.lo.y),
-                    q(&|g| g.quality.basin.hi.y),
-                    q(&|g| g.quality.barrier.out.energy),
-                    q(&|g| g.quality.barrier.inward.energy),
-                    q(&|g| g.quality.stiffness),
+                    stable.to_string(),
+                    reason.unwrap_or_default().to_string(),
+                    case.grasps().len().to_string(),
+                    g.map_or(String::new(), |g| g.y().to_string()),
+                    g.map_or(String::new(), |g| g.state().to_string()),
+                    q(&|q| q.holding_force.out.force),
+                    q(&|q| q.holding_force.inward.force),
+                    q(&|q| q.basin.lo.y),
+                    q(&|q| q.basin.hi.y),
+                    q(&|q| q.barrier.out.energy),
+                    q(&|q| q.barrier.inward.energy),
+                    q(&|q| q.stiffness),
                 ];
-                let margins = match case {
-                    Case::Valid { margins, .. } => margins.as_slice(),
-                    Case::Invalid(_) => &[],
-                };
+                let margins = case.margins();
                 for p in &params {
                     let m = margins.iter().find(|m| m.param == *p);
                     for end in [m.map(|m| m.below), m.map(|m| m.above)] {
                         rec.push(end.map_or(String::new(), |e| e.distance.to_string()));
                         rec.push(end.map_or(String::new(), |e| e.reason.name().to_string()));
                     }
+                }
+                if general {
+                    rec.push(g.map_or(String::new(), |g| g.kind().to_string()));
+                    rec.push(g.map_or(String::new(), |g| g.contacts()));
                 }
                 c.write_record(&rec)?;
             }
