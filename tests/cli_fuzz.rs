@@ -493,6 +493,55 @@ fn commands() -> Vec<(Vec<&'static str>, Vec<Flag>)> {
             ),
         ),
         (
+            vec!["compare", FIG5, TABLE3_140],
+            with(
+                output(),
+                vec![
+                    flag("--objects", OBJECTS),
+                    flag("--set", &["Robj=30", "Fa=10"]),
+                ],
+            ),
+        ),
+        (
+            vec!["compare", FOURBAR, FIG5],
+            with(
+                output(),
+                vec![
+                    flag("--objects", &["20", "30", "0", "200"]),
+                    flag("--set", GENERAL_SETS),
+                ],
+            ),
+        ),
+        (
+            vec![
+                "pullout", "--design", THREE, "--from", "60", "--to", "120", "--step", "5",
+            ],
+            with(
+                sized(),
+                vec![
+                    flag(
+                        "--vary",
+                        &[
+                            "phalanx.3.radius=60,120",
+                            "Robj=15,25",
+                            "tendon.force=",
+                            "x=1",
+                        ],
+                    ),
+                    flag(
+                        "--series",
+                        &[
+                            "phalanx.3.max=0.6,tendon.force=10",
+                            "Robj=30",
+                            "phalanx.9.length=1",
+                        ],
+                    ),
+                    flag("--set", GENERAL_SETS),
+                    switch("--reverse"),
+                ],
+            ),
+        ),
+        (
             vec!["gripper", "quality"],
             with(
                 design(),

@@ -350,8 +350,7 @@ fn bad_input_exits_with_code_2() {
     // The same file under another name.
     let other = dir.join(".").join("A.toml");
     rejects(&["compare", s(&a), s(&other)], &["same file"]);
-    let general = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/paper-fig5.toml");
-    rejects(&["compare", s(&a), s(&general)], &["general design"]);
+    // A design in the general form is compared too (tests/compare_general.rs).
     let many: Vec<PathBuf> = (0..9)
         .map(|k| {
             let p = dir.join(format!("d{k}.toml"));

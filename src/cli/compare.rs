@@ -69,10 +69,10 @@ fn checked(input: &Input) -> stablegrasp::Result<Compared> {
 /// The objects: `--objects` for every design (overriding the files' Robj, with a note), or each
 /// design's own (as the other commands take them), every distinct radius once.
 fn objects(args: &CompareArgs, inputs: &[Input]) -> stablegrasp::Result<Vec<f64>> {
-    let robj_set = args.sets.iter().find(|s| {
-        s.split_once('=')
-            .is_some_and(|(k, _)| k.trim() == "Robj")
-    });
+    let robj_set = args
+        .sets
+        .iter()
+        .find(|s| s.split_once('=').is_some_and(|(k, _)| k.trim() == "Robj"));
     if let Some(text) = &args.objects.objects {
         for input in inputs {
             match input {
@@ -120,7 +120,10 @@ fn objects(args: &CompareArgs, inputs: &[Input]) -> stablegrasp::Result<Vec<f64>
             Input::Paper(raw) => args.objects.values(raw, &args.size)?,
             Input::General(raw) => {
                 let robj = GeneralDesign::try_from(raw)?.robj;
-                let origin = raw.robj.as_ref().map_or(Origin::Program, |r| r.origin.clone());
+                let origin = raw
+                    .robj
+                    .as_ref()
+                    .map_or(Origin::Program, |r| r.origin.clone());
                 note(&format!("objects: Robj = {robj} mm from {origin}"));
                 vec![robj]
             }

@@ -197,8 +197,11 @@ fn run_general(
             .collect(),
     };
     args.output.emit(OutputSet::new(), &report, || {
-        let labelled: Vec<(String, &GeneralPullout)> =
-            variants.iter().map(|v| v.label.clone()).zip(&runs).collect();
+        let labelled: Vec<(String, &GeneralPullout)> = variants
+            .iter()
+            .map(|v| v.label.clone())
+            .zip(&runs)
+            .collect();
         line_chart_svg(&general_pullout_runs_chart(&title, &labelled))
     })
 }

@@ -149,9 +149,7 @@ fn general_pullout_series(
     use crate::general::pullout::SampleState;
     let on = pieces(
         &run.samples,
-        |s| {
-            s.violations.is_empty() && matches!(s.state, SampleState::Profile | SampleState::Power)
-        },
+        |s| s.violations.is_empty() && matches!(s.state, SampleState::Profile | SampleState::Power),
         |s| (s.y, s.relaxed.force),
     );
     let off = pieces(

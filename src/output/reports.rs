@@ -1352,11 +1352,7 @@ fn case_verdict_parts(case: &crate::analyses::compare::Case) -> (bool, Option<&'
 fn case_verdict_json(case: &crate::analyses::compare::Case) -> serde_json::Value {
     use crate::analyses::compare::Case;
     match case {
-        Case::General {
-            class,
-            grasp_y,
-            ..
-        } => {
+        Case::General { class, grasp_y, .. } => {
             let precision = *class == crate::general::scan::GeneralClass::Precision;
             serde_json::json!({
                 "stable_grasp": precision,
