@@ -444,7 +444,7 @@ fn bad_general_input_exits_with_code_2() {
         &[
             "compare",
             s(&three),
-            &s(&example("fourbar.toml")),
+            s(&example("fourbar.toml")),
             "--set",
             "Robj=30",
             "--objects",

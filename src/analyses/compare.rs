@@ -146,7 +146,7 @@ pub enum Input {
     /// The paper's parameter form.
     Paper(RawDesign),
     /// The general form.
-    General(RawGeneral),
+    General(Box<RawGeneral>),
 }
 
 /// A checked design of a comparison: the paper's finger or a general finger.
@@ -394,8 +394,8 @@ pub fn with_object(
             }
         }
         Input::General(raw) => {
-            GeneralDesign::try_from(raw)?;
-            let mut at = raw.clone();
+            GeneralDesign::try_from(raw.as_ref())?;
+            let mut at = RawGeneral::clone(raw);
             at.apply_setting("Robj", &format!("{robj:e}"), origin)?;
             match GeneralDesign::try_from(&at) {
                 Ok(g) => Ok(Ok(Compared::General(g))),

@@ -51,7 +51,7 @@ fn read(path: &std::path::Path, sets: &[String]) -> stablegrasp::Result<Input> {
             raw.apply_set(s)?;
         }
         GeneralDesign::try_from(&raw)?;
-        return Ok(Input::General(raw));
+        return Ok(Input::General(Box::new(raw)));
     }
     let raw = RawDesign::from_sources(Some(path), sets)?;
     Design::try_from(&raw)?;
@@ -62,7 +62,7 @@ fn read(path: &std::path::Path, sets: &[String]) -> stablegrasp::Result<Input> {
 fn checked(input: &Input) -> stablegrasp::Result<Compared> {
     Ok(match input {
         Input::Paper(raw) => Compared::Paper(Design::try_from(raw)?),
-        Input::General(raw) => Compared::General(GeneralDesign::try_from(raw)?),
+        Input::General(raw) => Compared::General(GeneralDesign::try_from(raw.as_ref())?),
     })
 }
 
@@ -105,7 +105,7 @@ fn objects(args: &CompareArgs, inputs: &[Input]) -> stablegrasp::Result<Vec<f64>
                     if let Some(r) = &raw.robj {
                         note(&format!(
                             "objects: --objects {text} replaces Robj = {} from {}",
-                            GeneralDesign::try_from(raw)?.robj,
+                            GeneralDesign::try_from(raw.as_ref())?.robj,
                             r.origin
                         ));
                     }
@@ -119,7 +119,7 @@ fn objects(args: &CompareArgs, inputs: &[Input]) -> stablegrasp::Result<Vec<f64>
         let own = match input {
             Input::Paper(raw) => args.objects.values(raw, &args.size)?,
             Input::General(raw) => {
-                let robj = GeneralDesign::try_from(raw)?.robj;
+                let robj = GeneralDesign::try_from(raw.as_ref())?.robj;
                 let origin = raw
                     .robj
                     .as_ref()
