@@ -5,6 +5,7 @@
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::analyses::quality::{self, Barrier, Basin, Direction, Holding};
 use crate::error::{Error, Result};
 use crate::finger::design::{Design, Param, Phalanx, Value};
 use crate::finger::equilibrium::{
@@ -132,31 +133,82 @@ impl Metric {
             })
     }
 
-    /// The metric of a stable grasp of design `f`.
+    /// The metric of a stable grasp of design `f` (the paper's finger).
     pub fn of(self, f: &Design, grasp: &Equilibrium) -> f64 {
-        use crate::analyses::quality::{Direction, barrier_of, holding_of, walk};
+        self.grade(&PaperGrasp { design: f, grasp })
+    }
+
+    /// The metric of a stable grasp of any finger model: the one rule that reads a grasp's
+    /// quality (issue 12, item 4) for the paper finger's maps and limits and the general
+    /// finger's alike. Only the measures the metric needs are computed: the stiffness without a
+    /// walk, the holding force and the barrier from the walks out and in, the basin from those
+    /// walks and its closings.
+    pub fn grade<G: GraspMeasures>(self, g: &G) -> f64 {
+        let walks = || (g.walk(Direction::Out), g.walk(Direction::In));
         match self {
-            Metric::Stiffness => crate::analyses::quality::stiffness(f, grasp),
+            Metric::Stiffness => g.stiffness(),
             Metric::Basin => {
-                let b = crate::analyses::quality::basin(f, grasp);
+                let (out, inward) = walks();
+                let b = g.basin(&out, &inward);
                 b.hi.y - b.lo.y
             }
             Metric::HoldingForce => {
-                let h = holding_of(
-                    f,
-                    &walk(f, grasp, Direction::Out),
-                    &walk(f, grasp, Direction::In),
-                );
-                h.out.force.min(h.inward.force)
+                let (out, inward) = walks();
+                g.holding(&out, &inward).weakest().0
             }
             Metric::Barrier => {
-                let b = barrier_of(
-                    &walk(f, grasp, Direction::Out),
-                    &walk(f, grasp, Direction::In),
-                );
+                let (out, inward) = walks();
+                let b = g.barrier(&out, &inward);
                 b.out.energy.min(b.inward.energy)
             }
         }
+    }
+}
+
+/// A stable grasp of some finger model with the measures of its quality (issue 12, item 3):
+/// what [`Metric::grade`] reads. The measures follow the grasp's branch of the relaxed path in
+/// each direction ([`GraspMeasures::walk`]); the holding force, the barrier and the basin are
+/// computed from the two walks, so that a metric needing several of them walks once.
+pub trait GraspMeasures {
+    /// The grasp's branch of the relaxed path in one direction.
+    type Walk;
+    /// Follow the branch from the grasp in `direction`.
+    fn walk(&self, direction: Direction) -> Self::Walk;
+    /// The largest force resisted out and in (N), from the walks.
+    fn holding(&self, out: &Self::Walk, inward: &Self::Walk) -> Holding;
+    /// The rise of V out and in (N·mm), from the walks.
+    fn barrier(&self, out: &Self::Walk, inward: &Self::Walk) -> Barrier;
+    /// The basin of attraction (mm), from the walks.
+    fn basin(&self, out: &Self::Walk, inward: &Self::Walk) -> Basin;
+    /// dF/dY at the grasp (N/mm).
+    fn stiffness(&self) -> f64;
+}
+
+/// A stable grasp of the paper's finger ([`crate::analyses::quality`]).
+#[derive(Debug, Clone, Copy)]
+pub struct PaperGrasp<'a> {
+    /// The design.
+    pub design: &'a Design,
+    /// Its stable grasp.
+    pub grasp: &'a Equilibrium,
+}
+
+impl GraspMeasures for PaperGrasp<'_> {
+    type Walk = quality::Walk;
+    fn walk(&self, direction: Direction) -> quality::Walk {
+        quality::walk(self.design, self.grasp, direction)
+    }
+    fn holding(&self, out: &quality::Walk, inward: &quality::Walk) -> Holding {
+        quality::holding_of(self.design, out, inward)
+    }
+    fn barrier(&self, out: &quality::Walk, inward: &quality::Walk) -> Barrier {
+        quality::barrier_of(out, inward)
+    }
+    fn basin(&self, out: &quality::Walk, inward: &quality::Walk) -> Basin {
+        quality::basin_of(self.design, self.grasp, out, inward)
+    }
+    fn stiffness(&self) -> f64 {
+        quality::stiffness(self.design, self.grasp)
     }
 }
 

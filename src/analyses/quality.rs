@@ -690,6 +690,19 @@ pub struct Holding {
     pub inward: Peak,
 }
 
+impl Holding {
+    /// The weaker direction: the smaller of the forces out and in (N) and its direction (`out`
+    /// where they are equal). The one rule by which a map's `holding_force` metric and the
+    /// holding-force objective of `design` read a grasp's holding force, for every finger model.
+    pub fn weakest(&self) -> (f64, Direction) {
+        if self.inward.force < self.out.force {
+            (self.inward.force, Direction::In)
+        } else {
+            (self.out.force, Direction::Out)
+        }
+    }
+}
+
 /// The largest resisting force along a walk: the best sample, refined by a golden-section
 /// search between its neighbours on the same branch (the force may peak at a kink, where the
 /// contact passes from the profile to the corner).
@@ -1005,7 +1018,8 @@ fn basin_end(
     }
 }
 
-fn basin_of(f: &Design, grasp: &Equilibrium, out: &Walk, inward: &Walk) -> Basin {
+/// [`basin`] from the walks out and in.
+pub(crate) fn basin_of(f: &Design, grasp: &Equilibrium, out: &Walk, inward: &Walk) -> Basin {
     let fc = Finger::new(f);
     let branch = Branch::of([out, inward]);
     let mut lost = Lost::new();

@@ -12,7 +12,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::analyses::limits::{EndReason, Interval, LimitsOptions, grasp, try_limits};
-use crate::analyses::quality::{Direction, holding_force};
+use crate::analyses::quality::{Direction, Holding, holding_force};
 use crate::error::Result;
 use crate::finger::design::{Design, Param, Value};
 use crate::finger::equilibrium::find_equilibria;
@@ -326,22 +326,21 @@ pub struct Weakest {
     pub direction: Direction,
 }
 
-/// The smallest holding force of `f` over `objects` ([`Weakest`]): `None` when some object has no
-/// stable precision grasp (the first by Y, the grasp of the verdict, is the one held).
-pub fn weakest_grasp(f: &Design, objects: &[f64]) -> Result<Option<Weakest>> {
+/// The weakest of the holding forces of one design's grasps over `objects` ([`Weakest`]), each
+/// read by [`Holding::weakest`]: `holding(robj)` gives the holding force of the grasp the design
+/// offers that object, `None` when it has none (and then the design holds not every object:
+/// `None`). The first of equal forces, in the objects' order. Written once for the paper finger
+/// and the general finger.
+pub(crate) fn weakest_of(
+    objects: impl IntoIterator<Item = f64>,
+    mut holding: impl FnMut(f64) -> Result<Option<Holding>>,
+) -> Result<Option<Weakest>> {
     let mut weakest: Option<Weakest> = None;
-    for &robj in objects {
-        let d = f.with(Param::Robj, Value::Number(robj))?;
-        let eqs = find_equilibria(&d);
-        let Some(g) = grasp(&eqs) else {
+    for robj in objects {
+        let Some(h) = holding(robj)? else {
             return Ok(None);
         };
-        let h = holding_force(&d, g);
-        let (force, direction) = if h.inward.force < h.out.force {
-            (h.inward.force, Direction::In)
-        } else {
-            (h.out.force, Direction::Out)
-        };
+        let (force, direction) = h.weakest();
         if weakest.is_none_or(|w| force < w.force) {
             weakest = Some(Weakest {
                 force,
@@ -353,10 +352,22 @@ pub fn weakest_grasp(f: &Design, objects: &[f64]) -> Result<Option<Weakest>> {
     Ok(weakest)
 }
 
+/// The smallest holding force of `f` over `objects` ([`Weakest`]): `None` when some object has no
+/// stable precision grasp (the first by Y, the grasp of the verdict, is the one held).
+pub fn weakest_grasp(f: &Design, objects: &[f64]) -> Result<Option<Weakest>> {
+    weakest_of(objects.iter().copied(), |robj| {
+        let d = f.with(Param::Robj, Value::Number(robj))?;
+        let eqs = find_equilibria(&d);
+        Ok(grasp(&eqs).map(|g| holding_force(&d, g)))
+    })
+}
+
 /// The recommendation of the holding-force objective: the feasible grid point whose smallest
-/// holding force over the objects is largest.
+/// holding force over the objects is largest. `I` is the interval type of the finger model (the
+/// paper finger's [`Interval`], the general finger's
+/// [`crate::general::scan::GeneralInterval`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct HoldingRecommendation {
+pub struct HoldingRecommendation<I = Interval> {
     /// The abscissa.
     pub x: f64,
     /// The ordinate: a point of the ordinate's scan inside the common interval.
@@ -364,7 +375,18 @@ pub struct HoldingRecommendation {
     /// The smallest holding force over the objects there (N), with the object that limits it.
     pub holding_force: Weakest,
     /// The common interval of the ordinate it lies in, with what bounds each end.
-    pub interval: Interval,
+    pub interval: I,
+}
+
+/// The best of scored grid points: the largest smallest holding force, the first of equal ones
+/// (in the candidates' order: by abscissa, then ordinate).
+pub(crate) fn best_holding<I>(
+    scored: impl IntoIterator<Item = HoldingRecommendation<I>>,
+) -> Option<HoldingRecommendation<I>> {
+    scored.into_iter().fold(None, |best, r| match best {
+        Some(b) if b.holding_force.force >= r.holding_force.force => Some(b),
+        _ => Some(r),
+    })
 }
 
 /// Among the grid points of the region of `s` (each abscissa of a band × each point of the
@@ -402,29 +424,58 @@ pub fn holding_force_design(
             Ok(found)
         })
         .collect::<Result<_>>()?;
-    Ok(scored.into_iter().flatten().fold(
-        None,
-        |best: Option<HoldingRecommendation>, r| match best {
-            Some(b) if b.holding_force.force >= r.holding_force.force => Some(b),
-            _ => Some(r),
-        },
-    ))
+    Ok(best_holding(scored.into_iter().flatten()))
+}
+
+/// The grid points of bands (abscissa, common intervals): each abscissa × each value of the
+/// ordinate's `scan` inside one of its intervals, with that interval.
+pub(crate) fn grid_points<'a, S: Span + 'a>(
+    bands: impl Iterator<Item = (f64, &'a [S])>,
+    scan: &GridRange,
+) -> Vec<(f64, f64, S)> {
+    let ys = scan.values();
+    bands
+        .flat_map(|(x, intervals)| {
+            ys.iter().filter_map(move |&y| {
+                intervals
+                    .iter()
+                    .find(|i| i.lower() <= y && y <= i.upper())
+                    .map(|i| (x, y, i.clone()))
+            })
+        })
+        .collect()
 }
 
 /// The grid points of the region: (abscissa, ordinate, the common interval holding it).
 pub fn feasible_points(s: &Synthesis, scan: &GridRange) -> Vec<(f64, f64, Interval)> {
-    let ys = scan.values();
-    s.bands
-        .iter()
-        .flat_map(|b| {
-            ys.iter().filter_map(move |&y| {
-                b.intervals
-                    .iter()
-                    .find(|i| i.lower <= y && y <= i.upper)
-                    .map(|i| (b.x, y, *i))
-            })
-        })
-        .collect()
+    grid_points(s.bands.iter().map(|b| (b.x, b.intervals.as_slice())), scan)
+}
+
+/// Sentences about a holding-force recommendation at (`x`, `y`) on the edge of the scanned
+/// abscissa `xs` or of the ordinate's scan `ys`: `names` the (abscissa, ordinate) names,
+/// `widen_y` the flag that widens the ordinate's scan.
+pub(crate) fn holding_edge_warnings(
+    (x, y): (f64, f64),
+    names: (&str, &str),
+    xs: &GridRange,
+    ys: &GridRange,
+    widen_y: &str,
+) -> Vec<String> {
+    let (px, py) = names;
+    let mut warnings = Vec::new();
+    if x.to_bits() == xs.from.to_bits() || x.to_bits() == xs.to.to_bits() {
+        warnings.push(format!(
+            "the recommended {px} = {x} is at the edge of the scanned range {}..{}: the best design may lie beyond it; widen --x",
+            xs.from, xs.to
+        ));
+    }
+    if y.to_bits() == ys.from.to_bits() || y.to_bits() == ys.to.to_bits() {
+        warnings.push(format!(
+            "the recommended {py} = {y} is at the edge of the scanned range {}..{}: the best design may lie beyond it; widen {widen_y}",
+            ys.from, ys.to
+        ));
+    }
+    warnings
 }
 
 /// Sentences about a holding-force recommendation's trust: where it sits on the edge of the
@@ -436,18 +487,5 @@ pub fn holding_warnings(
     scan: &GridRange,
 ) -> Vec<String> {
     let (px, py) = space.params();
-    let mut warnings = Vec::new();
-    if r.x.to_bits() == x.from.to_bits() || r.x.to_bits() == x.to.to_bits() {
-        warnings.push(format!(
-            "the recommended {px} = {} is at the edge of the scanned range {}..{}: the best design may lie beyond it; widen --x",
-            r.x, x.from, x.to
-        ));
-    }
-    if r.y.to_bits() == scan.from.to_bits() || r.y.to_bits() == scan.to.to_bits() {
-        warnings.push(format!(
-            "the recommended {py} = {} is at the edge of the scanned range {}..{}: the best design may lie beyond it; widen --range",
-            r.y, scan.from, scan.to
-        ));
-    }
-    warnings
+    holding_edge_warnings((r.x, r.y), (px.symbol(), py.symbol()), x, scan, "--range")
 }

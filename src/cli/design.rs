@@ -204,13 +204,9 @@ pub fn run(args: &DesignCmdArgs) -> anyhow::Result<()> {
 fn run_general(args: &DesignCmdArgs, file: &std::path::Path) -> anyhow::Result<()> {
     use stablegrasp::general::report::GeneralSynthesisReport;
     use stablegrasp::general::scan::{
-        GeneralLimitsOptions, GraspKind, general_synthesis, parse_general_range,
+        GeneralLimitsOptions, GraspKind, general_feasible_points, general_holding_design,
+        general_holding_warnings, general_synthesis, parse_general_range,
     };
-    super::not_for_general(
-        "--objective holding_force",
-        matches!(args.objective, ObjectiveArg::HoldingForce),
-        " (the holding force is the paper finger's)",
-    )?;
     super::not_for_general(
         "--range",
         args.range.is_some(),
@@ -261,13 +257,31 @@ fn run_general(args: &DesignCmdArgs, file: &std::path::Path) -> anyhow::Result<(
     );
     let s = general_synthesis(&raw, &opts, &|| bar.inc(1))?;
     bar.finish_and_clear();
+    let holding = match args.objective {
+        ObjectiveArg::Margin => None,
+        ObjectiveArg::HoldingForce => {
+            let points = general_feasible_points(&opts, &s).len();
+            let bar = progress_bar(points as u64, "holding force");
+            let r = general_holding_design(&raw, &opts, &s, &|| bar.inc(1))?;
+            bar.finish_and_clear();
+            let warnings = r
+                .as_ref()
+                .map_or_else(Vec::new, |r| general_holding_warnings(&opts, r));
+            Some((r, warnings))
+        }
+    };
     let report = GeneralSynthesisReport {
         options: &opts,
         synthesis: &s,
+        holding: holding.as_ref().map(|(r, w)| (r.as_ref(), w.as_slice())),
     };
     args.output.emit(OutputSet::new(), &report, || {
-        line_chart_svg(&stablegrasp::output::figures::general_synthesis_chart(
-            &opts, &s,
-        ))
+        use stablegrasp::output::figures::{
+            general_holding_synthesis_chart, general_synthesis_chart,
+        };
+        match &holding {
+            Some((r, _)) => line_chart_svg(&general_holding_synthesis_chart(&opts, &s, r.as_ref())),
+            None => line_chart_svg(&general_synthesis_chart(&opts, &s)),
+        }
     })
 }

@@ -144,13 +144,14 @@ pub fn run(args: &LimitsArgs) -> anyhow::Result<()> {
 fn run_general(args: &LimitsArgs, file: &std::path::Path) -> anyhow::Result<()> {
     use stablegrasp::general::report::GeneralLimitsReport;
     use stablegrasp::general::scan::{
-        GeneralLimitsOptions, GeneralParam, GraspKind, general_limits, parse_general_range,
+        GeneralLimitsOptions, GeneralParam, GraspKind, general_interval_metrics, general_limits,
+        parse_general_range,
     };
-    super::not_for_general(
-        "--metric",
-        args.metric.is_some(),
-        " (the quality measures are the paper finger's)",
-    )?;
+    let metric = args
+        .metric
+        .as_deref()
+        .map(|m| Metric::parse("--metric", m))
+        .transpose()?;
     let raw = super::general_raw(file, &args.design)?;
     stablegrasp::general::GeneralDesign::try_from(&raw)?;
     let param = GeneralParam::parse(&raw, "--param", &args.param, &args.param)?;
@@ -205,13 +206,32 @@ fn run_general(args: &LimitsArgs, file: &std::path::Path) -> anyhow::Result<()> 
     let bar = progress_bar((opts.objects.len() * opts.over.1.points) as u64, "limits");
     let rows = general_limits(&raw, &opts, &|| bar.inc(1))?;
     bar.finish_and_clear();
+    let values: Vec<Vec<Option<f64>>> = match metric {
+        Some(m) => {
+            let bar = progress_bar(rows.len() as u64, m.name());
+            let v = general_interval_metrics(&raw, &opts, &rows, m, &|| bar.inc(1))?;
+            bar.finish_and_clear();
+            v
+        }
+        None => Vec::new(),
+    };
     let report = GeneralLimitsReport {
         options: &opts,
         rows: &rows,
+        metric: metric.map(|m| (m.name(), values.as_slice())),
     };
     args.output.emit(OutputSet::new(), &report, || {
-        line_chart_svg(&stablegrasp::output::figures::general_limits_chart(
-            &opts, &rows,
-        ))
+        use stablegrasp::output::figures::{
+            general_limits_chart, general_limits_metric_chart, tile_svg,
+        };
+        let limits = line_chart_svg(&general_limits_chart(&opts, &rows))?;
+        match metric {
+            // The limits beside the metric at the intervals' midpoints, on the same abscissa.
+            Some(m) => tile_svg(&[vec![
+                limits,
+                line_chart_svg(&general_limits_metric_chart(&opts, &rows, &values, m))?,
+            ]]),
+            None => Ok(limits),
+        }
     })
 }

@@ -25,7 +25,8 @@ pub struct MapArgs {
     y: String,
     /// Colour the map by how good each stable grasp is: holding_force (the smaller of out and
     /// in, N), basin (its width, mm), barrier (the smaller of out and in, N·mm) or stiffness
-    /// (N/mm); each cell then has a `metric`.
+    /// (N/mm); each cell then has a `metric`. For a general design, the grasp of the cell's
+    /// class (precision, else power).
     #[arg(long, value_name = "NAME")]
     metric: Option<String>,
     /// `--csv`: every cell; `--json`: the counts and every cell; `--plot`: the map.
@@ -81,12 +82,12 @@ pub fn run(args: &MapArgs) -> anyhow::Result<()> {
 /// A general design: the axes are paths of its file (`--x phalanx.3.radius=80:200:25`).
 fn run_general(args: &MapArgs, file: &std::path::Path) -> anyhow::Result<()> {
     use stablegrasp::general::report::GeneralMapReport;
-    use stablegrasp::general::scan::{GeneralMapOptions, general_map, parse_general_range};
-    super::not_for_general(
-        "--metric",
-        args.metric.is_some(),
-        " (the quality measures are the paper finger's)",
-    )?;
+    use stablegrasp::general::scan::{GeneralMapOptions, general_map_metric, parse_general_range};
+    let metric = args
+        .metric
+        .as_deref()
+        .map(|m| Metric::parse("--metric", m))
+        .transpose()?;
     let raw = super::general_raw(file, &args.design)?;
     stablegrasp::general::GeneralDesign::try_from(&raw)?;
     let opts = GeneralMapOptions {
@@ -113,15 +114,18 @@ fn run_general(args: &MapArgs, file: &std::path::Path) -> anyhow::Result<()> {
         &[opts.x.1.points as u64, opts.y.1.points as u64],
     )?;
     let bar = progress_bar((opts.x.1.points * opts.y.1.points) as u64, "map");
-    let cells = general_map(&raw, &opts, &|| bar.inc(1));
+    let cells = general_map_metric(&raw, &opts, metric, &|| bar.inc(1));
     bar.finish_and_clear();
     let report = GeneralMapReport {
         options: &opts,
         cells: &cells,
+        metric,
     };
     args.output.emit(OutputSet::new(), &report, || {
-        class_map_svg(&stablegrasp::output::figures::general_map_chart(
-            &opts, &cells,
-        ))
+        use stablegrasp::output::figures::{general_map_chart, general_metric_map_chart};
+        match metric {
+            Some(m) => class_map_svg(&general_metric_map_chart(&opts, &cells, m)),
+            None => class_map_svg(&general_map_chart(&opts, &cells)),
+        }
     })
 }

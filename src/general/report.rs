@@ -7,12 +7,14 @@ use std::io::{self, Write};
 
 use serde::Serialize;
 
+use crate::analyses::map::Metric;
+use crate::analyses::synthesis::HoldingRecommendation;
 use crate::general::design::GeneralDesign;
 use crate::general::equilibria::{GeneralEquilibrium, Grasp, find_general_equilibria};
 use crate::general::pullout::{GeneralPullout, GeneralSample, SampleState};
 use crate::general::scan::{
-    GeneralCell, GeneralClass, GeneralLimitsOptions, GeneralLimitsRow, GeneralMapOptions,
-    GeneralParam, GeneralSweepRow, GeneralSynthesis,
+    GeneralCell, GeneralClass, GeneralInterval, GeneralLimitsOptions, GeneralLimitsRow,
+    GeneralMapOptions, GeneralParam, GeneralSweepRow, GeneralSynthesis,
 };
 use crate::output::report::{OutIn, QualityJson};
 use crate::output::write::{Report, csv_writer, json_compact};
@@ -420,14 +422,17 @@ fn cell(v: Option<f64>) -> String {
 }
 
 /// `map` for a general design: `{"x", "y", "counts", "cells"}` (each cell `{"x", "y", "class",
-/// "grasp_y", "angles", "contact_force", "eigenvalue"}`), the counts as a table, or one CSV row
-/// per cell.
+/// "grasp_y", "angles", "contact_force", "eigenvalue"}`, and with `--metric` `"metric"`: its
+/// grasp's value, `null` without a grasp), the counts as a table, or one CSV row per cell (a
+/// `metric` column with `--metric`).
 #[derive(Debug, Clone, Copy)]
 pub struct GeneralMapReport<'a> {
     /// The axes.
     pub options: &'a GeneralMapOptions,
     /// The cells, x fastest.
     pub cells: &'a [GeneralCell],
+    /// The metric the cells are graded by (`--metric`), if any.
+    pub metric: Option<Metric>,
 }
 
 impl GeneralMapReport<'_> {
@@ -449,24 +454,48 @@ impl Report for GeneralMapReport<'_> {
         for class in GeneralClass::ALL {
             writeln!(w, "{:>16}: {}", class.name(), counts[class.name()])?;
         }
+        if let Some(m) = self.metric {
+            let values: Vec<f64> = self
+                .cells
+                .iter()
+                .filter_map(|c| c.metric.flatten())
+                .filter(|v| v.is_finite())
+                .collect();
+            let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            if values.is_empty() {
+                writeln!(w, "{}: no cell with a grasp", m.name())?;
+            } else {
+                writeln!(
+                    w,
+                    "{} of the grasps: {lo:.4} to {hi:.4} {} ({} cells)",
+                    m.name(),
+                    m.unit(),
+                    values.len()
+                )?;
+            }
+        }
         Ok(())
     }
 
     fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
-        json_compact(
-            w,
-            &serde_json::json!({
-                "x": self.options.x.0.path(),
-                "y": self.options.y.0.path(),
-                "counts": self.counts(),
-                "cells": self.cells,
-            }),
-        )
+        let mut top = serde_json::json!({
+            "x": self.options.x.0.path(),
+            "y": self.options.y.0.path(),
+        });
+        if let Some(m) = self.metric {
+            top["metric"] = m.name().into();
+        }
+        top["counts"] = serde_json::json!(self.counts());
+        top["cells"] = serde_json::json!(self.cells);
+        json_compact(w, &top)
     }
 
     fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
         let mut c = csv_writer(w);
-        c.write_record([
+        // A map coloured by a metric (`--metric`) has one more column, `metric`.
+        let metric = self.cells.iter().any(|c| c.metric.is_some());
+        let mut header = vec![
             self.options.x.0.path(),
             self.options.y.0.path(),
             "class",
@@ -474,10 +503,14 @@ impl Report for GeneralMapReport<'_> {
             "angles",
             "contact_force",
             "eigenvalue",
-        ])?;
+        ];
+        if metric {
+            header.push("metric");
+        }
+        c.write_record(header)?;
         for k in self.cells {
             let angles: Vec<String> = k.angles.iter().flatten().map(f64::to_string).collect();
-            c.write_record([
+            let mut row = vec![
                 k.x.to_string(),
                 k.y.to_string(),
                 k.class.name().to_string(),
@@ -485,7 +518,11 @@ impl Report for GeneralMapReport<'_> {
                 angles.join(" "),
                 cell(k.contact_force),
                 cell(k.eigenvalue),
-            ])?;
+            ];
+            if metric {
+                row.push(cell(k.metric.flatten()));
+            }
+            c.write_record(row)?;
         }
         c.flush()
     }
@@ -589,13 +626,17 @@ impl Report for GeneralSweepReport<'_> {
 /// `limits` for a general design, in the shape of the paper form's: `{"param", "over", "rows":
 /// [{"Robj", OVER_PATH: value, "intervals": [{"lower", "lower_reason", "upper",
 /// "upper_reason"}], "reasons"}]}`, a table, or CSV, one row per interval (a row without one
-/// has empty bounds and its reasons).
+/// has empty bounds and its reasons). With `--metric` (as the paper form): `"metric": NAME` at
+/// the top and in each row `"metric": [value at each interval's midpoint, null where the
+/// midpoint has no grasp]`, and a `metric` column in the CSV.
 #[derive(Debug, Clone, Copy)]
 pub struct GeneralLimitsReport<'a> {
     /// What was scanned.
     pub options: &'a GeneralLimitsOptions,
     /// The rows.
     pub rows: &'a [GeneralLimitsRow],
+    /// With `--metric`: its name and, per row, its value at each interval's midpoint.
+    pub metric: Option<(&'a str, &'a [Vec<Option<f64>>])>,
 }
 
 impl Report for GeneralLimitsReport<'_> {
@@ -607,7 +648,7 @@ impl Report for GeneralLimitsReport<'_> {
             "{:>9}  {:>12}  intervals [lower (reason), upper (reason)]",
             "Robj [mm]", o
         )?;
-        for r in self.rows {
+        for (k, r) in self.rows.iter().enumerate() {
             let text = if r.intervals.is_empty() {
                 format!("none ({})", r.reasons.join(", "))
             } else {
@@ -622,7 +663,17 @@ impl Report for GeneralLimitsReport<'_> {
                     .collect::<Vec<_>>()
                     .join(" ")
             };
-            writeln!(w, "{:>9}  {:>12}  {text}", r.robj, r.over)?;
+            let metric = match self.metric {
+                Some((name, values)) if !r.intervals.is_empty() => {
+                    let v: Vec<String> = values[k]
+                        .iter()
+                        .map(|v| v.map_or_else(|| "-".to_string(), |x| format!("{x:.4}")))
+                        .collect();
+                    format!("  {name} at the midpoints: {}", v.join(", "))
+                }
+                _ => String::new(),
+            };
+            writeln!(w, "{:>9}  {:>12}  {text}{metric}", r.robj, r.over)?;
         }
         Ok(())
     }
@@ -631,28 +682,33 @@ impl Report for GeneralLimitsReport<'_> {
         let rows: Vec<serde_json::Value> = self
             .rows
             .iter()
-            .map(|r| {
+            .enumerate()
+            .map(|(k, r)| {
                 let mut o = serde_json::Map::new();
                 o.insert("Robj".into(), r.robj.into());
                 o.insert(self.options.over.0.path().into(), r.over.into());
+                if let Some((_, values)) = self.metric {
+                    o.insert("metric".into(), serde_json::json!(values[k]));
+                }
                 o.insert("intervals".into(), serde_json::json!(r.intervals));
                 o.insert("reasons".into(), serde_json::json!(r.reasons));
                 serde_json::Value::Object(o)
             })
             .collect();
-        json_compact(
-            w,
-            &serde_json::json!({
-                "param": self.options.param.0.path(),
-                "over": self.options.over.0.path(),
-                "rows": rows,
-            }),
-        )
+        let mut top = serde_json::json!({
+            "param": self.options.param.0.path(),
+            "over": self.options.over.0.path(),
+        });
+        if let Some((name, _)) = self.metric {
+            top["metric"] = name.into();
+        }
+        top["rows"] = rows.into();
+        json_compact(w, &top)
     }
 
     fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
         let mut c = csv_writer(w);
-        c.write_record([
+        let mut header = vec![
             "Robj",
             self.options.over.0.path(),
             "lower",
@@ -660,15 +716,30 @@ impl Report for GeneralLimitsReport<'_> {
             "upper",
             "upper_reason",
             "reasons",
-        ])?;
-        for r in self.rows {
+        ];
+        if self.metric.is_some() {
+            header.push("metric");
+        }
+        c.write_record(header)?;
+        for (k, r) in self.rows.iter().enumerate() {
             let (robj, over) = (r.robj.to_string(), r.over.to_string());
             if r.intervals.is_empty() {
-                let reasons = r.reasons.join(" ");
-                c.write_record([&robj, &over, "", "", "", "", &reasons])?;
+                let mut row = vec![
+                    robj.clone(),
+                    over.clone(),
+                    String::new(),
+                    String::new(),
+                    String::new(),
+                    String::new(),
+                    r.reasons.join(" "),
+                ];
+                if self.metric.is_some() {
+                    row.push(String::new());
+                }
+                c.write_record(row)?;
             }
-            for i in &r.intervals {
-                c.write_record([
+            for (n, i) in r.intervals.iter().enumerate() {
+                let mut row = vec![
                     robj.clone(),
                     over.clone(),
                     i.lower.to_string(),
@@ -676,7 +747,11 @@ impl Report for GeneralLimitsReport<'_> {
                     i.upper.to_string(),
                     i.upper_reason.clone(),
                     String::new(),
-                ])?;
+                ];
+                if let Some((_, values)) = self.metric {
+                    row.push(cell(values[k].get(n).copied().flatten()));
+                }
+                c.write_record(row)?;
             }
         }
         c.flush()
@@ -686,13 +761,22 @@ impl Report for GeneralLimitsReport<'_> {
 /// `design` for a general design, in the shape of the paper form's: `{"x", "y", "objects",
 /// "region": [{"x", "intervals": [{"lower", "lower_reason", "upper", "upper_reason"}],
 /// "reasons"}], "recommended": {"x", "y", "margin", "interval"} | null, "warnings"}`, a table, or
-/// CSV, one row per interval of the region.
+/// CSV, one row per interval of the region. With `--objective holding_force` (as the paper
+/// form): `"objective": "holding_force"` and `"recommended": {"x", "y", "holding_force":
+/// {"force", "robj", "direction"}, "interval"} | null`.
 #[derive(Debug, Clone, Copy)]
 pub struct GeneralSynthesisReport<'a> {
     /// What was scanned (the ordinate is the limits' parameter, the abscissa its `over`).
     pub options: &'a GeneralLimitsOptions,
     /// The region and recommendation.
     pub synthesis: &'a GeneralSynthesis,
+    /// With `--objective holding_force`: its recommendation (`None` when no grid point of the
+    /// region holds every object) and the sentences about its trust, which replace the
+    /// margin's.
+    pub holding: Option<(
+        Option<&'a HoldingRecommendation<GeneralInterval>>,
+        &'a [String],
+    )>,
 }
 
 impl Report for GeneralSynthesisReport<'_> {
@@ -718,6 +802,30 @@ impl Report for GeneralSynthesisReport<'_> {
             };
             writeln!(w, "{:>16.3}  {iv}", b.x)?;
         }
+        if let Some((recommended, warnings)) = self.holding {
+            match recommended {
+                Some(r) => {
+                    let weak = &r.holding_force;
+                    let dir = match weak.direction {
+                        crate::analyses::quality::Direction::Out => "pulled out",
+                        crate::analyses::quality::Direction::In => "pushed in",
+                    };
+                    writeln!(
+                        w,
+                        "recommended (largest smallest holding force): {px} = {:.3}, {py} = {:.4}: holding force {:.4} N, limited by Robj {} mm {dir}",
+                        r.x, r.y, weak.force, weak.robj
+                    )?;
+                }
+                None => writeln!(
+                    w,
+                    "no grid point of this region holds every object in a stable grasp"
+                )?,
+            }
+            for warning in warnings {
+                writeln!(w, "warning: {warning}")?;
+            }
+            return Ok(());
+        }
         match &self.synthesis.recommended {
             Some(r) => {
                 let m = match r.margin {
@@ -736,6 +844,20 @@ impl Report for GeneralSynthesisReport<'_> {
 
     fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
         let objects: Vec<f64> = self.options.objects.iter().map(|o| o.0).collect();
+        if let Some((recommended, warnings)) = self.holding {
+            return json_compact(
+                w,
+                &serde_json::json!({
+                    "x": self.options.over.0.path(),
+                    "y": self.options.param.0.path(),
+                    "objects": objects,
+                    "region": self.synthesis.bands,
+                    "objective": "holding_force",
+                    "recommended": recommended,
+                    "warnings": warnings,
+                }),
+            );
+        }
         json_compact(
             w,
             &serde_json::json!({

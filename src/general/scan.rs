@@ -12,9 +12,16 @@
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::analyses::map::{GraspMeasures, Metric};
+use crate::analyses::quality::{Barrier, Basin, Direction, Holding};
+use crate::analyses::synthesis::{
+    HoldingRecommendation, Weakest, best_holding, grid_points, holding_edge_warnings, weakest_of,
+};
 use crate::error::{Error, Origin, Result};
 use crate::general::design::{GeneralDesign, RawGeneral};
 use crate::general::equilibria::{GeneralEquilibrium, Grasp, find_general_equilibria};
+use crate::general::pullout::open_configuration;
+use crate::general::quality;
 use crate::numerics::range::GridRange;
 
 /// A value of a general design addressed by its path in the design file, checked to exist in
@@ -242,6 +249,38 @@ fn smallest_eigenvalue(e: &GeneralEquilibrium) -> Option<f64> {
     e.hessian.eigenvalues.iter().copied().reduce(f64::min)
 }
 
+/// A stable grasp of a general finger with the measures of [`crate::general::quality`]: what
+/// [`Metric::grade`] reads for the general finger's maps, limits and designs (the basin's
+/// closings start from the open hand, [`open_configuration`], as
+/// [`crate::general::quality::quality`]'s do).
+#[derive(Debug, Clone, Copy)]
+pub struct GeneralGrasp<'a> {
+    /// The design.
+    pub design: &'a GeneralDesign,
+    /// Its stable grasp.
+    pub grasp: &'a GeneralEquilibrium,
+}
+
+impl GraspMeasures for GeneralGrasp<'_> {
+    type Walk = quality::GeneralWalk;
+    fn walk(&self, direction: Direction) -> quality::GeneralWalk {
+        quality::walk(self.design, self.grasp, direction)
+    }
+    fn holding(&self, out: &quality::GeneralWalk, inward: &quality::GeneralWalk) -> Holding {
+        quality::holding_of(self.design, out, inward)
+    }
+    fn barrier(&self, out: &quality::GeneralWalk, inward: &quality::GeneralWalk) -> Barrier {
+        quality::barrier_of(out, inward)
+    }
+    fn basin(&self, out: &quality::GeneralWalk, inward: &quality::GeneralWalk) -> Basin {
+        let start = open_configuration(self.design);
+        quality::basin_of(self.design, self.grasp, &start, out, inward)
+    }
+    fn stiffness(&self) -> f64 {
+        quality::stiffness(self.design, self.grasp)
+    }
+}
+
 // ---- the design map --------------------------------------------------------------------------
 
 /// One cell of a general design map.
@@ -261,6 +300,10 @@ pub struct GeneralCell {
     pub contact_force: Option<f64>,
     /// The smallest eigenvalue of its reduced Hessian (its margin to instability).
     pub eigenvalue: Option<f64>,
+    /// With `map --metric`: the grasp's [`Metric`] ([`Metric::grade`], as the paper form's map
+    /// reads it), `null` for a cell without a grasp; absent from the JSON without `--metric`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub metric: Option<Option<f64>>,
 }
 
 /// A map's axes: each a path and its grid.
@@ -281,6 +324,19 @@ pub fn general_map(
     opts: &GeneralMapOptions,
     tick: &(dyn Fn() + Sync),
 ) -> Vec<GeneralCell> {
+    general_map_metric(raw, opts, None, tick)
+}
+
+/// [`general_map`] with each cell's grasp graded by `metric` (the map coloured by it, issue 12
+/// item 4): the grasp of the cell's class (its lowest valid stable precision grasp, else its
+/// lowest power grasp) measured by [`Metric::grade`] through [`GeneralGrasp`], in parallel over
+/// the cells with the cell's equilibria.
+pub fn general_map_metric(
+    raw: &RawGeneral,
+    opts: &GeneralMapOptions,
+    metric: Option<Metric>,
+    tick: &(dyn Fn() + Sync),
+) -> Vec<GeneralCell> {
     let xs = opts.x.1.values();
     let ys = opts.y.1.values();
     let points: Vec<(f64, f64)> = ys
@@ -299,6 +355,14 @@ pub fn general_map(
             )
             .ok();
             let o = GeneralOutcome::of(design.as_ref());
+            let graded = metric.map(|m| {
+                design.as_ref().zip(o.grasp.as_ref()).map(|(f, g)| {
+                    m.grade(&GeneralGrasp {
+                        design: f,
+                        grasp: g,
+                    })
+                })
+            });
             tick();
             GeneralCell {
                 x,
@@ -308,6 +372,7 @@ pub fn general_map(
                 angles: o.grasp.as_ref().map(|g| g.angles.clone()),
                 contact_force: o.grasp.as_ref().and_then(smallest_force),
                 eigenvalue: o.grasp.as_ref().and_then(smallest_eigenvalue),
+                metric: graded,
             }
         })
         .collect()
@@ -751,14 +816,10 @@ pub fn general_limits(
     jobs.par_iter()
         .map(|&(k, over)| {
             let (r, ref r_origin) = opts.objects[k];
-            let mut base = raw.clone();
-            base.apply_setting(robj.path(), &format!("{r:e}"), r_origin.clone())?;
-            base.apply_setting(
-                opts.over.0.path(),
-                &format!("{over:e}"),
-                opts.over.2.clone(),
-            )?;
-            let row = Row { raw: base, opts };
+            let row = Row {
+                raw: row_base(raw, opts, &robj, (r, r_origin), over)?,
+                opts,
+            };
             let (intervals, reasons) = row.intervals();
             tick();
             Ok(GeneralLimitsRow {
@@ -767,6 +828,71 @@ pub fn general_limits(
                 intervals,
                 reasons,
             })
+        })
+        .collect()
+}
+
+/// The base design of one row of the limits: `raw` with the object's radius (and where it came
+/// from) and the abscissa's value set; the row's designs set the parameter on it.
+fn row_base(
+    raw: &RawGeneral,
+    opts: &GeneralLimitsOptions,
+    robj: &GeneralParam,
+    (r, r_origin): (f64, &Origin),
+    over: f64,
+) -> Result<RawGeneral> {
+    let mut base = raw.clone();
+    base.apply_setting(robj.path(), &format!("{r:e}"), r_origin.clone())?;
+    base.apply_setting(
+        opts.over.0.path(),
+        &format!("{over:e}"),
+        opts.over.2.clone(),
+    )?;
+    Ok(base)
+}
+
+/// The [`Metric`] of the grasp at the midpoint of each interval of each row (`None` where the
+/// midpoint's design has no valid stable grasp of the kind asked): how good the grasps inside
+/// the feasible intervals are, as the paper form's
+/// [`crate::analyses::limits::interval_metrics`] grades them. One list per row, in the rows'
+/// order; the rows in parallel, `tick` called once per row.
+pub fn general_interval_metrics(
+    raw: &RawGeneral,
+    opts: &GeneralLimitsOptions,
+    rows: &[GeneralLimitsRow],
+    metric: Metric,
+    tick: &(dyn Fn() + Sync),
+) -> Result<Vec<Vec<Option<f64>>>> {
+    let robj = GeneralParam::parse(raw, "--objects", "Robj", "Robj")?;
+    rows.par_iter()
+        .map(|r| {
+            let program = Origin::Program;
+            let origin = opts
+                .objects
+                .iter()
+                .find(|o| o.0.to_bits() == r.robj.to_bits())
+                .map_or(&program, |o| &o.1);
+            let row = Row {
+                raw: row_base(raw, opts, &robj, (r.robj, origin), r.over)?,
+                opts,
+            };
+            let values = r
+                .intervals
+                .iter()
+                .map(|i| {
+                    let mid = 0.5 * (i.lower + i.upper);
+                    let p = &opts.param;
+                    let f = design_with(&row.raw, &[(&p.0, mid, &p.2)]).ok()?;
+                    let o = GeneralOutcome::from_equilibria(find_general_equilibria(&f));
+                    let g = row.grasp(&o)?;
+                    Some(metric.grade(&GeneralGrasp {
+                        design: &f,
+                        grasp: &g,
+                    }))
+                })
+                .collect();
+            tick();
+            Ok(values)
         })
         .collect()
 }
@@ -879,4 +1005,93 @@ pub fn general_synthesis(
         recommended,
         warnings,
     })
+}
+
+/// The grid points of a general design region: each abscissa of a band × each value of the
+/// ordinate's scan (`opts.param`) inside one of its common intervals, with that interval (the
+/// candidates of [`general_holding_design`]).
+pub fn general_feasible_points(
+    opts: &GeneralLimitsOptions,
+    s: &GeneralSynthesis,
+) -> Vec<(f64, f64, GeneralInterval)> {
+    grid_points(
+        s.bands.iter().map(|b| (b.x, b.intervals.as_slice())),
+        &opts.param.1,
+    )
+}
+
+/// The smallest holding force over the objects of the general design `raw` with the abscissa
+/// at `x` and the ordinate at `y` ([`Weakest`], each grasp's holding force read by
+/// [`crate::analyses::quality::Holding::weakest`]): the grasp of each object is the lowest valid
+/// stable grasp of the kind `opts.kind` asks; `None` when some object has none (or the values
+/// make an invalid design).
+pub fn general_weakest_grasp(
+    raw: &RawGeneral,
+    opts: &GeneralLimitsOptions,
+    (x, y): (f64, f64),
+) -> Result<Option<Weakest>> {
+    let robj = GeneralParam::parse(raw, "--objects", "Robj", "Robj")?;
+    weakest_of(opts.objects.iter().map(|o| o.0), |r| {
+        let origin = opts
+            .objects
+            .iter()
+            .find(|o| o.0.to_bits() == r.to_bits())
+            .map_or(Origin::Program, |o| o.1.clone());
+        let set = [
+            (&robj, r, &origin),
+            (&opts.over.0, x, &opts.over.2),
+            (&opts.param.0, y, &opts.param.2),
+        ];
+        let Ok(f) = design_with(raw, &set) else {
+            return Ok(None);
+        };
+        Ok(find_general_equilibria(&f)
+            .iter()
+            .find(|e| opts.kind.admits(e))
+            .map(|g| quality::holding_force(&f, g)))
+    })
+}
+
+/// `design --objective holding_force` for a general design: among the grid points of the region
+/// of `s` ([`general_feasible_points`]) where every object has a valid stable grasp of the kind
+/// asked, the one whose smallest holding force over the objects is largest (the first of equal
+/// ones, by abscissa then ordinate), as the paper form's
+/// [`crate::analyses::synthesis::holding_force_design`] picks it; `None` when no grid point
+/// holds every object. The points in parallel, `tick` called once per point.
+pub fn general_holding_design(
+    raw: &RawGeneral,
+    opts: &GeneralLimitsOptions,
+    s: &GeneralSynthesis,
+    tick: &(dyn Fn() + Sync),
+) -> Result<Option<HoldingRecommendation<GeneralInterval>>> {
+    let candidates = general_feasible_points(opts, s);
+    let scored: Vec<Option<HoldingRecommendation<GeneralInterval>>> = candidates
+        .into_par_iter()
+        .map(|(x, y, interval)| {
+            let found = general_weakest_grasp(raw, opts, (x, y))?.map(|w| HoldingRecommendation {
+                x,
+                y,
+                holding_force: w,
+                interval,
+            });
+            tick();
+            Ok(found)
+        })
+        .collect::<Result<_>>()?;
+    Ok(best_holding(scored.into_iter().flatten()))
+}
+
+/// Sentences about a general holding-force recommendation on the edge of the scanned abscissa
+/// or of the ordinate's scan (widen `--x` or `--y`).
+pub fn general_holding_warnings(
+    opts: &GeneralLimitsOptions,
+    r: &HoldingRecommendation<GeneralInterval>,
+) -> Vec<String> {
+    holding_edge_warnings(
+        (r.x, r.y),
+        (opts.over.0.path(), opts.param.0.path()),
+        &opts.over.1,
+        &opts.param.1,
+        "--y",
+    )
 }

@@ -675,12 +675,37 @@ const METRIC_COLORS: [RGBColor; 6] = [
     RGBColor(12, 44, 132),
 ];
 
-/// The map coloured by `metric`: its value in bands over the stable cells, the other classes in
-/// their usual colours.
-pub fn metric_map_chart(opts: &MapOptions, cells: &[Cell], metric: Metric) -> ClassMap {
+/// What one cell of a map coloured by a metric shows: a grasp's value (`None` or not finite
+/// where it has none), or the index of a class of the other legend entries.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Graded {
+    /// A cell with a grasp and its metric.
+    Value(Option<f64>),
+    /// A cell of another class: its index into the other legend entries.
+    Other(usize),
+}
+
+/// A design map coloured by `metric` ([`metric_map_chart`], [`general_metric_map_chart`]): the
+/// graded cells in six equal bands between the metric's smallest and largest finite value,
+/// the other cells in the colours of `others` (legend text and colour), a graded cell without a
+/// finite value in `others[fallback]`. The one band rule of the paper form's and the general
+/// form's maps.
+#[allow(clippy::too_many_arguments)]
+pub fn graded_map(
+    title: String,
+    (x_label, y_label): (String, String),
+    (xs, ys): (Vec<f64>, Vec<f64>),
+    cells: &[Graded],
+    metric: Metric,
+    others: Vec<(String, RGBColor)>,
+    fallback: usize,
+) -> ClassMap {
     let values: Vec<f64> = cells
         .iter()
-        .filter_map(|c| c.metric)
+        .filter_map(|c| match c {
+            Graded::Value(v) => *v,
+            Graded::Other(_) => None,
+        })
         .filter(|v| v.is_finite())
         .collect();
     let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
@@ -705,34 +730,55 @@ pub fn metric_map_chart(opts: &MapOptions, cells: &[Cell], metric: Metric) -> Cl
             )
         })
         .collect();
-    legend.extend(
-        CellClass::ALL
-            .iter()
-            .zip(CLASS_COLORS)
-            .skip(1)
-            .map(|(c, col)| (c.name().replace('_', " "), col)),
-    );
-    let other = |c: CellClass| bands + CellClass::ALL.iter().position(|k| *k == c).unwrap_or(1) - 1;
+    legend.extend(others);
     ClassMap {
-        title: format!(
-            "Design map coloured by {} [{}]",
-            metric.name().replace('_', " "),
-            metric.unit()
-        ),
-        x_label: axis_label(opts.x.0),
-        y_label: axis_label(opts.y.0),
-        xs: opts.x.1.values(),
-        ys: opts.y.1.values(),
+        title,
+        x_label,
+        y_label,
+        xs,
+        ys,
         classes: cells
             .iter()
-            .map(|c| match (c.class, c.metric) {
-                (CellClass::Stable, Some(v)) if v.is_finite() => band(v),
-                (CellClass::Stable, _) => other(CellClass::NoValid),
-                (k, _) => other(k),
+            .map(|c| match *c {
+                Graded::Value(Some(v)) if v.is_finite() => band(v),
+                Graded::Value(_) => bands + fallback,
+                Graded::Other(k) => bands + k,
             })
             .collect(),
         legend,
     }
+}
+
+/// The map coloured by `metric`: its value in bands over the stable cells, the other classes in
+/// their usual colours.
+pub fn metric_map_chart(opts: &MapOptions, cells: &[Cell], metric: Metric) -> ClassMap {
+    // The other legend entries: every class but the stable one.
+    let other = |c: CellClass| CellClass::ALL.iter().position(|k| *k == c).unwrap_or(1) - 1;
+    let graded: Vec<Graded> = cells
+        .iter()
+        .map(|c| match c.class {
+            CellClass::Stable => Graded::Value(c.metric),
+            k => Graded::Other(other(k)),
+        })
+        .collect();
+    graded_map(
+        format!(
+            "Design map coloured by {} [{}]",
+            metric.name().replace('_', " "),
+            metric.unit()
+        ),
+        (axis_label(opts.x.0), axis_label(opts.y.0)),
+        (opts.x.1.values(), opts.y.1.values()),
+        &graded,
+        metric,
+        CellClass::ALL
+            .iter()
+            .zip(CLASS_COLORS)
+            .skip(1)
+            .map(|(c, col)| (c.name().replace('_', " "), col))
+            .collect(),
+        other(CellClass::NoValid),
+    )
 }
 
 // ---- scans of a general design (issue 9, item 5) ---------------------------------------------
@@ -764,6 +810,146 @@ pub fn general_map_chart(opts: &GeneralMapOptions, cells: &[GeneralCell]) -> Cla
             .map(|(c, col)| (c.name().replace('_', " "), col))
             .collect(),
     }
+}
+
+/// The design map of `map --metric M --plot` for a general design: the cells with a grasp
+/// (precision or power) coloured by its metric in bands ([`graded_map`]), the other classes in
+/// their colours; axes labelled with the paths and their units.
+pub fn general_metric_map_chart(
+    opts: &GeneralMapOptions,
+    cells: &[GeneralCell],
+    metric: Metric,
+) -> ClassMap {
+    // The other legend entries: the classes without a grasp.
+    let others: Vec<(GeneralClass, RGBColor)> = GeneralClass::ALL
+        .iter()
+        .copied()
+        .zip(GENERAL_CLASS_COLORS)
+        .filter(|(c, _)| !matches!(c, GeneralClass::Precision | GeneralClass::Power))
+        .collect();
+    let other = |c: GeneralClass| others.iter().position(|o| o.0 == c).unwrap_or(0);
+    let graded: Vec<Graded> = cells
+        .iter()
+        .map(|c| match c.class {
+            GeneralClass::Precision | GeneralClass::Power => Graded::Value(c.metric.flatten()),
+            k => Graded::Other(other(k)),
+        })
+        .collect();
+    graded_map(
+        format!(
+            "Design map coloured by {} [{}] (general finger)",
+            metric.name().replace('_', " "),
+            metric.unit()
+        ),
+        (opts.x.0.label(), opts.y.0.label()),
+        (opts.x.1.values(), opts.y.1.values()),
+        &graded,
+        metric,
+        others
+            .iter()
+            .map(|(c, col)| (c.name().replace('_', " "), *col))
+            .collect(),
+        other(GeneralClass::NoValid),
+    )
+}
+
+/// `limits --metric M --plot` for a general design, the metric's panel: its value at the
+/// midpoint of each feasible interval against the abscissa, one line per object and interval
+/// (numbered from the lowest), broken where a row has no such interval or its midpoint no grasp.
+pub fn general_limits_metric_chart(
+    opts: &GeneralLimitsOptions,
+    rows: &[GeneralLimitsRow],
+    values: &[Vec<Option<f64>>],
+    metric: Metric,
+) -> LineChart {
+    let objects = distinct(rows.iter().map(|r| r.robj));
+    let most = rows.iter().map(|r| r.intervals.len()).max().unwrap_or(0);
+    let mut series = Vec::new();
+    for (c, &robj) in objects.iter().enumerate() {
+        for n in 0..most {
+            let points: Vec<Option<(f64, f64)>> = rows
+                .iter()
+                .zip(values)
+                .filter(|(r, _)| same(r.robj, robj))
+                .map(|(r, v)| {
+                    v.get(n)
+                        .copied()
+                        .flatten()
+                        .filter(|x| x.is_finite())
+                        .map(|x| (r.over, x))
+                })
+                .collect();
+            let mut pieces: Vec<Vec<(f64, f64)>> = Vec::new();
+            let mut run: Vec<(f64, f64)> = Vec::new();
+            for p in points {
+                match p {
+                    Some(p) => run.push(p),
+                    None if !run.is_empty() => pieces.push(std::mem::take(&mut run)),
+                    None => {}
+                }
+            }
+            if !run.is_empty() {
+                pieces.push(run);
+            }
+            if pieces.is_empty() {
+                continue;
+            }
+            let label = if most > 1 {
+                format!("Robj={robj}, interval {}", n + 1)
+            } else {
+                format!("Robj={robj}")
+            };
+            series.push(Series {
+                label,
+                pieces,
+                dashed_pieces: Vec::new(),
+                stroke: if n == 0 {
+                    Stroke::Solid
+                } else {
+                    Stroke::Dashed
+                },
+                color: c,
+            });
+        }
+    }
+    LineChart {
+        title: format!(
+            "{} at the middle of the feasible intervals of {}",
+            metric.name().replace('_', " "),
+            opts.param.0.path()
+        ),
+        x_label: opts.over.0.label(),
+        y_label: format!("{} [{}]", metric.name().replace('_', " "), metric.unit()),
+        series,
+        markers: Vec::new(),
+        zero_line: false,
+        marker_note: None,
+    }
+}
+
+/// The design region of `design --objective holding_force --plot` for a general design:
+/// [`general_synthesis_chart`]'s region with the holding-force recommendation marked instead of
+/// the margin's.
+pub fn general_holding_synthesis_chart(
+    opts: &GeneralLimitsOptions,
+    s: &crate::general::scan::GeneralSynthesis,
+    recommended: Option<
+        &crate::analyses::synthesis::HoldingRecommendation<crate::general::scan::GeneralInterval>,
+    >,
+) -> LineChart {
+    let mut chart = general_synthesis_chart(opts, s);
+    chart.markers = recommended
+        .iter()
+        .map(|r| Marker {
+            x: r.x,
+            y: r.y,
+            filled: true,
+            color: 1,
+        })
+        .collect();
+    chart.marker_note =
+        recommended.map(|_| "recommended design (largest smallest holding force)".to_string());
+    chart
 }
 
 /// The distinct object radii, in order of appearance.

@@ -184,6 +184,7 @@ fn map(out: &mut Out, stem: &str, raw: &RawGeneral, x: &str, y: &str) -> Result<
     let report = GeneralMapReport {
         options: &opts,
         cells: &cells,
+        metric: None,
     };
     write_report(out, &format!("{stem}_map.csv"), &report, true)?;
     out.write(
