@@ -333,9 +333,9 @@ fn bad_scans_of_a_general_design_are_refused() {
             "--y",
             "Robj=10:20:2",
             "--metric",
-            "basin",
+            "basin-width",
         ],
-        &["--metric", "general form"],
+        &["--metric", "basin-width", "unknown metric"],
     );
     rejects(
         &[
@@ -662,8 +662,8 @@ fn the_general_design_region_of_the_papers_finger_is_the_closed_forms() {
             "--y",
             "phalanx.2.max=0:1:5",
             "--objective",
-            "holding_force",
+            "holding",
         ],
-        &["--objective holding_force", "general form"],
+        &["--objective", "holding"],
     );
 }
