@@ -690,7 +690,6 @@ pub enum Graded {
 /// the other cells in the colours of `others` (legend text and colour), a graded cell without a
 /// finite value in `others[fallback]`. The one band rule of the paper form's and the general
 /// form's maps.
-#[allow(clippy::too_many_arguments)]
 pub fn graded_map(
     title: String,
     (x_label, y_label): (String, String),
