@@ -324,24 +324,30 @@ fn design_holding_force_pick_is_the_brute_force_best_of_its_candidates() {
     let r = general_holding_design(&raw, &opts, &s, &|| {})
         .unwrap()
         .expect("a recommendation");
-    // The candidates: each abscissa × each scanned ordinate inside a common interval.
-    let candidates = general_feasible_points(&opts, &s);
-    assert!(candidates.len() >= 6, "{}", candidates.len());
-    for (x, y, i) in &candidates {
-        assert!(i.lower <= *y && *y <= i.upper);
-        assert!(s.bands.iter().any(|b| b.x == *x));
-    }
-    let mut best: Option<(f64, f64, f64, f64)> = None;
-    for (x, y, _) in &candidates {
-        if let Some((force, robj)) = brute_weakest(
-            &raw,
-            ("phalanx.2.radius", "phalanx.2.max"),
-            (*x, *y),
-            &objects,
-        ) {
-            if best.is_none_or(|b| force > b.2) {
-                best = Some((*x, *y, force, robj));
+    // The candidates: each abscissa × each scanned ordinate inside a common interval, listed
+    // here from the region and the scan, and the library's list is the same.
+    let mut candidates: Vec<(f64, f64)> = Vec::new();
+    for b in &s.bands {
+        for y in opts.param.1.values() {
+            if b.intervals.iter().any(|i| i.lower <= y && y <= i.upper) {
+                candidates.push((b.x, y));
             }
+        }
+    }
+    let listed: Vec<(f64, f64)> = general_feasible_points(&opts, &s)
+        .iter()
+        .map(|(x, y, _)| (*x, *y))
+        .collect();
+    assert_eq!(listed, candidates);
+    assert!(candidates.len() >= 6, "{}", candidates.len());
+    let mut best: Option<(f64, f64, f64, f64)> = None;
+    for &(x, y) in &candidates {
+        let paths = ("phalanx.2.radius", "phalanx.2.max");
+        let Some((force, robj)) = brute_weakest(&raw, paths, (x, y), &objects) else {
+            continue;
+        };
+        if best.is_none_or(|b| force > b.2) {
+            best = Some((x, y, force, robj));
         }
     }
     let (bx, by, bf, brobj) = best.expect("a feasible candidate");
