@@ -14,6 +14,7 @@ pub mod pullout;
 pub mod quality;
 pub mod report;
 pub mod scan;
+pub mod sensitivity;
 
 pub use design::{GeneralDesign, RawGeneral};
 pub use equilibria::{GeneralEquilibrium, find_general_equilibria};

@@ -1,0 +1,252 @@
+//! Sensitivities of a general finger's grasps (src/general/sensitivity.rs; issue 12, item 5 for
+//! the fingers of issue 9), each checked against an independent source:
+//! - dY/dp against a central finite difference of the re-solved equilibrium
+//!   (`find_general_equilibria` on the design at p ± h, the grasp with the same active set
+//!   nearest the nominal one) on the three-phalanx, four-bar and torque-table examples and on
+//!   random three-phalanx designs;
+//! - d(holding force)/dp against a central difference of the holding force re-walked on the
+//!   design at p ± h, where the peak is smooth;
+//! - on the paper's finger through `GeneralDesign::from_paper`, dY/dp against the paper form's
+//!   `analyses::sensitivity` (its own energy, the contact eliminated in closed form).
+
+use std::path::Path;
+
+use stablegrasp::analyses::sensitivity as paper;
+use stablegrasp::general::equilibria::GeneralEquilibrium;
+use stablegrasp::general::quality::{self as gq, is_stable_grasp};
+use stablegrasp::general::sensitivity::{DesignPath, Kkt, PeakSensitivity, sensitivity};
+use stablegrasp::general::{GeneralDesign, find_general_equilibria};
+use stablegrasp::{Design, Param, find_equilibria};
+
+fn example<S: AsRef<str>>(name: &str, sets: &[S]) -> GeneralDesign {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("examples")
+        .join(name);
+    GeneralDesign::from_sources(&path, sets).unwrap()
+}
+
+/// The example designs with a stable grasp (as tests/general_quality.rs chooses them).
+fn examples() -> Vec<(String, GeneralDesign)> {
+    [
+        ("three-phalanx.toml", vec!["phalanx.3.max=0.3"]),
+        ("three-phalanx.toml", vec!["Robj=25"]),
+        ("fourbar.toml", vec![]),
+        ("torque-table.toml", vec![]),
+    ]
+    .into_iter()
+    .map(|(n, sets)| (format!("{n} {sets:?}"), example(n, &sets)))
+    .collect()
+}
+
+/// The stable valid grasp of `g` with the active set of `e` nearest it in Y.
+fn matched(g: &GeneralDesign, e: &GeneralEquilibrium) -> Option<GeneralEquilibrium> {
+    let set = Kkt::of(e);
+    find_general_equilibria(g)
+        .into_iter()
+        .filter(|x| is_stable_grasp(x) && Kkt::of(x) == set)
+        .min_by(|a, b| (a.y - e.y).abs().total_cmp(&(b.y - e.y).abs()))
+}
+
+/// A central difference of `q` over the design at p ± h (the path's value set directly).
+fn central(
+    f: &GeneralDesign,
+    p: DesignPath,
+    h: f64,
+    q: &dyn Fn(&GeneralDesign) -> Option<f64>,
+) -> Option<f64> {
+    let x = p.value(f)?;
+    let a = q(&p.with(f, x + h)?)?;
+    let b = q(&p.with(f, x - h)?)?;
+    Some((a - b) / (2.0 * h))
+}
+
+fn step(f: &GeneralDesign, p: DesignPath) -> f64 {
+    1e-4 * p.value(f).unwrap().abs().max(1.0)
+}
+
+/// Every dY/dp of every stable grasp of `f` against the re-solved equilibrium.
+fn check_positions(name: &str, f: &GeneralDesign) -> usize {
+    let mut checked = 0;
+    for e in find_general_equilibria(f).iter().filter(|e| is_stable_grasp(e)) {
+        let s = sensitivity(f, e, false);
+        assert!(!s.y.is_empty(), "{name}: no path");
+        for (path, d) in &s.y {
+            let p = DesignPath::parse(f, "test", path, path).unwrap();
+            let fd = central(f, p, step(f, p), &|g| matched(g, e).map(|x| x.y))
+                .unwrap_or_else(|| panic!("{name} {path}: the grasp is lost at p ± h"));
+            assert!(
+                (d - fd).abs() <= 1e-5 * d.abs().max(fd.abs()) + 1e-6,
+                "{name}, grasp at {:.4}, {path}: dY/dp {d} vs finite difference {fd}",
+                e.y
+            );
+            checked += 1;
+        }
+    }
+    checked
+}
+
+#[test]
+fn position_derivatives_equal_finite_differences_of_the_resolved_equilibrium() {
+    let mut total = 0;
+    for (name, f) in examples() {
+        let n = check_positions(&name, &f);
+        assert!(n > 0, "{name}: no stable grasp checked");
+        total += n;
+    }
+    assert!(total > 30, "{total}");
+}
+
+/// A small deterministic generator (xorshift).
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn between(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.next()
+    }
+}
+
+#[test]
+fn position_derivatives_on_random_three_phalanx_designs() {
+    let mut rng = Rng(0x5eed_1234_abcd_0042);
+    let mut designs = 0;
+    for _ in 0..40 {
+        let sets = [
+            format!("phalanx.1.length={}", rng.between(50.0, 70.0)),
+            format!("phalanx.2.length={}", rng.between(35.0, 55.0)),
+            format!("phalanx.3.length={}", rng.between(35.0, 55.0)),
+            format!("phalanx.3.radius={}", rng.between(80.0, 200.0)),
+            format!("phalanx.3.max={}", rng.between(0.1, 0.5)),
+            format!("phalanx.2.stiffness={}", rng.between(0.0, 60.0)),
+            format!("Robj={}", rng.between(15.0, 28.0)),
+        ];
+        let f = example("three-phalanx.toml", &sets);
+        if find_general_equilibria(&f).iter().any(is_stable_grasp) {
+            check_positions(&format!("{sets:?}"), &f);
+            designs += 1;
+        }
+        if designs == 4 {
+            break;
+        }
+    }
+    assert!(designs >= 3, "only {designs} random designs with a stable grasp");
+}
+
+/// The paper form's parameter for each general path of `GeneralDesign::from_paper`.
+fn paper_param(path: &str) -> Option<Param> {
+    Some(match path {
+        "L0" => Param::L0,
+        "Robj" => Param::Robj,
+        "tendon.force" => Param::Fa,
+        "phalanx.1.length" => Param::L1,
+        "phalanx.1.pulley" => Param::R1,
+        "phalanx.2.length" => Param::L2,
+        "phalanx.2.pulley" => Param::R2,
+        "phalanx.2.thickness" => Param::D,
+        "phalanx.2.radius" => Param::Rph,
+        "phalanx.2.max" => Param::Theta2Ml,
+        "phalanx.2.stiffness" => Param::K,
+        "phalanx.2.rest" => Param::Theta20,
+        _ => return None,
+    })
+}
+
+#[test]
+fn the_paper_finger_agrees_with_the_paper_forms_sensitivities() {
+    let cases: [&[&str]; 4] = [
+        &[],
+        &["Rph=90"],
+        &["theta2_ml=none", "K=70", "theta2_0=0.4"],
+        &["Robj=30", "L2=70"],
+    ];
+    let mut compared = 0;
+    for sets in cases {
+        let d = Design::from_sources(None, sets).unwrap();
+        let g = GeneralDesign::from_paper(&d);
+        let geqs = find_general_equilibria(&g);
+        for e in find_equilibria(&d).iter().filter(|e| e.is_stable_grasp()) {
+            let ge = geqs
+                .iter()
+                .filter(|x| is_stable_grasp(x))
+                .min_by(|a, b| (a.y - e.y).abs().total_cmp(&(b.y - e.y).abs()))
+                .unwrap();
+            assert!((ge.y - e.y).abs() < 1e-6, "{sets:?}: {} vs {}", ge.y, e.y);
+            let ps = paper::sensitivity(&d, e, false);
+            let gs = sensitivity(&g, ge, false);
+            for (path, dg) in &gs.y {
+                let Some(param) = paper_param(path) else {
+                    continue;
+                };
+                let Some(dp) = ps.dy(param) else {
+                    continue;
+                };
+                assert!(
+                    (dg - dp).abs() <= 1e-6 * dp.abs() + 1e-8,
+                    "{sets:?} {path} ({param}): general {dg} vs paper {dp}"
+                );
+                compared += 1;
+            }
+            // The proximal phalanx's thickness and spring, which the paper's finger lacks,
+            // have derivatives too; the paper's names are all present.
+            for param in paper::PARAMS {
+                if param == Param::Ratio || ps.dy(param).is_none() {
+                    continue;
+                }
+                assert!(
+                    gs.y.iter().any(|(p, _)| paper_param(p) == Some(param)),
+                    "{param} missing"
+                );
+            }
+        }
+    }
+    assert!(compared >= 30, "{compared}");
+}
+
+#[test]
+fn holding_force_derivatives_equal_finite_differences_of_the_rewalked_force() {
+    let mut exact = 0;
+    let mut cases: Vec<(String, GeneralDesign)> = examples();
+    cases.push((
+        "paper Fig. 6 (free, spring)".into(),
+        GeneralDesign::from_paper(
+            &Design::from_sources(None, &["theta2_ml=none", "K=70", "theta2_0=0.4"]).unwrap(),
+        ),
+    ));
+    for (name, f) in cases {
+        for e in find_general_equilibria(&f).iter().filter(|e| is_stable_grasp(e)) {
+            let s = sensitivity(&f, e, true);
+            let h = s.holding_force.as_ref().unwrap();
+            for (dir, ps) in [("out", &h.out), ("in", &h.inward)] {
+                let PeakSensitivity::Exact(values) = ps else {
+                    continue;
+                };
+                for (path, d) in values {
+                    let p = DesignPath::parse(&f, "test", path, path).unwrap();
+                    let force = |g: &GeneralDesign| {
+                        let x = matched(g, e)?;
+                        let hf = gq::holding_force(g, &x);
+                        Some(if dir == "out" {
+                            hf.out.force
+                        } else {
+                            hf.inward.force
+                        })
+                    };
+                    let hstep = 1e-3 * p.value(&f).unwrap().abs().max(1.0);
+                    let fd = central(&f, p, hstep, &force).unwrap();
+                    assert!(
+                        (d - fd).abs() <= 2e-3 * d.abs().max(fd.abs()) + 2e-4,
+                        "{name}, grasp at {:.4}, {dir}, {path}: dF/dp {d} vs finite difference {fd}",
+                        e.y
+                    );
+                    exact += 1;
+                }
+            }
+        }
+    }
+    assert!(exact > 10, "{exact}");
+}
