@@ -18,6 +18,13 @@ use crate::analyses::sensitivity::{ForceSensitivity, Sensitivity, not_applicable
 use crate::error::{Error, Origin, Result};
 use crate::finger::design::{Design, Param, Value};
 use crate::finger::equilibrium::{Equilibrium, Verdict, find_equilibria};
+use crate::general::design::{GeneralDesign, RawGeneral};
+use crate::general::equilibria::{GeneralEquilibrium, Grasp, find_general_equilibria};
+use crate::general::quality::holding_force as general_holding_force;
+use crate::general::scan::{GeneralClass, GeneralOutcome, GraspKind};
+use crate::general::sensitivity::{
+    DesignPath, GeneralSensitivity, PeakSensitivity, sensitivity as general_sensitivity,
+};
 
 /// One toleranced parameter: p ± δ.
 #[derive(Debug, Clone, PartialEq)]
@@ -38,12 +45,34 @@ fn bad(arg: &str, reason: impl Into<String>) -> Error {
     }
 }
 
+/// Split `NAME=DELTA` (DELTA may be written `±DELTA` or `+-DELTA`) into the name and δ, a
+/// positive finite number; `form` is the expected shape, for the message.
+fn split_delta<'a>(arg: &'a str, form: &str) -> Result<(&'a str, f64)> {
+    let (name, text) = arg
+        .split_once('=')
+        .ok_or_else(|| bad(arg, format!("must be {form}")))?;
+    let text = text.trim();
+    let text = text
+        .strip_prefix('±')
+        .or_else(|| text.strip_prefix("+-"))
+        .unwrap_or(text)
+        .trim();
+    let delta: f64 = text
+        .parse()
+        .map_err(|_| bad(arg, format!("DELTA `{text}` is not a number")))?;
+    if !(delta.is_finite() && delta > 0.0) {
+        return Err(bad(
+            arg,
+            format!("DELTA must be a positive finite number, not {delta}"),
+        ));
+    }
+    Ok((name, delta))
+}
+
 impl Tolerance {
     /// Read `NAME=DELTA`: NAME any key `--set` accepts, DELTA a positive finite number.
     pub fn parse(arg: &str) -> Result<Tolerance> {
-        let (name, text) = arg
-            .split_once('=')
-            .ok_or_else(|| bad(arg, "must be NAME=DELTA, e.g. L1=0.2"))?;
+        let (name, delta) = split_delta(arg, "NAME=DELTA, e.g. L1=0.2")?;
         let param = Param::from_key(name.trim()).ok_or_else(|| {
             bad(
                 arg,
@@ -54,16 +83,6 @@ impl Tolerance {
                 ),
             )
         })?;
-        let delta: f64 = text
-            .trim()
-            .parse()
-            .map_err(|_| bad(arg, format!("DELTA `{}` is not a number", text.trim())))?;
-        if !(delta.is_finite() && delta > 0.0) {
-            return Err(bad(
-                arg,
-                format!("DELTA must be a positive finite number, not {delta}"),
-            ));
-        }
         Ok(Tolerance {
             param,
             delta,
@@ -284,21 +303,50 @@ fn nominal(f: &Design) -> Option<Nominal> {
 }
 
 fn linear(n: &Nominal, tols: &[Tolerance]) -> Linear {
-    let spread = |d: &dyn Fn(Param) -> Option<f64>| -> Option<f64> {
-        tols.iter()
-            .map(|t| d(t.param).map(|d| d.abs() * t.delta))
+    let deltas: Vec<f64> = tols.iter().map(|t| t.delta).collect();
+    let per = |d: &dyn Fn(Param) -> Option<f64>| -> Vec<Option<f64>> {
+        tols.iter().map(|t| d(t.param)).collect()
+    };
+    let forces = n.sensitivity.holding_force.as_ref().map(|h| {
+        let of = |s: &ForceSensitivity| per(&|p| s.get(p));
+        (of(&h.out), of(&h.inward))
+    });
+    linear_from(
+        n.grasp.y,
+        n.holding,
+        &deltas,
+        &per(&|p| n.sensitivity.dy(p)),
+        forces,
+    )
+}
+
+/// The linear prediction of a box's worst cases from the nominal grasp's position `y` and
+/// holding force (out, in), the tolerances δ and, per tolerance, dY/dp and (out, in) dF/dp:
+/// Y ± Σ |dY/dp| δ and min over the directions of F - Σ |dF/dp| δ (`None` where a derivative is
+/// missing: a holding force that is not differentiable).
+#[allow(clippy::type_complexity)]
+fn linear_from(
+    y: f64,
+    holding: (f64, f64),
+    deltas: &[f64],
+    dy: &[Option<f64>],
+    forces: Option<(Vec<Option<f64>>, Vec<Option<f64>>)>,
+) -> Linear {
+    let spread = |d: &[Option<f64>]| -> Option<f64> {
+        d.iter()
+            .zip(deltas)
+            .map(|(d, delta)| d.map(|d| d.abs() * delta))
             .sum()
     };
-    let dy = spread(&|p| n.sensitivity.dy(p)).unwrap_or(f64::NAN);
-    let force = |s: &ForceSensitivity, f0: f64| spread(&|p| s.get(p)).map(|d| f0 - d);
-    let holding_force_min = n.sensitivity.holding_force.as_ref().and_then(|h| {
-        let out = force(&h.out, n.holding.0)?;
-        let inward = force(&h.inward, n.holding.1)?;
+    let dy = spread(dy).unwrap_or(f64::NAN);
+    let holding_force_min = forces.and_then(|(out, inward)| {
+        let out = holding.0 - spread(&out)?;
+        let inward = holding.1 - spread(&inward)?;
         Some(out.min(inward))
     });
     Linear {
-        y_min: n.grasp.y - dy,
-        y_max: n.grasp.y + dy,
+        y_min: y - dy,
+        y_max: y + dy,
         holding_force_min,
     }
 }
@@ -356,6 +404,25 @@ pub fn tolerance_box(f: &Design, tols: &[Tolerance], samples: usize) -> Toleranc
             .collect()
     };
     let safe = nominal.is_some() && points.iter().all(|p| p.stable_grasp);
+    let (y_min, y_max, holding_force_min) = worst_cases(&points);
+    let linear = nominal.as_ref().map(|n| linear(n, tols));
+    ToleranceResult {
+        design: f.clone(),
+        nominal,
+        verdict,
+        points,
+        safe,
+        y_min,
+        y_max,
+        holding_force_min,
+        linear,
+    }
+}
+
+/// The worst cases over a box's points: the lowest and highest position of the grasp followed
+/// and the smallest holding force with its direction.
+#[allow(clippy::type_complexity)]
+fn worst_cases(points: &[Point]) -> (Option<Worst>, Option<Worst>, Option<(Worst, &'static str)>) {
     let extreme = |key: &dyn Fn(&Point) -> Option<f64>, max: bool| {
         points
             .iter()
@@ -380,11 +447,217 @@ pub fn tolerance_box(f: &Design, tols: &[Tolerance], samples: usize) -> Toleranc
         (None, Some(i)) => Some((i, "in")),
         (None, None) => None,
     };
-    let linear = nominal.as_ref().map(|n| linear(n, tols));
-    ToleranceResult {
+    (y_min, y_max, holding_force_min)
+}
+
+// ---- general designs ---------------------------------------------------------------------------
+
+/// One toleranced value of a general design: the value at `path` ± δ.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeneralTolerance {
+    /// The value's path in the design file (`phalanx.2.length`).
+    pub path: DesignPath,
+    /// δ, in the value's unit, > 0.
+    pub delta: f64,
+    /// The argument as typed (`PATH=DELTA`), for messages.
+    pub arg: String,
+}
+
+impl GeneralTolerance {
+    /// Read `PATH=DELTA` (or `PATH=±DELTA`) for design `f`: PATH a numeric path of `f` with a
+    /// value to vary ([`DesignPath::parse`]), DELTA a positive finite number.
+    pub fn parse(f: &GeneralDesign, arg: &str) -> Result<GeneralTolerance> {
+        let (name, delta) = split_delta(arg, "PATH=DELTA, e.g. phalanx.2.length=0.2")?;
+        let path = DesignPath::parse(f, "--tol", name, arg)?;
+        Ok(GeneralTolerance {
+            path,
+            delta,
+            arg: arg.to_string(),
+        })
+    }
+}
+
+/// The general design `raw` (checked as `f`) at a point of the box: each value at p + u δ, set
+/// through its path as `--set` does and checked.
+pub fn general_point_design(
+    raw: &RawGeneral,
+    f: &GeneralDesign,
+    tols: &[GeneralTolerance],
+    u: &[f64],
+) -> Result<GeneralDesign> {
+    let mut raw = raw.clone();
+    for (t, u) in tols.iter().zip(u) {
+        let p0 = t.path.value(f).unwrap_or(f64::NAN);
+        let origin = Origin::Flag {
+            flag: "--tol".into(),
+            arg: t.arg.clone(),
+        };
+        raw.apply_setting(&t.path.to_string(), &format!("{:e}", p0 + u * t.delta), origin)?;
+    }
+    GeneralDesign::try_from(&raw)
+}
+
+/// Check a general box: no path twice, and every corner a valid design (the error names the
+/// tolerance and the check that refuses the corner).
+pub fn general_check(raw: &RawGeneral, f: &GeneralDesign, tols: &[GeneralTolerance]) -> Result<()> {
+    for (i, t) in tols.iter().enumerate() {
+        if let Some(first) = tols[..i].iter().find(|u| u.path == t.path) {
+            return Err(bad(
+                &t.arg,
+                format!(
+                    "tolerances {} a second time (first: --tol {})",
+                    t.path, first.arg
+                ),
+            ));
+        }
+    }
+    for (_, u) in points(tols.len(), 0) {
+        if let Err(e) = general_point_design(raw, f, tols, &u) {
+            let arg = match &e {
+                Error::InvalidGeneral { key, .. } => tols
+                    .iter()
+                    .find(|t| t.path.to_string() == key.as_ref())
+                    .map(|t| t.arg.clone()),
+                _ => None,
+            }
+            .unwrap_or_else(|| tols[0].arg.clone());
+            return Err(bad(&arg, format!("leaves the design's domain: {e}")));
+        }
+    }
+    Ok(())
+}
+
+/// The nominal grasp of a general box.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeneralNominal {
+    /// The grasp: the design's lowest stable valid precision grasp, else its lowest power grasp
+    /// ([`GeneralOutcome`]); the box's points must keep a grasp of the same kind.
+    pub grasp: GeneralEquilibrium,
+    /// Its holding force out and in (N).
+    pub holding: (f64, f64),
+    /// Its sensitivities.
+    pub sensitivity: GeneralSensitivity,
+}
+
+/// Everything `tolerance` reports for one general design.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeneralToleranceResult {
+    /// The nominal design.
+    pub design: GeneralDesign,
+    /// The nominal grasp, `None` when the design has none (the box is then unsafe).
+    pub nominal: Option<GeneralNominal>,
+    /// The nominal design's class.
+    pub class: GeneralClass,
+    /// Every point of the box, corners first; `reason` is the point's class
+    /// ([`GeneralClass::name`]) where it has no stable valid grasp of the nominal's kind.
+    pub points: Vec<Point>,
+    /// Whether every point keeps a stable valid grasp of the nominal's kind.
+    pub safe: bool,
+    /// The lowest position of the grasp followed over the box.
+    pub y_min: Option<Worst>,
+    /// The highest.
+    pub y_max: Option<Worst>,
+    /// The smallest holding force (either direction), and which direction.
+    pub holding_force_min: Option<(Worst, &'static str)>,
+    /// The linear prediction (`None` without a nominal grasp).
+    pub linear: Option<Linear>,
+}
+
+fn kind_of(e: &GeneralEquilibrium) -> GraspKind {
+    match e.grasp {
+        Grasp::Precision => GraspKind::Precision,
+        Grasp::Power => GraspKind::Power,
+    }
+}
+
+fn general_evaluate(
+    raw: &RawGeneral,
+    f: &GeneralDesign,
+    tols: &[GeneralTolerance],
+    (kind, u): (Kind, &[f64]),
+    nominal: Option<&GeneralEquilibrium>,
+) -> Point {
+    let values: Vec<f64> = tols
+        .iter()
+        .zip(u)
+        .map(|(t, u)| t.path.value(f).unwrap_or(f64::NAN) + u * t.delta)
+        .collect();
+    let mut point = Point {
+        kind,
+        values,
+        stable_grasp: false,
+        reason: Some(GeneralClass::Invalid.name()),
+        y: None,
+        holding_out: None,
+        holding_in: None,
+    };
+    let Ok(g) = general_point_design(raw, f, tols, u) else {
+        return point;
+    };
+    let eqs = find_general_equilibria(&g);
+    let want = nominal.map_or(GraspKind::Any, kind_of);
+    let near = nominal.map_or(f64::NAN, |n| n.y);
+    let grasp = eqs
+        .iter()
+        .filter(|e| want.admits(e))
+        .min_by(|a, b| (a.y - near).abs().total_cmp(&(b.y - near).abs()))
+        .cloned();
+    point.reason = Some(GeneralOutcome::from_equilibria(eqs).class.name());
+    if let Some(e) = grasp {
+        let h = general_holding_force(&g, &e);
+        point.stable_grasp = true;
+        point.reason = None;
+        point.y = Some(e.y);
+        point.holding_out = Some(h.out.force);
+        point.holding_in = Some(h.inward.force);
+    }
+    point
+}
+
+/// Evaluate the tolerance box `tols` (checked with [`general_check`]) around the general design
+/// `raw` (checked as `f`) at its corners and `samples` interior points: the same points, worst
+/// cases and linear prediction as [`tolerance_box`], the grasp followed at each point the stable
+/// valid grasp of the nominal's kind nearest the nominal one.
+pub fn general_tolerance_box(
+    raw: &RawGeneral,
+    f: &GeneralDesign,
+    tols: &[GeneralTolerance],
+    samples: usize,
+) -> GeneralToleranceResult {
+    use rayon::prelude::*;
+    let outcome = GeneralOutcome::from_equilibria(find_general_equilibria(f));
+    let nominal = outcome.grasp.clone().map(|grasp| {
+        let h = general_holding_force(f, &grasp);
+        let sensitivity = general_sensitivity(f, &grasp, true);
+        GeneralNominal {
+            holding: (h.out.force, h.inward.force),
+            grasp,
+            sensitivity,
+        }
+    });
+    let pts = points(tols.len(), samples);
+    let points: Vec<Point> = pts
+        .par_iter()
+        .map(|(kind, u)| {
+            general_evaluate(raw, f, tols, (*kind, u), nominal.as_ref().map(|n| &n.grasp))
+        })
+        .collect();
+    let safe = nominal.is_some() && points.iter().all(|p| p.stable_grasp);
+    let (y_min, y_max, holding_force_min) = worst_cases(&points);
+    let linear = nominal.as_ref().map(|n| {
+        let deltas: Vec<f64> = tols.iter().map(|t| t.delta).collect();
+        let names: Vec<String> = tols.iter().map(|t| t.path.to_string()).collect();
+        let dy: Vec<Option<f64>> = names.iter().map(|p| n.sensitivity.dy(p)).collect();
+        let forces = n.sensitivity.holding_force.as_ref().map(|h| {
+            let of = |s: &PeakSensitivity| names.iter().map(|p| s.get(p)).collect();
+            (of(&h.out), of(&h.inward))
+        });
+        linear_from(n.grasp.y, n.holding, &deltas, &dy, forces)
+    });
+    GeneralToleranceResult {
         design: f.clone(),
         nominal,
-        verdict,
+        class: outcome.class,
         points,
         safe,
         y_min,

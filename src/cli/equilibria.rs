@@ -5,6 +5,8 @@ use stablegrasp::analyses::sensitivity::sensitivity;
 use stablegrasp::general::design::GeneralDesign;
 use stablegrasp::general::equilibria::beyond_closed_form;
 use stablegrasp::general::report::general_report_with_quality;
+use stablegrasp::general::sensitivity::sensitivity as general_sensitivity;
+use stablegrasp::output::general_sensitivity::GeneralEquilibriaSensitivityReport;
 use stablegrasp::output::draw::finger_svg;
 use stablegrasp::output::reports::{
     EquilibriaReport, EquilibriaSensitivityReport, GeneralEquilibriaReport, ObjectsReport,
@@ -30,24 +32,19 @@ pub struct EquilibriaArgs {
     #[command(flatten)]
     size: SizeArgs,
     /// Add each stable grasp's exact sensitivities: dY/dp and d(holding force)/dp for every
-    /// design parameter (JSON field `sensitivity`; it walks each grasp's branch both ways).
+    /// design parameter, or every numeric path of a general design (JSON field `sensitivity`;
+    /// it walks each grasp's branch both ways).
     #[arg(long)]
     sensitivity: bool,
 }
 
 /// Run the command.
 pub fn run(args: &EquilibriaArgs) -> anyhow::Result<()> {
-    if args.sensitivity
-        && (args.objects.is_some() || args.design.design.as_deref().is_some_and(is_general))
-    {
+    if args.sensitivity && args.objects.is_some() {
         return Err(stablegrasp::Error::InvalidOption {
             option: "--sensitivity".into(),
-            value: if args.objects.is_some() {
-                "with --objects".into()
-            } else {
-                "with a general design".into()
-            },
-            reason: "is for one paper-form design (set the object with --set Robj=...)".into(),
+            value: "with --objects".into(),
+            reason: "is for one design (set the object with --set Robj=...)".into(),
         }
         .into());
     }
@@ -153,9 +150,28 @@ fn run_general(args: &EquilibriaArgs, path: &std::path::Path) -> anyhow::Result<
     }
     let design = GeneralDesign::from_sources(path, &args.design.sets)?;
     let report = general_report_with_quality(&design);
+    let sensitivities: Vec<_> = if args.sensitivity {
+        stablegrasp::general::find_general_equilibria(&design)
+            .into_iter()
+            .filter(stablegrasp::general::quality::is_stable_grasp)
+            .map(|e| {
+                let s = general_sensitivity(&design, &e, true);
+                (e, s)
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let plain = GeneralEquilibriaReport { report: &report };
+    let with = GeneralEquilibriaSensitivityReport {
+        report: &report,
+        sensitivities: &sensitivities,
+    };
+    let shown: &dyn stablegrasp::output::write::Report =
+        if args.sensitivity { &with } else { &plain };
     args.output.emit(
         OutputSet::new(),
-        &GeneralEquilibriaReport { report: &report },
+        shown,
         || {
             let eqs = stablegrasp::general::find_general_equilibria(&design);
             let index = super::draw::general_equilibrium_index(&eqs, None)?;

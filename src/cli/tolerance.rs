@@ -3,7 +3,12 @@
 //! the linear prediction from the exact sensitivities (issue 12, item 5).
 
 use clap::Args;
-use stablegrasp::analyses::tolerance::{Tolerance, check, point_count, tolerance_box};
+use stablegrasp::analyses::tolerance::{
+    GeneralTolerance, Tolerance, check, general_check, general_tolerance_box, point_count,
+    tolerance_box,
+};
+use stablegrasp::general::{GeneralDesign, RawGeneral};
+use stablegrasp::output::general_sensitivity::GeneralToleranceReport;
 use stablegrasp::numerics::range::check_size;
 use stablegrasp::output::reports::ToleranceReport;
 use stablegrasp::output::write::OutputSet;
@@ -20,8 +25,9 @@ pub const DEFAULT_MAX_POINTS: u64 = 10_000;
 pub struct ToleranceArgs {
     #[command(flatten)]
     design: DesignArgs,
-    /// One toleranced parameter, NAME=DELTA: the box spans NAME ± DELTA (in the parameter's
-    /// unit; NAME any key --set accepts). Repeatable.
+    /// One toleranced parameter, NAME=DELTA (or NAME=±DELTA): the box spans NAME ± DELTA (in
+    /// the parameter's unit; NAME any key --set accepts, for a general design any numeric path
+    /// of its file such as phalanx.2.length). Repeatable.
     #[arg(
         long = "tol",
         value_name = "NAME=DELTA",
@@ -42,6 +48,9 @@ pub struct ToleranceArgs {
 
 /// Run the command.
 pub fn run(args: &ToleranceArgs) -> anyhow::Result<()> {
+    if let Some(file) = super::general_file(&args.design) {
+        return run_general(args, file);
+    }
     let raw = args.design.raw()?;
     let tols = args
         .tols
@@ -89,6 +98,66 @@ pub fn run(args: &ToleranceArgs) -> anyhow::Result<()> {
         .map(|d| tolerance_box(d, &tols, args.samples))
         .collect();
     let report = ToleranceReport {
+        tolerances: &tols,
+        samples: args.samples,
+        results: &results,
+    };
+    args.output.emit(OutputSet::new(), &report, || {
+        Err(stablegrasp::Error::InvalidOption {
+            option: "--plot".into(),
+            value: "tolerance".into(),
+            reason: "has no figure: use --json or --csv and plot the points".into(),
+        })
+    })
+}
+
+/// A design in the general form: `--tol PATH=DELTA` for any numeric path of the design file
+/// (`phalanx.2.length=0.2`, `tendon.force=±0.5`), the same box, worst cases and linear
+/// prediction.
+fn run_general(args: &ToleranceArgs, file: &std::path::Path) -> anyhow::Result<()> {
+    let raw = super::general_raw(file, &args.design)?;
+    let base = GeneralDesign::try_from(&raw)?;
+    let tols = args
+        .tols
+        .iter()
+        .map(|t| GeneralTolerance::parse(&base, t))
+        .collect::<stablegrasp::Result<Vec<_>>>()?;
+    let n = tols.len();
+    if n > stablegrasp::analyses::tolerance::MAX_PARAMS {
+        return Err(stablegrasp::Error::InvalidOption {
+            option: "--tol".into(),
+            value: args.tols.join(" "),
+            reason: format!(
+                "names {n} values: a box takes at most {}",
+                stablegrasp::analyses::tolerance::MAX_PARAMS
+            ),
+        }
+        .into());
+    }
+    check_size(
+        "tolerance box",
+        "points",
+        &[point_count(n, args.samples)],
+        args.size.cap(DEFAULT_MAX_POINTS),
+    )?;
+    let objects = super::general_objects(&args.objects, &args.design, &raw, &args.size)?;
+    let cases: Vec<(RawGeneral, GeneralDesign)> = objects
+        .into_iter()
+        .map(|(r, origin)| {
+            let mut raw = raw.clone();
+            raw.apply_setting("Robj", &format!("{r:e}"), origin)?;
+            let d = GeneralDesign::try_from(&raw)?;
+            Ok((raw, d))
+        })
+        .collect::<stablegrasp::Result<_>>()?;
+    for (raw, d) in &cases {
+        general_check(raw, d, &tols)?;
+    }
+    let results: Vec<_> = cases
+        .iter()
+        .map(|(raw, d)| general_tolerance_box(raw, d, &tols, args.samples))
+        .collect();
+    let report = GeneralToleranceReport {
         tolerances: &tols,
         samples: args.samples,
         results: &results,

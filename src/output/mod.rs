@@ -6,6 +6,7 @@
 pub mod draw;
 pub mod export;
 pub mod figures;
+pub mod general_sensitivity;
 pub mod plot;
 pub mod report;
 pub mod reports;

@@ -1620,47 +1620,137 @@ pub struct ToleranceReport<'a> {
     pub results: &'a [crate::analyses::tolerance::ToleranceResult],
 }
 
-impl ToleranceReport<'_> {
-    /// The parameters' values at one point, by symbol.
-    fn at(&self, values: &[f64]) -> serde_json::Value {
-        serde_json::Value::Object(
-            self.tolerances
-                .iter()
-                .zip(values)
-                .map(|(t, v)| (t.param.symbol().to_string(), serde_json::Value::from(*v)))
-                .collect(),
-        )
-    }
+/// The values of a tolerance box's point by name (`{"L1": 80.2, ...}`).
+pub(crate) fn box_at(names: &[String], values: &[f64]) -> serde_json::Value {
+    serde_json::Value::Object(
+        names
+            .iter()
+            .zip(values)
+            .map(|(n, v)| (n.clone(), serde_json::Value::from(*v)))
+            .collect(),
+    )
+}
 
-    fn worst(
-        &self,
-        r: &crate::analyses::tolerance::ToleranceResult,
-        w: Option<&crate::analyses::tolerance::Worst>,
-    ) -> serde_json::Value {
+/// Why a box is unsafe: `nominal_missing` (the nominal design has no grasp: why) or the first
+/// failing point's reason; `None` when safe.
+pub(crate) fn box_unsafe_reason(
+    safe: bool,
+    nominal_missing: Option<&str>,
+    points: &[crate::analyses::tolerance::Point],
+) -> Option<String> {
+    if safe {
+        return None;
+    }
+    if let Some(why) = nominal_missing {
+        return Some(format!("the nominal design has no stable grasp ({why})"));
+    }
+    let p = points.iter().find(|p| !p.stable_grasp)?;
+    Some(format!(
+        "no stable grasp at a {} of the box ({})",
+        match p.kind {
+            crate::analyses::tolerance::Kind::Corner => "corner",
+            crate::analyses::tolerance::Kind::Sample => "sampled point",
+        },
+        p.reason.unwrap_or("unknown")
+    ))
+}
+
+/// The JSON fields of one box that do not depend on the design's form: `verdict`, `reason`,
+/// `points_evaluated`, `failures`, `first_failure`, `y_min`, `y_max`, `holding_force_min`,
+/// `linear`, `points`; `names` are the toleranced values' names.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn box_json(
+    names: &[String],
+    safe: bool,
+    nominal_missing: Option<&str>,
+    points: &[crate::analyses::tolerance::Point],
+    y_min: Option<&crate::analyses::tolerance::Worst>,
+    y_max: Option<&crate::analyses::tolerance::Worst>,
+    holding_force_min: Option<&(crate::analyses::tolerance::Worst, &'static str)>,
+    linear: Option<crate::analyses::tolerance::Linear>,
+) -> serde_json::Map<String, serde_json::Value> {
+    use serde_json::json;
+    let worst = |w: Option<&crate::analyses::tolerance::Worst>| {
         w.map_or(
             serde_json::Value::Null,
-            |w| serde_json::json!({"value": w.value, "at": self.at(&r.points[w.point].values)}),
+            |w| json!({"value": w.value, "at": box_at(names, &points[w.point].values)}),
         )
+    };
+    let failures = points.iter().filter(|p| !p.stable_grasp).count();
+    let first_failure = points.iter().find(|p| !p.stable_grasp).map_or(
+        serde_json::Value::Null,
+        |p| json!({"kind": p.kind, "at": box_at(names, &p.values), "reason": p.reason}),
+    );
+    let holding_force_min = holding_force_min.map_or(serde_json::Value::Null, |(w, dir)| {
+        json!({"value": w.value, "direction": dir, "at": box_at(names, &points[w.point].values)})
+    });
+    let list: Vec<_> = points
+        .iter()
+        .map(|p| {
+            json!({
+                "kind": p.kind,
+                "at": box_at(names, &p.values),
+                "stable_grasp": p.stable_grasp,
+                "reason": p.reason,
+                "y": p.y,
+                "holding_force": {"out": p.holding_out, "in": p.holding_in},
+            })
+        })
+        .collect();
+    let value = json!({
+        "verdict": if safe { "safe" } else { "unsafe" },
+        "reason": box_unsafe_reason(safe, nominal_missing, points),
+        "points_evaluated": points.len(),
+        "failures": failures,
+        "first_failure": first_failure,
+        "y_min": worst(y_min),
+        "y_max": worst(y_max),
+        "holding_force_min": holding_force_min,
+        "linear": linear,
+        "points": list,
+    });
+    match value {
+        serde_json::Value::Object(m) => m,
+        _ => serde_json::Map::new(),
+    }
+}
+
+/// One box's JSON object in the order of the README: `Robj`, `design`, `verdict`, `reason`,
+/// `nominal`, then the other fields of [`box_json`].
+pub(crate) fn box_object(
+    robj: serde_json::Value,
+    design: serde_json::Value,
+    nominal: serde_json::Value,
+    mut fields: serde_json::Map<String, serde_json::Value>,
+) -> serde_json::Value {
+    let mut m = serde_json::Map::new();
+    m.insert("Robj".into(), robj);
+    m.insert("design".into(), design);
+    for k in ["verdict", "reason"] {
+        if let Some(v) = fields.shift_remove(k) {
+            m.insert(k.into(), v);
+        }
+    }
+    m.insert("nominal".into(), nominal);
+    m.extend(fields);
+    serde_json::Value::Object(m)
+}
+
+impl ToleranceReport<'_> {
+    fn names(&self) -> Vec<String> {
+        self.tolerances
+            .iter()
+            .map(|t| t.param.symbol().to_string())
+            .collect()
     }
 
     /// Why a box is unsafe: the nominal design's reason, or the first failing point's.
     fn unsafe_reason(r: &crate::analyses::tolerance::ToleranceResult) -> Option<String> {
-        if r.safe {
-            return None;
-        }
-        if r.nominal.is_none() {
-            let why = r.verdict.reason.map_or("unknown", |x| x.name());
-            return Some(format!("the nominal design has no stable grasp ({why})"));
-        }
-        let p = r.points.iter().find(|p| !p.stable_grasp)?;
-        Some(format!(
-            "no stable grasp at a {} of the box ({})",
-            match p.kind {
-                crate::analyses::tolerance::Kind::Corner => "corner",
-                crate::analyses::tolerance::Kind::Sample => "sampled point",
-            },
-            p.reason.unwrap_or("unknown")
-        ))
+        let missing = r
+            .nominal
+            .is_none()
+            .then(|| r.verdict.reason.map_or("unknown", |x| x.name()));
+        box_unsafe_reason(r.safe, missing, &r.points)
     }
 
     fn object_json(&self, r: &crate::analyses::tolerance::ToleranceResult) -> serde_json::Value {
@@ -1673,46 +1763,26 @@ impl ToleranceReport<'_> {
                 "sensitivity": n.sensitivity.to_json(),
             })
         });
-        let failures = r.points.iter().filter(|p| !p.stable_grasp).count();
-        let first_failure = r.points.iter().find(|p| !p.stable_grasp).map_or(
-            serde_json::Value::Null,
-            |p| json!({"kind": p.kind, "at": self.at(&p.values), "reason": p.reason}),
+        let missing = r
+            .nominal
+            .is_none()
+            .then(|| r.verdict.reason.map_or("unknown", |x| x.name()));
+        let fields = box_json(
+            &self.names(),
+            r.safe,
+            missing,
+            &r.points,
+            r.y_min.as_ref(),
+            r.y_max.as_ref(),
+            r.holding_force_min.as_ref(),
+            r.linear,
         );
-        let holding_force_min = r
-            .holding_force_min
-            .as_ref()
-            .map_or(serde_json::Value::Null, |(w, dir)| {
-                json!({"value": w.value, "direction": dir, "at": self.at(&r.points[w.point].values)})
-            });
-        let points: Vec<_> = r
-            .points
-            .iter()
-            .map(|p| {
-                json!({
-                    "kind": p.kind,
-                    "at": self.at(&p.values),
-                    "stable_grasp": p.stable_grasp,
-                    "reason": p.reason,
-                    "y": p.y,
-                    "holding_force": {"out": p.holding_out, "in": p.holding_in},
-                })
-            })
-            .collect();
-        json!({
-            "Robj": r.design.robj(),
-            "design": DesignJson::from(&r.design),
-            "verdict": if r.safe { "safe" } else { "unsafe" },
-            "reason": Self::unsafe_reason(r),
-            "nominal": nominal,
-            "points_evaluated": r.points.len(),
-            "failures": failures,
-            "first_failure": first_failure,
-            "y_min": self.worst(r, r.y_min.as_ref()),
-            "y_max": self.worst(r, r.y_max.as_ref()),
-            "holding_force_min": holding_force_min,
-            "linear": r.linear,
-            "points": points,
-        })
+        box_object(
+            json!(r.design.robj()),
+            json!(DesignJson::from(&r.design)),
+            nominal,
+            fields,
+        )
     }
 }
 
