@@ -555,6 +555,43 @@ fn commands() -> Vec<(Vec<&'static str>, Vec<Flag>)> {
             with(output(), vec![flag("--set", GENERAL_SETS)]),
         ),
         (
+            vec!["equilibria", "--design", FOURBAR, "--sensitivity"],
+            with(output(), vec![flag("--set", GENERAL_SETS)]),
+        ),
+        (
+            vec![
+                "tolerance",
+                "--design",
+                FOURBAR,
+                "--tol",
+                "fourbar.a=0.1",
+                "--samples",
+                "2",
+            ],
+            with(
+                output(),
+                vec![
+                    flag(
+                        "--tol",
+                        &[
+                            "phalanx.2.length=0.1",
+                            "fourbar.torque=±1",
+                            "fourbar.a=0",
+                            "fourbar.a=-1",
+                            "fourbar.branch=1",
+                            "phalanx.1.radius=1",
+                            "nope=1",
+                            "L0",
+                            "phalanx.2.max=10",
+                        ],
+                    ),
+                    flag("--samples", &["0", "2", "-1"]),
+                    flag("--objects", OBJECTS),
+                    flag("--set", GENERAL_SETS),
+                ],
+            ),
+        ),
+        (
             vec!["gripper", "draw", "-o", "@tmp/gripper.svg"],
             with(
                 design(),

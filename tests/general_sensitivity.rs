@@ -250,3 +250,203 @@ fn holding_force_derivatives_equal_finite_differences_of_the_rewalked_force() {
     }
     assert!(exact > 10, "{exact}");
 }
+
+// ---- end to end ---------------------------------------------------------------------------------
+
+mod common;
+use common::{json, rejects};
+
+const THREE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/three-phalanx.toml");
+const FOURBAR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/fourbar.toml");
+
+/// The Y of the first stable valid precision grasp in `equilibria --json`.
+fn precision_y(v: &serde_json::Value) -> f64 {
+    v["equilibria"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|e| e["stable"] == true && e["valid"] == true && e["grasp"] == "precision")
+        .and_then(|e| e["y"].as_f64())
+        .unwrap()
+}
+
+#[test]
+fn equilibria_sensitivity_json_agrees_with_finite_differences_of_the_cli() {
+    let v = json(&[
+        "equilibria",
+        "--design",
+        THREE,
+        "--set",
+        "phalanx.3.max=0.3",
+        "--sensitivity",
+        "--json",
+    ]);
+    let eqs = v["equilibria"].as_array().unwrap();
+    let mut grasps = 0;
+    for e in eqs {
+        let stable_grasp = e["stable"] == true && e["valid"] == true;
+        if !stable_grasp {
+            assert!(e["sensitivity"].is_null(), "{e}");
+            continue;
+        }
+        grasps += 1;
+        let s = &e["sensitivity"];
+        for key in ["Y", "holding_force", "skipped"] {
+            assert!(s.get(key).is_some(), "{key} missing: {s}");
+        }
+        assert!(s["skipped"]["phalanx.1.radius"].is_string());
+        let hf = &s["holding_force"];
+        for dir in ["out", "in"] {
+            // A direction is either differentiated or says why not.
+            assert!(
+                hf[dir].is_object() || hf["not_differentiable"][dir].is_string(),
+                "{dir}: {hf}"
+            );
+        }
+    }
+    assert_eq!(grasps, 1);
+    let y0 = precision_y(&v);
+    let s = &eqs
+        .iter()
+        .find(|e| e["y"].as_f64() == Some(y0))
+        .unwrap()["sensitivity"]["Y"];
+    // dY/dp against a central difference of the command's own output at p ± h.
+    for (path, x, h) in [
+        ("phalanx.1.length", 60.0, 1e-3),
+        ("phalanx.3.thickness", 8.0, 1e-3),
+        ("phalanx.3.max", 0.3, 1e-5),
+    ] {
+        let at = |x: f64| {
+            precision_y(&json(&[
+                "equilibria",
+                "--design",
+                THREE,
+                "--set",
+                &format!("phalanx.3.max={}", if path == "phalanx.3.max" { x } else { 0.3 }),
+                "--set",
+                &format!("{path}={x}"),
+                "--json",
+            ]))
+        };
+        let fd = (at(x + h) - at(x - h)) / (2.0 * h);
+        let d = s[path].as_f64().unwrap();
+        assert!(
+            (d - fd).abs() <= 1e-4 * d.abs() + 1e-6,
+            "{path}: {d} vs the CLI's finite difference {fd}"
+        );
+    }
+}
+
+#[test]
+fn a_box_across_a_design_limit_is_unsafe_and_one_inside_is_safe() {
+    // The upper end of phalanx.3.max for a stable precision grasp (the contact passes the
+    // tip), from `limits`, at the example's phalanx.1.length = 60 mm.
+    let limits = json(&[
+        "limits",
+        "--design",
+        THREE,
+        "--param",
+        "phalanx.3.max",
+        "--over",
+        "phalanx.1.length=59.99:60.01:2",
+        "--range",
+        "0.26:0.34:5",
+        "--tolerance",
+        "1e-4",
+        "--json",
+    ]);
+    let upper: Vec<f64> = limits["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["intervals"][0]["upper"].as_f64().unwrap())
+        .collect();
+    let limit = upper.iter().copied().fold(f64::NAN, f64::max);
+    assert!(limit > 0.3 && limit < 0.32, "{upper:?}");
+    let run = |delta: f64| {
+        json(&[
+            "tolerance",
+            "--design",
+            THREE,
+            "--set",
+            "phalanx.3.max=0.3",
+            "--tol",
+            &format!("phalanx.3.max=±{delta}"),
+            "--samples",
+            "3",
+            "--json",
+        ])
+    };
+    // The box 0.3 ± 0.02 contains the limit: unsafe, and every failing point lies beyond it.
+    let v = run(0.02);
+    let o = &v["objects"][0];
+    assert_eq!(v["tolerances"][0]["param"], "phalanx.3.max");
+    assert_eq!(o["verdict"], "unsafe", "{o}");
+    assert!(o["reason"].is_string());
+    assert!(o["failures"].as_u64().unwrap() >= 1);
+    for p in o["points"].as_array().unwrap() {
+        let x = p["at"]["phalanx.3.max"].as_f64().unwrap();
+        if p["stable_grasp"] == false {
+            assert!(x > limit - 2e-3, "fails at {x}, inside the limit {limit}");
+        } else {
+            assert!(x < limit + 2e-3, "a grasp at {x}, beyond the limit {limit}");
+            assert!(p["y"].is_number());
+        }
+    }
+    // 0.3 ± 0.005 lies inside [lower, upper]: safe, and the sampled Y lies within the linear
+    // prediction's reach (dY/dp δ) of the nominal.
+    let v = run(0.005);
+    let o = &v["objects"][0];
+    assert_eq!(o["verdict"], "safe", "{o}");
+    let y = o["nominal"]["y"].as_f64().unwrap();
+    let dy = o["nominal"]["sensitivity"]["Y"]["phalanx.3.max"].as_f64().unwrap();
+    let lin = &o["linear"];
+    assert!((lin["y_max"].as_f64().unwrap() - (y + dy.abs() * 0.005)).abs() < 1e-9);
+    for (key, sign) in [("y_min", -1.0), ("y_max", 1.0)] {
+        let sampled = o[key]["value"].as_f64().unwrap();
+        let predicted = y + sign * dy.abs() * 0.005;
+        // Y is nearly linear in the bound over 0.005 rad: the corner equals the prediction
+        // to second order.
+        assert!(
+            (sampled - predicted).abs() < 0.05 * dy.abs() * 0.005,
+            "{key}: {sampled} vs {predicted}"
+        );
+    }
+}
+
+#[test]
+fn bad_tolerances_and_paths_exit_2_naming_them() {
+    rejects(
+        &["tolerance", "--design", THREE, "--tol", "phalanx.7.length=0.2"],
+        &["--tol", "phalanx.7.length", "not a numeric path"],
+    );
+    rejects(
+        &["tolerance", "--design", THREE, "--tol", "phalanx.1.length=-0.2"],
+        &["--tol", "phalanx.1.length=-0.2", "positive"],
+    );
+    rejects(
+        &["tolerance", "--design", THREE, "--tol", "phalanx.1.radius=1"],
+        &["phalanx.1.radius", "straight"],
+    );
+    rejects(
+        &[
+            "tolerance",
+            "--design",
+            THREE,
+            "--tol",
+            "L0=0.1",
+            "--tol",
+            "L0=0.2",
+        ],
+        &["L0=0.2", "second time"],
+    );
+    rejects(
+        &["tolerance", "--design", FOURBAR, "--tol", "fourbar.branch=1"],
+        &["fourbar.branch", "not a numeric path"],
+    );
+    // A box whose corner is no design: the check that refuses it, named.
+    rejects(
+        &["tolerance", "--design", THREE, "--tol", "phalanx.2.stiffness=30"],
+        &["phalanx.2.stiffness=30", "leaves the design's domain"],
+    );
+}
