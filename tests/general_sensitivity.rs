@@ -67,7 +67,10 @@ fn step(f: &GeneralDesign, p: DesignPath) -> f64 {
 /// Every dY/dp of every stable grasp of `f` against the re-solved equilibrium.
 fn check_positions(name: &str, f: &GeneralDesign) -> usize {
     let mut checked = 0;
-    for e in find_general_equilibria(f).iter().filter(|e| is_stable_grasp(e)) {
+    for e in find_general_equilibria(f)
+        .iter()
+        .filter(|e| is_stable_grasp(e))
+    {
         let s = sensitivity(f, e, false);
         assert!(!s.y.is_empty(), "{name}: no path");
         for (path, d) in &s.y {
@@ -134,7 +137,10 @@ fn position_derivatives_on_random_three_phalanx_designs() {
             break;
         }
     }
-    assert!(designs >= 3, "only {designs} random designs with a stable grasp");
+    assert!(
+        designs >= 3,
+        "only {designs} random designs with a stable grasp"
+    );
 }
 
 /// The paper form's parameter for each general path of `GeneralDesign::from_paper`.
@@ -218,7 +224,10 @@ fn holding_force_derivatives_equal_finite_differences_of_the_rewalked_force() {
         ),
     ));
     for (name, f) in cases {
-        for e in find_general_equilibria(&f).iter().filter(|e| is_stable_grasp(e)) {
+        for e in find_general_equilibria(&f)
+            .iter()
+            .filter(|e| is_stable_grasp(e))
+        {
             let s = sensitivity(&f, e, true);
             let h = s.holding_force.as_ref().unwrap();
             for (dir, ps) in [("out", &h.out), ("in", &h.inward)] {
@@ -306,10 +315,7 @@ fn equilibria_sensitivity_json_agrees_with_finite_differences_of_the_cli() {
     }
     assert_eq!(grasps, 1);
     let y0 = precision_y(&v);
-    let s = &eqs
-        .iter()
-        .find(|e| e["y"].as_f64() == Some(y0))
-        .unwrap()["sensitivity"]["Y"];
+    let s = &eqs.iter().find(|e| e["y"].as_f64() == Some(y0)).unwrap()["sensitivity"]["Y"];
     // dY/dp against a central difference of the command's own output at p ± h.
     for (path, x, h) in [
         ("phalanx.1.length", 60.0, 1e-3),
@@ -322,7 +328,10 @@ fn equilibria_sensitivity_json_agrees_with_finite_differences_of_the_cli() {
                 "--design",
                 THREE,
                 "--set",
-                &format!("phalanx.3.max={}", if path == "phalanx.3.max" { x } else { 0.3 }),
+                &format!(
+                    "phalanx.3.max={}",
+                    if path == "phalanx.3.max" { x } else { 0.3 }
+                ),
                 "--set",
                 &format!("{path}={x}"),
                 "--json",
@@ -399,7 +408,9 @@ fn a_box_across_a_design_limit_is_unsafe_and_one_inside_is_safe() {
     let o = &v["objects"][0];
     assert_eq!(o["verdict"], "safe", "{o}");
     let y = o["nominal"]["y"].as_f64().unwrap();
-    let dy = o["nominal"]["sensitivity"]["Y"]["phalanx.3.max"].as_f64().unwrap();
+    let dy = o["nominal"]["sensitivity"]["Y"]["phalanx.3.max"]
+        .as_f64()
+        .unwrap();
     let lin = &o["linear"];
     assert!((lin["y_max"].as_f64().unwrap() - (y + dy.abs() * 0.005)).abs() < 1e-9);
     for (key, sign) in [("y_min", -1.0), ("y_max", 1.0)] {
@@ -417,15 +428,33 @@ fn a_box_across_a_design_limit_is_unsafe_and_one_inside_is_safe() {
 #[test]
 fn bad_tolerances_and_paths_exit_2_naming_them() {
     rejects(
-        &["tolerance", "--design", THREE, "--tol", "phalanx.7.length=0.2"],
+        &[
+            "tolerance",
+            "--design",
+            THREE,
+            "--tol",
+            "phalanx.7.length=0.2",
+        ],
         &["--tol", "phalanx.7.length", "not a numeric path"],
     );
     rejects(
-        &["tolerance", "--design", THREE, "--tol", "phalanx.1.length=-0.2"],
+        &[
+            "tolerance",
+            "--design",
+            THREE,
+            "--tol",
+            "phalanx.1.length=-0.2",
+        ],
         &["--tol", "phalanx.1.length=-0.2", "positive"],
     );
     rejects(
-        &["tolerance", "--design", THREE, "--tol", "phalanx.1.radius=1"],
+        &[
+            "tolerance",
+            "--design",
+            THREE,
+            "--tol",
+            "phalanx.1.radius=1",
+        ],
         &["phalanx.1.radius", "straight"],
     );
     rejects(
@@ -441,12 +470,24 @@ fn bad_tolerances_and_paths_exit_2_naming_them() {
         &["L0=0.2", "second time"],
     );
     rejects(
-        &["tolerance", "--design", FOURBAR, "--tol", "fourbar.branch=1"],
+        &[
+            "tolerance",
+            "--design",
+            FOURBAR,
+            "--tol",
+            "fourbar.branch=1",
+        ],
         &["fourbar.branch", "not a numeric path"],
     );
     // A box whose corner is no design: the check that refuses it, named.
     rejects(
-        &["tolerance", "--design", THREE, "--tol", "phalanx.2.stiffness=30"],
+        &[
+            "tolerance",
+            "--design",
+            THREE,
+            "--tol",
+            "phalanx.2.stiffness=30",
+        ],
         &["phalanx.2.stiffness=30", "leaves the design's domain"],
     );
 }

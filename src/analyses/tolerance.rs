@@ -492,7 +492,11 @@ pub fn general_point_design(
             flag: "--tol".into(),
             arg: t.arg.clone(),
         };
-        raw.apply_setting(&t.path.to_string(), &format!("{:e}", p0 + u * t.delta), origin)?;
+        raw.apply_setting(
+            &t.path.to_string(),
+            &format!("{:e}", p0 + u * t.delta),
+            origin,
+        )?;
     }
     GeneralDesign::try_from(&raw)
 }

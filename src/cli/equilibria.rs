@@ -6,8 +6,8 @@ use stablegrasp::general::design::GeneralDesign;
 use stablegrasp::general::equilibria::beyond_closed_form;
 use stablegrasp::general::report::general_report_with_quality;
 use stablegrasp::general::sensitivity::sensitivity as general_sensitivity;
-use stablegrasp::output::general_sensitivity::GeneralEquilibriaSensitivityReport;
 use stablegrasp::output::draw::finger_svg;
+use stablegrasp::output::general_sensitivity::GeneralEquilibriaSensitivityReport;
 use stablegrasp::output::reports::{
     EquilibriaReport, EquilibriaSensitivityReport, GeneralEquilibriaReport, ObjectsReport,
 };
@@ -169,14 +169,10 @@ fn run_general(args: &EquilibriaArgs, path: &std::path::Path) -> anyhow::Result<
     };
     let shown: &dyn stablegrasp::output::write::Report =
         if args.sensitivity { &with } else { &plain };
-    args.output.emit(
-        OutputSet::new(),
-        shown,
-        || {
-            let eqs = stablegrasp::general::find_general_equilibria(&design);
-            let index = super::draw::general_equilibrium_index(&eqs, None)?;
-            let caption = stablegrasp::output::draw::general_caption(index, &eqs[index]);
-            stablegrasp::output::draw::general_equilibrium_svg(&design, &eqs[index], &caption)
-        },
-    )
+    args.output.emit(OutputSet::new(), shown, || {
+        let eqs = stablegrasp::general::find_general_equilibria(&design);
+        let index = super::draw::general_equilibrium_index(&eqs, None)?;
+        let caption = stablegrasp::output::draw::general_caption(index, &eqs[index]);
+        stablegrasp::output::draw::general_equilibrium_svg(&design, &eqs[index], &caption)
+    })
 }

@@ -8,8 +8,8 @@ use stablegrasp::analyses::tolerance::{
     tolerance_box,
 };
 use stablegrasp::general::{GeneralDesign, RawGeneral};
-use stablegrasp::output::general_sensitivity::GeneralToleranceReport;
 use stablegrasp::numerics::range::check_size;
+use stablegrasp::output::general_sensitivity::GeneralToleranceReport;
 use stablegrasp::output::reports::ToleranceReport;
 use stablegrasp::output::write::OutputSet;
 use stablegrasp::{Design, Origin, Param, Value};

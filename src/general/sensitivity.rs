@@ -483,9 +483,10 @@ fn refine(f: &GeneralDesign, set: &Kkt, w: &DVector<f64>, free: &[usize]) -> Opt
         for (s, &i) in step.iter().zip(free) {
             w[i] -= s;
         }
-        let small = step.iter().zip(free).all(|(s, &i)| {
-            s.abs() <= 1e-13 * (1.0 + w[i].abs())
-        });
+        let small = step
+            .iter()
+            .zip(free)
+            .all(|(s, &i)| s.abs() <= 1e-13 * (1.0 + w[i].abs()));
         if small {
             break;
         }
@@ -529,7 +530,11 @@ fn grasp_point(f: &GeneralDesign, e: &GeneralEquilibrium) -> DVector<f64> {
 
 /// dY/dp (mm per unit of p) of an equilibrium for one path by the implicit function theorem on
 /// its active set's KKT system; `None` where the path does not apply or the system is singular.
-pub fn position_derivative(f: &GeneralDesign, e: &GeneralEquilibrium, path: DesignPath) -> Option<f64> {
+pub fn position_derivative(
+    f: &GeneralDesign,
+    e: &GeneralEquilibrium,
+    path: DesignPath,
+) -> Option<f64> {
     path.not_applicable(f).is_none().then_some(())?;
     let set = Kkt::of(e);
     let w0 = grasp_point(f, e);
@@ -586,7 +591,11 @@ pub const END_GAP: f64 = 1e-3;
 const RELAX_ITERATIONS: usize = 2_000;
 
 /// The finger relaxed with the object held at `y`, from the walk's last sample before `y`.
-fn relaxed_at(f: &GeneralDesign, w: &GeneralWalk, y: f64) -> Option<crate::general::pullout::Relaxed> {
+fn relaxed_at(
+    f: &GeneralDesign,
+    w: &GeneralWalk,
+    y: f64,
+) -> Option<crate::general::pullout::Relaxed> {
     let sign = match w.direction {
         Direction::Out => 1.0,
         Direction::In => -1.0,
@@ -704,11 +713,20 @@ pub fn holding_sensitivity_of(
 }
 
 /// The sensitivities of a stable grasp: dY/dp always, the holding force's when `holding` is set.
-pub fn sensitivity(f: &GeneralDesign, grasp: &GeneralEquilibrium, holding: bool) -> GeneralSensitivity {
+pub fn sensitivity(
+    f: &GeneralDesign,
+    grasp: &GeneralEquilibrium,
+    holding: bool,
+) -> GeneralSensitivity {
     let (paths, skipped) = DesignPath::split(f);
     let y = paths
         .iter()
-        .map(|&p| (p.to_string(), position_derivative(f, grasp, p).unwrap_or(f64::NAN)))
+        .map(|&p| {
+            (
+                p.to_string(),
+                position_derivative(f, grasp, p).unwrap_or(f64::NAN),
+            )
+        })
         .collect();
     let holding_force = holding.then(|| {
         let out = walk(f, grasp, Direction::Out);

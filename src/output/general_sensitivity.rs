@@ -18,7 +18,11 @@ fn dash(v: Option<f64>, digits: usize) -> String {
 
 /// The table of one grasp's sensitivities: a row per path (dY/dp, dF_out/dp, dF_in/dp), the
 /// paths left out and the reasons a holding force is not differentiated.
-fn sensitivity_table(w: &mut dyn Write, s: &GeneralSensitivity, paths: &[String]) -> io::Result<()> {
+fn sensitivity_table(
+    w: &mut dyn Write,
+    s: &GeneralSensitivity,
+    paths: &[String],
+) -> io::Result<()> {
     writeln!(
         w,
         "  {:<22} {:>16} {:>18} {:>18}",
