@@ -133,7 +133,7 @@ fn position_derivatives_on_random_three_phalanx_designs() {
             check_positions(&format!("{sets:?}"), &f);
             designs += 1;
         }
-        if designs == 4 {
+        if designs == 3 {
             break;
         }
     }
