@@ -524,3 +524,56 @@ fn a_release_ends_only_in_an_equilibrium_or_says_it_cannot_follow_the_path() {
         "the case this test was written for no longer fails to converge: check it still tests something"
     );
 }
+
+/// A grasp 0.31 mm below the unstable equilibrium that ends its resisting part (the four-bar
+/// finger with its distal bound at 1.2 rad: a precision grasp at 158.106 mm, the next
+/// equilibrium at 158.421 mm): a whole walking step passes over the resisting part, so the walk
+/// starts `LEAVE_STEP` from the grasp. Its outward holding force is the maximum of a 1e-3 mm
+/// pull-out up to that equilibrium (it was 0 when the first step jumped over it), and the branch
+/// ends there, at the solver's equilibrium.
+#[test]
+fn a_resisting_part_shorter_than_a_step_is_walked() {
+    let f = example("fourbar.toml", &["phalanx.2.max=1.2"]);
+    let all = find_general_equilibria(&f);
+    let e = all
+        .iter()
+        .find(|e| gq::is_stable_grasp(e) && (e.y - 158.106).abs() < 0.01)
+        .expect("the precision grasp at 158.106 mm")
+        .clone();
+    let next = all
+        .iter()
+        .filter(|x| x.y > e.y + 1e-6)
+        .map(|x| x.y)
+        .fold(f64::INFINITY, f64::min);
+    assert!(next - e.y < 0.5, "the next equilibrium is {next}");
+    let h = gq::holding_force(&f, &e);
+    assert!(
+        (h.out.end - next).abs() < 1e-3,
+        "{:?} vs the equilibrium at {next}",
+        h.out
+    );
+    let p = general_pullout(
+        &f,
+        &PulloutOptions {
+            from: e.y,
+            to: next,
+            step: 1e-3,
+            reverse: false,
+        },
+    )
+    .unwrap();
+    assert!(starts_on_grasp(&p, &e));
+    let m = p
+        .samples
+        .iter()
+        .filter(|s| s.state != SampleState::NoContact)
+        .map(|s| s.relaxed.force)
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(m > 1e-3, "the pull-out resists: {m}");
+    assert!(
+        // To the relaxations' accuracy (the measured gap is 0.2 %, 7e-6 N).
+        close_rel(h.out.force, m, 5e-3, 1e-5) && h.out.force >= m - 1e-9,
+        "{:?} vs the pull-out's {m}",
+        h.out
+    );
+}

@@ -16,8 +16,8 @@
 use nalgebra::{DMatrix, DVector};
 
 pub use crate::analyses::quality::{
-    BASIN_TOL, Barrier, Basin, BasinEnd, Direction, Holding, Outcome, PATH_STEP, Peak, Quality,
-    Rise, Stop, WALK_STEP,
+    BASIN_TOL, Barrier, Basin, BasinEnd, Direction, Holding, LEAVE_STEP, Outcome, PATH_STEP, Peak,
+    Quality, Rise, Stop, WALK_STEP,
 };
 use crate::error::{Error, Result};
 use crate::general::design::{GeneralDesign, Profile};
@@ -570,13 +570,31 @@ pub fn walk(f: &GeneralDesign, grasp: &GeneralEquilibrium, direction: Direction)
             return finish(samples, y, Stop::LostContact);
         }
         let sn = step_to(f, &s, yn);
+        let rate_n = rate_at(f, &sn, sgn);
+        let smaller: Vec<f64> = rate.iter().zip(&rate_n).map(|(a, b)| a.min(*b)).collect();
+        if !left
+            && (!modelled(f, &sn)
+                || resisting(&sn) <= 0.0
+                || jumps(&s, &sn, &smaller, WALK_STEP))
+        {
+            // The first step already lies past the grasp's resisting part (shorter than a step:
+            // a grasp near the end of its branch) or past its end: start it [`LEAVE_STEP`] from
+            // the grasp, as the paper finger's walk does, and step on from there. Where the
+            // grasp resists nothing even that close, its branch ends at the grasp.
+            let sd = step_to(f, &s, y + sgn * LEAVE_STEP);
+            if !(modelled(f, &sd) && resisting(&sd) > 0.0) {
+                return finish(samples, y, Stop::UnstableEquilibrium);
+            }
+            rate = rate_at(f, &sd, sgn);
+            samples.push(sd);
+            left = true;
+            continue;
+        }
         if !modelled(f, &sn) {
             let past = |t: &GeneralSample| !modelled(f, t);
             let end = branch_end(f, &s, yn, &past, &mut samples);
             return finish(samples, end, Stop::LostContact);
         }
-        let rate_n = rate_at(f, &sn, sgn);
-        let smaller: Vec<f64> = rate.iter().zip(&rate_n).map(|(a, b)| a.min(*b)).collect();
         if jumps(&s, &sn, &smaller, WALK_STEP) {
             let past = |t: &GeneralSample| jumps(&s, t, &smaller, WALK_STEP);
             let end = branch_end(f, &s, yn, &past, &mut samples);
@@ -598,7 +616,7 @@ pub fn walk(f: &GeneralDesign, grasp: &GeneralEquilibrium, direction: Direction)
             };
             return finish(samples, end, stop);
         }
-        left = left || resisting(&sn) > 0.0;
+        left = true;
         rate = rate_n;
         samples.push(sn);
     }
