@@ -1,6 +1,7 @@
 //! The Section II.A sweep at 100 x 100 x 100 designs (target: under 1 s), the gripper's
 //! equilibrium search and pull-out curve on the default design, and the polar holding force of
-//! one gripper grasp (72 directions).
+//! one gripper grasp (72 directions); for a gripper of general fingers, every equilibrium, the
+//! polar holding force of one grasp and the pull-out curve.
 
 use std::time::Duration;
 
@@ -85,6 +86,21 @@ fn general(c: &mut Criterion) {
     group.bench_function("every equilibrium, three-phalanx + four-bar", |b| {
         b.iter(|| find_general_gripper_equilibria(std::hint::black_box(&mixed)))
     });
+    // The quality of one grasp of the pair: its 2×2 stiffness and 72-direction polar holding
+    // force through the relaxed force (the grasp found once, outside the loop).
+    {
+        use stablegrasp::gripper::model::GripperModel;
+        use stablegrasp::gripper::quality::polar_holding_along;
+        let grasp = mixed.grasps().into_iter().next().expect("a stable grasp").held;
+        group.bench_function(
+            "polar holding force, 72 directions, three-phalanx + four-bar (rayon)",
+            |b| b.iter(|| polar_holding_along(std::hint::black_box(&mixed), &grasp, 72).unwrap()),
+        );
+        let spec = mixed.default_pullout();
+        group.bench_function("pull-out, three-phalanx + four-bar, 1 mm steps", |b| {
+            b.iter(|| pullout(std::hint::black_box(&mixed), &spec))
+        });
+    }
     group.finish();
 }
 

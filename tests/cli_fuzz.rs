@@ -348,8 +348,33 @@ fn commands() -> Vec<(Vec<&'static str>, Vec<Flag>)> {
             ),
         ),
         (
+            vec!["gripper", "pullout", "--left", THREE],
+            with(
+                output(),
+                vec![
+                    flag("--right", &[FOURBAR, FIG5, "/nonexistent.toml"]),
+                    flag("--from", &["60", "-20"]),
+                    flag("--to", &["120", "50"]),
+                    flag("--step", &["5", "0", "-1"]),
+                    flag("--left-set", &["phalanx.3.max=0.6", "Robj=-1"]),
+                ],
+            ),
+        ),
+        (
+            vec!["gripper", "quality", "--left", THREE],
+            with(
+                output(),
+                vec![
+                    flag("--right", &[FOURBAR, FIG5, "/nonexistent.toml"]),
+                    flag("--directions", &["4", "0", "x"]),
+                    flag("--right-set", &["Rph=90", "Robj=30"]),
+                ],
+            ),
+        ),
+        (
             vec!["gripper", "sweep"],
             vec![
+                flag("--design", &[THREE, "/nonexistent.toml"]),
                 flag(
                     "--over",
                     &[

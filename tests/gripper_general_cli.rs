@@ -1,6 +1,7 @@
-//! End-to-end tests of `stablegrasp gripper equilibria` and `gripper draw` with general finger
-//! designs (issue 9, items 3 and 5): the JSON parsed back and compared with the library, the
-//! paper-form gripper through `--left`/`--right`, overrides by path, refusals with exit code 2.
+//! End-to-end tests of `stablegrasp gripper equilibria`, `gripper draw`, `gripper pullout` and
+//! `gripper quality` with general finger designs (issue 9, items 3 and 5; issue 12, item 3): the
+//! JSON parsed back and compared with the library, the paper-form gripper through
+//! `--left`/`--right`, overrides by path, refusals with exit code 2.
 
 mod common;
 use common::{json, rejects, run_ok};
@@ -200,12 +201,23 @@ fn bad_input_exits_2_and_names_the_value() {
         &["gripper", "equilibria", "--left", "/nonexistent.toml"],
         &["/nonexistent.toml"],
     );
-    for sub in ["pullout", "quality"] {
-        rejects(
-            &["gripper", sub, "--left", &l],
-            &["--design", "three-phalanx.toml"],
-        );
-    }
+    // The Section II.A sweep is over the paper's parameters: it says so.
+    rejects(
+        &["gripper", "sweep", "--design", &l],
+        &["--design", "three-phalanx.toml", "Section II.A", "general"],
+    );
+    rejects(
+        &["gripper", "sweep", "--over", "phalanx.2.max=0.2:1:3"],
+        &["--over", "phalanx.2.max", "Section II.A", "general"],
+    );
+    rejects(
+        &["gripper", "quality", "--left", &l, "--directions", "0"],
+        &["--directions", "0"],
+    );
+    rejects(
+        &["gripper", "pullout", "--left", &l, "--step", "0"],
+        &["--step", "0"],
+    );
     rejects(
         &[
             "gripper",
@@ -219,4 +231,139 @@ fn bad_input_exits_2_and_names_the_value() {
         ],
         &["--equilibrium", "999"],
     );
+}
+
+/// `gripper pullout --left --right --json`: the paper form's keys, each finger as `{"state",
+/// "angles", "contacts", "limits"}`, the samples those of the library's pull-out; `--csv` has
+/// one row per sample with every joint's angle.
+#[test]
+fn general_pullout_json_has_the_paper_shape_and_agrees_with_the_library() {
+    let (l, r) = (example("three-phalanx.toml"), example("fourbar.toml"));
+    let args = [
+        "gripper", "pullout", "--left", &l, "--right", &r, "--from", "40", "--to", "120",
+        "--step", "2",
+    ];
+    let mut with_json = args.to_vec();
+    with_json.push("--json");
+    let v = json(&with_json);
+    assert_eq!(keys(&v), ["design", "samples", "lost"]);
+    assert_eq!(keys(&v["design"]), ["left", "right"]);
+    let g = GeneralGripper::try_new(
+        GeneralDesign::from_sources(std::path::Path::new(&l), &[] as &[&str]).unwrap(),
+        GeneralDesign::from_sources(std::path::Path::new(&r), &[] as &[&str]).unwrap(),
+        stablegrasp::error::Origin::Program,
+    )
+    .unwrap();
+    let spec = stablegrasp::gripper::pullout::PulloutSpec::try_new(40.0, 120.0, 41).unwrap();
+    let lib = stablegrasp::gripper::pullout::pullout(&g, &spec);
+    let samples = v["samples"].as_array().unwrap();
+    assert!(!samples.is_empty());
+    assert_eq!(samples.len(), lib.samples.len());
+    for (s, t) in samples.iter().zip(&lib.samples) {
+        assert_eq!(
+            keys(s),
+            ["y", "x", "force_y", "stiffness_x", "stiffness_y", "left", "right"]
+        );
+        assert!((s["y"].as_f64().unwrap() - t.y).abs() < 1e-12);
+        assert!((s["x"].as_f64().unwrap() - t.x).abs() < 1e-12);
+        assert!((s["force_y"].as_f64().unwrap() - t.force_y).abs() < 1e-12);
+        for (f, m) in [(&s["left"], 3), (&s["right"], 2)] {
+            assert_eq!(keys(f), ["state", "angles", "contacts", "limits"]);
+            assert!(["profile", "corner", "power"].contains(&f["state"].as_str().unwrap()));
+            assert_eq!(f["angles"].as_array().unwrap().len(), m);
+            for c in f["contacts"].as_array().unwrap() {
+                assert_eq!(keys(c), ["phalanx", "at", "force"]);
+                assert!(c["force"].as_f64().unwrap() > 0.0);
+            }
+        }
+    }
+    match (&v["lost"], &lib.lost) {
+        (Value::Null, None) => {}
+        (l, Some(t)) => assert!((l["y"].as_f64().unwrap() - t.y).abs() < 1e-12),
+        (l, None) => panic!("{l}"),
+    }
+    let mut with_csv = args.to_vec();
+    with_csv.push("--csv");
+    let csv = run_ok(&with_csv);
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "y,x,force_y,stiffness_x,stiffness_y,left_state,left_theta1,left_theta2,left_theta3,right_state,right_theta1,right_theta2"
+    );
+    assert_eq!(lines.count(), lib.samples.len());
+}
+
+/// `gripper quality --left --right --json`: the paper form's keys; every stable grasp with the
+/// object free is listed with its number among `gripper equilibria`'s, a symmetric positive
+/// definite stiffness and one holding force >= 0 per direction, the weakest the smallest;
+/// `--plot` writes the polar chart.
+#[test]
+fn general_quality_json_has_the_paper_shape() {
+    let (l, r) = (example("three-phalanx.toml"), example("fourbar.toml"));
+    let v = json(&[
+        "gripper", "quality", "--left", &l, "--right", &r, "--directions", "8", "--json",
+    ]);
+    assert_eq!(keys(&v), ["design", "directions", "grasps"]);
+    assert_eq!(v["directions"], 8);
+    let eqs = json(&["gripper", "equilibria", "--left", &l, "--right", &r, "--json"]);
+    let eqs = eqs["equilibria"].as_array().unwrap();
+    let grasps = v["grasps"].as_array().unwrap();
+    assert!(!grasps.is_empty());
+    let free_stable = eqs
+        .iter()
+        .filter(|e| e["stable"] == true && e["valid"] == true && e["palm"].is_null())
+        .count();
+    assert_eq!(grasps.len(), free_stable);
+    for q in grasps {
+        assert_eq!(
+            keys(q),
+            ["equilibrium", "x", "y", "states", "stiffness", "holding", "weakest"]
+        );
+        let n = q["equilibrium"].as_u64().unwrap() as usize;
+        let e = &eqs[n - 1];
+        assert!((e["x"].as_f64().unwrap() - q["x"].as_f64().unwrap()).abs() < 1e-9);
+        assert!((e["y"].as_f64().unwrap() - q["y"].as_f64().unwrap()).abs() < 1e-9);
+        let k = &q["stiffness"];
+        let m = |i: usize, j: usize| k["matrix"][i][j].as_f64().unwrap();
+        assert!((m(0, 1) - m(1, 0)).abs() <= 1e-12 * m(0, 0).abs().max(m(1, 1).abs()));
+        assert!(k["eigenvalues"][0].as_f64().unwrap() > 0.0);
+        // The object stiffness `gripper equilibria` reports for the same grasp.
+        let s = &e["object_stiffness"];
+        for i in 0..2 {
+            for j in 0..2 {
+                let a = s[i][j].as_f64().unwrap();
+                assert!((a - m(i, j)).abs() < 1e-6 * (1.0 + a.abs()), "{s} vs {k}");
+            }
+        }
+        let holding = q["holding"].as_array().unwrap();
+        assert_eq!(holding.len(), 8);
+        let mut smallest = f64::INFINITY;
+        for d in holding {
+            assert!(d["force"].as_f64().unwrap() >= 0.0);
+            assert!(
+                ["fold", "lost_contact", "over_tip", "state_switch", "out_of_reach", "force_cap"]
+                    .contains(&d["reason"].as_str().unwrap())
+            );
+            smallest = smallest.min(d["force"].as_f64().unwrap());
+        }
+        assert!((q["weakest"]["force"].as_f64().unwrap() - smallest).abs() < 1e-12);
+    }
+    let dir = std::env::temp_dir().join(format!("stablegrasp-gq-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let svg = dir.join("polar.svg");
+    run_ok(&[
+        "gripper",
+        "quality",
+        "--left",
+        &l,
+        "--right",
+        &r,
+        "--directions",
+        "8",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("<svg") && text.contains("grasp"));
+    let _ = std::fs::remove_dir_all(&dir);
 }

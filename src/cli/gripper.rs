@@ -15,11 +15,14 @@ use stablegrasp::gripper::general::{
 };
 use stablegrasp::gripper::map::{MapSpec, class_map_svg};
 use stablegrasp::gripper::pullout::{PulloutSpec, pullout};
+use stablegrasp::gripper::model::GripperModel;
 use stablegrasp::gripper::quality::{
-    DEFAULT_DIRECTIONS, PolarHolding, check_directions, grasp_qualities,
+    DEFAULT_DIRECTIONS, PolarHolding, check_directions, grasp_qualities, relaxed_grasp_qualities,
 };
-use stablegrasp::gripper::report::GeneralGripperReport;
-use stablegrasp::gripper::report::GripperQualityReport;
+use stablegrasp::gripper::report::{
+    GeneralGripperPulloutReport, GeneralGripperQualityReport, GeneralGripperReport,
+    GripperQualityReport,
+};
 use stablegrasp::gripper::sweep::{Range, SweepParam, SweepSpec, run_sweep};
 use stablegrasp::gripper::{Gripper, Side, find_gripper_equilibria};
 use stablegrasp::numerics::range::{DEFAULT_MAX_GRIPPER_DESIGNS, check_size};
@@ -175,7 +178,7 @@ impl GripperDesignArgs {
             return Err(Error::InvalidOption {
                 option: "--design".to_string(),
                 value,
-                reason: "general finger designs (and --left/--right) are supported by `gripper equilibria` and `gripper draw` only".to_string(),
+                reason: "is a general finger design (or --left/--right was given): this command reads the paper form only".to_string(),
             });
         }
         Gripper::from_sources(
@@ -229,6 +232,16 @@ struct SweepArgs {
     /// Largest number of designs (default 10^6; at most 4·10^6).
     #[arg(long, value_name = "N")]
     max_cells: Option<u64>,
+    /// Not accepted: the sweep is the paper's Section II.A sweep of its reference finger's
+    /// parameters (given to say so clearly).
+    #[arg(long, value_name = "FILE", hide = true)]
+    design: Option<PathBuf>,
+    /// Not accepted (see `--design`).
+    #[arg(long, value_name = "FILE", hide = true)]
+    left: Option<PathBuf>,
+    /// Not accepted (see `--design`).
+    #[arg(long, value_name = "FILE", hide = true)]
+    right: Option<PathBuf>,
 }
 
 #[derive(Args, Debug)]
@@ -272,6 +285,23 @@ pub fn run(args: &GripperArgs) -> anyhow::Result<()> {
 
 fn quality(args: &QualityArgs) -> anyhow::Result<()> {
     check_directions(args.directions)?;
+    if let Some(g) = args.design.general()? {
+        let bar = spinner("gripper quality");
+        let grasps = relaxed_grasp_qualities(&g, args.directions)?;
+        bar.finish_and_clear();
+        let report = GeneralGripperQualityReport {
+            gripper: &g,
+            directions: args.directions,
+            grasps: &grasps,
+        };
+        return args.output.emit(OutputSet::new(), &report, || {
+            let curves: Vec<(String, &PolarHolding)> = grasps
+                .iter()
+                .map(|q| (grasp_label(q.grasp.index, q.grasp.held.x, q.grasp.held.y), &q.holding))
+                .collect();
+            polar_plot(&curves)
+        });
+    }
     let g = args.design.load()?;
     let bar = spinner("gripper quality");
     let grasps = grasp_qualities(&g, args.directions)?;
@@ -282,32 +312,37 @@ fn quality(args: &QualityArgs) -> anyhow::Result<()> {
         grasps: &grasps,
     };
     args.output.emit(OutputSet::new(), &report, || {
-        if grasps.is_empty() {
-            return Err(Error::InvalidOption {
-                option: "--plot".to_string(),
-                value: "-".to_string(),
-                reason: "the gripper has no stable precision grasp to draw".to_string(),
-            });
-        }
         let curves: Vec<(String, &PolarHolding)> = grasps
             .iter()
             .map(|q| {
                 (
-                    format!(
-                        "P(α), grasp {} at X = {:.1}, Y = {:.1} mm",
-                        q.index + 1,
-                        q.equilibrium.x,
-                        q.equilibrium.y
-                    ),
+                    grasp_label(q.index, q.equilibrium.x, q.equilibrium.y),
                     &q.holding,
                 )
             })
             .collect();
-        polar_chart(
-            "Gripper holding force by direction (object free in x and y)",
-            &curves,
-        )
+        polar_plot(&curves)
     })
+}
+
+/// The legend of one grasp's polar curve.
+fn grasp_label(index: usize, x: f64, y: f64) -> String {
+    format!("P(α), grasp {} at X = {x:.1}, Y = {y:.1} mm", index + 1)
+}
+
+/// The polar holding-force chart of the grasps, or an error naming `--plot` without one.
+fn polar_plot(curves: &[(String, &PolarHolding)]) -> stablegrasp::Result<String> {
+    if curves.is_empty() {
+        return Err(Error::InvalidOption {
+            option: "--plot".to_string(),
+            value: "-".to_string(),
+            reason: "the gripper has no stable grasp with the object free to draw".to_string(),
+        });
+    }
+    polar_chart(
+        "Gripper holding force by direction (object free in x and y)",
+        curves,
+    )
 }
 
 fn draw(args: &DrawArgs) -> anyhow::Result<()> {
@@ -478,6 +513,20 @@ fn map_spec(args: &SweepArgs) -> stablegrasp::Result<MapSpec> {
 }
 
 fn sweep(args: &SweepArgs) -> anyhow::Result<()> {
+    for (option, file) in [
+        ("--design", &args.design),
+        ("--left", &args.left),
+        ("--right", &args.right),
+    ] {
+        if let Some(file) = file {
+            return Err(Error::InvalidOption {
+                option: option.to_string(),
+                value: file.display().to_string(),
+                reason: "`gripper sweep` is the paper's Section II.A sweep of its reference finger's parameters (L0, L1, r2/r1, with --over) and takes no design file, paper or general; for general fingers use `gripper equilibria`, `gripper pullout` or `gripper quality` with --left/--right or --design".to_string(),
+            }
+            .into());
+        }
+    }
     let ranges = args
         .over
         .iter()
@@ -575,8 +624,41 @@ impl Report for WithNotes<'_> {
 }
 
 fn pull(args: &PulloutArgs) -> anyhow::Result<()> {
+    if let Some(g) = args.design.general()? {
+        let spec = pullout_spec(args, &g)?;
+        let bar = spinner("gripper pullout");
+        let p = pullout(&g, &spec);
+        bar.finish_and_clear();
+        let report = GeneralGripperPulloutReport {
+            gripper: &g,
+            pullout: &p,
+        };
+        return args.output.emit(OutputSet::new(), &report, || {
+            line_chart_svg(&gripper_pullout_chart(
+                "Gripper pull-out force, general fingers (object free in x)",
+                &p,
+            ))
+        });
+    }
     let g = args.design.load()?;
-    let d = PulloutSpec::default_for(&g);
+    let spec = pullout_spec(args, &g)?;
+    let p = pullout(&g, &spec);
+    let report = GripperPulloutReport {
+        gripper: &g,
+        pullout: &p,
+    };
+    args.output.emit(OutputSet::new(), &report, || {
+        line_chart_svg(&gripper_pullout_chart(
+            "Gripper pull-out force (object free in x)",
+            &p,
+        ))
+    })
+}
+
+/// The pull-out's samples from `--from`, `--to`, `--step` (or the deprecated `--samples`) and
+/// the gripper's default range.
+fn pullout_spec<G: GripperModel>(args: &PulloutArgs, g: &G) -> anyhow::Result<PulloutSpec> {
+    let d = g.default_pullout();
     let from = args.from.unwrap_or(d.from);
     let mut to = args.to.unwrap_or(d.to.max(from + 1.0));
     let samples = match (args.samples, args.step) {
@@ -607,16 +689,5 @@ fn pull(args: &PulloutArgs) -> anyhow::Result<()> {
     };
     args.size
         .check("the gripper pull-out", "samples", &[samples as u64])?;
-    let spec = PulloutSpec::try_new(from, to, samples)?;
-    let p = pullout(&g, &spec);
-    let report = GripperPulloutReport {
-        gripper: &g,
-        pullout: &p,
-    };
-    args.output.emit(OutputSet::new(), &report, || {
-        line_chart_svg(&gripper_pullout_chart(
-            "Gripper pull-out force (object free in x)",
-            &p,
-        ))
-    })
+    Ok(PulloutSpec::try_new(from, to, samples)?)
 }

@@ -639,7 +639,14 @@ pub struct GeneralPullout {
 }
 
 pub(crate) fn state_of(f: &GeneralDesign, r: &Relaxed) -> SampleState {
-    let distal = f.m() - 1;
+    debug_assert_eq!(f.m(), r.angles.len());
+    relaxed_state(r)
+}
+
+/// The state of a relaxed finger: its distal phalanx (the last of its angles) touching by the
+/// profile or the end corner alone, another contact set, or no contact.
+pub fn relaxed_state(r: &Relaxed) -> SampleState {
+    let distal = r.angles.len().saturating_sub(1);
     match r.touching().as_slice() {
         [] => SampleState::NoContact,
         [Candidate::Profile(i)] if *i == distal => SampleState::Profile,

@@ -23,13 +23,17 @@
 //! there ([`crate::general::pullout::relax_at`]): at every point of a grid over X between the
 //! proximal joints and Y from the palm (Robj) to above the fingers' reach, each finger is relaxed
 //! with the object held, from its open configuration and from the configurations its neighbour
-//! on the same grid row reached (continuation along X), which gives each finger's branches of
-//! local minima there with their active sets and contact forces. Each pair of a left and a right
-//! branch gives the total force the fingers put on the object, F(O). At a grid point where |F|
-//! of a pair of branches is no larger than at the grid neighbours that carry branches of the same
-//! active sets (a local minimum of |F| along the branch), or where the active set changes at a
-//! neighbour, the point seeds Newton's method on the whole KKT system (both fingers' joints, X, Y
-//! and the multipliers, the active set fixed). Each finger's symmetric equilibria
+//! on the same grid row reached (continuation along X), then from those its neighbours in the
+//! same column reached (continuation along Y, down to the palm and back up: the configurations a
+//! finger reaches while the object is pushed toward the palm), which gives each finger's
+//! branches of local minima there with their active sets and contact forces. Each pair of a left
+//! and a right branch gives the total force the fingers put on the object, F(O). At a grid point
+//! where |F| of a pair of branches is no larger than at the grid neighbours that carry branches
+//! of the same active sets (a local minimum of |F| along the branch), or where the active set
+//! changes at a neighbour, the point seeds Newton's method on the whole KKT system (both
+//! fingers' joints, X, Y and the multipliers, the active set fixed). The palm's active sets are
+//! searched the same way on the palm's row (Y = Robj), where the palm balances any Fy: a local
+//! minimum of |Fx| along X seeds the active set with the palm added. Each finger's symmetric equilibria
 //! ([`crate::general::find_general_equilibria`], object at (0, Y)) seed it as well, the left's
 //! paired with the right's. Every converged point is then checked on the full KKT system
 //! ([`GeneralGripperEquilibrium`]).
@@ -224,7 +228,7 @@ impl GeneralGripperEquilibrium {
 }
 
 /// The value and the gradient and Hessian in z of one constraint (>= 0 when satisfied).
-fn constraint_jet(
+pub(crate) fn constraint_jet(
     g: &GeneralGripper,
     c: GripperConstraint,
     z: &[f64],
@@ -621,6 +625,42 @@ fn branch_of(side: Side, r: &Relaxed) -> Branch {
     }
 }
 
+/// Relax one finger with the object at the global (x, y) from `start` with `act` active, and
+/// add the branch it reaches to `cell` unless it is there already (the same active set and
+/// angles to 1e-6 rad).
+fn add_branch(
+    g: &GeneralGripper,
+    side: Side,
+    cell: &mut Vec<Branch>,
+    start: &[f64],
+    act: &[Active],
+    x: f64,
+    y: f64,
+) {
+    let r = relax_at(g.finger(side), [side.sign() * x, y], start, act, 3000);
+    if r.stop != Stop::Converged {
+        return;
+    }
+    let b = branch_of(side, &r);
+    let dup = cell.iter().any(|o| {
+        o.label == b.label
+            && o.angles
+                .iter()
+                .zip(&b.angles)
+                .all(|(p, q)| (p - q).abs() < 1e-6)
+    });
+    if !dup {
+        cell.push(b);
+    }
+}
+
+/// The starts a cell's branches give its neighbour: their angles and active sets.
+fn starts_of(cell: &[Branch]) -> Vec<(Vec<f64>, Vec<Active>)> {
+    cell.iter()
+        .map(|b| (b.angles.clone(), b.active.iter().map(|a| a.0).collect()))
+        .collect()
+}
+
 /// The force (N) one relaxed finger puts on the object, in the global frame.
 fn object_force(g: &GeneralGripper, side: Side, b: &Branch, x: f64, y: f64) -> Option<[f64; 2]> {
     let f = g.finger(side);
@@ -666,44 +706,47 @@ pub fn find_general_gripper_equilibria_on(
         .map(|&y| {
             let mut row: Vec<[Vec<Branch>; 2]> = vec![[Vec::new(), Vec::new()]; nx];
             for (s, side) in Side::BOTH.into_iter().enumerate() {
-                let f = g.finger(side);
-                let open = open_configuration(f);
-                let add = |cell: &mut Vec<Branch>, start: &[f64], act: &[Active], x: f64| {
-                    let r = relax_at(f, [side.sign() * x, y], start, act, 3000);
-                    if r.stop != Stop::Converged {
-                        return;
-                    }
-                    let b = branch_of(side, &r);
-                    let dup = cell.iter().any(|o| {
-                        o.label == b.label
-                            && o.angles
-                                .iter()
-                                .zip(&b.angles)
-                                .all(|(p, q)| (p - q).abs() < 1e-6)
-                    });
-                    if !dup {
-                        cell.push(b);
-                    }
-                };
+                let open = open_configuration(g.finger(side));
                 for (i, &x) in xs.iter().enumerate() {
-                    add(&mut row[i][s], &open, &[], x);
+                    add_branch(g, side, &mut row[i][s], &open, &[], x, y);
                 }
                 let order: Vec<(usize, usize)> = (1..nx)
                     .map(|i| (i - 1, i))
                     .chain((1..nx).rev().map(|i| (i, i - 1)))
                     .collect();
                 for (from, to) in order {
-                    let starts: Vec<(Vec<f64>, Vec<Active>)> = row[from][s]
-                        .iter()
-                        .map(|b| (b.angles.clone(), b.active.iter().map(|a| a.0).collect()))
-                        .collect();
-                    for (start, act) in starts {
-                        add(&mut row[to][s], &start, &act, xs[to]);
+                    for (start, act) in starts_of(&row[from][s]) {
+                        add_branch(g, side, &mut row[to][s], &start, &act, xs[to], y);
                     }
                 }
             }
             row
         })
+        .collect();
+    // Then along Y, down and up every column: the configurations a finger reaches while the
+    // object is pushed toward the palm (or pulled out) are branches too, the palm's row
+    // included, searched as those found along X.
+    let columns: Vec<Vec<[Vec<Branch>; 2]>> = (0..nx)
+        .into_par_iter()
+        .map(|i| {
+            let mut col: Vec<[Vec<Branch>; 2]> = (0..ny).map(|j| rows[j][i].clone()).collect();
+            for (s, side) in Side::BOTH.into_iter().enumerate() {
+                let order: Vec<(usize, usize)> = (1..ny)
+                    .rev()
+                    .map(|j| (j, j - 1))
+                    .chain((1..ny).map(|j| (j - 1, j)))
+                    .collect();
+                for (from, to) in order {
+                    for (start, act) in starts_of(&col[from][s]) {
+                        add_branch(g, side, &mut col[to][s], &start, &act, xs[i], ys[to]);
+                    }
+                }
+            }
+            col
+        })
+        .collect();
+    let rows: Vec<Vec<[Vec<Branch>; 2]>> = (0..ny)
+        .map(|j| (0..nx).map(|i| columns[i][j].clone()).collect())
         .collect();
     // Seeds: (z, active set, multipliers).
     type Seed = (Vec<f64>, Vec<GripperConstraint>, Vec<f64>);
@@ -713,17 +756,20 @@ pub fn find_general_gripper_equilibria_on(
         l.extend(b.label.iter().copied());
         l
     };
-    let residual = |j: usize, i: usize, a: &Branch, b: &Branch| -> Option<f64> {
+    // The total force both fingers' branches put on the object at grid point (j, i) (N).
+    let residual = |j: usize, i: usize, a: &Branch, b: &Branch| -> Option<[f64; 2]> {
         let fl = object_force(g, Side::Left, a, xs[i], ys[j])?;
         let fr = object_force(g, Side::Right, b, xs[i], ys[j])?;
-        Some((fl[0] + fr[0]).hypot(fl[1] + fr[1]))
+        Some([fl[0] + fr[0], fl[1] + fr[1]])
     };
-    let best_at = |j: usize, i: usize, label: &[GripperConstraint]| -> Option<f64> {
+    // The object's unbalance there: |F| free in X and Y, |Fx| on the palm.
+    let unbalance = |f: [f64; 2], palm: bool| if palm { f[0].abs() } else { f[0].hypot(f[1]) };
+    let best_at = |j: usize, i: usize, label: &[GripperConstraint], palm: bool| -> Option<f64> {
         let mut best: Option<f64> = None;
         for a in &rows[j][i][0] {
             for b in &rows[j][i][1] {
                 if pair_label(a, b) == label
-                    && let Some(r) = residual(j, i, a, b)
+                    && let Some(r) = residual(j, i, a, b).map(|f| unbalance(f, palm))
                 {
                     best = Some(best.map_or(r, |x: f64| x.min(r)));
                 }
@@ -731,6 +777,30 @@ pub fn find_general_gripper_equilibria_on(
         }
         best
     };
+    // A pair of branches at (x, y) as a Newton seed: z, the active set and its multipliers.
+    let seed_of = |a: &Branch, b: &Branch, x: f64, y: f64| -> Seed {
+        let mut z = a.angles.clone();
+        z.extend(&b.angles);
+        z.push(x);
+        z.push(y);
+        let mut pairs: Vec<(GripperConstraint, f64)> = a
+            .active
+            .iter()
+            .map(|(c, l)| (to_constraint(Side::Left, *c), *l))
+            .chain(
+                b.active
+                    .iter()
+                    .map(|(c, l)| (to_constraint(Side::Right, *c), *l)),
+            )
+            .collect();
+        pairs.sort_by_key(|p| p.0);
+        (
+            z,
+            pairs.iter().map(|p| p.0).collect(),
+            pairs.iter().map(|p| p.1).collect(),
+        )
+    };
+    let neighbours_2d = [(-1i64, 0i64), (1, 0), (0, -1), (0, 1)];
     for j in 0..ny {
         for i in 0..nx {
             for a in &rows[j][i][0] {
@@ -745,47 +815,46 @@ pub fn find_general_gripper_equilibria_on(
                     if !(touches(a) && touches(b) || j == 0 && (touches(a) || touches(b))) {
                         continue;
                     }
-                    let Some(r) = residual(j, i, a, b) else {
-                        continue;
-                    };
-                    // A local minimum of |F| over the grid neighbours with the same active sets.
-                    let seed = [(-1i64, 0i64), (1, 0), (0, -1), (0, 1)]
-                        .iter()
-                        .all(|(dj, di)| {
+                    let (z, act, mult) = seed_of(a, b, xs[i], ys[j]);
+                    // Free in X and Y: a local minimum of |F| over the grid neighbours with the
+                    // same active sets.
+                    let free_seed = residual(j, i, a, b)
+                        .map(|f| f[0].hypot(f[1]))
+                        .is_some_and(|r| {
+                            neighbours_2d.iter().all(|(dj, di)| {
                             let (jj, ii) = (j as i64 + dj, i as i64 + di);
-                            if jj < 0 || ii < 0 || jj >= ny as i64 || ii >= nx as i64 {
-                                return true;
-                            }
-                            best_at(jj as usize, ii as usize, &label).is_none_or(|rn| rn >= r)
+                            jj < 0
+                                || ii < 0
+                                || jj >= ny as i64
+                                || ii >= nx as i64
+                                || best_at(jj as usize, ii as usize, &label, false)
+                                    .is_none_or(|rn| rn >= r)
+                        })
                         });
-                    if !seed {
-                        continue;
+                    if free_seed {
+                        seeds.push((z.clone(), act.clone(), mult.clone()));
                     }
-                    let mut z = a.angles.clone();
-                    z.extend(&b.angles);
-                    z.push(xs[i]);
-                    z.push(ys[j]);
-                    let mut pairs: Vec<(GripperConstraint, f64)> = a
-                        .active
-                        .iter()
-                        .map(|(x, l)| (to_constraint(Side::Left, *x), *l))
-                        .chain(
-                            b.active
-                                .iter()
-                                .map(|(x, l)| (to_constraint(Side::Right, *x), *l)),
-                        )
-                        .collect();
-                    pairs.sort_by_key(|p| p.0);
-                    let act: Vec<GripperConstraint> = pairs.iter().map(|p| p.0).collect();
-                    let mult: Vec<f64> = pairs.iter().map(|p| p.1).collect();
-                    seeds.push((z.clone(), act.clone(), mult.clone()));
-                    if j == 0 {
-                        // The object may rest on the palm.
-                        let mut act = act.clone();
+                    // On the palm (Y = Robj, the palm's force balances any Fy): the same rule on
+                    // the palm's row, a local minimum of |Fx| along X among the neighbours with
+                    // the same active sets, which seeds the active set with the palm added.
+                    // (The palm is also seeded where the free rule holds on its row, as before.)
+                    let palm_seed = j == 0
+                        && residual(j, i, a, b).map(|f| f[0].abs()).is_some_and(|r| {
+                            [-1i64, 1].iter().all(|di| {
+                                let ii = i as i64 + di;
+                                ii < 0
+                                    || ii >= nx as i64
+                                    || best_at(0, ii as usize, &label, true)
+                                        .is_none_or(|rn| rn >= r)
+                            })
+                        });
+                    if palm_seed || (j == 0 && free_seed) {
+                        let mut act = act;
                         act.push(GripperConstraint::Palm);
-                        let mut mult = mult.clone();
-                        mult.push(0.0);
-                        let mut z = z.clone();
+                        let mut mult = mult;
+                        let down = residual(j, i, a, b).map_or(0.0, |f| (-f[1]).max(0.0));
+                        mult.push(down);
+                        let mut z = z;
                         let n = z.len();
                         z[n - 1] = robj;
                         seeds.push((z, act, mult));

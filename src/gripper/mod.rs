@@ -22,6 +22,7 @@ pub mod energy;
 pub mod equilibrium;
 pub mod general;
 pub mod map;
+pub mod model;
 pub mod pullout;
 pub mod quality;
 pub mod report;

@@ -11,14 +11,20 @@
 //! slides until a finger can no longer touch it, or past a proximal joint (-L0_left < X <
 //! L0_right is required: beyond, it would meet a proximal phalanx, which the model leaves out). It is *released* when at some Y a finger can no
 //! longer hold it at all (pulled out along y, e.g. its contact passing the tip, Eq. 12).
+//!
+//! The curve ([`pullout`]) is written once over [`GripperModel`]: the paper-form gripper (the
+//! fingers relaxed by [`relax`], closed forms) and the gripper of general fingers (each relaxed by
+//! [`crate::general::pullout::relax_at`], its contact switching between profiles, end corners
+//! and bounds on the way) give their relaxed force ∇V*(X, Y) and 2×2 stiffness; the settling in X
+//! and the losses are the same code.
 
 use std::f64::consts::PI;
 
-use nalgebra::DMatrix;
 use num_dual::{Dual64, first_derivative, third_derivative};
 use serde::Serialize;
 
 use super::energy::{FingerMode, GripperDerivatives, Modes, gripper_derivatives};
+use super::model::{GripperModel, HeldAt};
 use super::{Gripper, Side};
 use crate::error::{Error, Result};
 use crate::finger::design::{Design, Phalanx};
@@ -110,7 +116,7 @@ pub struct Relaxed {
 
 /// One sample of the pull-out curve.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PulloutSample {
+pub struct PulloutSample<R = Relaxed> {
     /// Object position Y (mm), prescribed.
     pub y: f64,
     /// Object position X (mm), where it settles.
@@ -123,10 +129,11 @@ pub struct PulloutSample {
     pub stiffness_x: f64,
     /// The slope of the pull-out force, the stiffness in Y with X and the fingers relaxed (N/mm).
     pub stiffness_y: f64,
-    /// The left finger.
-    pub left: Relaxed,
+    /// The left finger (the paper form's [`Relaxed`], a general finger's
+    /// [`crate::general::pullout::Relaxed`]).
+    pub left: R,
     /// The right finger.
-    pub right: Relaxed,
+    pub right: R,
 }
 
 /// How the object is lost.
@@ -154,12 +161,12 @@ pub struct Loss {
 
 /// A pull-out curve.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Pullout {
+pub struct Pullout<R = Relaxed> {
     /// The samples asked for.
     pub spec: PulloutSpec,
     /// The samples at which the object is held, in order of Y. Samples before the fingers first
     /// touch the object are left out.
-    pub samples: Vec<PulloutSample>,
+    pub samples: Vec<PulloutSample<R>>,
     /// Where the object is lost, if it is within the range.
     pub lost: Option<Loss>,
 }
@@ -302,20 +309,16 @@ pub fn relax(f: &Design, x: f64, y: f64, hint: Option<f64>) -> Option<Relaxed> {
     }
 }
 
-/// The gripper relaxed at object position (x, y).
+/// The paper-form gripper relaxed at object position (x, y).
 #[derive(Debug, Clone)]
-struct Held {
-    x: f64,
-    left: Relaxed,
-    right: Relaxed,
-    derivatives: GripperDerivatives,
-    /// ∂V/∂X (N).
-    fx: f64,
-    /// Relaxed d²V/dX² at fixed Y (N/mm).
-    kx: f64,
+pub(crate) struct Held {
+    pub(crate) left: Relaxed,
+    pub(crate) right: Relaxed,
+    pub(crate) derivatives: GripperDerivatives,
 }
 
-fn hold(g: &Gripper, x: f64, y: f64, hints: [Option<f64>; 2]) -> Option<Held> {
+/// The paper-form gripper relaxed at (x, y): each finger by [`relax`] from its θ1 hint.
+pub(crate) fn hold(g: &Gripper, x: f64, y: f64, hints: [Option<f64>; 2]) -> Option<Held> {
     // Between the proximal joints; beyond, the object has left the fingertips' grasp (it would
     // meet a proximal phalanx, which the model does not include).
     if !(x > -g.left().l0() && x < g.right().l0()) {
@@ -335,16 +338,10 @@ fn hold(g: &Gripper, x: f64, y: f64, hints: [Option<f64>; 2]) -> Option<Held> {
     }
     q.extend([x, y]);
     let d = gripper_derivatives(g, &modes, &q)?;
-    let n = q.len();
-    let fx = d.gradient[n - 2];
-    let kx = schur(&d.hessian, n - 2, &(0..n - 2).collect::<Vec<_>>());
     Some(Held {
-        x,
         left,
         right,
         derivatives: d,
-        fx,
-        kx,
     })
 }
 
@@ -373,42 +370,30 @@ pub fn relaxed_force(g: &Gripper, x: f64, y: f64, hints: [Option<f64>; 2]) -> Op
     })
 }
 
-/// H_kk - H_kR H_RR⁻¹ H_Rk: the stiffness of coordinate k with the coordinates R relaxed.
-fn schur(h: &DMatrix<f64>, k: usize, relaxed: &[usize]) -> f64 {
-    if relaxed.is_empty() {
-        return h[(k, k)];
-    }
-    let m = relaxed.len();
-    let hrr = DMatrix::from_fn(m, m, |i, j| h[(relaxed[i], relaxed[j])]);
-    let hrk = DMatrix::from_fn(m, 1, |i, _| h[(relaxed[i], k)]);
-    match hrr.lu().solve(&hrk) {
-        Some(sol) => h[(k, k)] - (0..m).map(|i| hrk[(i, 0)] * sol[(i, 0)]).sum::<f64>(),
-        None => f64::NAN,
-    }
-}
-
-enum Settle {
-    Held(Box<Held>),
+enum Settle<F> {
+    Held(Box<HeldAt<F>>),
     Lost(Option<Side>, LossReason),
 }
 
-/// Settle the object in X at height y from `start`: Newton on ∂V/∂X = 0 while the relaxed
-/// stiffness is positive, otherwise slide downhill until the next minimum or the loss of contact.
-fn settle(g: &Gripper, y: f64, start: &Held, tol: f64) -> Settle {
-    let hints = |h: &Held| [Some(h.left.theta1), Some(h.right.theta1)];
+/// Settle the object in X at height y from `start`: Newton on ∂V*/∂X = 0 while the relaxed
+/// stiffness K_xx is positive, otherwise slide downhill until the next minimum or the loss of
+/// contact.
+fn settle<G: GripperModel>(g: &G, y: f64, start: &HeldAt<G::Finger>, tol: f64) -> Settle<G::Finger> {
+    let fx = |h: &HeldAt<G::Finger>| h.force[0];
+    let kx = |h: &HeldAt<G::Finger>| h.stiffness_x();
     let mut cur = start.clone();
     let mut ridge_side: Option<Side> = Some(Side::Right);
     for _ in 0..60 {
-        if cur.fx.abs() <= tol && cur.kx > 0.0 {
+        if fx(&cur).abs() <= tol && kx(&cur) > 0.0 {
             return Settle::Held(Box::new(cur));
         }
-        if cur.kx > 0.0 {
-            let step = (-cur.fx / cur.kx).clamp(-2.0, 2.0);
+        if kx(&cur) > 0.0 {
+            let step = (-fx(&cur) / kx(&cur)).clamp(-2.0, 2.0);
             let mut accepted = false;
             let mut s = step;
             for _ in 0..8 {
-                if let Some(next) = hold(g, cur.x + s, y, hints(&cur))
-                    && next.fx.abs() < cur.fx.abs()
+                if let Some(next) = g.hold(cur.x + s, y, Some(&cur.fingers))
+                    && fx(&next).abs() < fx(&cur).abs()
                 {
                     cur = next;
                     accepted = true;
@@ -421,8 +406,8 @@ fn settle(g: &Gripper, y: f64, start: &Held, tol: f64) -> Settle {
             }
         }
         // Slide downhill: the direction of decreasing V.
-        let dir = if cur.fx.abs() > tol {
-            -cur.fx.signum()
+        let dir = if fx(&cur).abs() > tol {
+            -fx(&cur).signum()
         } else {
             // On a ridge (a symmetric gripper at X = 0): either side; report neither.
             ridge_side = None;
@@ -432,80 +417,78 @@ fn settle(g: &Gripper, y: f64, start: &Held, tol: f64) -> Settle {
         let mut step = 0.25;
         let mut prev = cur.clone();
         loop {
-            let Some(next) = hold(g, prev.x + dir * step, y, hints(&prev)) else {
+            let Some(next) = g.hold(prev.x + dir * step, y, Some(&prev.fingers)) else {
                 return Settle::Lost(side_of(dir), LossReason::Sideways);
             };
-            if next.fx * dir > 0.0 {
+            if fx(&next) * dir > 0.0 {
                 // Passed a minimum between prev and next: bisect, then polish with Newton.
                 let (mut a, mut b) = (prev, next);
                 for _ in 0..60 {
                     if (b.x - a.x).abs() < 1e-9 {
                         break;
                     }
-                    let Some(mid) = hold(g, 0.5 * (a.x + b.x), y, hints(&a)) else {
+                    let Some(mid) = g.hold(0.5 * (a.x + b.x), y, Some(&a.fingers)) else {
                         break;
                     };
-                    if mid.fx * dir > 0.0 {
+                    if fx(&mid) * dir > 0.0 {
                         b = mid;
                     } else {
                         a = mid;
                     }
                 }
-                cur = if a.fx.abs() < b.fx.abs() { a } else { b };
+                cur = if fx(&a).abs() < fx(&b).abs() { a } else { b };
                 break;
             }
             prev = next;
             step = (step * 1.5).min(5.0);
         }
-        if cur.fx.abs() <= tol && !(cur.kx > 0.0) {
+        if fx(&cur).abs() <= tol && !(kx(&cur) > 0.0) {
             // A minimum of V found by bisection where the curvature vanishes: accept it.
             return Settle::Held(Box::new(cur));
         }
     }
-    if cur.fx.abs() <= 1e3 * tol {
+    if fx(&cur).abs() <= 1e3 * tol {
         Settle::Held(Box::new(cur))
     } else {
         Settle::Lost(None, LossReason::Sideways)
     }
 }
 
-/// The pull-out curve of a gripper over `spec` (see the module documentation). Until the object
-/// is first held (a minimum in X found from X = 0 with both fingers touching it), samples are
-/// skipped, as are samples with the object in the palm (Y <= Robj); after that it is followed
-/// until it is lost.
-pub fn pullout(g: &Gripper, spec: &PulloutSpec) -> Pullout {
-    let tol = 1e-9 * (g.moment(Side::Left) / g.left().l1());
+/// The pull-out curve of a gripper of either kind over `spec` (see the module documentation).
+/// Until the object is first held (a minimum in X found from X = 0 with both fingers touching
+/// it, the fingers closed onto it from open), samples are skipped, as are samples with the
+/// object in the palm (Y <= Robj); after that it is followed until it is lost.
+pub fn pullout<G: GripperModel>(g: &G, spec: &PulloutSpec) -> Pullout<G::Finger> {
+    let tol = 1e-9 * g.force_scale();
     let mut samples = Vec::new();
     let mut lost = None;
-    let mut prev: Option<Held> = None;
+    let mut prev: Option<HeldAt<G::Finger>> = None;
     for i in 0..spec.samples {
         let y = spec.y(i);
         if !(y > g.robj()) {
             continue; // the object would overlap the palm
         }
         let outcome = match &prev {
-            Some(p) => match hold(g, p.x, y, [Some(p.left.theta1), Some(p.right.theta1)]) {
+            Some(p) => match g.hold(p.x, y, Some(&p.fingers)) {
                 Some(start) => settle(g, y, &start, tol),
                 None => Settle::Lost(None, LossReason::Released),
             },
-            None => match hold(g, 0.0, y, [None, None]) {
+            None => match g.hold(0.0, y, None) {
                 Some(start) => settle(g, y, &start, tol),
                 None => continue, // the fingers do not touch the object here
             },
         };
         match outcome {
             Settle::Held(h) => {
-                let d = &h.derivatives;
-                let n = d.gradient.len();
-                let stiffness_y = schur(&d.hessian, n - 1, &(0..n - 1).collect::<Vec<_>>());
+                let [left, right] = h.fingers.clone();
                 samples.push(PulloutSample {
                     y,
                     x: h.x,
-                    force_y: d.gradient[n - 1],
-                    stiffness_x: h.kx,
-                    stiffness_y,
-                    left: h.left,
-                    right: h.right,
+                    force_y: h.force[1],
+                    stiffness_x: h.stiffness_x(),
+                    stiffness_y: h.stiffness_y(),
+                    left,
+                    right,
                 });
                 prev = Some(*h);
             }

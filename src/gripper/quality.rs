@@ -32,11 +32,11 @@ use serde::Serialize;
 use super::energy::{FingerMode, GripperDerivatives, Modes, finger_energy, gripper_derivatives};
 use super::equilibrium::GripperEquilibrium;
 use super::pullout::limit_pressure;
+use super::model::{GraspAt, GripperModel, HeldAt, LostHow};
 use super::{Gripper, Side};
 use crate::error::{Error, Result};
 use crate::finger::design::{Design, Phalanx};
 use crate::finger::energy::free_energy;
-use crate::finger::equilibrium::State;
 use crate::finger::geometry::{beyond_tip, contact_point, theta1_at_limit, theta2_from_contact};
 
 /// The default number of directions of the polar holding force (every 5°).
@@ -198,8 +198,9 @@ pub struct DirectionHolding {
     pub y: f64,
     /// The object's displacement from the grasp at the end (mm).
     pub displacement: [f64; 2],
-    /// Each finger's state at the end (left, right).
-    pub states: [State; 2],
+    /// Each finger's state at the end (left, right): `free` or `limit` for the paper form;
+    /// `profile`, `corner` or `power` for general fingers.
+    pub states: [&'static str; 2],
 }
 
 /// The holding force of one grasp direction by direction.
@@ -532,7 +533,7 @@ fn follow(
             x,
             y,
             displacement: [x - x0, y - y0],
-            states: [pt.modes.left.state(), pt.modes.right.state()],
+            states: [pt.modes.left.state().name(), pt.modes.right.state().name()],
         }
     };
     let start = match solve(g, &e.modes, &q0, [0.0, 0.0]) {
@@ -670,6 +671,202 @@ pub fn grasp_qualities(g: &Gripper, n: usize) -> Result<Vec<GraspQuality>> {
                 stiffness: stiffness(&e),
                 holding: polar_holding(g, &e, n)?,
                 equilibrium: e,
+            })
+        })
+        .collect()
+}
+
+// ---- either kind of gripper, through the relaxed force -----------------------------------------
+
+/// The holding force in direction `angle` (rad) of a grasp of either kind of gripper
+/// ([`GripperModel`]: the paper form or general fingers), followed through the relaxed force:
+/// the equilibrium under the disturbance P u is where ∇V*(O) = P u (each finger relaxed with
+/// the object held at O, [`GripperModel::hold`]); P is increased from 0 and O continued (a
+/// tangent predictor dO/dP = K⁻¹ u and Newton's method on O with the 2×2 stiffness K), the
+/// fingers relaxed from where they were at every evaluation, so that their contacts switch
+/// (profiles, end corners, bounds; free and limit) as the relaxation finds them. The branch
+/// ends where K stops being positive definite (a fold), a finger no longer holds the object
+/// (`lost_contact`, or `over_tip` in the paper's model), a finger jumps to another
+/// configuration (`state_switch`), or the object leaves the space between the proximal joints
+/// (`out_of_reach`); the end is located by halving the step in P to [`END_TOL`].
+pub fn holding_along<G: GripperModel>(
+    g: &G,
+    grasp: &HeldAt<G::Finger>,
+    angle: f64,
+) -> DirectionHolding {
+    let u = [angle.cos(), angle.sin()];
+    let scale = g.force_scale();
+    let (x0, y0) = (grasp.x, grasp.y);
+    let end = |h: &HeldAt<G::Finger>, p: f64, (reason, finger): (EndReason, Option<Side>)| {
+        DirectionHolding {
+            angle,
+            force: p,
+            reason,
+            finger,
+            x: h.x,
+            y: h.y,
+            displacement: [h.x - x0, h.y - y0],
+            states: [
+                g.state_name(Side::Left, &h.fingers[0]),
+                g.state_name(Side::Right, &h.fingers[1]),
+            ],
+        }
+    };
+    if let Err(why) = admissible(g, grasp) {
+        return end(grasp, 0.0, why);
+    }
+    let (mut cur, mut p) = (grasp.clone(), 0.0);
+    let max_step = 0.25 * scale;
+    let mut step = 0.02 * scale;
+    let mut failed = false;
+    let tol = END_TOL.min(1e-6 * scale);
+    for _ in 0..MAX_STEPS {
+        if p >= P_CAP * scale {
+            return end(&cur, p, (EndReason::ForceCap, None));
+        }
+        match advance_relaxed(g, &cur, p, p + step, u) {
+            Ok(next) => {
+                cur = next;
+                p += step;
+                if !failed {
+                    step = (1.5 * step).min(max_step);
+                }
+                failed = false;
+            }
+            Err(why) => {
+                if step > tol {
+                    step *= 0.5;
+                    failed = true;
+                    continue;
+                }
+                return end(&cur, p, why);
+            }
+        }
+    }
+    end(&cur, p, (EndReason::ForceCap, None))
+}
+
+/// Whether the relaxed point is a stable grasp the continuation may pass: K positive definite,
+/// the object between the proximal joints and above the palm.
+fn admissible<G: GripperModel>(
+    g: &G,
+    h: &HeldAt<G::Finger>,
+) -> std::result::Result<(), (EndReason, Option<Side>)> {
+    let (lo, hi) = g.span();
+    if !(h.x > lo && h.x < hi && h.y > g.robj()) {
+        return Err((EndReason::OutOfReach, None));
+    }
+    let k = h.stiffness;
+    let tol = crate::finger::stability::NEUTRAL_TOLERANCE * k.norm();
+    let e = k.symmetric_eigenvalues();
+    if !(e.min() > tol) {
+        return Err((EndReason::Fold, None));
+    }
+    Ok(())
+}
+
+/// The relaxed equilibrium at load `p` along `u` continued from `cur` (at load `p0`).
+fn advance_relaxed<G: GripperModel>(
+    g: &G,
+    cur: &HeldAt<G::Finger>,
+    p0: f64,
+    p: f64,
+    u: [f64; 2],
+) -> std::result::Result<HeldAt<G::Finger>, (EndReason, Option<Side>)> {
+    let fold = (EndReason::Fold, None);
+    let scale = g.force_scale();
+    let kinv = cur.stiffness.try_inverse().ok_or(fold)?;
+    let load = nalgebra::Vector2::new(p * u[0], p * u[1]);
+    let pred = kinv * nalgebra::Vector2::new(u[0], u[1]) * (p - p0);
+    if !(pred.amax() <= MAX_MOVE.0) {
+        return Err(fold);
+    }
+    let (mut x, mut y) = (cur.x + pred[0], cur.y + pred[1]);
+    let mut from = cur.fingers.clone();
+    let mut best = f64::INFINITY;
+    for _ in 0..40 {
+        let (lo, hi) = g.span();
+        if !(x > lo && x < hi && y > g.robj()) {
+            return Err((EndReason::OutOfReach, None));
+        }
+        let Some(h) = g.hold(x, y, Some(&from)) else {
+            return Err(match g.lost(x, y, &from) {
+                LostHow::OverTip(s) => (EndReason::OverTip, Some(s)),
+                LostHow::LostContact(s) => (EndReason::LostContact, Some(s)),
+                LostHow::Jump(s) => (EndReason::StateSwitch, Some(s)),
+            });
+        };
+        if let Err(s) = g.continues(&cur.fingers, &h.fingers) {
+            return Err((EndReason::StateSwitch, Some(s)));
+        }
+        let r = nalgebra::Vector2::new(h.force[0], h.force[1]) - load;
+        let size = r.amax();
+        if !size.is_finite() {
+            return Err(fold);
+        }
+        // Converged, or stalled at the relaxation's own accuracy.
+        if size <= 1e-10 * scale || (size <= 1e-7 * scale && size >= 0.5 * best) {
+            if (h.x - cur.x).abs() > MAX_MOVE.0 || (h.y - cur.y).abs() > MAX_MOVE.0 {
+                return Err(fold);
+            }
+            admissible(g, &h)?;
+            return Ok(h);
+        }
+        best = best.min(size);
+        let kinv = h.stiffness.try_inverse().ok_or(fold)?;
+        let mut d = -(kinv * r);
+        let over = d.amax() / MAX_MOVE.0;
+        if over > 1.0 {
+            d /= over;
+        }
+        x = h.x + d[0];
+        y = h.y + d[1];
+        from = h.fingers;
+    }
+    Err(fold)
+}
+
+/// [`holding_along`] for `n` directions α = 360° k / n, k = 0 .. n - 1, in parallel. Fails for
+/// n outside 1 .. [`MAX_DIRECTIONS`].
+pub fn polar_holding_along<G: GripperModel>(
+    g: &G,
+    grasp: &HeldAt<G::Finger>,
+    n: usize,
+) -> Result<PolarHolding> {
+    use rayon::prelude::*;
+    check_directions(n)?;
+    let directions = (0..n)
+        .into_par_iter()
+        .map(|k| holding_along(g, grasp, TAU * k as f64 / n as f64))
+        .collect();
+    Ok(PolarHolding { directions })
+}
+
+/// The quality of one stable grasp of either kind of gripper.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RelaxedGraspQuality<F> {
+    /// The grasp (its index among the gripper's equilibria, the relaxed fingers there).
+    pub grasp: GraspAt<F>,
+    /// Its 2×2 stiffness d²V*/dO².
+    pub stiffness: Stiffness,
+    /// Its holding force direction by direction ([`holding_along`]).
+    pub holding: PolarHolding,
+}
+
+/// The stiffness and polar holding force (`n` directions) of every stable valid grasp with the
+/// object free ([`GripperModel::grasps`]), through the relaxed force.
+pub fn relaxed_grasp_qualities<G: GripperModel>(
+    g: &G,
+    n: usize,
+) -> Result<Vec<RelaxedGraspQuality<G::Finger>>> {
+    check_directions(n)?;
+    g.grasps()
+        .into_iter()
+        .map(|grasp| {
+            Ok(RelaxedGraspQuality {
+                stiffness: Stiffness::from_matrix(grasp.held.stiffness),
+                holding: polar_holding_along(g, &grasp.held, n)?,
+                grasp,
             })
         })
         .collect()

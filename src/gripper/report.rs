@@ -7,7 +7,9 @@ use serde::{Serialize, Serializer};
 
 use super::equilibrium::{FingerAt, GripperEquilibrium};
 use super::pullout::{Loss, LossReason, Pullout, PulloutSample, Relaxed};
-use super::quality::{DirectionHolding, GraspQuality, Stiffness};
+use super::general::GeneralGripper;
+use super::model::GripperModel;
+use super::quality::{DirectionHolding, GraspQuality, PolarHolding, RelaxedGraspQuality, Stiffness};
 use super::sweep::{Infeasible, SweepResult};
 use super::{Gripper, Side};
 use crate::finger::design::DesignJson;
@@ -397,9 +399,10 @@ impl From<&Relaxed> for RelaxedJson {
     }
 }
 
-/// A pull-out sample, as JSON.
+/// A pull-out sample, as JSON: the fingers `J` as [`RelaxedJson`] (paper form) or
+/// [`GeneralRelaxedJson`] (general fingers).
 #[derive(Debug, Clone, Serialize)]
-pub struct PulloutSampleJson {
+pub struct PulloutSampleJson<J = RelaxedJson> {
     /// Y (mm).
     pub y: f64,
     /// X (mm).
@@ -411,21 +414,112 @@ pub struct PulloutSampleJson {
     /// Slope of the pull-out force (N/mm).
     pub stiffness_y: f64,
     /// The left finger.
-    pub left: RelaxedJson,
+    pub left: J,
     /// The right finger.
-    pub right: RelaxedJson,
+    pub right: J,
 }
 
-impl From<&PulloutSample> for PulloutSampleJson {
-    fn from(s: &PulloutSample) -> Self {
+impl<R: FingerSample> From<&PulloutSample<R>> for PulloutSampleJson<R::Json> {
+    fn from(s: &PulloutSample<R>) -> Self {
         PulloutSampleJson {
             y: s.y,
             x: s.x,
             force_y: s.force_y,
             stiffness_x: s.stiffness_x,
             stiffness_y: s.stiffness_y,
-            left: (&s.left).into(),
-            right: (&s.right).into(),
+            left: s.left.json(),
+            right: s.right.json(),
+        }
+    }
+}
+
+/// What the pull-out reports print of one relaxed finger of either kind of gripper.
+pub trait FingerSample {
+    /// Its JSON object.
+    type Json: Serialize;
+    /// `free` / `limit` (paper form); `profile`, `corner`, `power` (general fingers).
+    fn state_name(&self) -> &'static str;
+    /// θ1..θM (rad), the finger's own frame.
+    fn angles(&self) -> Vec<f64>;
+    /// The JSON object.
+    fn json(&self) -> Self::Json;
+}
+
+impl FingerSample for Relaxed {
+    type Json = RelaxedJson;
+    fn state_name(&self) -> &'static str {
+        self.mode.state().name()
+    }
+    fn angles(&self) -> Vec<f64> {
+        vec![self.theta1, self.theta2]
+    }
+    fn json(&self) -> RelaxedJson {
+        self.into()
+    }
+}
+
+/// A general finger in a gripper pull-out sample, as JSON: `{"state", "angles", "contacts":
+/// [{"phalanx", "at", "force"}], "limits": [{"joint", "bound"}]}` (phalanx and joint numbers
+/// from 1).
+#[derive(Debug, Clone, Serialize)]
+pub struct GeneralRelaxedJson {
+    /// `profile` (the distal profile alone), `corner` (its end corner alone) or `power`.
+    pub state: &'static str,
+    /// θ1..θM (rad).
+    pub angles: Vec<f64>,
+    /// Its contacts.
+    pub contacts: Vec<GeneralContactForceJson>,
+    /// Its joints on a bound.
+    pub limits: Vec<crate::general::report::LimitJson>,
+}
+
+/// One contact of a relaxed general finger.
+#[derive(Debug, Clone, Serialize)]
+pub struct GeneralContactForceJson {
+    /// The phalanx (from 1).
+    pub phalanx: usize,
+    /// `profile` or `corner`.
+    pub at: &'static str,
+    /// The contact force (N).
+    pub force: f64,
+}
+
+impl FingerSample for crate::general::pullout::Relaxed {
+    type Json = GeneralRelaxedJson;
+    fn state_name(&self) -> &'static str {
+        crate::gripper::model::general_state_name(self)
+    }
+    fn angles(&self) -> Vec<f64> {
+        self.angles.clone()
+    }
+    fn json(&self) -> GeneralRelaxedJson {
+        use crate::general::pullout::Active;
+        GeneralRelaxedJson {
+            state: self.state_name(),
+            angles: self.angles.clone(),
+            contacts: self
+                .active
+                .iter()
+                .filter_map(|(a, l)| match a {
+                    Active::Contact(c) => Some(GeneralContactForceJson {
+                        phalanx: c.phalanx_number(),
+                        at: c.at(),
+                        force: *l,
+                    }),
+                    Active::Bound(..) => None,
+                })
+                .collect(),
+            limits: self
+                .active
+                .iter()
+                .filter_map(|(a, _)| match a {
+                    Active::Bound(j, b) => Some(crate::general::report::LimitJson {
+                        joint: j + 1,
+                        bound: b.name(),
+                    }),
+                    Active::Contact(_) => None,
+                })
+                .collect(),
         }
     }
 }
@@ -462,13 +556,13 @@ impl From<&Loss> for LossJson {
     }
 }
 
-/// The `gripper pullout` command's JSON object.
+/// The `gripper pullout` command's JSON object (`D` both fingers' designs, `J` a finger).
 #[derive(Debug, Clone, Serialize)]
-pub struct PulloutJson {
+pub struct PulloutJson<D = GripperDesignJson, J = RelaxedJson> {
     /// Both fingers' parameters.
-    pub design: GripperDesignJson,
+    pub design: D,
     /// The samples at which the object is held.
-    pub samples: Vec<PulloutSampleJson>,
+    pub samples: Vec<PulloutSampleJson<J>>,
     /// Where it is lost, or `null`.
     pub lost: Option<LossJson>,
 }
@@ -476,8 +570,15 @@ pub struct PulloutJson {
 impl PulloutJson {
     /// Build the report.
     pub fn new(g: &Gripper, p: &Pullout) -> Self {
+        PulloutJson::with_design(g.into(), p)
+    }
+}
+
+impl<D, J> PulloutJson<D, J> {
+    /// The report of a pull-out of either kind of gripper with the designs' JSON `design`.
+    pub fn with_design<R: FingerSample<Json = J>>(design: D, p: &Pullout<R>) -> Self {
         PulloutJson {
-            design: g.into(),
+            design,
             samples: p.samples.iter().map(Into::into).collect(),
             lost: p.lost.as_ref().map(Into::into),
         }
@@ -485,27 +586,34 @@ impl PulloutJson {
 }
 
 /// The pull-out samples as CSV: `y,x,force_y,stiffness_x,stiffness_y,left_state,left_theta1,
-/// left_theta2,right_state,right_theta1,right_theta2` (mm, N, N/mm, rad).
-pub fn pullout_csv(p: &Pullout) -> String {
-    let mut s = String::from(
-        "y,x,force_y,stiffness_x,stiffness_y,left_state,left_theta1,left_theta2,right_state,right_theta1,right_theta2\n",
-    );
+/// .., left_thetaM,right_state,right_theta1, .., right_thetaM` (mm, N, N/mm, rad; M = 2 for
+/// the paper form).
+pub fn pullout_csv<R: FingerSample>(p: &Pullout<R>) -> String {
+    let count = |f: fn(&PulloutSample<R>) -> &R| {
+        p.samples.first().map_or(2, |s| f(s).angles().len())
+    };
+    let (ml, mr) = (count(|s| &s.left), count(|s| &s.right));
+    let mut s = String::from("y,x,force_y,stiffness_x,stiffness_y");
+    for (side, m) in [("left", ml), ("right", mr)] {
+        let _ = write!(s, ",{side}_state");
+        for i in 1..=m {
+            let _ = write!(s, ",{side}_theta{i}");
+        }
+    }
+    s.push('\n');
     for r in &p.samples {
-        let _ = writeln!(
+        let _ = write!(
             s,
-            "{},{},{},{},{},{},{},{},{},{},{}",
-            r.y,
-            r.x,
-            r.force_y,
-            r.stiffness_x,
-            r.stiffness_y,
-            r.left.mode.state().name(),
-            r.left.theta1,
-            r.left.theta2,
-            r.right.mode.state().name(),
-            r.right.theta1,
-            r.right.theta2
+            "{},{},{},{},{}",
+            r.y, r.x, r.force_y, r.stiffness_x, r.stiffness_y
         );
+        for f in [&r.left, &r.right] {
+            let _ = write!(s, ",{}", f.state_name());
+            for t in f.angles() {
+                let _ = write!(s, ",{t}");
+            }
+        }
+        s.push('\n');
     }
     s
 }
@@ -530,7 +638,12 @@ pub fn loss_sentence(l: &Loss) -> String {
 
 /// The pull-out curve as a table.
 pub fn pullout_table(g: &Gripper, p: &Pullout) -> String {
-    let mut s = design_lines(g);
+    pullout_table_with(design_lines(g), p)
+}
+
+/// The pull-out curve of either kind of gripper as a table, after the design's lines `head`.
+pub fn pullout_table_with<R: FingerSample>(head: String, p: &Pullout<R>) -> String {
+    let mut s = head;
     if p.samples.is_empty() {
         let _ = writeln!(
             s,
@@ -538,6 +651,10 @@ pub fn pullout_table(g: &Gripper, p: &Pullout) -> String {
             p.spec.from, p.spec.to
         );
     } else {
+        let head = |side: &str, r: &R| {
+            let names: Vec<String> = (1..=r.angles().len()).map(|i| format!("θ{i}")).collect();
+            format!("{side}: state {}", names.join(" "))
+        };
         let _ = writeln!(
             s,
             "{:>8}  {:>8}  {:>9}  {:>10}  {:>10}  {:<20}  {:<20}",
@@ -546,16 +663,15 @@ pub fn pullout_table(g: &Gripper, p: &Pullout) -> String {
             "Fy [N]",
             "kx [N/mm]",
             "ky [N/mm]",
-            "left: state θ1 θ2",
-            "right: state θ1 θ2"
+            head("left", &p.samples[0].left),
+            head("right", &p.samples[0].right)
         );
-        let finger = |r: &Relaxed| {
-            format!(
-                "{:<5} {:>6.3} {:>6.3}",
-                r.mode.state().name(),
-                r.theta1,
-                r.theta2
-            )
+        let finger = |r: &R| {
+            let mut t = format!("{:<5}", r.state_name());
+            for a in r.angles() {
+                let _ = write!(t, " {a:>6.3}");
+            }
+            t
         };
         for r in &p.samples {
             let _ = writeln!(
@@ -609,10 +725,11 @@ pub struct DirectionJson {
 /// Both fingers' states.
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct StatesJson {
-    /// The left finger: `free` or `limit`.
-    pub left: State,
+    /// The left finger: `free` or `limit` (paper form); `profile`, `corner` or `power`
+    /// (general fingers).
+    pub left: &'static str,
     /// The right finger.
-    pub right: State,
+    pub right: &'static str,
 }
 
 impl From<&DirectionHolding> for DirectionJson {
@@ -652,34 +769,93 @@ pub struct GraspQualityJson {
     pub weakest: Option<DirectionJson>,
 }
 
-/// `gripper quality --json`.
+/// `gripper quality --json` (`D` both fingers' designs).
 #[derive(Debug, Clone, Serialize)]
-pub struct GripperQualityJson {
+pub struct GripperQualityJson<D = GripperDesignJson> {
     /// Both fingers' designs.
-    pub design: GripperDesignJson,
+    pub design: D,
     /// The number of directions.
     pub directions: usize,
     /// One entry per stable valid grasp.
     pub grasps: Vec<GraspQualityJson>,
 }
 
+/// One grasp's quality as the reports print it, for either kind of gripper.
+#[derive(Debug, Clone, Copy)]
+pub struct QualityRow<'a> {
+    /// Its index among the gripper's equilibria (0-based).
+    pub index: usize,
+    /// The object's position X (mm).
+    pub x: f64,
+    /// The object's position Y (mm).
+    pub y: f64,
+    /// Both fingers' states at the grasp.
+    pub states: [&'static str; 2],
+    /// Its 2×2 stiffness.
+    pub stiffness: &'a Stiffness,
+    /// Its holding force direction by direction.
+    pub holding: &'a PolarHolding,
+}
+
+impl<'a> From<&'a GraspQuality> for QualityRow<'a> {
+    fn from(q: &'a GraspQuality) -> Self {
+        QualityRow {
+            index: q.index,
+            x: q.equilibrium.x,
+            y: q.equilibrium.y,
+            states: [
+                q.equilibrium.left.state.name(),
+                q.equilibrium.right.state.name(),
+            ],
+            stiffness: &q.stiffness,
+            holding: &q.holding,
+        }
+    }
+}
+
+impl<'a> QualityRow<'a> {
+    /// The row of a grasp of either kind of gripper, through the relaxed force.
+    pub fn of<G: GripperModel>(g: &G, q: &'a RelaxedGraspQuality<G::Finger>) -> Self {
+        let h = &q.grasp.held;
+        QualityRow {
+            index: q.grasp.index,
+            x: h.x,
+            y: h.y,
+            states: [
+                g.state_name(Side::Left, &h.fingers[0]),
+                g.state_name(Side::Right, &h.fingers[1]),
+            ],
+            stiffness: &q.stiffness,
+            holding: &q.holding,
+        }
+    }
+}
+
 impl GripperQualityJson {
     /// The JSON of `grasps` of `g` at `directions` directions.
     pub fn new(g: &Gripper, directions: usize, grasps: &[GraspQuality]) -> Self {
+        let rows: Vec<QualityRow> = grasps.iter().map(Into::into).collect();
+        GripperQualityJson::with_design(g.into(), directions, &rows)
+    }
+}
+
+impl<D> GripperQualityJson<D> {
+    /// The JSON of the grasps `rows` with the designs' JSON `design`.
+    pub fn with_design(design: D, directions: usize, rows: &[QualityRow]) -> Self {
         GripperQualityJson {
-            design: g.into(),
+            design,
             directions,
-            grasps: grasps
+            grasps: rows
                 .iter()
                 .map(|q| GraspQualityJson {
                     equilibrium: q.index + 1,
-                    x: q.equilibrium.x,
-                    y: q.equilibrium.y,
+                    x: q.x,
+                    y: q.y,
                     states: StatesJson {
-                        left: q.equilibrium.left.state,
-                        right: q.equilibrium.right.state,
+                        left: q.states[0],
+                        right: q.states[1],
                     },
-                    stiffness: q.stiffness,
+                    stiffness: *q.stiffness,
                     holding: q.holding.directions.iter().map(Into::into).collect(),
                     weakest: q.holding.weakest().map(Into::into),
                 })
@@ -710,64 +886,8 @@ pub struct GripperQualityReport<'a> {
 
 impl crate::output::write::Report for GripperQualityReport<'_> {
     fn write_table(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
-        let mut s = String::new();
-        if self.grasps.is_empty() {
-            let _ = writeln!(s, "no stable precision grasp");
-        }
-        for q in self.grasps {
-            let e = &q.equilibrium;
-            let k = &q.stiffness;
-            let _ = writeln!(
-                s,
-                "grasp (equilibrium {}) at X = {:.3}, Y = {:.3} mm, left {}, right {}",
-                q.index + 1,
-                unsigned_zero(e.x, 3),
-                e.y,
-                e.left.state.name(),
-                e.right.state.name()
-            );
-            let _ = writeln!(
-                s,
-                "  stiffness K [N/mm] = [[{:.6}, {:.6}], [{:.6}, {:.6}]]",
-                k.matrix[0][0], k.matrix[0][1], k.matrix[1][0], k.matrix[1][1]
-            );
-            for i in 0..2 {
-                let d = k.directions[i];
-                let _ = writeln!(
-                    s,
-                    "  principal stiffness {:.6} N/mm along {:.1}°",
-                    k.eigenvalues[i],
-                    d[1].atan2(d[0]).to_degrees()
-                );
-            }
-            let _ = writeln!(
-                s,
-                "  {:>8}  {:>10}  {:<13} {:<6} {:>9} {:>9}",
-                "alpha[°]", "P [N]", "ends by", "finger", "X [mm]", "Y [mm]"
-            );
-            for d in &q.holding.directions {
-                let _ = writeln!(
-                    s,
-                    "  {:>8.1}  {:>10.5}  {:<13} {:<6} {:>9.3} {:>9.3}",
-                    d.angle.to_degrees(),
-                    d.force,
-                    d.reason.name(),
-                    d.finger.map_or("-", Side::name),
-                    unsigned_zero(d.x, 3),
-                    unsigned_zero(d.y, 3)
-                );
-            }
-            if let Some(d) = q.holding.weakest() {
-                let _ = writeln!(
-                    s,
-                    "  weakest: P = {:.5} N at alpha = {:.1}° ({})",
-                    d.force,
-                    d.angle.to_degrees(),
-                    d.reason.name()
-                );
-            }
-        }
-        w.write_all(s.as_bytes())
+        let rows: Vec<QualityRow> = self.grasps.iter().map(Into::into).collect();
+        quality_table(&rows, w)
     }
 
     fn write_json(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
@@ -778,34 +898,190 @@ impl crate::output::write::Report for GripperQualityReport<'_> {
     }
 
     fn write_csv(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
-        let mut c = crate::output::write::csv_writer(w);
-        c.write_record([
-            "equilibrium",
-            "x",
-            "y",
-            "alpha_deg",
-            "force",
-            "reason",
-            "finger",
-            "end_x",
-            "end_y",
-        ])?;
-        for q in self.grasps {
-            for d in &q.holding.directions {
-                c.write_record([
-                    (q.index + 1).to_string(),
-                    q.equilibrium.x.to_string(),
-                    q.equilibrium.y.to_string(),
-                    d.angle.to_degrees().to_string(),
-                    d.force.to_string(),
-                    d.reason.name().to_string(),
-                    d.finger.map_or(String::new(), |s| s.name().to_string()),
-                    d.x.to_string(),
-                    d.y.to_string(),
-                ])?;
-            }
+        let rows: Vec<QualityRow> = self.grasps.iter().map(Into::into).collect();
+        quality_csv(&rows, w)
+    }
+}
+
+/// `gripper quality` for two general fingers: the same shapes as [`GripperQualityReport`], the
+/// designs as `{"left": {design}, "right": {design}}` in the general form and the states
+/// `profile`, `corner` or `power`.
+pub struct GeneralGripperQualityReport<'a> {
+    /// The gripper.
+    pub gripper: &'a GeneralGripper,
+    /// The number of directions.
+    pub directions: usize,
+    /// The grasps.
+    pub grasps: &'a [RelaxedGraspQuality<crate::general::pullout::Relaxed>],
+}
+
+impl GeneralGripperQualityReport<'_> {
+    fn rows(&self) -> Vec<QualityRow<'_>> {
+        self.grasps
+            .iter()
+            .map(|q| QualityRow::of(self.gripper, q))
+            .collect()
+    }
+}
+
+impl crate::output::write::Report for GeneralGripperQualityReport<'_> {
+    fn write_table(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        quality_table(&self.rows(), w)
+    }
+
+    fn write_json(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        crate::output::write::json_pretty(
+            w,
+            &GripperQualityJson::with_design(
+                general_designs_json(self.gripper),
+                self.directions,
+                &self.rows(),
+            ),
+        )
+    }
+
+    fn write_csv(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        quality_csv(&self.rows(), w)
+    }
+}
+
+/// Both general fingers' designs: `{"left": {design}, "right": {design}}`.
+pub fn general_designs_json(g: &GeneralGripper) -> serde_json::Value {
+    serde_json::json!({
+        "left": g.finger(Side::Left).to_json(),
+        "right": g.finger(Side::Right).to_json(),
+    })
+}
+
+/// The quality table of the grasps `rows`.
+fn quality_table(rows: &[QualityRow], w: &mut dyn std::io::Write) -> std::io::Result<()> {
+    let mut s = String::new();
+    if rows.is_empty() {
+        let _ = writeln!(s, "no stable precision grasp");
+    }
+    for q in rows {
+        let k = q.stiffness;
+        let _ = writeln!(
+            s,
+            "grasp (equilibrium {}) at X = {:.3}, Y = {:.3} mm, left {}, right {}",
+            q.index + 1,
+            unsigned_zero(q.x, 3),
+            q.y,
+            q.states[0],
+            q.states[1]
+        );
+        let _ = writeln!(
+            s,
+            "  stiffness K [N/mm] = [[{:.6}, {:.6}], [{:.6}, {:.6}]]",
+            k.matrix[0][0], k.matrix[0][1], k.matrix[1][0], k.matrix[1][1]
+        );
+        for i in 0..2 {
+            let d = k.directions[i];
+            let _ = writeln!(
+                s,
+                "  principal stiffness {:.6} N/mm along {:.1}°",
+                k.eigenvalues[i],
+                d[1].atan2(d[0]).to_degrees()
+            );
         }
-        c.flush()
+        let _ = writeln!(
+            s,
+            "  {:>8}  {:>10}  {:<13} {:<6} {:>9} {:>9}",
+            "alpha[°]", "P [N]", "ends by", "finger", "X [mm]", "Y [mm]"
+        );
+        for d in &q.holding.directions {
+            let _ = writeln!(
+                s,
+                "  {:>8.1}  {:>10.5}  {:<13} {:<6} {:>9.3} {:>9.3}",
+                d.angle.to_degrees(),
+                d.force,
+                d.reason.name(),
+                d.finger.map_or("-", Side::name),
+                unsigned_zero(d.x, 3),
+                unsigned_zero(d.y, 3)
+            );
+        }
+        if let Some(d) = q.holding.weakest() {
+            let _ = writeln!(
+                s,
+                "  weakest: P = {:.5} N at alpha = {:.1}° ({})",
+                d.force,
+                d.angle.to_degrees(),
+                d.reason.name()
+            );
+        }
+    }
+    w.write_all(s.as_bytes())
+}
+
+/// The quality CSV of the grasps `rows`: one row per grasp and direction.
+fn quality_csv(rows: &[QualityRow], w: &mut dyn std::io::Write) -> std::io::Result<()> {
+    let mut c = crate::output::write::csv_writer(w);
+    c.write_record([
+        "equilibrium",
+        "x",
+        "y",
+        "alpha_deg",
+        "force",
+        "reason",
+        "finger",
+        "end_x",
+        "end_y",
+    ])?;
+    for q in rows {
+        for d in &q.holding.directions {
+            c.write_record([
+                (q.index + 1).to_string(),
+                q.x.to_string(),
+                q.y.to_string(),
+                d.angle.to_degrees().to_string(),
+                d.force.to_string(),
+                d.reason.name().to_string(),
+                d.finger.map_or(String::new(), |s| s.name().to_string()),
+                d.x.to_string(),
+                d.y.to_string(),
+            ])?;
+        }
+    }
+    c.flush()
+}
+
+/// `gripper pullout` for two general fingers: the paper form's shapes, the designs as
+/// `{"left": {design}, "right": {design}}` in the general form and each finger as
+/// [`GeneralRelaxedJson`].
+pub struct GeneralGripperPulloutReport<'a> {
+    /// The gripper.
+    pub gripper: &'a GeneralGripper,
+    /// The curve.
+    pub pullout: &'a Pullout<crate::general::pullout::Relaxed>,
+}
+
+impl crate::output::write::Report for GeneralGripperPulloutReport<'_> {
+    fn write_table(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        let g = self.gripper;
+        let mut head = String::new();
+        for side in Side::BOTH {
+            let f = g.finger(side);
+            let _ = writeln!(
+                head,
+                "{side} finger: general, {} phalanges, L0 = {} mm, Robj = {} mm",
+                f.m(),
+                f.l0,
+                f.robj
+            );
+        }
+        w.write_all(pullout_table_with(head, self.pullout).as_bytes())
+    }
+
+    fn write_json(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        crate::output::write::json_pretty(
+            w,
+            &PulloutJson::with_design(general_designs_json(self.gripper), self.pullout),
+        )
+    }
+
+    fn write_csv(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        w.write_all(pullout_csv(self.pullout).as_bytes())
     }
 }
 

@@ -118,7 +118,7 @@ impl Range {
             .ok_or_else(|| bad("expected NAME=a:b:N, e.g. --over L0=10:80:8".to_string()))?;
         let param = SweepParam::from_name(name.trim()).ok_or_else(|| {
             bad(format!(
-                "unknown parameter `{}` (known: L0, L1, ratio)",
+                "unknown parameter `{}` (known: L0, L1, ratio; the gripper sweep is the paper's Section II.A sweep of its reference finger's parameters and does not sweep general finger designs)",
                 name.trim()
             ))
         })?;

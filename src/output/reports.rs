@@ -1147,7 +1147,7 @@ impl Report for GripperPulloutReport<'_> {
 
 /// The gripper's pull-out curve as a chart: Fobj,y against Y, one piece per run of held
 /// samples, the loss marked on the zero line.
-pub fn gripper_pullout_chart(title: &str, p: &GripperPullout) -> super::plot::LineChart {
+pub fn gripper_pullout_chart<R>(title: &str, p: &GripperPullout<R>) -> super::plot::LineChart {
     use super::plot::{LineChart, Marker, Series, Stroke};
     let points: Vec<(f64, f64)> = p
         .samples
