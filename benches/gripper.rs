@@ -91,7 +91,12 @@ fn general(c: &mut Criterion) {
     {
         use stablegrasp::gripper::model::GripperModel;
         use stablegrasp::gripper::quality::polar_holding_along;
-        let grasp = mixed.grasps().into_iter().next().expect("a stable grasp").held;
+        let grasp = mixed
+            .grasps()
+            .into_iter()
+            .next()
+            .expect("a stable grasp")
+            .held;
         group.bench_function(
             "polar holding force, 72 directions, three-phalanx + four-bar (rayon)",
             |b| b.iter(|| polar_holding_along(std::hint::black_box(&mixed), &grasp, 72).unwrap()),

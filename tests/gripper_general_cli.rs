@@ -240,8 +240,8 @@ fn bad_input_exits_2_and_names_the_value() {
 fn general_pullout_json_has_the_paper_shape_and_agrees_with_the_library() {
     let (l, r) = (example("three-phalanx.toml"), example("fourbar.toml"));
     let args = [
-        "gripper", "pullout", "--left", &l, "--right", &r, "--from", "40", "--to", "120",
-        "--step", "2",
+        "gripper", "pullout", "--left", &l, "--right", &r, "--from", "40", "--to", "120", "--step",
+        "2",
     ];
     let mut with_json = args.to_vec();
     with_json.push("--json");
@@ -262,7 +262,15 @@ fn general_pullout_json_has_the_paper_shape_and_agrees_with_the_library() {
     for (s, t) in samples.iter().zip(&lib.samples) {
         assert_eq!(
             keys(s),
-            ["y", "x", "force_y", "stiffness_x", "stiffness_y", "left", "right"]
+            [
+                "y",
+                "x",
+                "force_y",
+                "stiffness_x",
+                "stiffness_y",
+                "left",
+                "right"
+            ]
         );
         assert!((s["y"].as_f64().unwrap() - t.y).abs() < 1e-12);
         assert!((s["x"].as_f64().unwrap() - t.x).abs() < 1e-12);
@@ -293,19 +301,40 @@ fn general_pullout_json_has_the_paper_shape_and_agrees_with_the_library() {
     assert_eq!(lines.count(), lib.samples.len());
 }
 
-/// `gripper quality --left --right --json`: the paper form's keys; every stable grasp with the
-/// object free is listed with its number among `gripper equilibria`'s, a symmetric positive
+/// `gripper quality --left --right --json` (the three-phalanx finger's middle joint held at
+/// θ2 >= 0.1, which gives a grasp free of the palm): the paper form's keys; every stable grasp
+/// with the object free is listed with its number among `gripper equilibria`'s, a symmetric positive
 /// definite stiffness and one holding force >= 0 per direction, the weakest the smallest;
 /// `--plot` writes the polar chart.
 #[test]
 fn general_quality_json_has_the_paper_shape() {
     let (l, r) = (example("three-phalanx.toml"), example("fourbar.toml"));
     let v = json(&[
-        "gripper", "quality", "--left", &l, "--right", &r, "--directions", "8", "--json",
+        "gripper",
+        "quality",
+        "--left",
+        &l,
+        "--right",
+        &r,
+        "--left-set",
+        "phalanx.2.min=0.1",
+        "--directions",
+        "8",
+        "--json",
     ]);
     assert_eq!(keys(&v), ["design", "directions", "grasps"]);
     assert_eq!(v["directions"], 8);
-    let eqs = json(&["gripper", "equilibria", "--left", &l, "--right", &r, "--json"]);
+    let eqs = json(&[
+        "gripper",
+        "equilibria",
+        "--left",
+        &l,
+        "--right",
+        &r,
+        "--left-set",
+        "phalanx.2.min=0.1",
+        "--json",
+    ]);
     let eqs = eqs["equilibria"].as_array().unwrap();
     let grasps = v["grasps"].as_array().unwrap();
     assert!(!grasps.is_empty());
@@ -317,7 +346,15 @@ fn general_quality_json_has_the_paper_shape() {
     for q in grasps {
         assert_eq!(
             keys(q),
-            ["equilibrium", "x", "y", "states", "stiffness", "holding", "weakest"]
+            [
+                "equilibrium",
+                "x",
+                "y",
+                "states",
+                "stiffness",
+                "holding",
+                "weakest"
+            ]
         );
         let n = q["equilibrium"].as_u64().unwrap() as usize;
         let e = &eqs[n - 1];
@@ -341,8 +378,15 @@ fn general_quality_json_has_the_paper_shape() {
         for d in holding {
             assert!(d["force"].as_f64().unwrap() >= 0.0);
             assert!(
-                ["fold", "lost_contact", "over_tip", "state_switch", "out_of_reach", "force_cap"]
-                    .contains(&d["reason"].as_str().unwrap())
+                [
+                    "fold",
+                    "lost_contact",
+                    "over_tip",
+                    "state_switch",
+                    "out_of_reach",
+                    "force_cap"
+                ]
+                .contains(&d["reason"].as_str().unwrap())
             );
             smallest = smallest.min(d["force"].as_f64().unwrap());
         }
@@ -358,6 +402,8 @@ fn general_quality_json_has_the_paper_shape() {
         &l,
         "--right",
         &r,
+        "--left-set",
+        "phalanx.2.min=0.1",
         "--directions",
         "8",
         "--plot",

@@ -14,8 +14,8 @@ use stablegrasp::gripper::general::{
     GeneralGripper, GeneralGripperEquilibrium, find_general_gripper_equilibria,
 };
 use stablegrasp::gripper::map::{MapSpec, class_map_svg};
-use stablegrasp::gripper::pullout::{PulloutSpec, pullout};
 use stablegrasp::gripper::model::GripperModel;
+use stablegrasp::gripper::pullout::{PulloutSpec, pullout};
 use stablegrasp::gripper::quality::{
     DEFAULT_DIRECTIONS, PolarHolding, check_directions, grasp_qualities, relaxed_grasp_qualities,
 };
@@ -297,7 +297,12 @@ fn quality(args: &QualityArgs) -> anyhow::Result<()> {
         return args.output.emit(OutputSet::new(), &report, || {
             let curves: Vec<(String, &PolarHolding)> = grasps
                 .iter()
-                .map(|q| (grasp_label(q.grasp.index, q.grasp.held.x, q.grasp.held.y), &q.holding))
+                .map(|q| {
+                    (
+                        grasp_label(q.grasp.index, q.grasp.held.x, q.grasp.held.y),
+                        &q.holding,
+                    )
+                })
                 .collect();
             polar_plot(&curves)
         });
@@ -336,7 +341,7 @@ fn polar_plot(curves: &[(String, &PolarHolding)]) -> stablegrasp::Result<String>
         return Err(Error::InvalidOption {
             option: "--plot".to_string(),
             value: "-".to_string(),
-            reason: "the gripper has no stable grasp with the object free to draw".to_string(),
+            reason: "the gripper has no stable precision grasp (nor another stable grasp with the object free) to draw".to_string(),
         });
     }
     polar_chart(

@@ -818,19 +818,20 @@ pub fn find_general_gripper_equilibria_on(
                     let (z, act, mult) = seed_of(a, b, xs[i], ys[j]);
                     // Free in X and Y: a local minimum of |F| over the grid neighbours with the
                     // same active sets.
-                    let free_seed = residual(j, i, a, b)
-                        .map(|f| f[0].hypot(f[1]))
-                        .is_some_and(|r| {
-                            neighbours_2d.iter().all(|(dj, di)| {
-                            let (jj, ii) = (j as i64 + dj, i as i64 + di);
-                            jj < 0
-                                || ii < 0
-                                || jj >= ny as i64
-                                || ii >= nx as i64
-                                || best_at(jj as usize, ii as usize, &label, false)
-                                    .is_none_or(|rn| rn >= r)
-                        })
-                        });
+                    let free_seed =
+                        residual(j, i, a, b)
+                            .map(|f| f[0].hypot(f[1]))
+                            .is_some_and(|r| {
+                                neighbours_2d.iter().all(|(dj, di)| {
+                                    let (jj, ii) = (j as i64 + dj, i as i64 + di);
+                                    jj < 0
+                                        || ii < 0
+                                        || jj >= ny as i64
+                                        || ii >= nx as i64
+                                        || best_at(jj as usize, ii as usize, &label, false)
+                                            .is_none_or(|rn| rn >= r)
+                                })
+                            });
                     if free_seed {
                         seeds.push((z.clone(), act.clone(), mult.clone()));
                     }

@@ -103,7 +103,12 @@ pub trait GripperModel: Sync {
     /// Both fingers relaxed with the object held at (x, y), continued from `from` (else each
     /// finger closes onto the object from its open configuration); `None` where a finger cannot
     /// hold the object there or it is not between the proximal joints.
-    fn hold(&self, x: f64, y: f64, from: Option<&[Self::Finger; 2]>) -> Option<HeldAt<Self::Finger>>;
+    fn hold(
+        &self,
+        x: f64,
+        y: f64,
+        from: Option<&[Self::Finger; 2]>,
+    ) -> Option<HeldAt<Self::Finger>>;
 
     /// Whether `next` continues `prev` without a jump (the same branch of each finger), and if
     /// not which finger jumped.
@@ -286,7 +291,12 @@ impl GripperModel for GeneralGripper {
         let robj = GeneralGripper::robj(self);
         let from = 44.0_f64.max(robj + 5.0);
         let reach = |s: Side| -> f64 {
-            self.finger(s).phalanges.iter().map(|p| p.length).sum::<f64>() + robj
+            self.finger(s)
+                .phalanges
+                .iter()
+                .map(|p| p.length)
+                .sum::<f64>()
+                + robj
         };
         let to = reach(Side::Left).max(reach(Side::Right)).max(from + 1.0);
         let samples = ((to - from).round() as usize + 1).clamp(2, super::pullout::MAX_SAMPLES);

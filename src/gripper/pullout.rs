@@ -378,7 +378,12 @@ enum Settle<F> {
 /// Settle the object in X at height y from `start`: Newton on ∂V*/∂X = 0 while the relaxed
 /// stiffness K_xx is positive, otherwise slide downhill until the next minimum or the loss of
 /// contact.
-fn settle<G: GripperModel>(g: &G, y: f64, start: &HeldAt<G::Finger>, tol: f64) -> Settle<G::Finger> {
+fn settle<G: GripperModel>(
+    g: &G,
+    y: f64,
+    start: &HeldAt<G::Finger>,
+    tol: f64,
+) -> Settle<G::Finger> {
     let fx = |h: &HeldAt<G::Finger>| h.force[0];
     let kx = |h: &HeldAt<G::Finger>| h.stiffness_x();
     let mut cur = start.clone();

@@ -21,6 +21,14 @@
 //! P(α) is the largest P of the followed branch, the force the grasp withstands
 //! quasi-statically in that direction.
 //!
+//! **Either kind of gripper.** [`holding_along`], [`polar_holding_along`] and
+//! [`relaxed_grasp_qualities`] are written once over [`GripperModel`] (the relaxed force
+//! ∇V*(X, Y), the 2×2 stiffness, the grasps): the same equilibrium under the load, followed in
+//! the object's position alone with the fingers relaxed at every evaluation, for the paper-form
+//! gripper and for the gripper of general fingers (whose contacts switch between profiles, end
+//! corners and bounds as the relaxation finds them). On the paper form the two continuations
+//! agree (tests: forces to 1e-4 N, the same reasons); the q-space one above is the faster.
+//!
 //! Units: mm, N, rad (angles in the reports in degrees).
 
 use std::f64::consts::{PI, TAU};
@@ -31,8 +39,8 @@ use serde::Serialize;
 
 use super::energy::{FingerMode, GripperDerivatives, Modes, finger_energy, gripper_derivatives};
 use super::equilibrium::GripperEquilibrium;
-use super::pullout::limit_pressure;
 use super::model::{GraspAt, GripperModel, HeldAt, LostHow};
+use super::pullout::limit_pressure;
 use super::{Gripper, Side};
 use crate::error::{Error, Result};
 use crate::finger::design::{Design, Phalanx};

@@ -6,10 +6,12 @@ use std::fmt::Write as _;
 use serde::{Serialize, Serializer};
 
 use super::equilibrium::{FingerAt, GripperEquilibrium};
-use super::pullout::{Loss, LossReason, Pullout, PulloutSample, Relaxed};
 use super::general::GeneralGripper;
 use super::model::GripperModel;
-use super::quality::{DirectionHolding, GraspQuality, PolarHolding, RelaxedGraspQuality, Stiffness};
+use super::pullout::{Loss, LossReason, Pullout, PulloutSample, Relaxed};
+use super::quality::{
+    DirectionHolding, GraspQuality, PolarHolding, RelaxedGraspQuality, Stiffness,
+};
 use super::sweep::{Infeasible, SweepResult};
 use super::{Gripper, Side};
 use crate::finger::design::DesignJson;
@@ -589,9 +591,8 @@ impl<D, J> PulloutJson<D, J> {
 /// .., left_thetaM,right_state,right_theta1, .., right_thetaM` (mm, N, N/mm, rad; M = 2 for
 /// the paper form).
 pub fn pullout_csv<R: FingerSample>(p: &Pullout<R>) -> String {
-    let count = |f: fn(&PulloutSample<R>) -> &R| {
-        p.samples.first().map_or(2, |s| f(s).angles().len())
-    };
+    let count =
+        |f: fn(&PulloutSample<R>) -> &R| p.samples.first().map_or(2, |s| f(s).angles().len());
     let (ml, mr) = (count(|s| &s.left), count(|s| &s.right));
     let mut s = String::from("y,x,force_y,stiffness_x,stiffness_y");
     for (side, m) in [("left", ml), ("right", mr)] {
