@@ -91,7 +91,16 @@ fn general(c: &mut Criterion) {
     {
         use stablegrasp::gripper::model::GripperModel;
         use stablegrasp::gripper::quality::polar_holding_along;
-        let grasp = mixed
+        // The three-phalanx finger's middle joint held at θ2 >= 0.1: a grasp free of the palm.
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/three-phalanx.toml");
+        let held = GeneralGripper::try_new(
+            GeneralDesign::from_sources(&path, &["phalanx.2.min=0.1"]).unwrap(),
+            example("fourbar.toml"),
+            stablegrasp::error::Origin::Program,
+        )
+        .unwrap();
+        let grasp = held
             .grasps()
             .into_iter()
             .next()
@@ -99,7 +108,7 @@ fn general(c: &mut Criterion) {
             .held;
         group.bench_function(
             "polar holding force, 72 directions, three-phalanx + four-bar (rayon)",
-            |b| b.iter(|| polar_holding_along(std::hint::black_box(&mixed), &grasp, 72).unwrap()),
+            |b| b.iter(|| polar_holding_along(std::hint::black_box(&held), &grasp, 72).unwrap()),
         );
         let spec = mixed.default_pullout();
         group.bench_function("pull-out, three-phalanx + four-bar, 1 mm steps", |b| {
