@@ -621,7 +621,9 @@ fn random_three_phalanx_pairs_match_a_penalty_relaxation() {
         }
     }
     eprintln!("{matched} penalty minima matched, {walled} held by the penalty's walls");
-    // Some penalty minima were checked (a miss fails above); with the default seed all of them
-    // lie on the penalty's walls, other seeds give free grasps that are matched.
+    // Some penalty minima were checked (a miss fails above). With the default seed and with
+    // seed 2 every one of them lies on the penalty's walls (the random fingers squeeze the
+    // object onto the palm and fold onto it): the comparison then rests on the KKT check of
+    // every reported equilibrium above. TODO: starts that reach free grasps.
     assert!(matched + walled >= 1, "{matched} {walled}");
 }
