@@ -223,7 +223,6 @@ proptest! {
 /// general search's final precision near the end of an arc's domain, recorded here; run with
 /// `--ignored` to see it.
 #[test]
-#[ignore = "known: the general search's Y is 1.4e-9 mm off the closed form at the arc's joint end, issue 9"]
 fn a_design_a_random_run_flagged_agrees() {
     compare(&design(&[
         "L0=48.887".into(),

@@ -587,7 +587,19 @@ mod kkt_scan {
                 }
             }
             let found = scan(g, &set, n);
-            for z in &found {
+            // The solver's domain (docs/general-model.md, "Joint domain") intersects each joint's
+            // range with its bounds: a point with a joint off the set's limits past its bound is
+            // out of it, not required (the solver reports such a point, `exceeds_limit`, only
+            // where that joint is one it solves a contact for, whose angle it does not choose).
+            let within_bounds = |z: &[f64; 4]| {
+                (0..3).all(|j| {
+                    let p = &g.phalanges[j];
+                    set.limits.iter().any(|l| l.0 == j)
+                        || (p.max.is_none_or(|b| z[j] < b - 1e-9)
+                            && p.min.is_none_or(|b| z[j] > b + 1e-9))
+                })
+            };
+            for z in found.iter().filter(|z| within_bounds(z)) {
                 assert!(
                     solver
                         .iter()
@@ -714,14 +726,15 @@ fn two_contacts_on_one_rigid_piece() {
 
 /// Found by the KKT scan with `KKT_SCAN_SEED=1` (case 0): the palm and the distal end corner
 /// touch the object with θ3 = -3.0249 rad, 0.117 rad from the wrap seam (and past θ3's lower
-/// bound, so invalid: `exceeds_limit`). KNOWN DEFECT (issue 9, open): the solver still misses
-/// it; not the seam cut (searching every sampling cell for the seam misses it too), so probably
-/// the 2-D search's pairing of root curves or its Newton step. Run with `--ignored` to see it.
-/// The same set misses elsewhere, far from the seam too: `KKT_SCAN_SEED=2` case 2 ({palm, corner
-/// 3}, θ = (1.5485, 2.7013, 2.2400)) and `KKT_SCAN_SEED=3` case 3 ({palm, profile 1, corner 3},
-/// θ3 = -3.0343).
+/// bound, so invalid: `exceeds_limit`). The solver used to miss it: the point lies 0.003 rad
+/// from the edge of the manifold (where the elimination of θ3 has no solution and its acos is
+/// singular), the 2-D search's seed (interpolated between two grid lines where ∂V/∂θ1 changes
+/// sign along the root curve of ∂V/∂θ2) was right, but a full Newton step from it left the
+/// manifold. The search now follows the root curve between the two lines (bisection in θ1,
+/// damped Newton from each point of the curve) when Newton from the seed fails.
+/// (`KKT_SCAN_SEED=2` case 2 and `KKT_SCAN_SEED=3` case 3 once flagged the same sets; their scan
+/// points have θ2 past its max bound, outside the solver's domain: see `kkt_scan::compare`.)
 #[test]
-#[ignore = "known miss of the palm + distal corner search, issue 9"]
 fn palm_and_distal_corner_near_the_seam() {
     use stablegrasp::general::design::{Actuation, Phalanx, Profile};
     use stablegrasp::general::equilibria::{ActiveSet, equilibria_of};

@@ -943,7 +943,14 @@ impl Search<'_> {
         let seeds = grid_seeds(&inner, (ulo, uhi), pad);
         let mut out: Vec<Vec<f64>> = Vec::new();
         for s in seeds {
-            if let Some(x) = self.newton_2d(prefix, s, (ulo, uhi), (vlo, vhi))
+            let newton = |x: [f64; 2], damped: bool| {
+                self.newton_2d(prefix, x, (ulo, uhi), (vlo, vhi), damped)
+            };
+            let found = newton(s.at, false).or_else(|| {
+                let (a, b) = s.bracket?;
+                follow_curve(&inner, a, b, |x| newton(x, true))
+            });
+            if let Some(x) = found
                 && !out
                     .iter()
                     .any(|o| (o[l] - x[0]).abs() < 1e-9 && (o[l + 1] - x[1]).abs() < 1e-9)
@@ -954,22 +961,47 @@ impl Search<'_> {
         out
     }
 
+    /// Newton's method for a critical point of V in the last two parameters from `start`; `None`
+    /// if it leaves the domain or does not converge. `damped`: each step is halved until it
+    /// lands where the manifold is defined, inside the domain, with a smaller |∇V| (the Newton
+    /// direction descends |∇V|²), for starts near the edge of the manifold, where the
+    /// eliminations' acos makes V's derivatives steep and a full step leaves the manifold.
     fn newton_2d(
         &self,
         prefix: &[f64],
         start: [f64; 2],
         ud: (f64, f64),
         vd: (f64, f64),
+        damped: bool,
     ) -> Option<[f64; 2]> {
-        let mut x = nalgebra::SVector::<f64, 2>::from(start);
-        for _ in 0..40 {
-            let (_, g, h) = hessian(
+        let grad = |x: &SVector<f64, 2>| {
+            hessian(
                 |p: nalgebra::SVector<_, 2>| self.energy(prefix, &[p[0], p[1]]),
-                &x,
-            )?;
-            let step = h.lu().solve(&g)?;
+                x,
+            )
+        };
+        let inside =
+            |x: &SVector<f64, 2>| x[0] > ud.0 && x[0] < ud.1 && x[1] > vd.0 && x[1] < vd.1;
+        let mut x = nalgebra::SVector::<f64, 2>::from(start);
+        for _ in 0..if damped { 80 } else { 40 } {
+            let (_, g, h) = grad(&x)?;
+            let mut step = h.lu().solve(&g)?;
+            if damped {
+                let mut t = 1.0;
+                while !(inside(&(x - step * t))
+                    && grad(&(x - step * t)).is_some_and(|(_, gn, _)| gn.norm() < g.norm()))
+                {
+                    t *= 0.5;
+                    if t < 1e-12 {
+                        // No step improves |∇V|: x is converged to rounding, or stuck.
+                        let scale = 1.0 + self.f.robj;
+                        return (g.norm() < 1e-7 * scale).then_some([x[0], x[1]]);
+                    }
+                }
+                step *= t;
+            }
             x -= step;
-            if !(x[0] > ud.0 && x[0] < ud.1 && x[1] > vd.0 && x[1] < vd.1) {
+            if !inside(&x) {
                 return None;
             }
             if step.norm() < 1e-13 * (1.0 + x.norm()) {
@@ -1199,7 +1231,7 @@ fn constrained_points(
             let seeds = grid_seeds(&inner, (ulo, uhi), pad);
             let mut out: Vec<Vec<f64>> = Vec::new();
             'seed: for seed in seeds {
-                let mut x = seed;
+                let mut x = seed.at;
                 for _ in 0..40 {
                     let Some((g, gg, gh, vg, vh)) = both(x) else {
                         continue 'seed;
@@ -1248,9 +1280,52 @@ struct Line {
     edges: Vec<f64>,
 }
 
+/// A Newton seed of the nested 2-D search: the interpolated crossing `at`, and, when it comes
+/// from a pair of roots on two lines between which ∂V/∂u changes sign along the root curve,
+/// those two roots (u, v, ∂V/∂u) for [`follow_curve`].
+struct Seed {
+    at: [f64; 2],
+    bracket: Option<([f64; 3], [f64; 3])>,
+}
+
+/// The critical point on the root curve of ∂V/∂v between the two roots `a` and `b` (u, v, ∂V/∂u;
+/// ∂V/∂u of opposite signs) of two lines of `inner`, when Newton's method from the interpolated
+/// seed misses it (the curve bends, or the point lies near the edge of the manifold where a full
+/// Newton step leaves it): the curve is bisected in u, each midpoint's root the one of the line
+/// there nearest the interpolated v, keeping the half where ∂V/∂u changes sign, and `newton` is
+/// tried from each root found; the bracket shrinks to rounding before it gives up.
+fn follow_curve(
+    inner: &impl Fn(f64) -> Line,
+    mut a: [f64; 3],
+    mut b: [f64; 3],
+    newton: impl Fn([f64; 2]) -> Option<[f64; 2]>,
+) -> Option<[f64; 2]> {
+    for _ in 0..60 {
+        let mid = 0.5 * (a[0] + b[0]);
+        if !(mid > a[0] && mid < b[0]) {
+            return None;
+        }
+        let guess = 0.5 * (a[1] + b[1]);
+        let line = inner(mid);
+        let &(v, gu) = line
+            .roots
+            .iter()
+            .min_by(|p, q| (p.0 - guess).abs().total_cmp(&(q.0 - guess).abs()))?;
+        if let Some(x) = newton([mid, v]) {
+            return Some(x);
+        }
+        if a[2] * gu <= 0.0 {
+            b = [mid, v, gu];
+        } else {
+            a = [mid, v, gu];
+        }
+    }
+    None
+}
+
 /// Newton seeds of the nested 2-D search: the lines of `inner` on a grid of OUTER cells of the
 /// outer parameter over `[lo + pad, hi - pad]`, and [`seed_between`] on each cell.
-fn grid_seeds(inner: &impl Fn(f64) -> Line, (lo, hi): (f64, f64), pad: f64) -> Vec<[f64; 2]> {
+fn grid_seeds(inner: &impl Fn(f64) -> Line, (lo, hi): (f64, f64), pad: f64) -> Vec<Seed> {
     let us: Vec<f64> = (0..=OUTER)
         .map(|k| lo + pad + (hi - lo - 2.0 * pad) * k as f64 / OUTER as f64)
         .collect();
@@ -1279,7 +1354,7 @@ fn seed_between(
     a: (f64, &Line),
     b: (f64, &Line),
     depth: usize,
-    seeds: &mut Vec<[f64; 2]>,
+    seeds: &mut Vec<Seed>,
 ) {
     let (ra, rb) = (&a.1.roots, &b.1.roots);
     let same_edges = a.1.edges == b.1.edges;
@@ -1288,7 +1363,10 @@ fn seed_between(
             if p.1 * q.1 <= 0.0 {
                 let t = p.1 / (p.1 - q.1);
                 let t = if t.is_finite() { t } else { 0.5 };
-                seeds.push([a.0 + t * (b.0 - a.0), p.0 + t * (q.0 - p.0)]);
+                seeds.push(Seed {
+                    at: [a.0 + t * (b.0 - a.0), p.0 + t * (q.0 - p.0)],
+                    bracket: Some(([a.0, p.0, p.1], [b.0, q.0, q.1])),
+                });
             }
         }
     } else if depth < 8 {
@@ -1297,8 +1375,12 @@ fn seed_between(
         seed_between(inner, a, (mid, &line), depth + 1, seeds);
         seed_between(inner, (mid, &line), b, depth + 1, seeds);
     } else {
-        seeds.extend(ra.iter().map(|p| [a.0, p.0]));
-        seeds.extend(rb.iter().map(|q| [b.0, q.0]));
+        let lone = |u: f64, v: f64| Seed {
+            at: [u, v],
+            bracket: None,
+        };
+        seeds.extend(ra.iter().map(|p| lone(a.0, p.0)));
+        seeds.extend(rb.iter().map(|q| lone(b.0, q.0)));
     }
 }
 
@@ -1522,6 +1604,7 @@ fn search(f: &GeneralDesign, set: &ActiveSet, plan: &Plan, out: &mut Vec<General
                     None => continue,
                 },
             };
+            let (theta, y) = polish(f, set, theta, y);
             if let Some(e) = classify(f, set, &theta, y)
                 && !out.iter().any(|o| same(o, &e))
             {
@@ -1596,6 +1679,108 @@ pub(crate) fn gap_derivatives(
             .map(|(_, g, h)| (g, h))
         }
     }
+}
+
+/// The active constraints of `set` at z = (θ, Y): each one's value, gradient and Hessian in z,
+/// the contacts' gaps first, then each bound as θj - min or max - θj (its gradient ±e_j).
+type Constraints = Vec<(f64, DVector<f64>, DMatrix<f64>)>;
+
+fn active_constraints(f: &GeneralDesign, set: &ActiveSet, z: &[f64]) -> Option<Constraints> {
+    let m = f.m();
+    let n = m + 1;
+    let (joints, phis) = chain(f, &z[..m]);
+    let mut out = Vec::with_capacity(set.contacts.len() + set.limits.len());
+    for &c in &set.contacts {
+        let (g, h) = gap_derivatives(f, c, z)?;
+        out.push((gap(f, c, &joints, &phis, &z[m]), g, h));
+    }
+    for &(j, b) in &set.limits {
+        let p = &f.phalanges[j];
+        let mut e = DVector::zeros(n);
+        let value = match b {
+            BoundKind::Max => {
+                e[j] = -1.0;
+                p.max? - z[j]
+            }
+            BoundKind::Min => {
+                e[j] = 1.0;
+                z[j] - p.min?
+            }
+        };
+        out.push((value, e, DMatrix::zeros(n, n)));
+    }
+    Some(out)
+}
+
+/// The final polish of a manifold critical point: Newton's method on the full, square KKT
+/// system in (z, λ), z = (θ, Y): ∇V - Σ λk ∇ck = 0 and every active constraint ck = 0, with
+/// exact derivatives. The search finds the point in its reduced parameters, where it can be
+/// ill-conditioned: near the edge of an elimination's domain (its acos singular) a reduced
+/// parameter barely moves while the eliminated angle and Y move a thousand times more, so a
+/// root exact to the parameter's rounding is 1e-9 mm off in Y (the paper's finger with its
+/// contact near the joint end of the arc). The full system has no elimination and is well
+/// conditioned there. The polished point replaces the found one only when Newton converges,
+/// stays within 1e-6 of it and inside the joint domain; otherwise (a degenerate system: the
+/// constraints' gradients dependent) the found point is kept.
+fn polish(f: &GeneralDesign, set: &ActiveSet, theta: Vec<f64>, y: f64) -> (Vec<f64>, f64) {
+    let try_polish = || -> Option<(Vec<f64>, f64)> {
+        let m = f.m();
+        let n = m + 1;
+        let mut z = DVector::from_iterator(n, theta.iter().copied().chain([y]));
+        let mut lambda: Option<DVector<f64>> = None;
+        let mut converged = false;
+        for _ in 0..8 {
+            let cons = active_constraints(f, set, z.as_slice())?;
+            let r = cons.len();
+            let (tau, curv) = torques(f, &z.as_slice()[..m])?;
+            let grad_v = DVector::from_fn(n, |k, _| if k < m { tau[k] } else { 0.0 });
+            let jac = DMatrix::from_fn(r, n, |a, b| cons[a].1[b]);
+            let l = match &lambda {
+                Some(l) => l.clone(),
+                None => jac.transpose().svd(true, true).solve(&grad_v, 1e-14).ok()?,
+            };
+            let mut kkt = DMatrix::zeros(n + r, n + r);
+            for k in 0..m {
+                kkt[(k, k)] = curv[k];
+            }
+            for (a, c) in cons.iter().enumerate() {
+                let mut block = kkt.view_mut((0, 0), (n, n));
+                block -= &c.2 * l[a];
+                for b in 0..n {
+                    kkt[(b, n + a)] = -c.1[b];
+                    kkt[(n + a, b)] = c.1[b];
+                }
+            }
+            let stationarity = &grad_v - jac.transpose() * &l;
+            let rhs = DVector::from_iterator(
+                n + r,
+                stationarity
+                    .iter()
+                    .copied()
+                    .chain(cons.iter().map(|c| c.0)),
+            );
+            let step = kkt.lu().solve(&rhs)?;
+            if !step.iter().all(|s| s.is_finite()) {
+                return None;
+            }
+            z -= step.rows(0, n);
+            lambda = Some(l - step.rows(n, r));
+            if step.rows(0, n).norm() <= 1e-14 * (1.0 + z.norm()) {
+                converged = true;
+                break;
+            }
+        }
+        if !converged {
+            return None;
+        }
+        let moved = (0..n).fold(0.0f64, |a, k| {
+            let start = if k < m { theta[k] } else { y };
+            a.max((z[k] - start).abs())
+        });
+        let inside = z[0] > 0.0 && z[0] < PI && (1..m).all(|k| z[k].abs() < PI);
+        (moved < 1e-6 && inside).then(|| (z.as_slice()[..m].to_vec(), z[m]))
+    };
+    try_polish().unwrap_or((theta, y))
 }
 
 /// A straight profile's contact height from the torque balance of its two eliminated joints:
