@@ -348,11 +348,21 @@ fn solve_rotation<D: DualNum<Primitive = f64>>(
     Some(atan2(b, a) + ratio.acos() * s)
 }
 
-/// J_j and φ_{j-1} from the first j joint angles.
-fn partial<D: DualNum<Primitive = f64>>(f: &GeneralDesign, theta: &[D]) -> (P2<D>, D) {
-    let (joints, phis) = chain(f, theta);
-    let phi = phis.last().cloned().unwrap_or(D::from(0.0));
-    (joints[theta.len()].clone(), phi)
+/// J_j and φ_{j-1} from the first j joint angles (`None` if one is not known yet): the
+/// operations of [`chain`] in its order (the same values to the bit), without its vectors, on
+/// the search's hot path.
+fn partial<D: DualNum<Primitive = f64>>(
+    f: &GeneralDesign,
+    theta: &[Option<D>],
+) -> Option<(P2<D>, D)> {
+    let mut j = [D::from(-f.l0), D::from(0.0)];
+    let mut phi = D::from(0.0);
+    for (t, p) in theta.iter().zip(&f.phalanges) {
+        phi += t.clone()?;
+        let d = rot(&phi, [p.length, 0.0]);
+        j = [j[0].clone() + d[0].clone(), j[1].clone() + d[1].clone()];
+    }
+    Some((j, phi))
 }
 
 /// Phalanx i's joint and direction in the frame of phalanx j (mm, rad), the joints between
@@ -420,13 +430,10 @@ fn configure_with_margins<D: DualNum<Primitive = f64>>(
         theta[j] = Some(params[k].clone());
     }
     // The eliminations go up the chain: the joints below each are known by then.
-    let known = |theta: &[Option<D>], j: usize| -> Option<Vec<D>> {
-        theta[..j].iter().cloned().collect::<Option<Vec<D>>>()
-    };
     let sign = |bit: usize| if branches >> bit & 1 == 0 { 1.0 } else { -1.0 };
     let y = match &plan.kind {
         Kind::Fold { contact, j } => {
-            let (jj, phi_prev) = partial(f, &known(&theta, *j)?);
+            let (jj, phi_prev) = partial(f, &theta[..*j])?;
             let p = plan.rigid[0].point;
             let target = match (contact, f.phalanges[phalanx_of(*contact)?].profile) {
                 (Candidate::Profile(_), Profile::Arc { radius }) => radius - f.robj,
@@ -446,7 +453,7 @@ fn configure_with_margins<D: DualNum<Primitive = f64>>(
         }
         Kind::FoldStraight { i } => {
             let j = i - 1;
-            let (jj, phi_prev) = partial(f, &known(&theta, j)?);
+            let (jj, phi_prev) = partial(f, &theta[..j])?;
             let k = -jj[0].clone() - f.robj - f.phalanges[*i].thickness;
             let l = f.phalanges[j].length;
             let phi = solve_rotation(D::from(l), D::from(0.0), k, sign(0), margins.as_deref_mut())?;
@@ -461,7 +468,7 @@ fn configure_with_margins<D: DualNum<Primitive = f64>>(
                 params[plan.joints.len()].clone()
             };
             for (bit, &(c, j)) in elims.iter().enumerate() {
-                let (jj, phi_prev) = partial(f, &known(&theta, j)?);
+                let (jj, phi_prev) = partial(f, &theta[..j])?;
                 let i = phalanx_of(c)?;
                 let ph = &f.phalanges[i];
                 let (a, b, k) = match (c, ph.profile) {
@@ -946,9 +953,62 @@ impl Search<'_> {
             let newton = |x: [f64; 2], damped: bool| {
                 self.newton_2d(prefix, x, (ulo, uhi), (vlo, vhi), damped)
             };
+            // The root of ∂V/∂v on the line u nearest `guess`, and ∂V/∂u there: Newton's method
+            // in v (each step halved until it lands on the manifold with a smaller |∂V/∂v|),
+            // else the line's complete search.
+            let locate = |u: f64, guess: f64| -> Option<(f64, f64)> {
+                let gv = |v: f64| {
+                    second_derivative(|v| self.energy(prefix, &[Dual2_64::from(u), v]), v)
+                        .map(|(_, d1, d2)| (d1, d2))
+                };
+                let local = || -> Option<f64> {
+                    let mut v = guess;
+                    let (mut g, mut h) = gv(v)?;
+                    for _ in 0..40 {
+                        let step = g / h;
+                        if !step.is_finite() {
+                            return None;
+                        }
+                        let mut t = 1.0;
+                        loop {
+                            let w = v - t * step;
+                            if w > vlo
+                                && w < vhi
+                                && let Some((gw, hw)) = gv(w)
+                                && gw.abs() < g.abs()
+                            {
+                                (v, g, h) = (w, gw, hw);
+                                break;
+                            }
+                            t *= 0.5;
+                            if t < 1e-9 {
+                                return None;
+                            }
+                        }
+                        if (t * step).abs() <= 1e-14 * (1.0 + v.abs()) {
+                            return Some(v);
+                        }
+                    }
+                    None
+                };
+                let v = match local() {
+                    Some(v) => v,
+                    None => {
+                        inner(u)
+                            .roots
+                            .iter()
+                            .min_by(|p, q| (p.0 - guess).abs().total_cmp(&(q.0 - guess).abs()))?
+                            .0
+                    }
+                };
+                let (_, gu) =
+                    first_derivative(|u| self.energy(prefix, &[u, num_dual::Dual64::from(v)]), u)?;
+                Some((v, gu))
+            };
             let found = newton(s.at, false).or_else(|| {
                 let (a, b) = s.bracket?;
-                follow_curve(&inner, a, b, |x| newton(x, true))
+                let x = follow_curve(locate, a, b)?;
+                newton(x, true)
             });
             if let Some(x) = found
                 && !out
@@ -980,10 +1040,9 @@ impl Search<'_> {
                 x,
             )
         };
-        let inside =
-            |x: &SVector<f64, 2>| x[0] > ud.0 && x[0] < ud.1 && x[1] > vd.0 && x[1] < vd.1;
+        let inside = |x: &SVector<f64, 2>| x[0] > ud.0 && x[0] < ud.1 && x[1] > vd.0 && x[1] < vd.1;
         let mut x = nalgebra::SVector::<f64, 2>::from(start);
-        for _ in 0..if damped { 80 } else { 40 } {
+        for _ in 0..40 {
             let (_, g, h) = grad(&x)?;
             let mut step = h.lu().solve(&g)?;
             if damped {
@@ -992,7 +1051,7 @@ impl Search<'_> {
                     && grad(&(x - step * t)).is_some_and(|(_, gn, _)| gn.norm() < g.norm()))
                 {
                     t *= 0.5;
-                    if t < 1e-12 {
+                    if t < 1e-9 {
                         // No step improves |∇V|: x is converged to rounding, or stuck.
                         let scale = 1.0 + self.f.robj;
                         return (g.norm() < 1e-7 * scale).then_some([x[0], x[1]]);
@@ -1288,39 +1347,31 @@ struct Seed {
     bracket: Option<([f64; 3], [f64; 3])>,
 }
 
-/// The critical point on the root curve of ∂V/∂v between the two roots `a` and `b` (u, v, ∂V/∂u;
-/// ∂V/∂u of opposite signs) of two lines of `inner`, when Newton's method from the interpolated
-/// seed misses it (the curve bends, or the point lies near the edge of the manifold where a full
-/// Newton step leaves it): the curve is bisected in u, each midpoint's root the one of the line
-/// there nearest the interpolated v, keeping the half where ∂V/∂u changes sign, and `newton` is
-/// tried from each root found; the bracket shrinks to rounding before it gives up.
+/// Where ∂V/∂u changes sign along the root curve of ∂V/∂v between the two roots `a` and `b`
+/// (u, v, ∂V/∂u; ∂V/∂u of opposite signs) of two grid lines, for a Newton start when the
+/// interpolated seed fails (the curve bends, or the point lies near the edge of the manifold where
+/// a full Newton step leaves it): the curve is bisected in u down to rounding, `locate(u, guess)`
+/// giving the curve's point (v, ∂V/∂u) on the line u nearest `guess`; the half where ∂V/∂u
+/// changes sign is kept. `None` if the curve is lost.
 fn follow_curve(
-    inner: &impl Fn(f64) -> Line,
+    locate: impl Fn(f64, f64) -> Option<(f64, f64)>,
     mut a: [f64; 3],
     mut b: [f64; 3],
-    newton: impl Fn([f64; 2]) -> Option<[f64; 2]>,
 ) -> Option<[f64; 2]> {
-    for _ in 0..60 {
+    for _ in 0..48 {
         let mid = 0.5 * (a[0] + b[0]);
         if !(mid > a[0] && mid < b[0]) {
-            return None;
+            break;
         }
-        let guess = 0.5 * (a[1] + b[1]);
-        let line = inner(mid);
-        let &(v, gu) = line
-            .roots
-            .iter()
-            .min_by(|p, q| (p.0 - guess).abs().total_cmp(&(q.0 - guess).abs()))?;
-        if let Some(x) = newton([mid, v]) {
-            return Some(x);
-        }
+        let (v, gu) = locate(mid, 0.5 * (a[1] + b[1]))?;
         if a[2] * gu <= 0.0 {
             b = [mid, v, gu];
         } else {
             a = [mid, v, gu];
         }
     }
-    None
+    let best = if a[2].abs() <= b[2].abs() { a } else { b };
+    Some([best[0], best[1]])
 }
 
 /// Newton seeds of the nested 2-D search: the lines of `inner` on a grid of OUTER cells of the
@@ -1754,10 +1805,7 @@ fn polish(f: &GeneralDesign, set: &ActiveSet, theta: Vec<f64>, y: f64) -> (Vec<f
             let stationarity = &grad_v - jac.transpose() * &l;
             let rhs = DVector::from_iterator(
                 n + r,
-                stationarity
-                    .iter()
-                    .copied()
-                    .chain(cons.iter().map(|c| c.0)),
+                stationarity.iter().copied().chain(cons.iter().map(|c| c.0)),
             );
             let step = kkt.lu().solve(&rhs)?;
             if !step.iter().all(|s| s.is_finite()) {
