@@ -1770,7 +1770,8 @@ fn active_constraints(f: &GeneralDesign, set: &ActiveSet, z: &[f64]) -> Option<C
 /// parameter barely moves while the eliminated angle and Y move a thousand times more, so a
 /// root exact to the parameter's rounding is 1e-9 mm off in Y (the paper's finger with its
 /// contact near the joint end of the arc). The full system has no elimination and is well
-/// conditioned there. The polished point replaces the found one only when Newton converges,
+/// conditioned there. A point that already satisfies the full system to rounding (residuals
+/// within 1e-12, relative) is kept as found. The polished point replaces the found one only when Newton converges,
 /// stays within 1e-6 of it and inside the joint domain; otherwise (a degenerate system: the
 /// constraints' gradients dependent) the found point is kept.
 fn polish(f: &GeneralDesign, set: &ActiveSet, theta: Vec<f64>, y: f64) -> (Vec<f64>, f64) {
@@ -1803,6 +1804,15 @@ fn polish(f: &GeneralDesign, set: &ActiveSet, theta: Vec<f64>, y: f64) -> (Vec<f
                 }
             }
             let stationarity = &grad_v - jac.transpose() * &l;
+            if lambda.is_none() {
+                // Already a KKT point to rounding: kept as found.
+                let off = cons.iter().fold(0.0f64, |a, c| a.max(c.0.abs()));
+                if stationarity.norm() <= 1e-12 * (1.0 + grad_v.norm())
+                    && off <= 1e-12 * (1.0 + f.robj)
+                {
+                    return None;
+                }
+            }
             let rhs = DVector::from_iterator(
                 n + r,
                 stationarity.iter().copied().chain(cons.iter().map(|c| c.0)),
