@@ -35,7 +35,9 @@
 //! [`crate::numerics::roots`]. With two, the search is nested: on a grid of the first parameter,
 //! every root of ∂V/∂v in the second (complete in 1-D); the curves these roots trace are followed,
 //! a grid cell is halved wherever the root count or the sign of ∂V/∂v at the ends of v's range
-//! changes, and a sign change of ∂V/∂u along a curve seeds a 2-D Newton step. With three or more
+//! changes, and a sign change of ∂V/∂u along a curve seeds a 2-D Newton step (where it fails, the
+//! curve is bisected between the two lines and a damped Newton step starts there: see
+//! `follow_curve`). With three or more
 //! (M >= 4 with few bounds active), the same one level up: on a grid of the first parameter, every
 //! critical point with it held (the search over the rest), the points of adjacent lines paired by
 //! nearest neighbours, a sign change of ∂V/∂u along a pair seeding an n-D Newton step. These
@@ -47,7 +49,8 @@
 //! defined along a line are shared by the branch combinations that agree on the branches they
 //! depend on, and a margin stops the configuration as soon as it is known.
 //!
-//! Every candidate is then checked on the full KKT system: multipliers from ∇V = Jᵀλ, contact
+//! Every candidate is polished on the full KKT system in (θ, Y, λ) unless it already satisfies it
+//! to rounding (`polish`), then checked on it: multipliers from ∇V = Jᵀλ, contact
 //! forces > 0, limit multipliers of the right sign, no penetration of any other profile, corner or
 //! the palm, and stability from the Hessian of the Lagrangian reduced to the tangent space of the
 //! active constraints.
