@@ -35,7 +35,9 @@
 //! [`crate::numerics::roots`]. With two, the search is nested: on a grid of the first parameter,
 //! every root of ∂V/∂v in the second (complete in 1-D); the curves these roots trace are followed,
 //! a grid cell is halved wherever the root count or the sign of ∂V/∂v at the ends of v's range
-//! changes, and a sign change of ∂V/∂u along a curve seeds a 2-D Newton step. With three or more
+//! changes, and a sign change of ∂V/∂u along a curve seeds a 2-D Newton step (where it fails, the
+//! curve is bisected between the two lines and a damped Newton step starts there: see
+//! `follow_curve`). With three or more
 //! (M >= 4 with few bounds active), the same one level up: on a grid of the first parameter, every
 //! critical point with it held (the search over the rest), the points of adjacent lines paired by
 //! nearest neighbours, a sign change of ∂V/∂u along a pair seeding an n-D Newton step. These
@@ -47,7 +49,8 @@
 //! defined along a line are shared by the branch combinations that agree on the branches they
 //! depend on, and a margin stops the configuration as soon as it is known.
 //!
-//! Every candidate is then checked on the full KKT system: multipliers from ∇V = Jᵀλ, contact
+//! Every candidate is polished on the full KKT system in (θ, Y, λ) unless it already satisfies it
+//! to rounding (`polish`), then checked on it: multipliers from ∇V = Jᵀλ, contact
 //! forces > 0, limit multipliers of the right sign, no penetration of any other profile, corner or
 //! the palm, and stability from the Hessian of the Lagrangian reduced to the tangent space of the
 //! active constraints.
@@ -348,11 +351,21 @@ fn solve_rotation<D: DualNum<Primitive = f64>>(
     Some(atan2(b, a) + ratio.acos() * s)
 }
 
-/// J_j and φ_{j-1} from the first j joint angles.
-fn partial<D: DualNum<Primitive = f64>>(f: &GeneralDesign, theta: &[D]) -> (P2<D>, D) {
-    let (joints, phis) = chain(f, theta);
-    let phi = phis.last().cloned().unwrap_or(D::from(0.0));
-    (joints[theta.len()].clone(), phi)
+/// J_j and φ_{j-1} from the first j joint angles (`None` if one is not known yet): the
+/// operations of [`chain`] in its order (the same values to the bit), without its vectors, on
+/// the search's hot path.
+fn partial<D: DualNum<Primitive = f64>>(
+    f: &GeneralDesign,
+    theta: &[Option<D>],
+) -> Option<(P2<D>, D)> {
+    let mut j = [D::from(-f.l0), D::from(0.0)];
+    let mut phi = D::from(0.0);
+    for (t, p) in theta.iter().zip(&f.phalanges) {
+        phi += t.clone()?;
+        let d = rot(&phi, [p.length, 0.0]);
+        j = [j[0].clone() + d[0].clone(), j[1].clone() + d[1].clone()];
+    }
+    Some((j, phi))
 }
 
 /// Phalanx i's joint and direction in the frame of phalanx j (mm, rad), the joints between
@@ -420,13 +433,10 @@ fn configure_with_margins<D: DualNum<Primitive = f64>>(
         theta[j] = Some(params[k].clone());
     }
     // The eliminations go up the chain: the joints below each are known by then.
-    let known = |theta: &[Option<D>], j: usize| -> Option<Vec<D>> {
-        theta[..j].iter().cloned().collect::<Option<Vec<D>>>()
-    };
     let sign = |bit: usize| if branches >> bit & 1 == 0 { 1.0 } else { -1.0 };
     let y = match &plan.kind {
         Kind::Fold { contact, j } => {
-            let (jj, phi_prev) = partial(f, &known(&theta, *j)?);
+            let (jj, phi_prev) = partial(f, &theta[..*j])?;
             let p = plan.rigid[0].point;
             let target = match (contact, f.phalanges[phalanx_of(*contact)?].profile) {
                 (Candidate::Profile(_), Profile::Arc { radius }) => radius - f.robj,
@@ -446,7 +456,7 @@ fn configure_with_margins<D: DualNum<Primitive = f64>>(
         }
         Kind::FoldStraight { i } => {
             let j = i - 1;
-            let (jj, phi_prev) = partial(f, &known(&theta, j)?);
+            let (jj, phi_prev) = partial(f, &theta[..j])?;
             let k = -jj[0].clone() - f.robj - f.phalanges[*i].thickness;
             let l = f.phalanges[j].length;
             let phi = solve_rotation(D::from(l), D::from(0.0), k, sign(0), margins.as_deref_mut())?;
@@ -461,7 +471,7 @@ fn configure_with_margins<D: DualNum<Primitive = f64>>(
                 params[plan.joints.len()].clone()
             };
             for (bit, &(c, j)) in elims.iter().enumerate() {
-                let (jj, phi_prev) = partial(f, &known(&theta, j)?);
+                let (jj, phi_prev) = partial(f, &theta[..j])?;
                 let i = phalanx_of(c)?;
                 let ph = &f.phalanges[i];
                 let (a, b, k) = match (c, ph.profile) {
@@ -943,7 +953,67 @@ impl Search<'_> {
         let seeds = grid_seeds(&inner, (ulo, uhi), pad);
         let mut out: Vec<Vec<f64>> = Vec::new();
         for s in seeds {
-            if let Some(x) = self.newton_2d(prefix, s, (ulo, uhi), (vlo, vhi))
+            let newton = |x: [f64; 2], damped: bool| {
+                self.newton_2d(prefix, x, (ulo, uhi), (vlo, vhi), damped)
+            };
+            // The root of ∂V/∂v on the line u nearest `guess`, and ∂V/∂u there: Newton's method
+            // in v (each step halved until it lands on the manifold with a smaller |∂V/∂v|),
+            // else the line's complete search.
+            let locate = |u: f64, guess: f64| -> Option<(f64, f64)> {
+                let gv = |v: f64| {
+                    second_derivative(|v| self.energy(prefix, &[Dual2_64::from(u), v]), v)
+                        .map(|(_, d1, d2)| (d1, d2))
+                };
+                let local = || -> Option<f64> {
+                    let mut v = guess;
+                    let (mut g, mut h) = gv(v)?;
+                    for _ in 0..40 {
+                        let step = g / h;
+                        if !step.is_finite() {
+                            return None;
+                        }
+                        let mut t = 1.0;
+                        loop {
+                            let w = v - t * step;
+                            if w > vlo
+                                && w < vhi
+                                && let Some((gw, hw)) = gv(w)
+                                && gw.abs() < g.abs()
+                            {
+                                (v, g, h) = (w, gw, hw);
+                                break;
+                            }
+                            t *= 0.5;
+                            if t < 1e-9 {
+                                return None;
+                            }
+                        }
+                        if (t * step).abs() <= 1e-14 * (1.0 + v.abs()) {
+                            return Some(v);
+                        }
+                    }
+                    None
+                };
+                let v = match local() {
+                    Some(v) => v,
+                    None => {
+                        inner(u)
+                            .roots
+                            .iter()
+                            .min_by(|p, q| (p.0 - guess).abs().total_cmp(&(q.0 - guess).abs()))?
+                            .0
+                    }
+                };
+                let (_, gu) =
+                    first_derivative(|u| self.energy(prefix, &[u, num_dual::Dual64::from(v)]), u)?;
+                Some((v, gu))
+            };
+            let found = newton(s.at, false).or_else(|| {
+                let (a, b) = s.bracket?;
+                let x = follow_curve(locate, a, b)?;
+                newton(x, true)
+            });
+            if let Some(x) = found
                 && !out
                     .iter()
                     .any(|o| (o[l] - x[0]).abs() < 1e-9 && (o[l + 1] - x[1]).abs() < 1e-9)
@@ -954,22 +1024,46 @@ impl Search<'_> {
         out
     }
 
+    /// Newton's method for a critical point of V in the last two parameters from `start`; `None`
+    /// if it leaves the domain or does not converge. `damped`: each step is halved until it
+    /// lands where the manifold is defined, inside the domain, with a smaller |∇V| (the Newton
+    /// direction descends |∇V|²), for starts near the edge of the manifold, where the
+    /// eliminations' acos makes V's derivatives steep and a full step leaves the manifold.
     fn newton_2d(
         &self,
         prefix: &[f64],
         start: [f64; 2],
         ud: (f64, f64),
         vd: (f64, f64),
+        damped: bool,
     ) -> Option<[f64; 2]> {
+        let grad = |x: &SVector<f64, 2>| {
+            hessian(
+                |p: nalgebra::SVector<_, 2>| self.energy(prefix, &[p[0], p[1]]),
+                x,
+            )
+        };
+        let inside = |x: &SVector<f64, 2>| x[0] > ud.0 && x[0] < ud.1 && x[1] > vd.0 && x[1] < vd.1;
         let mut x = nalgebra::SVector::<f64, 2>::from(start);
         for _ in 0..40 {
-            let (_, g, h) = hessian(
-                |p: nalgebra::SVector<_, 2>| self.energy(prefix, &[p[0], p[1]]),
-                &x,
-            )?;
-            let step = h.lu().solve(&g)?;
+            let (_, g, h) = grad(&x)?;
+            let mut step = h.lu().solve(&g)?;
+            if damped {
+                let mut t = 1.0;
+                while !(inside(&(x - step * t))
+                    && grad(&(x - step * t)).is_some_and(|(_, gn, _)| gn.norm() < g.norm()))
+                {
+                    t *= 0.5;
+                    if t < 1e-9 {
+                        // No step improves |∇V|: x is converged to rounding, or stuck.
+                        let scale = 1.0 + self.f.robj;
+                        return (g.norm() < 1e-7 * scale).then_some([x[0], x[1]]);
+                    }
+                }
+                step *= t;
+            }
             x -= step;
-            if !(x[0] > ud.0 && x[0] < ud.1 && x[1] > vd.0 && x[1] < vd.1) {
+            if !inside(&x) {
                 return None;
             }
             if step.norm() < 1e-13 * (1.0 + x.norm()) {
@@ -1199,7 +1293,7 @@ fn constrained_points(
             let seeds = grid_seeds(&inner, (ulo, uhi), pad);
             let mut out: Vec<Vec<f64>> = Vec::new();
             'seed: for seed in seeds {
-                let mut x = seed;
+                let mut x = seed.at;
                 for _ in 0..40 {
                     let Some((g, gg, gh, vg, vh)) = both(x) else {
                         continue 'seed;
@@ -1248,9 +1342,44 @@ struct Line {
     edges: Vec<f64>,
 }
 
+/// A Newton seed of the nested 2-D search: the interpolated crossing `at`, and, when it comes
+/// from a pair of roots on two lines between which ∂V/∂u changes sign along the root curve,
+/// those two roots (u, v, ∂V/∂u) for [`follow_curve`].
+struct Seed {
+    at: [f64; 2],
+    bracket: Option<([f64; 3], [f64; 3])>,
+}
+
+/// Where ∂V/∂u changes sign along the root curve of ∂V/∂v between the two roots `a` and `b`
+/// (u, v, ∂V/∂u; ∂V/∂u of opposite signs) of two grid lines, for a Newton start when the
+/// interpolated seed fails (the curve bends, or the point lies near the edge of the manifold where
+/// a full Newton step leaves it): the curve is bisected in u down to rounding, `locate(u, guess)`
+/// giving the curve's point (v, ∂V/∂u) on the line u nearest `guess`; the half where ∂V/∂u
+/// changes sign is kept. `None` if the curve is lost.
+fn follow_curve(
+    locate: impl Fn(f64, f64) -> Option<(f64, f64)>,
+    mut a: [f64; 3],
+    mut b: [f64; 3],
+) -> Option<[f64; 2]> {
+    for _ in 0..48 {
+        let mid = 0.5 * (a[0] + b[0]);
+        if !(mid > a[0] && mid < b[0]) {
+            break;
+        }
+        let (v, gu) = locate(mid, 0.5 * (a[1] + b[1]))?;
+        if a[2] * gu <= 0.0 {
+            b = [mid, v, gu];
+        } else {
+            a = [mid, v, gu];
+        }
+    }
+    let best = if a[2].abs() <= b[2].abs() { a } else { b };
+    Some([best[0], best[1]])
+}
+
 /// Newton seeds of the nested 2-D search: the lines of `inner` on a grid of OUTER cells of the
 /// outer parameter over `[lo + pad, hi - pad]`, and [`seed_between`] on each cell.
-fn grid_seeds(inner: &impl Fn(f64) -> Line, (lo, hi): (f64, f64), pad: f64) -> Vec<[f64; 2]> {
+fn grid_seeds(inner: &impl Fn(f64) -> Line, (lo, hi): (f64, f64), pad: f64) -> Vec<Seed> {
     let us: Vec<f64> = (0..=OUTER)
         .map(|k| lo + pad + (hi - lo - 2.0 * pad) * k as f64 / OUTER as f64)
         .collect();
@@ -1279,7 +1408,7 @@ fn seed_between(
     a: (f64, &Line),
     b: (f64, &Line),
     depth: usize,
-    seeds: &mut Vec<[f64; 2]>,
+    seeds: &mut Vec<Seed>,
 ) {
     let (ra, rb) = (&a.1.roots, &b.1.roots);
     let same_edges = a.1.edges == b.1.edges;
@@ -1288,7 +1417,10 @@ fn seed_between(
             if p.1 * q.1 <= 0.0 {
                 let t = p.1 / (p.1 - q.1);
                 let t = if t.is_finite() { t } else { 0.5 };
-                seeds.push([a.0 + t * (b.0 - a.0), p.0 + t * (q.0 - p.0)]);
+                seeds.push(Seed {
+                    at: [a.0 + t * (b.0 - a.0), p.0 + t * (q.0 - p.0)],
+                    bracket: Some(([a.0, p.0, p.1], [b.0, q.0, q.1])),
+                });
             }
         }
     } else if depth < 8 {
@@ -1297,8 +1429,12 @@ fn seed_between(
         seed_between(inner, a, (mid, &line), depth + 1, seeds);
         seed_between(inner, (mid, &line), b, depth + 1, seeds);
     } else {
-        seeds.extend(ra.iter().map(|p| [a.0, p.0]));
-        seeds.extend(rb.iter().map(|q| [b.0, q.0]));
+        let lone = |u: f64, v: f64| Seed {
+            at: [u, v],
+            bracket: None,
+        };
+        seeds.extend(ra.iter().map(|p| lone(a.0, p.0)));
+        seeds.extend(rb.iter().map(|q| lone(b.0, q.0)));
     }
 }
 
@@ -1522,6 +1658,7 @@ fn search(f: &GeneralDesign, set: &ActiveSet, plan: &Plan, out: &mut Vec<General
                     None => continue,
                 },
             };
+            let (theta, y) = polish(f, set, theta, y);
             if let Some(e) = classify(f, set, &theta, y)
                 && !out.iter().any(|o| same(o, &e))
             {
@@ -1596,6 +1733,115 @@ pub(crate) fn gap_derivatives(
             .map(|(_, g, h)| (g, h))
         }
     }
+}
+
+/// The active constraints of `set` at z = (θ, Y): each one's value, gradient and Hessian in z,
+/// the contacts' gaps first, then each bound as θj - min or max - θj (its gradient ±e_j).
+type Constraints = Vec<(f64, DVector<f64>, DMatrix<f64>)>;
+
+fn active_constraints(f: &GeneralDesign, set: &ActiveSet, z: &[f64]) -> Option<Constraints> {
+    let m = f.m();
+    let n = m + 1;
+    let (joints, phis) = chain(f, &z[..m]);
+    let mut out = Vec::with_capacity(set.contacts.len() + set.limits.len());
+    for &c in &set.contacts {
+        let (g, h) = gap_derivatives(f, c, z)?;
+        out.push((gap(f, c, &joints, &phis, &z[m]), g, h));
+    }
+    for &(j, b) in &set.limits {
+        let p = &f.phalanges[j];
+        let mut e = DVector::zeros(n);
+        let value = match b {
+            BoundKind::Max => {
+                e[j] = -1.0;
+                p.max? - z[j]
+            }
+            BoundKind::Min => {
+                e[j] = 1.0;
+                z[j] - p.min?
+            }
+        };
+        out.push((value, e, DMatrix::zeros(n, n)));
+    }
+    Some(out)
+}
+
+/// The final polish of a manifold critical point: Newton's method on the full, square KKT
+/// system in (z, λ), z = (θ, Y): ∇V - Σ λk ∇ck = 0 and every active constraint ck = 0, with
+/// exact derivatives. The search finds the point in its reduced parameters, where it can be
+/// ill-conditioned: near the edge of an elimination's domain (its acos singular) a reduced
+/// parameter barely moves while the eliminated angle and Y move a thousand times more, so a
+/// root exact to the parameter's rounding is 1e-9 mm off in Y (the paper's finger with its
+/// contact near the joint end of the arc). The full system has no elimination and is well
+/// conditioned there. A point that already satisfies the full system to rounding (residuals
+/// within 1e-12, relative) is kept as found. The polished point replaces the found one only when Newton converges,
+/// stays within 1e-6 of it and inside the joint domain; otherwise (a degenerate system: the
+/// constraints' gradients dependent) the found point is kept.
+fn polish(f: &GeneralDesign, set: &ActiveSet, theta: Vec<f64>, y: f64) -> (Vec<f64>, f64) {
+    let try_polish = || -> Option<(Vec<f64>, f64)> {
+        let m = f.m();
+        let n = m + 1;
+        let mut z = DVector::from_iterator(n, theta.iter().copied().chain([y]));
+        let mut lambda: Option<DVector<f64>> = None;
+        let mut converged = false;
+        for _ in 0..8 {
+            let cons = active_constraints(f, set, z.as_slice())?;
+            let r = cons.len();
+            let (tau, curv) = torques(f, &z.as_slice()[..m])?;
+            let grad_v = DVector::from_fn(n, |k, _| if k < m { tau[k] } else { 0.0 });
+            let jac = DMatrix::from_fn(r, n, |a, b| cons[a].1[b]);
+            let l = match &lambda {
+                Some(l) => l.clone(),
+                None => jac.transpose().svd(true, true).solve(&grad_v, 1e-14).ok()?,
+            };
+            let mut kkt = DMatrix::zeros(n + r, n + r);
+            for k in 0..m {
+                kkt[(k, k)] = curv[k];
+            }
+            for (a, c) in cons.iter().enumerate() {
+                let mut block = kkt.view_mut((0, 0), (n, n));
+                block -= &c.2 * l[a];
+                for b in 0..n {
+                    kkt[(b, n + a)] = -c.1[b];
+                    kkt[(n + a, b)] = c.1[b];
+                }
+            }
+            let stationarity = &grad_v - jac.transpose() * &l;
+            if lambda.is_none() {
+                // Already a KKT point to rounding: kept as found.
+                let off = cons.iter().fold(0.0f64, |a, c| a.max(c.0.abs()));
+                if stationarity.norm() <= 1e-12 * (1.0 + grad_v.norm())
+                    && off <= 1e-12 * (1.0 + f.robj)
+                {
+                    return None;
+                }
+            }
+            let rhs = DVector::from_iterator(
+                n + r,
+                stationarity.iter().copied().chain(cons.iter().map(|c| c.0)),
+            );
+            let step = kkt.lu().solve(&rhs)?;
+            if !step.iter().all(|s| s.is_finite()) {
+                return None;
+            }
+            z -= step.rows(0, n);
+            lambda = Some(l - step.rows(n, r));
+            if step.rows(0, n).norm() <= 1e-14 * (1.0 + z.norm()) {
+                converged = true;
+                break;
+            }
+        }
+        if !converged {
+            return None;
+        }
+        let moved = (0..n).fold(0.0f64, |a, k| {
+            let start = if k < m { theta[k] } else { y };
+            a.max((z[k] - start).abs())
+        });
+        let inside = z[0] > 0.0 && z[0] < PI && (1..m).all(|k| z[k].abs() < PI);
+        (moved < 1e-6 && inside).then(|| (z.as_slice()[..m].to_vec(), z[m]))
+    };
+    try_polish().unwrap_or((theta, y))
 }
 
 /// A straight profile's contact height from the torque balance of its two eliminated joints:
