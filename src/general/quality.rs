@@ -573,9 +573,7 @@ pub fn walk(f: &GeneralDesign, grasp: &GeneralEquilibrium, direction: Direction)
         let rate_n = rate_at(f, &sn, sgn);
         let smaller: Vec<f64> = rate.iter().zip(&rate_n).map(|(a, b)| a.min(*b)).collect();
         if !left
-            && (!modelled(f, &sn)
-                || resisting(&sn) <= 0.0
-                || jumps(&s, &sn, &smaller, WALK_STEP))
+            && (!modelled(f, &sn) || resisting(&sn) <= 0.0 || jumps(&s, &sn, &smaller, WALK_STEP))
         {
             // The first step already lies past the grasp's resisting part (shorter than a step:
             // a grasp near the end of its branch) or past its end: start it [`LEAVE_STEP`] from
