@@ -627,28 +627,47 @@ impl Sensitivity {
     /// "in": {...} | null, "not_differentiable": {direction: reason}}, "skipped": {symbol:
     /// reason}}`; `holding_force` is `null` when not computed.
     pub fn to_json(&self) -> Json {
-        let mut m = Map::new();
-        m.insert("Y".into(), by_symbol(&self.y));
-        let hf = self.holding_force.as_ref().map_or(Json::Null, |h| {
-            let mut o = Map::new();
-            o.insert("out".into(), h.out.to_json());
-            o.insert("in".into(), h.inward.to_json());
-            let reasons: Map<_, _> = [("out", &h.out), ("in", &h.inward)]
-                .into_iter()
-                .filter_map(|(k, s)| s.reason().map(|r| (k.to_string(), Json::from(r))))
-                .collect();
-            o.insert("not_differentiable".into(), Json::Object(reasons));
-            Json::Object(o)
-        });
-        m.insert("holding_force".into(), hf);
-        let skipped: Map<_, _> = self
-            .skipped
-            .iter()
-            .map(|(p, r)| (p.symbol().to_string(), Json::from(*r)))
-            .collect();
-        m.insert("skipped".into(), Json::Object(skipped));
-        Json::Object(m)
+        sensitivity_json(
+            by_symbol(&self.y),
+            self.holding_force.as_ref().map(|h| {
+                [
+                    (h.out.to_json(), h.out.reason()),
+                    (h.inward.to_json(), h.inward.reason()),
+                ]
+            }),
+            self.skipped
+                .iter()
+                .map(|(p, r)| (p.symbol().to_string(), *r)),
+        )
     }
+}
+
+/// The `sensitivity` JSON object of either finger form: `{"Y": y, "holding_force": {"out",
+/// "in", "not_differentiable": {direction: reason}} | null, "skipped": {name: reason}}`, from
+/// dY/dp already keyed by name, the holding force's (derivatives, reason why not) pulled out and
+/// pushed in (`None`: not computed) and the names skipped with their reasons.
+pub(crate) fn sensitivity_json<'a>(
+    y: Json,
+    holding: Option<[(Json, Option<&str>); 2]>,
+    skipped: impl Iterator<Item = (String, &'a str)>,
+) -> Json {
+    let mut m = Map::new();
+    m.insert("Y".into(), y);
+    let hf = holding.map_or(Json::Null, |[(out, out_why), (inward, in_why)]| {
+        let mut o = Map::new();
+        o.insert("out".into(), out);
+        o.insert("in".into(), inward);
+        let reasons: Map<_, _> = [("out", out_why), ("in", in_why)]
+            .into_iter()
+            .filter_map(|(k, r)| r.map(|r| (k.to_string(), Json::from(r))))
+            .collect();
+        o.insert("not_differentiable".into(), Json::Object(reasons));
+        Json::Object(o)
+    });
+    m.insert("holding_force".into(), hf);
+    let skipped: Map<_, _> = skipped.map(|(p, r)| (p, Json::from(r))).collect();
+    m.insert("skipped".into(), Json::Object(skipped));
+    Json::Object(m)
 }
 
 #[cfg(test)]

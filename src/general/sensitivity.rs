@@ -37,6 +37,7 @@
 use nalgebra::{DMatrix, DVector};
 use serde_json::{Map, Value as Json};
 
+use crate::analyses::sensitivity::sensitivity_json;
 use crate::error::{Error, Result};
 use crate::general::design::{Actuation, GeneralDesign, Profile};
 use crate::general::equilibria::{BoundKind, GeneralEquilibrium, torques};
@@ -772,26 +773,15 @@ impl GeneralSensitivity {
     /// "not_differentiable": {direction: reason}}, "skipped": {path: reason}}`; `holding_force`
     /// is `null` when not computed.
     pub fn to_json(&self) -> Json {
-        let mut m = Map::new();
-        m.insert("Y".into(), by_path(&self.y));
-        let hf = self.holding_force.as_ref().map_or(Json::Null, |h| {
-            let mut o = Map::new();
-            o.insert("out".into(), h.out.to_json());
-            o.insert("in".into(), h.inward.to_json());
-            let reasons: Map<_, _> = [("out", &h.out), ("in", &h.inward)]
-                .into_iter()
-                .filter_map(|(k, s)| s.reason().map(|r| (k.to_string(), Json::from(r))))
-                .collect();
-            o.insert("not_differentiable".into(), Json::Object(reasons));
-            Json::Object(o)
-        });
-        m.insert("holding_force".into(), hf);
-        let skipped: Map<_, _> = self
-            .skipped
-            .iter()
-            .map(|(p, r)| (p.clone(), Json::from(*r)))
-            .collect();
-        m.insert("skipped".into(), Json::Object(skipped));
-        Json::Object(m)
+        sensitivity_json(
+            by_path(&self.y),
+            self.holding_force.as_ref().map(|h| {
+                [
+                    (h.out.to_json(), h.out.reason()),
+                    (h.inward.to_json(), h.inward.reason()),
+                ]
+            }),
+            self.skipped.iter().map(|(p, r)| (p.clone(), *r)),
+        )
     }
 }

@@ -4,17 +4,15 @@
 
 use std::io::{self, Write};
 
-use super::reports::{box_json, box_object, box_unsafe_reason};
+use super::reports::{
+    box_json, box_object, box_unsafe_reason, dash, write_box_csv, write_box_json, write_worst_cases,
+};
 use super::write::{Report, json_pretty};
 use crate::analyses::tolerance::{GeneralTolerance, GeneralToleranceResult};
 use crate::general::equilibria::GeneralEquilibrium;
 use crate::general::report::GeneralReport;
 use crate::general::sensitivity::{GeneralSensitivity, PeakSensitivity};
 use crate::output::reports::GeneralEquilibriaReport;
-
-fn dash(v: Option<f64>, digits: usize) -> String {
-    v.map_or("-".into(), |v| format!("{v:.digits$}"))
-}
 
 /// The table of one grasp's sensitivities: a row per path (dY/dp, dF_out/dp, dF_in/dp), the
 /// paths left out and the reasons a holding force is not differentiated.
@@ -217,40 +215,17 @@ impl Report for GeneralToleranceReport<'_> {
                     )?
                 }
             }
-            let at = |i: usize| {
-                names
-                    .iter()
-                    .zip(&r.points[i].values)
-                    .map(|(t, v)| format!("{t}={v}"))
-                    .collect::<Vec<_>>()
-                    .join(" ")
-            };
-            let lin = r.linear;
-            writeln!(w, "                      sampled        linear   at")?;
-            for (label, m, l) in [
-                ("Y min [mm]", &r.y_min, lin.map(|l| l.y_min)),
-                ("Y max [mm]", &r.y_max, lin.map(|l| l.y_max)),
-            ] {
-                if let Some(m) = m {
-                    writeln!(
-                        w,
-                        "  {label:<14} {:>12.3} {:>12}   {}",
-                        m.value,
-                        dash(l, 3),
-                        at(m.point)
-                    )?;
-                }
-            }
-            if let Some((m, dir)) = &r.holding_force_min {
-                let l = dash(lin.and_then(|l| l.holding_force_min), 4);
-                writeln!(
-                    w,
-                    "  holding min [N]{:>12.4} {:>12}   {} ({dir})",
-                    m.value,
-                    l,
-                    at(m.point)
-                )?;
-            }
+            write_worst_cases(
+                w,
+                &names,
+                &r.points,
+                (
+                    r.y_min.as_ref(),
+                    r.y_max.as_ref(),
+                    r.holding_force_min.as_ref(),
+                ),
+                r.linear,
+            )?;
             writeln!(w, "  sensitivities:")?;
             sensitivity_table(w, &n.sensitivity, &names)?;
         }
@@ -258,51 +233,24 @@ impl Report for GeneralToleranceReport<'_> {
     }
 
     fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
-        let tolerances: Vec<_> = self
-            .tolerances
-            .iter()
-            .map(|t| serde_json::json!({"param": t.path.to_string(), "delta": t.delta}))
-            .collect();
         let objects: Vec<_> = self.results.iter().map(|r| self.object_json(r)).collect();
-        json_pretty(
+        write_box_json(
             w,
-            &serde_json::json!({
-                "tolerances": tolerances,
-                "samples": self.samples,
-                "objects": objects,
-            }),
+            self.tolerances
+                .iter()
+                .map(|t| (t.path.to_string(), t.delta)),
+            self.samples,
+            objects,
         )
     }
 
     fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
-        let mut c = super::write::csv_writer(w);
-        let mut header = vec!["Robj".to_string(), "kind".to_string()];
-        header.extend(self.names());
-        header.extend(
-            ["stable_grasp", "reason", "y", "holding_out", "holding_in"]
-                .into_iter()
-                .map(String::from),
-        );
-        c.write_record(&header)?;
-        let opt = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
-        for r in self.results {
-            for p in &r.points {
-                let mut row = vec![
-                    r.design.robj.to_string(),
-                    match p.kind {
-                        crate::analyses::tolerance::Kind::Corner => "corner".into(),
-                        crate::analyses::tolerance::Kind::Sample => "sample".into(),
-                    },
-                ];
-                row.extend(p.values.iter().map(f64::to_string));
-                row.push(p.stable_grasp.to_string());
-                row.push(p.reason.unwrap_or("").to_string());
-                row.push(opt(p.y));
-                row.push(opt(p.holding_out));
-                row.push(opt(p.holding_in));
-                c.write_record(&row)?;
-            }
-        }
-        c.flush()
+        write_box_csv(
+            w,
+            &self.names(),
+            self.results
+                .iter()
+                .map(|r| (r.design.robj, r.points.as_slice())),
+        )
     }
 }

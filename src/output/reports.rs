@@ -30,7 +30,7 @@ fn opt(v: Option<f64>) -> String {
 }
 
 /// A value with `digits` decimals for a table, `-` where it does not exist.
-fn dash(v: Option<f64>, digits: usize) -> String {
+pub(crate) fn dash(v: Option<f64>, digits: usize) -> String {
     v.map_or("-".into(), |v| format!("{v:.digits$}"))
 }
 
@@ -1715,6 +1715,114 @@ pub struct ToleranceReport<'a> {
     pub results: &'a [crate::analyses::tolerance::ToleranceResult],
 }
 
+/// A tolerance box's worst cases as `tolerance`'s table prints them: sampled Y min and max and the
+/// smallest holding force, each beside its linear prediction and the point (by `names`) where
+/// it was found.
+pub(crate) fn write_worst_cases(
+    w: &mut dyn Write,
+    names: &[String],
+    points: &[crate::analyses::tolerance::Point],
+    worst: (
+        Option<&crate::analyses::tolerance::Worst>,
+        Option<&crate::analyses::tolerance::Worst>,
+        Option<&(crate::analyses::tolerance::Worst, &str)>,
+    ),
+    lin: Option<crate::analyses::tolerance::Linear>,
+) -> io::Result<()> {
+    let (y_min, y_max, holding_min) = worst;
+    let at = |i: usize| {
+        names
+            .iter()
+            .zip(&points[i].values)
+            .map(|(t, v)| format!("{t}={v}"))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    writeln!(w, "                      sampled        linear   at")?;
+    for (label, m, l) in [
+        ("Y min [mm]", y_min, lin.map(|l| l.y_min)),
+        ("Y max [mm]", y_max, lin.map(|l| l.y_max)),
+    ] {
+        if let Some(m) = m {
+            writeln!(
+                w,
+                "  {label:<14} {:>12.3} {:>12}   {}",
+                m.value,
+                dash(l, 3),
+                at(m.point)
+            )?;
+        }
+    }
+    if let Some((m, dir)) = holding_min {
+        let l = dash(lin.and_then(|l| l.holding_force_min), 4);
+        writeln!(
+            w,
+            "  holding min [N]{:>12.4} {:>12}   {} ({dir})",
+            m.value,
+            l,
+            at(m.point)
+        )?;
+    }
+    Ok(())
+}
+
+/// `tolerance --json`: `{"tolerances": [{"param": name, "delta"}], "samples", "objects"}`.
+pub(crate) fn write_box_json(
+    w: &mut dyn Write,
+    tolerances: impl Iterator<Item = (String, f64)>,
+    samples: usize,
+    objects: Vec<serde_json::Value>,
+) -> io::Result<()> {
+    let tolerances: Vec<_> = tolerances
+        .map(|(name, delta)| serde_json::json!({"param": name, "delta": delta}))
+        .collect();
+    json_pretty(
+        w,
+        &serde_json::json!({
+            "tolerances": tolerances,
+            "samples": samples,
+            "objects": objects,
+        }),
+    )
+}
+
+/// `tolerance --csv`: one row per point of every object's box, its values under `names`.
+pub(crate) fn write_box_csv<'a>(
+    w: &mut dyn Write,
+    names: &[String],
+    boxes: impl Iterator<Item = (f64, &'a [crate::analyses::tolerance::Point])>,
+) -> io::Result<()> {
+    let mut c = csv_writer(w);
+    let mut header = vec!["Robj".to_string(), "kind".to_string()];
+    header.extend(names.iter().cloned());
+    header.extend(
+        ["stable_grasp", "reason", "y", "holding_out", "holding_in"]
+            .into_iter()
+            .map(String::from),
+    );
+    c.write_record(&header)?;
+    let opt = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
+    for (robj, points) in boxes {
+        for p in points {
+            let mut row = vec![
+                robj.to_string(),
+                match p.kind {
+                    crate::analyses::tolerance::Kind::Corner => "corner".into(),
+                    crate::analyses::tolerance::Kind::Sample => "sample".into(),
+                },
+            ];
+            row.extend(p.values.iter().map(f64::to_string));
+            row.push(p.stable_grasp.to_string());
+            row.push(p.reason.unwrap_or("").to_string());
+            row.push(opt(p.y));
+            row.push(opt(p.holding_out));
+            row.push(opt(p.holding_in));
+            c.write_record(&row)?;
+        }
+    }
+    c.flush()
+}
+
 /// The values of a tolerance box's point by name (`{"L1": 80.2, ...}`).
 pub(crate) fn box_at(names: &[String], values: &[f64]) -> serde_json::Value {
     serde_json::Value::Object(
@@ -1895,6 +2003,11 @@ impl Report for ToleranceReport<'_> {
             1u64 << self.tolerances.len(),
             self.samples
         )?;
+        let names: Vec<String> = self
+            .tolerances
+            .iter()
+            .map(|t| t.param.to_string())
+            .collect();
         for r in self.results {
             writeln!(w)?;
             writeln!(w, "Robj = {} mm", r.design.robj())?;
@@ -1925,46 +2038,17 @@ impl Report for ToleranceReport<'_> {
                     )?
                 }
             }
-            let at = |i: usize| {
-                self.tolerances
-                    .iter()
-                    .zip(&r.points[i].values)
-                    .map(|(t, v)| format!("{}={v}", t.param))
-                    .collect::<Vec<_>>()
-                    .join(" ")
-            };
-            let lin = r.linear;
-            writeln!(w, "                      sampled        linear   at")?;
-            if let Some(m) = &r.y_min {
-                let l = lin.map_or("-".into(), |l| format!("{:.3}", l.y_min));
-                writeln!(
-                    w,
-                    "  Y min [mm]     {:>12.3} {:>12}   {}",
-                    m.value,
-                    l,
-                    at(m.point)
-                )?;
-            }
-            if let Some(m) = &r.y_max {
-                let l = lin.map_or("-".into(), |l| format!("{:.3}", l.y_max));
-                writeln!(
-                    w,
-                    "  Y max [mm]     {:>12.3} {:>12}   {}",
-                    m.value,
-                    l,
-                    at(m.point)
-                )?;
-            }
-            if let Some((m, dir)) = &r.holding_force_min {
-                let l = dash(lin.and_then(|l| l.holding_force_min), 4);
-                writeln!(
-                    w,
-                    "  holding min [N]{:>12.4} {:>12}   {} ({dir})",
-                    m.value,
-                    l,
-                    at(m.point)
-                )?;
-            }
+            write_worst_cases(
+                w,
+                &names,
+                &r.points,
+                (
+                    r.y_min.as_ref(),
+                    r.y_max.as_ref(),
+                    r.holding_force_min.as_ref(),
+                ),
+                r.linear,
+            )?;
             writeln!(
                 w,
                 "  sensitivities (exact):  dY/dp [mm/unit]  dF_out/dp [N/unit]  dF_in/dp [N/unit]"
@@ -1995,51 +2079,30 @@ impl Report for ToleranceReport<'_> {
     }
 
     fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
-        let tolerances: Vec<_> = self
-            .tolerances
-            .iter()
-            .map(|t| serde_json::json!({"param": t.param.symbol(), "delta": t.delta}))
-            .collect();
         let objects: Vec<_> = self.results.iter().map(|r| self.object_json(r)).collect();
-        json_pretty(
+        write_box_json(
             w,
-            &serde_json::json!({
-                "tolerances": tolerances,
-                "samples": self.samples,
-                "objects": objects,
-            }),
+            self.tolerances
+                .iter()
+                .map(|t| (t.param.symbol().to_string(), t.delta)),
+            self.samples,
+            objects,
         )
     }
 
     fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
-        let mut c = csv_writer(w);
-        let mut header = vec!["Robj".to_string(), "kind".to_string()];
-        header.extend(self.tolerances.iter().map(|t| t.param.symbol().to_string()));
-        header.extend(
-            ["stable_grasp", "reason", "y", "holding_out", "holding_in"]
-                .into_iter()
-                .map(String::from),
-        );
-        c.write_record(&header)?;
-        for r in self.results {
-            for p in &r.points {
-                let mut row = vec![
-                    r.design.robj().to_string(),
-                    match p.kind {
-                        crate::analyses::tolerance::Kind::Corner => "corner".into(),
-                        crate::analyses::tolerance::Kind::Sample => "sample".into(),
-                    },
-                ];
-                row.extend(p.values.iter().map(f64::to_string));
-                row.push(p.stable_grasp.to_string());
-                row.push(p.reason.unwrap_or("").to_string());
-                row.push(opt(p.y));
-                row.push(opt(p.holding_out));
-                row.push(opt(p.holding_in));
-                c.write_record(&row)?;
-            }
-        }
-        c.flush()
+        let names: Vec<String> = self
+            .tolerances
+            .iter()
+            .map(|t| t.param.symbol().to_string())
+            .collect();
+        write_box_csv(
+            w,
+            &names,
+            self.results
+                .iter()
+                .map(|r| (r.design.robj(), r.points.as_slice())),
+        )
     }
 }
 
