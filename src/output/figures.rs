@@ -102,16 +102,16 @@ fn pieces<T>(
     out
 }
 
-/// The line of one paper-form pull-out run on a chart of several: solid where the contact is
-/// on the profile, dashed where the end corner touches, in colour `color`; and its equilibria
+/// One run's line on a pull-out chart of several, either finger form: solid over `on`, dashed
+/// over `off`, labelled `label` ("model" when empty), in colour `color`; and its equilibria
 /// (filled = stable).
-fn pullout_series(label: &str, run: &Pullout, color: usize) -> (Series, Vec<Marker>) {
-    let on = pieces(&run.samples, |s| s.state.on_phalanx(), |s| (s.y, s.force));
-    let off = pieces(
-        &run.samples,
-        |s| s.state == crate::analyses::pullout::PathState::Corner,
-        |s| (s.y, s.force),
-    );
+fn run_line(
+    label: &str,
+    on: Vec<Vec<(f64, f64)>>,
+    off: Vec<Vec<(f64, f64)>>,
+    crossings: &[crate::analyses::pullout::Crossing],
+    color: usize,
+) -> (Series, Vec<Marker>) {
     let label = if label.is_empty() {
         "model".to_string()
     } else {
@@ -124,8 +124,7 @@ fn pullout_series(label: &str, run: &Pullout, color: usize) -> (Series, Vec<Mark
         stroke: Stroke::Solid,
         color,
     };
-    let markers = run
-        .crossings
+    let markers = crossings
         .iter()
         .map(|c| Marker {
             x: c.y,
@@ -135,6 +134,19 @@ fn pullout_series(label: &str, run: &Pullout, color: usize) -> (Series, Vec<Mark
         })
         .collect();
     (series, markers)
+}
+
+/// The line of one paper-form pull-out run on a chart of several: solid where the contact is
+/// on the profile, dashed where the end corner touches, in colour `color`; and its equilibria
+/// (filled = stable).
+fn pullout_series(label: &str, run: &Pullout, color: usize) -> (Series, Vec<Marker>) {
+    let on = pieces(&run.samples, |s| s.state.on_phalanx(), |s| (s.y, s.force));
+    let off = pieces(
+        &run.samples,
+        |s| s.state == crate::analyses::pullout::PathState::Corner,
+        |s| (s.y, s.force),
+    );
+    run_line(label, on, off, &run.crossings, color)
 }
 
 /// The line of one general pull-out run on a chart of several, as [`pullout_series`] draws a
@@ -157,29 +169,7 @@ fn general_pullout_series(
         |s| s.violations.is_empty() && s.state == SampleState::Corner,
         |s| (s.y, s.relaxed.force),
     );
-    let label = if label.is_empty() {
-        "model".to_string()
-    } else {
-        label.to_string()
-    };
-    let series = Series {
-        label,
-        pieces: on,
-        dashed_pieces: off,
-        stroke: Stroke::Solid,
-        color,
-    };
-    let markers = run
-        .crossings
-        .iter()
-        .map(|c| Marker {
-            x: c.y,
-            y: 0.0,
-            filled: c.stable,
-            color,
-        })
-        .collect();
-    (series, markers)
+    run_line(label, on, off, &run.crossings, color)
 }
 
 /// A pull-out chart of the given lines.
