@@ -196,11 +196,25 @@ function readUrl() {
 let timer = null;
 let mapTimer = null;
 
-// Something changed: redraw after a short pause (`drawingOnly`: only the drawn equilibrium).
+// Something changed (`drawingOnly`: only the drawn equilibrium). The first change after a
+// quiet spell is answered at once (a click or an arrow key is one change); the changes that
+// follow within DEBOUNCE_MS of each other (a drag) are coalesced into one update after the
+// last of them, so a drag costs the server two updates, not one per pixel.
+let pending = null; // null: nothing waits; else whether all that waits is drawing-only
 function changed(drawingOnly) {
   state.inputAt = performance.now();
+  const quiet = timer === null;
   clearTimeout(timer);
-  timer = setTimeout(() => update(drawingOnly), DEBOUNCE_MS);
+  if (quiet) update(drawingOnly);
+  else pending = pending === null ? Boolean(drawingOnly) : pending && Boolean(drawingOnly);
+  timer = setTimeout(() => {
+    timer = null;
+    if (pending !== null) {
+      const only = pending;
+      pending = null;
+      update(only);
+    }
+  }, DEBOUNCE_MS);
 }
 
 // GET an API path; resolves to the body (text) or throws the server's message.
