@@ -503,7 +503,8 @@ pub(crate) fn first_touch(fc: &Finger, y: f64) -> Option<f64> {
     let n = 400;
     // The most open θ1 of the grid that touches, should none of them lower V on closing.
     let mut touching = None;
-    for i in (1..n).rev() {
+    let (lo, hi) = reach_range(fc, y, n);
+    for i in (lo..hi).rev() {
         let t = std::f64::consts::PI * i as f64 / n as f64;
         // Out of the distal phalanx's reach from its joint J(θ1) the object touches nothing.
         let (jx, jy) = (-fc.f.l0() + fc.f.l1() * t.cos(), fc.f.l1() * t.sin());
@@ -523,6 +524,39 @@ pub(crate) fn first_touch(fc: &Finger, y: f64) -> Option<f64> {
         }
     }
     touching.or_else(|| limit_theta1(fc, y, std::f64::consts::FRAC_PI_2))
+}
+
+/// The grid indices i in [lo, hi) of `first_touch`'s θ1 = π i / n, 1 <= i < n, that can lie within
+/// the distal phalanx's reach of the object at (0, y): |J(θ1) - O| <= Robj + reach + 1e-6 with
+/// J = (-L0 + L1 cos θ1, L1 sin θ1). Since |J - O|² = L0² + L1² + y² - 2 L1 ρ cos(θ1 - α),
+/// ρ = |(L0, y)|, α = atan2(y, L0), the reach is the θ1-interval |θ1 - α| <= acos(k),
+/// k = (L0² + L1² + y² - R²) / (2 L1 ρ), widened by 1e-6 rad for rounding; the scan tests every
+/// index in it again, so the range only skips indices the test would skip.
+fn reach_range(fc: &Finger, y: f64, n: usize) -> (usize, usize) {
+    let (l0, l1) = (fc.f.l0(), fc.f.l1());
+    let reach = fc.f.robj() + fc.reach + 1e-6;
+    if !(y > 0.0) {
+        // α would leave (0, π) and the interval could wrap: scan everything.
+        return (1, n);
+    }
+    let rho = l0.hypot(y);
+    let k = (l0 * l0 + l1 * l1 + y * y - reach * reach) / (2.0 * l1 * rho);
+    if !(k <= 1.0) {
+        // The object lies beyond the reach for every θ1 (or the numbers are not finite: scan
+        // nothing only when that is certain).
+        return if k.is_finite() { (1, 1) } else { (1, n) };
+    }
+    if k <= -1.0 {
+        return (1, n);
+    }
+    let (alpha, half) = (y.atan2(l0), k.acos());
+    let to_index = |t: f64| t * n as f64 / std::f64::consts::PI;
+    let lo = to_index(alpha - half - 1e-6).ceil().max(1.0);
+    let hi = (to_index(alpha + half + 1e-6).floor() + 1.0).min(n as f64);
+    if lo >= hi {
+        return (1, 1);
+    }
+    (lo as usize, hi as usize)
 }
 
 /// Whether the end corner's push on the object, along O - corner, points toward the line of
@@ -555,6 +589,8 @@ pub(crate) fn sample(fc: &Finger, y: f64, r: Relaxed) -> (Sample, f64) {
     let Some((theta2, touch)) = touching_theta2(fc, theta1, y) else {
         return (no_contact, 0.0);
     };
+    // dV/dθ1 along the contact at the relaxed θ1 (for the stationarity test below).
+    let mut dv = f64::NAN;
     let (theta2, energy, force, slope) = match (r, f.limit()) {
         (Relaxed::Limit(_), Some(ml)) => {
             // θ1(Y) from θ2(θ1, Y) = θ2ML: dθ1/dY = -(∂θ2/∂Y)/(∂θ2/∂θ1), and V = Fa r1 θ1(Y)
@@ -571,15 +607,20 @@ pub(crate) fn sample(fc: &Finger, y: f64, r: Relaxed) -> (Sample, f64) {
         _ => {
             let q = SVector::from([theta1, y]);
             match hessian(|v: SVector<_, 2>| contact_energy(fc, v[0], v[1]), &q) {
-                Some((v, g, h)) => (theta2, v, g[1], -h[(0, 1)] / h[(0, 0)]),
+                Some((v, g, h)) => {
+                    dv = g[0];
+                    (theta2, v, g[1], -h[(0, 1)] / h[(0, 0)])
+                }
                 None => (theta2, f64::NAN, f64::NAN, f64::NAN),
             }
         }
     };
     // A free finger must sit where dV/dθ1 vanishes; one stopped at the edge of the domain
     // (θ1 = 0: flat on the palm) is held by a constraint the model does not describe.
+    // (dV/dθ1 of V(θ1, θ2(θ1, Y)) is the gradient's first entry of the Hessian's evaluation
+    // above: the same quantity as the relaxation's probe, read instead of evaluated again.)
     let stationary = match r {
-        Relaxed::Free(t) => probe(fc, y, t).is_some_and(|p| p.dv.abs() <= 1e-6 * f.fa() * f.r1()),
+        Relaxed::Free(_) => dv.abs() <= 1e-6 * f.fa() * f.r1(),
         _ => true,
     };
     let (state, psi, contact, pinch) = match touch {

@@ -8,6 +8,10 @@ use num_dual::DualNum;
 /// the plain f64 `atan2`, to the bit.
 pub fn atan2<D: DualNum<Primitive = f64>>(y: D, x: D) -> D {
     let value = y.re().atan2(x.re());
+    if D::NDERIV == 0 {
+        // A plain number: nothing to differentiate (and no atan to spend on it).
+        return D::from(value);
+    }
     let base = if x.re().abs() >= y.re().abs() {
         (y / x).atan()
     } else {
