@@ -654,14 +654,8 @@ pub fn try_pullout(f: &Design, opts: &PulloutOptions) -> Result<Pullout> {
 }
 
 /// Whether the path snaps between two neighbouring samples: `a` at `a.0` with the finger `a.1`
-/// and the sample `a.2`, and `b`, the next sample along the path, `step` mm away.
-///
-/// The test: θ1 jumps by more than 0.01 rad plus three times what the slope dθ1/dY on either side
-/// predicts over the step (`slope`, the smaller one: before a fold the slope diverges, after the
-/// jump it is ordinary again), *and* the jump survives bisection: the path followed from `a` is
-/// halved toward the half where θ1 changes most, down to 1e-7 mm, and a snap still jumps there by
-/// more than 5e-3 rad. A kink of the path (the finger leaving or reaching the joint limit) or a
-/// steep but continuous stretch changes θ1 in proportion to the interval and is no snap.
+/// and the sample `a.2`, and `b`, the next sample along the path, `step` mm away
+/// ([`snap_at`]).
 pub(crate) fn snapped(
     fc: &Finger,
     a: (f64, Relaxed, &Sample),
@@ -669,16 +663,40 @@ pub(crate) fn snapped(
     slope: f64,
     step: f64,
 ) -> bool {
+    snap_at(fc, a, b, slope, step).is_some()
+}
+
+/// Where the path snaps between two neighbouring samples, if it does: `a` at `a.0` with the
+/// finger `a.1` and the sample `a.2`, and `b`, the next sample along the path, `step` mm away.
+/// Returns the last position on `a`'s branch before the jump (within 1e-7 mm) with the finger
+/// there.
+///
+/// A candidate is a pair where θ1 jumps by more than 0.01 rad plus three times what the slope
+/// dθ1/dY on either side predicts over the step (`slope`, the smaller one: before a fold the
+/// slope diverges, after the jump it is ordinary again), or where the finger's state changes
+/// (free, limit, corner: a release from the limit may jump in θ2 with little change of θ1). The
+/// candidate is confirmed by bisection: the path followed from `a` is halved toward the half
+/// where θ1 changes most, down to 1e-7 mm, and a snap still jumps there by more than 5e-3 rad.
+/// A kink of the path (the finger leaving or reaching the joint limit, the contact passing the
+/// tip) or a steep but continuous stretch changes θ1 in proportion to the interval and is no
+/// snap.
+pub(crate) fn snap_at(
+    fc: &Finger,
+    a: (f64, Relaxed, &Sample),
+    b: &Sample,
+    slope: f64,
+    step: f64,
+) -> Option<(f64, Relaxed)> {
     let (Some(t0), Some(t1)) = (a.2.theta1, b.theta1) else {
-        return false;
+        return None;
     };
     let smooth = if slope.is_finite() {
         3.0 * slope.abs() * step
     } else {
         0.0
     };
-    if (t1 - t0).abs() <= 0.01 + smooth {
-        return false;
+    if (t1 - t0).abs() <= 0.01 + smooth && a.2.state == b.state {
+        return None;
     }
     let (mut ya, mut ra, mut ta) = (a.0, a.1, t0);
     let (mut yb, mut tb) = (b.y, t1);
@@ -690,7 +708,7 @@ pub(crate) fn snapped(
         let rm = step_to(fc, Some(ra), ym);
         let (Some(tm), Some(tn)) = (rm.theta1(), step_to(fc, Some(rm), yb).theta1()) else {
             // The contact is lost in between: the path ends there, which is no smooth path.
-            return true;
+            return Some((ya, ra));
         };
         if (tm - ta).abs() >= (tn - tm).abs() {
             (yb, tb) = (ym, tm);
@@ -699,10 +717,10 @@ pub(crate) fn snapped(
         }
         if (tb - ta).abs() <= 5e-3 {
             // The larger half already changes θ1 by less than a snap jumps: no jump.
-            return false;
+            return None;
         }
     }
-    (tb - ta).abs() > 5e-3
+    ((tb - ta).abs() > 5e-3).then_some((ya, ra))
 }
 
 /// The snaps of a pull-out run ([`snapped`] between neighbouring samples).

@@ -16,7 +16,7 @@ use std::f64::consts::PI;
 use serde::Serialize;
 
 use crate::analyses::pullout::{
-    Finger, PathState, Relaxed, Sample, contact_energy, relax, sample, snapped, step_to,
+    Finger, PathState, Relaxed, Sample, contact_energy, relax, sample, snap_at, snapped, step_to,
     touching_theta2,
 };
 use crate::error::{Error, Result};
@@ -593,13 +593,25 @@ pub fn walk(f: &Design, grasp: &Equilibrium, direction: Direction) -> Walk {
             let end = branch_end(&fc, (y, r), yn, &past, &mut samples);
             return finish(samples, direction, end, Stop::LostContact);
         }
-        if snapped(&fc, (y, r, &s), &sn, slope.abs().min(sl.abs()), WALK_STEP) {
-            let jump = 0.01 + 3.0 * slope.abs() * WALK_STEP;
-            let past = |t: &Sample| {
-                t.theta1
-                    .is_some_and(|t1| (t1 - s.theta1.unwrap_or(t1)).abs() > jump)
-            };
-            let end = branch_end(&fc, (y, r), yn, &past, &mut samples);
+        if let Some((end, re)) = snap_at(&fc, (y, r, &s), &sn, slope.abs().min(sl.abs()), WALK_STEP)
+        {
+            // The branch ends where the finger jumps, located by the snap's confirmation; the
+            // force may vanish on it first (an unstable equilibrium before the snap).
+            let (se, _) = sample(&fc, end, re);
+            if left && resisting(&se) <= 0.0 {
+                let stop_at = settle(&fc, (y, r, s.force), (end, se.force));
+                let (sz, _) = sample(&fc, stop_at, step_to(&fc, Some(r), stop_at));
+                samples.push(sz);
+                let stop = if sz.state == PathState::Corner {
+                    Stop::CornerEquilibrium
+                } else {
+                    Stop::UnstableEquilibrium
+                };
+                return finish(samples, direction, stop_at, stop);
+            }
+            if end != y {
+                samples.push(se);
+            }
             return finish(samples, direction, end, Stop::Snap);
         }
         if left && resisting(&sn) <= 0.0 {

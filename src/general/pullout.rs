@@ -534,6 +534,190 @@ fn finish(
     }
 }
 
+/// Iterations of one relaxation along a path (as the pull-out run's sub-steps).
+pub(crate) const STEP_ITERATIONS: usize = 2_000;
+
+/// The constraints of a relaxed finger, to relax the next position from.
+pub(crate) fn keys(r: &Relaxed) -> Vec<Active> {
+    r.active.iter().map(|a| a.0).collect()
+}
+
+/// The sample of the finger relaxed at `y`: its state and what the model does not describe,
+/// as [`crate::general::pullout::general_pullout`] records them.
+pub(crate) fn sample(f: &GeneralDesign, y: f64, r: Relaxed) -> GeneralSample {
+    let mut violations = Vec::new();
+    if r.stop != Stop::Converged {
+        violations.push("not_converged".to_string());
+    }
+    violations.extend(overlaps(f, &r, y));
+    GeneralSample {
+        y,
+        state: state_of(f, &r),
+        relaxed: r,
+        violations,
+    }
+}
+
+/// Move the finger from sample `s` to object position `y` (a step of at most
+/// [`crate::analyses::quality::WALK_STEP`]): one relaxation from where it was.
+pub(crate) fn step_to(f: &GeneralDesign, s: &GeneralSample, y: f64) -> GeneralSample {
+    let mut r = relax(f, y, &s.relaxed.angles, &&keys(&s.relaxed), STEP_ITERATIONS);
+    // The relaxation switches a profile contact whose foot has passed the profile's end to the
+    // end corner at its next iteration; one that converged just past the end is relaxed again
+    // (on the extended arc or line the force is not the model's).
+    // A corner contact whose profile foot lies within the profile, by less than the
+    // relaxation's overlap tolerance (just before the kink where the contact passes the tip),
+    // is the profile's contact: relaxed again on the profile.
+    for _ in 0..3 {
+        let inside = corners_inside(f, &r, y);
+        if !past_end(f, &r, y) && inside.is_empty() {
+            break;
+        }
+        let active: Vec<Active> = keys(&r)
+            .into_iter()
+            .map(|a| match a {
+                Active::Contact(Candidate::Corner(i)) if inside.contains(&i) => {
+                    Active::Contact(Candidate::Profile(i))
+                }
+                a => a,
+            })
+            .collect();
+        r = relax(f, y, &r.angles, &active, STEP_ITERATIONS);
+    }
+    sample(f, y, r)
+}
+
+/// The phalanges whose end corner touches while the profile's foot lies strictly within the
+/// profile.
+fn corners_inside(f: &GeneralDesign, r: &Relaxed, y: f64) -> Vec<usize> {
+    let (joints, phis) = chain(f, &r.angles);
+    r.touching()
+        .iter()
+        .filter_map(|c| match *c {
+            Candidate::Corner(i) => {
+                let p = &f.phalanges[i];
+                let (s, psi) = profile_position(f, i, joints[i], phis[i], y);
+                let inside = match (psi, p.end_angle()) {
+                    (Some(psi), Some(end)) => psi > 0.0 && psi < end,
+                    _ => s > 0.0 && s < p.length,
+                };
+                inside.then_some(i)
+            }
+            _ => None,
+        })
+        .collect()
+}
+
+/// Whether a profile contact's foot lies beyond the profile's far end.
+fn past_end(f: &GeneralDesign, r: &Relaxed, y: f64) -> bool {
+    let (joints, phis) = chain(f, &r.angles);
+    r.touching().iter().any(|c| match *c {
+        Candidate::Profile(i) => {
+            let p = &f.phalanges[i];
+            let (s, psi) = profile_position(f, i, joints[i], phis[i], y);
+            match (psi, p.end_angle()) {
+                (Some(psi), Some(end)) => psi > end,
+                _ => s > p.length,
+            }
+        }
+        _ => false,
+    })
+}
+
+/// Finest length of a sub-step of [`follow`] (mm): the end of a branch is located to it.
+pub const BRANCH_TOL: f64 = 1e-4;
+
+/// Largest change of any joint angle over one accepted sub-step longer than [`BRANCH_TOL`]
+/// (rad): a larger change is looked at more closely (the sub-step halved). It only decides where
+/// [`follow`] subdivides, never whether the branch ends.
+const LOOK: f64 = 0.01;
+
+/// Two relaxations that end within this of each other (rad, every joint) found the same local
+/// minimum: the relaxation stops within about 1e-10 rad of it, distinct minima lie far apart.
+const SAME: f64 = 1e-5;
+
+/// How [`follow`] ends.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Follow {
+    /// The branch reaches the target position: the finger there, on the branch.
+    Continued(GeneralSample),
+    /// The branch ends before the target: `end` is its last sample (to [`BRANCH_TOL`]), `after`
+    /// the finger relaxed from it [`BRANCH_TOL`] or less further on, in another state (the finger
+    /// snapped, lost the object, or could not be relaxed).
+    Ended {
+        /// The last sample on the branch.
+        end: GeneralSample,
+        /// Where the finger went just past it.
+        after: GeneralSample,
+    },
+}
+
+/// Whether relaxing from `s` to `t`'s position and back is one branch of local minima: `t`
+/// converged and touches, and the finger relaxed from `t` back at `s`'s position returns to `s`
+/// (the same local minimum). Along a branch, smooth or with a kink where a constraint becomes
+/// active or is released (the distal phalanx leaving its limit), the minimum is unique near the
+/// path and the return retraces it. Past the end of a branch (a fold, where the minimum merges
+/// with a saddle and disappears, or a release the relaxation cannot follow) the finger jumps to
+/// another minimum, which still exists a little back (the two states coexist there): the return
+/// stays in it.
+fn retraces(f: &GeneralDesign, s: &GeneralSample, t: &GeneralSample) -> bool {
+    if t.relaxed.stop != Stop::Converged || t.state == SampleState::NoContact {
+        return false;
+    }
+    let back = step_to(f, t, s.y);
+    back.relaxed.stop == Stop::Converged
+        && back
+            .relaxed
+            .angles
+            .iter()
+            .zip(&s.relaxed.angles)
+            .all(|(a, b)| (a - b).abs() <= SAME)
+}
+
+/// Follow the branch of the relaxed path from sample `s` (a local minimum) to object position
+/// `y`: the one rule by which a walk, a pull-out run and a release tell a snap from a smooth or
+/// kinked path. Sub-steps start at the whole distance; a sub-step is accepted when it
+/// [`retraces`] (and, longer than [`BRANCH_TOL`], changes no angle by more than [`LOOK`] rad),
+/// and halved otherwise; after an accepted one the next is twice as long. The branch ends where a
+/// sub-step of [`BRANCH_TOL`] does not retrace: a snap confirmed at that resolution, not read off
+/// the size of a jump between samples.
+pub fn follow(f: &GeneralDesign, s: &GeneralSample, y: f64) -> Follow {
+    let mut s = s.clone();
+    let mut h = y - s.y;
+    // A branch whose end is approached by ever shorter sub-steps (a fold) is cut off after this
+    // many; each is one relaxation there and one back.
+    for _ in 0..2_000 {
+        let remaining = y - s.y;
+        if remaining.abs() < 1e-12 {
+            return Follow::Continued(s);
+        }
+        let last = h.abs() >= remaining.abs();
+        if last {
+            h = remaining;
+        }
+        let target = if last { y } else { s.y + h };
+        let t = step_to(f, &s, target);
+        let fine = h.abs() <= BRANCH_TOL;
+        let moved = t
+            .relaxed
+            .angles
+            .iter()
+            .zip(&s.relaxed.angles)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        if (fine || moved <= LOOK) && retraces(f, &s, &t) {
+            s = t;
+            h *= 2.0;
+            continue;
+        }
+        if fine {
+            return Follow::Ended { end: s, after: t };
+        }
+        h *= 0.5;
+    }
+    let after = step_to(f, &s, y);
+    Follow::Ended { end: s, after }
+}
+
 /// The open hand: every joint at its upper bound, else at its rest angle within its bounds;
 /// the proximal joint, unbounded, nearly flat outward (θ1 just below π).
 pub fn open_configuration(f: &GeneralDesign) -> Vec<f64> {

@@ -25,16 +25,14 @@ use crate::general::equilibria::{
     BoundKind, GeneralEquilibrium, find_general_equilibria, gap_derivatives, tangent_basis, torques,
 };
 use crate::general::model::{
-    Candidate, chain, corner_point, energy, joint_domain, profile_distance, profile_position, rot,
+    Candidate, chain, corner_point, energy, joint_domain, profile_distance, rot,
 };
 use crate::general::pullout::{
-    Active, GeneralSample, Relaxed, SampleState, Stop as RelaxStop, open_configuration, overlaps,
-    relax, state_of,
+    Active, Follow, GeneralSample, Relaxed, STEP_ITERATIONS, SampleState, Stop as RelaxStop,
+    follow, open_configuration, relax, sample, step_to,
 };
 use crate::numerics::optimize::golden_max;
 
-/// Iterations of one relaxation along a path (as the general pull-out's sub-steps).
-const STEP_ITERATIONS: usize = 2_000;
 /// Iterations of the relaxation after the finger has closed onto the object.
 const CLOSE_ITERATIONS: usize = 20_000;
 
@@ -57,92 +55,6 @@ fn bad(option: &str, value: impl std::fmt::Display, reason: &str) -> Error {
         value: value.to_string(),
         reason: reason.into(),
     }
-}
-
-/// The constraints of a relaxed finger, to relax the next position from.
-fn keys(r: &Relaxed) -> Vec<Active> {
-    r.active.iter().map(|a| a.0).collect()
-}
-
-/// The sample of the finger relaxed at `y`: its state and what the model does not describe,
-/// as [`crate::general::pullout::general_pullout`] records them.
-fn sample(f: &GeneralDesign, y: f64, r: Relaxed) -> GeneralSample {
-    let mut violations = Vec::new();
-    if r.stop != RelaxStop::Converged {
-        violations.push("not_converged".to_string());
-    }
-    violations.extend(overlaps(f, &r, y));
-    GeneralSample {
-        y,
-        state: state_of(f, &r),
-        relaxed: r,
-        violations,
-    }
-}
-
-/// Move the finger from sample `s` to object position `y` (a step of at most [`WALK_STEP`]).
-fn step_to(f: &GeneralDesign, s: &GeneralSample, y: f64) -> GeneralSample {
-    let mut r = relax(f, y, &s.relaxed.angles, &keys(&s.relaxed), STEP_ITERATIONS);
-    // The relaxation switches a profile contact whose foot has passed the profile's end to the
-    // end corner at its next iteration; one that converged just past the end is relaxed again
-    // (on the extended arc or line the force is not the model's).
-    // A corner contact whose profile foot lies within the profile, by less than the
-    // relaxation's overlap tolerance (just before the kink where the contact passes the tip),
-    // is the profile's contact: relaxed again on the profile.
-    for _ in 0..3 {
-        let inside = corners_inside(f, &r, y);
-        if !past_end(f, &r, y) && inside.is_empty() {
-            break;
-        }
-        let active: Vec<Active> = keys(&r)
-            .into_iter()
-            .map(|a| match a {
-                Active::Contact(Candidate::Corner(i)) if inside.contains(&i) => {
-                    Active::Contact(Candidate::Profile(i))
-                }
-                a => a,
-            })
-            .collect();
-        r = relax(f, y, &r.angles, &active, STEP_ITERATIONS);
-    }
-    sample(f, y, r)
-}
-
-/// The phalanges whose end corner touches while the profile's foot lies strictly within the
-/// profile.
-fn corners_inside(f: &GeneralDesign, r: &Relaxed, y: f64) -> Vec<usize> {
-    let (joints, phis) = chain(f, &r.angles);
-    r.touching()
-        .iter()
-        .filter_map(|c| match *c {
-            Candidate::Corner(i) => {
-                let p = &f.phalanges[i];
-                let (s, psi) = profile_position(f, i, joints[i], phis[i], y);
-                let inside = match (psi, p.end_angle()) {
-                    (Some(psi), Some(end)) => psi > 0.0 && psi < end,
-                    _ => s > 0.0 && s < p.length,
-                };
-                inside.then_some(i)
-            }
-            _ => None,
-        })
-        .collect()
-}
-
-/// Whether a profile contact's foot lies beyond the profile's far end.
-fn past_end(f: &GeneralDesign, r: &Relaxed, y: f64) -> bool {
-    let (joints, phis) = chain(f, &r.angles);
-    r.touching().iter().any(|c| match *c {
-        Candidate::Profile(i) => {
-            let p = &f.phalanges[i];
-            let (s, psi) = profile_position(f, i, joints[i], phis[i], y);
-            match (psi, p.end_angle()) {
-                (Some(psi), Some(end)) => psi > end,
-                _ => s > p.length,
-            }
-        }
-        _ => false,
-    })
 }
 
 fn touches(s: &GeneralSample) -> bool {
@@ -505,46 +417,12 @@ fn at_grasp(f: &GeneralDesign, grasp: &GeneralEquilibrium) -> GeneralSample {
     sample(f, grasp.y, r)
 }
 
-/// Whether the finger jumps from `a` to `b` (`step` mm apart) by more than the smooth path
-/// allows: some joint that rests on no bound at either end moves by more than 0.01 rad plus
-/// three times what the path's rate predicts, the rate the smaller of |dθj/dY| at `a` and at
-/// `b` (the paper path's snap rule on θ1, on every joint; a joint that leaves or reaches its
-/// bound on the way changes its rate without a snap).
-fn jumps(a: &GeneralSample, b: &GeneralSample, rate: &[f64], step: f64) -> bool {
-    (0..a.relaxed.angles.len()).any(|j| {
-        !on_bound(a, j)
-            && !on_bound(b, j)
-            && (b.relaxed.angles[j] - a.relaxed.angles[j]).abs() > 0.01 + 3.0 * rate[j] * step
-    })
-}
-
-fn on_bound(s: &GeneralSample, j: usize) -> bool {
-    s.relaxed
-        .active
-        .iter()
-        .any(|(a, _)| matches!(a, Active::Bound(k, _) if *k == j))
-}
-
-/// |dθj/dY| per joint at a sample along the walk (rad/mm): a probe 0.01 mm further in
-/// direction `sgn`.
-fn rate_at(f: &GeneralDesign, s: &GeneralSample, sgn: f64) -> Vec<f64> {
-    let h = 0.01;
-    let p = step_to(f, s, s.y + sgn * h);
-    s.relaxed
-        .angles
-        .iter()
-        .zip(&p.relaxed.angles)
-        .map(|(x, y)| (y - x).abs() / h)
-        .collect()
-}
-
 /// Walk from the grasp in one direction along its branch of the path, until the force (in that
 /// direction's sense: F out, -F in) vanishes, the finger snaps, the object reaches the palm or
 /// the contact is lost.
 pub fn walk(f: &GeneralDesign, grasp: &GeneralEquilibrium, direction: Direction) -> GeneralWalk {
     let sgn = sign(direction);
     let first = at_grasp(f, grasp);
-    let mut rate = rate_at(f, &first, sgn);
     let mut samples = vec![first];
     let limit = y_max(f);
     let resisting = |s: &GeneralSample| sgn * s.relaxed.force;
@@ -553,6 +431,15 @@ pub fn walk(f: &GeneralDesign, grasp: &GeneralEquilibrium, direction: Direction)
         samples,
         end,
         stop,
+    };
+    // What a branch that ends (`after`, the finger just past its end) ends in: a snap to another
+    // state the model describes, else the object is lost.
+    let ends_in = |after: &GeneralSample| {
+        if modelled(f, after) {
+            Stop::Snap
+        } else {
+            Stop::LostContact
+        }
     };
     // Leave the equilibrium first: the resisting force is zero there.
     let mut left = false;
@@ -569,37 +456,42 @@ pub fn walk(f: &GeneralDesign, grasp: &GeneralEquilibrium, direction: Direction)
         if yn > limit {
             return finish(samples, y, Stop::LostContact);
         }
-        let sn = step_to(f, &s, yn);
-        let rate_n = rate_at(f, &sn, sgn);
-        let smaller: Vec<f64> = rate.iter().zip(&rate_n).map(|(a, b)| a.min(*b)).collect();
-        if !left
-            && (!modelled(f, &sn) || resisting(&sn) <= 0.0 || jumps(&s, &sn, &smaller, WALK_STEP))
-        {
+        // The branch toward yn ([`follow`]): `sn` is the finger at yn, or at the branch's end.
+        let (sn, after) = match follow(f, &s, yn) {
+            Follow::Continued(t) => (t, None),
+            Follow::Ended { end, after } => (end, Some(after)),
+        };
+        if !left && (!modelled(f, &sn) || resisting(&sn) <= 0.0 || after.is_some()) {
             // The first step already lies past the grasp's resisting part (shorter than a step:
             // a grasp near the end of its branch) or past its end: start it [`LEAVE_STEP`] from
             // the grasp, as the paper finger's walk does, and step on from there. Where the
             // grasp resists nothing even that close, its branch ends at the grasp.
-            let sd = step_to(f, &s, y + sgn * LEAVE_STEP);
+            let sd = match follow(f, &s, y + sgn * LEAVE_STEP) {
+                Follow::Continued(t) => t,
+                Follow::Ended { end, after } => {
+                    let at = end.y;
+                    let stop = ends_in(&after);
+                    if end.y != y {
+                        samples.push(end);
+                    }
+                    return finish(samples, at, stop);
+                }
+            };
             if !(modelled(f, &sd) && resisting(&sd) > 0.0) {
                 return finish(samples, y, Stop::UnstableEquilibrium);
             }
-            rate = rate_at(f, &sd, sgn);
             samples.push(sd);
             left = true;
             continue;
         }
         if !modelled(f, &sn) {
             let past = |t: &GeneralSample| !modelled(f, t);
-            let end = branch_end(f, &s, yn, &past, &mut samples);
+            let end = branch_end(f, &s, sn.y, &past, &mut samples);
             return finish(samples, end, Stop::LostContact);
         }
-        if jumps(&s, &sn, &smaller, WALK_STEP) {
-            let past = |t: &GeneralSample| jumps(&s, t, &smaller, WALK_STEP);
-            let end = branch_end(f, &s, yn, &past, &mut samples);
-            return finish(samples, end, Stop::Snap);
-        }
         if left && resisting(&sn) <= 0.0 {
-            let end = settle(f, &s, yn);
+            // The force vanishes on the branch (before its end, if it ends within the step).
+            let end = settle(f, &s, sn.y);
             let se = step_to(f, &s, end);
             let corner = se
                 .relaxed
@@ -615,7 +507,13 @@ pub fn walk(f: &GeneralDesign, grasp: &GeneralEquilibrium, direction: Direction)
             return finish(samples, end, stop);
         }
         left = true;
-        rate = rate_n;
+        if let Some(after) = after {
+            let end = sn.y;
+            if end != y {
+                samples.push(sn);
+            }
+            return finish(samples, end, ends_in(&after));
+        }
         samples.push(sn);
     }
 }
