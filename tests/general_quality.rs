@@ -13,10 +13,13 @@ use std::path::Path;
 use stablegrasp::analyses::pullout::PulloutOptions;
 use stablegrasp::analyses::quality as fast;
 use stablegrasp::general::equilibria::GeneralEquilibrium;
-use stablegrasp::general::pullout::{GeneralPullout, SampleState, general_pullout};
+use stablegrasp::general::model::Candidate;
+use stablegrasp::general::pullout::{
+    Active, GeneralPullout, SampleState, general_pullout, open_configuration, relax,
+};
 use stablegrasp::general::quality::{self as gq, Direction, Outcome, Stop};
 use stablegrasp::general::{GeneralDesign, find_general_equilibria};
-use stablegrasp::{Design, Equilibrium, find_equilibria};
+use stablegrasp::{Design, Equilibrium, find_equilibria, paper};
 
 fn design(sets: &[&str]) -> Design {
     Design::from_sources(None, sets).unwrap()
@@ -64,63 +67,229 @@ fn general_grasp(g: &GeneralDesign, e: &Equilibrium) -> GeneralEquilibrium {
         .unwrap_or_else(|| panic!("no general grasp at Y = {}", e.y))
 }
 
-/// Every measure of every stable grasp of `d`, general against the fast path.
-fn agree(d: &Design) -> usize {
+/// The measures read off the walks (start-independent): holding force (its size, where it peaks,
+/// where and why the branch ends), barrier (its size, the escape point, why) and stiffness.
+fn walks_agree(want: &fast::Quality, got: &gq::Quality, ctx: &str) {
+    for (a, b) in [
+        (want.holding_force.out, got.holding_force.out),
+        (want.holding_force.inward, got.holding_force.inward),
+    ] {
+        assert!(close_rel(a.force, b.force, 1e-4, 1e-9), "force: {ctx}");
+        assert!((a.y - b.y).abs() <= 0.02, "peak position: {ctx}");
+        assert_eq!(a.stop, b.stop, "stop: {ctx}");
+        assert!((a.end - b.end).abs() <= 0.02, "branch end: {ctx}");
+    }
+    for (a, b) in [
+        (want.barrier.out, got.barrier.out),
+        (want.barrier.inward, got.barrier.inward),
+    ] {
+        assert!(close_rel(a.energy, b.energy, 1e-4, 1e-7), "barrier: {ctx}");
+        assert!((a.y - b.y).abs() <= 0.02, "escape point: {ctx}");
+        assert_eq!(a.stop, b.stop, "barrier stop: {ctx}");
+    }
+    assert!(
+        close_rel(want.stiffness, got.stiffness, 1e-6, 1e-12),
+        "stiffness: {ctx}"
+    );
+}
+
+/// Why a basin end of the general form (closing from `start`) differs from the paper form's
+/// (closing from the upright hand, opened wider where the object does not fit it,
+/// `fast::Start::open_at`), checked at Y0 just beyond the nearer end, inside the other form's
+/// basin: either the general start overlaps the object there (the paper form's hand opens
+/// wider), or two finger states coexist there: the two closings land in different local minima
+/// of V, both minima of the general model (the general relaxation started at the paper form's
+/// landing stays there), and one of them ends in the grasp, the other does not (the nearer end
+/// is then bounded by a snap between finger states); or one form's model cannot follow the
+/// closing there: the paper's finger has no contact on its proximal phalanx, and a general
+/// release whose relaxation does not converge ends the general basin as `not_converged`; or,
+/// from the default start (the hand flat open), the general finger closes past the object where
+/// the upright hand touches it.
+/// Returns the reason.
+fn basin_end_explained(
+    d: &Design,
+    g: &GeneralDesign,
+    start: &[f64],
+    e: &Equilibrium,
+    ends: (fast::BasinEnd, fast::BasinEnd),
+    sgn: f64,
+    ctx: &str,
+) -> &'static str {
+    let (want, got) = ends;
+    if (want.y - got.y).abs() <= 0.02 {
+        assert_eq!(want.mechanism, got.mechanism, "{ctx}");
+        return "agrees";
+    }
+    let general_nearer = (got.y - e.y).abs() < (want.y - e.y).abs();
+    let (nearer, other) = if general_nearer {
+        (got, want)
+    } else {
+        (want, got)
+    };
+    for off in [0.011, 0.02, 0.05, 0.1, 0.2] {
+        let y0 = nearer.y + sgn * off;
+        if (y0 - other.y) * sgn >= 0.0 {
+            break;
+        }
+        if gq::check_close(g, y0, start).is_err() {
+            let wide = fast::Start::open_at(d, y0).expect("the paper form's hand opens");
+            assert!(wide.theta1 > fast::Start::open(d).theta1, "{ctx}");
+            assert!(general_nearer, "{ctx}");
+            return "start_overlaps";
+        }
+        let (a, b) = (fast::close(d, y0, None), gq::close(g, y0, Some(start)));
+        if let Err(err) = &a {
+            // The paper's model has no contact on the proximal phalanx: its closing stops where
+            // that phalanx reaches the object first; the general one follows the power grasp.
+            assert!(
+                err.to_string()
+                    .contains("proximal phalanx reaches the object first"),
+                "{err}: {ctx}"
+            );
+            assert!(!general_nearer, "{ctx}");
+            return "paper_proximal_contact";
+        }
+        if let Err(err) = &b {
+            // The general release cannot be followed there (its relaxation does not converge):
+            // the general basin is known up to there only, and says so.
+            assert!(err.to_string().contains("did not converge"), "{err}: {ctx}");
+            assert!(
+                general_nearer && nearer.mechanism == "not_converged",
+                "{ctx}"
+            );
+            return "general_not_converged";
+        }
+        let (Ok(a), Ok(b)) = (a, b) else {
+            unreachable!()
+        };
+        if b.path.is_empty() && !a.path.is_empty() {
+            // From a start other than the paper's the general finger closes past the object
+            // (it never touches it, or slides off before it settles), where the upright hand
+            // touches it on the profile.
+            assert!(start != paper_start(d).as_slice(), "{ctx}");
+            assert_eq!(b.outcome, Outcome::Escaped, "{ctx}");
+            assert!(general_nearer, "{ctx}");
+            return "general_closes_past";
+        }
+        let in_grasp = |o: Outcome| matches!(o, Outcome::Grasp(y) if (y - e.y).abs() < 1e-3);
+        if in_grasp(a.outcome) == in_grasp(b.outcome) {
+            continue;
+        }
+        let (Some(pa), Some(pb)) = (a.path.first(), b.path.first()) else {
+            continue;
+        };
+        let fa = [pa.theta1.unwrap(), pa.theta2.unwrap()];
+        let fb = &pb.relaxed.angles;
+        assert!(
+            fa.iter().zip(fb).any(|(x, y)| (x - y).abs() > 1e-3),
+            "Y0 = {y0}: the same landing {fa:?} {fb:?} and different outcomes: {ctx}"
+        );
+        let touching = [Active::Contact(Candidate::Profile(1))];
+        let r = relax(g, y0, &fa, &touching, 20_000);
+        assert!(
+            r.angles.iter().zip(&fa).all(|(x, y)| (x - y).abs() < 1e-6),
+            "Y0 = {y0}: the paper form's landing {fa:?} is no minimum of the general model ({:?}): {ctx}",
+            r.angles
+        );
+        assert_eq!(nearer.mechanism, "snap", "{ctx}");
+        return "two_states";
+    }
+    panic!("basin ends differ without a reason found: {ctx}");
+}
+
+/// Every measure of every stable grasp of `d`, the general form against the paper fast path,
+/// closing from the paper's start (`fast::Start::open`) and from the general default start
+/// (`open_configuration`, θ1 just below π). Returns the grasps compared and the reasons of the
+/// basin ends that differ.
+fn cross_form(d: &Design) -> (usize, Vec<&'static str>) {
     let g = GeneralDesign::from_paper(d);
-    let mut n = 0;
-    for e in find_equilibria(d)
+    let paper: Vec<Equilibrium> = find_equilibria(d)
         .into_iter()
         .filter(Equilibrium::is_stable_grasp)
+        .collect();
+    // The general form finds the same grasps, and power grasps on the palm besides (a contact
+    // the paper's finger model does not have).
+    for ge in find_general_equilibria(&g)
+        .into_iter()
+        .filter(gq::is_stable_grasp)
     {
-        let ge = general_grasp(&g, &e);
-        let want = fast::quality(d, &e);
-        let got = gq::quality_from(&g, &ge, &paper_start(d));
-        let ctx = format!("{d:?} at Y = {}:\n fast {want:?}\n general {got:?}", e.y);
-        for (a, b) in [
-            (want.holding_force.out, got.holding_force.out),
-            (want.holding_force.inward, got.holding_force.inward),
-        ] {
-            assert!(close_rel(a.force, b.force, 1e-4, 1e-9), "force: {ctx}");
-            assert_eq!(a.stop, b.stop, "stop: {ctx}");
-            assert!((a.end - b.end).abs() <= 0.02, "branch end: {ctx}");
-        }
-        for (a, b) in [
-            (want.barrier.out, got.barrier.out),
-            (want.barrier.inward, got.barrier.inward),
-        ] {
-            assert!(close_rel(a.energy, b.energy, 1e-4, 1e-7), "barrier: {ctx}");
-        }
         assert!(
-            close_rel(want.stiffness, got.stiffness, 1e-6, 1e-12),
-            "stiffness: {ctx}"
+            gq::at_palm(&g, ge.y) || paper.iter().any(|e| (e.y - ge.y).abs() < 1e-6),
+            "{d:?}: a general grasp at {} the paper form lacks",
+            ge.y
         );
-        assert!(
-            (want.basin.hi.y - got.basin.hi.y).abs() <= 0.02,
-            "basin hi: {ctx}"
-        );
-        assert_eq!(want.basin.hi.mechanism, got.basin.hi.mechanism, "{ctx}");
-        // The lower end: see `fig5_lower_basin_end`.
-        assert!(
-            (want.basin.lo.y - got.basin.lo.y).abs() <= 0.1,
-            "basin lo: {ctx}"
-        );
-        assert_eq!(want.basin.lo.mechanism, got.basin.lo.mechanism, "{ctx}");
-        n += 1;
     }
-    n
+    let mut reasons = Vec::new();
+    for e in &paper {
+        let ge = general_grasp(&g, e);
+        let want = fast::quality(d, e);
+        let starts = [paper_start(d).to_vec(), open_configuration(&g)];
+        for start in &starts {
+            let got = gq::quality_from(&g, &ge, start);
+            let ctx = format!(
+                "{d:?} at Y = {}, start {start:?}:\n fast {want:?}\n general {got:?}",
+                e.y
+            );
+            walks_agree(&want, &got, &ctx);
+            for (ends, sgn) in [
+                ((want.basin.lo, got.basin.lo), -1.0),
+                ((want.basin.hi, got.basin.hi), 1.0),
+            ] {
+                reasons.push(basin_end_explained(d, &g, start, e, ends, sgn, &ctx));
+            }
+        }
+    }
+    (paper.len(), reasons)
 }
 
 #[test]
-fn the_paper_finger_agrees_with_the_fast_path_on_fig5_and_table3() {
-    let mut n = agree(&design(&["theta2_ml=0.7853981633974483"]));
-    for sets in [
-        ["theta2_ml=0.78", "Robj=40"],
-        ["theta2_ml=0.78", "Rph=90"],
-        ["theta2_ml=0.78", "Robj=30"],
-    ] {
-        n += agree(&design(&sets));
+fn the_paper_finger_agrees_with_the_fast_path_on_fig5_at_robj_20_30_40() {
+    let mut n = 0;
+    for robj in ["Robj=20", "Robj=30", "Robj=40"] {
+        let (k, reasons) = cross_form(&design(&[robj]));
+        eprintln!("Fig. 5 {robj}: {reasons:?}");
+        assert_eq!(k, 1, "{robj}: the stable grasp against the limit");
+        n += k;
     }
-    assert!(n >= 4, "{n} grasps compared");
+    assert_eq!(n, 3);
+}
+
+#[test]
+fn the_paper_finger_agrees_with_the_fast_path_on_every_table3_cell() {
+    let mut n = 0;
+    let mut reasons = Vec::new();
+    for row in paper::TABLE_III {
+        for cell in row.cells {
+            let d = design(&[
+                &format!("Rph={}", row.rph),
+                &format!("r1={}", row.r1),
+                &format!("Robj={}", cell.robj),
+                &format!("theta2_ml={}", paper::THETA2_ML_EXPERIMENTS),
+            ]);
+            let (k, r) = cross_form(&d);
+            // A cell with a calculated position has its grasp in both forms, a "-" none.
+            assert_eq!(k, cell.calculated.is_some() as usize, "{d:?}");
+            n += k;
+            reasons.extend(r);
+        }
+    }
+    eprintln!("Table III basin ends: {reasons:?}");
+    assert_eq!(n, 11);
+    // Most ends agree; the others are explained (an upright start that overlaps large objects,
+    // or two coexisting finger states near 112 mm).
+    let agree = reasons.iter().filter(|r| **r == "agrees").count();
+    assert!(agree >= reasons.len() / 2, "{reasons:?}");
+}
+
+#[test]
+fn the_paper_finger_agrees_with_the_fast_path_on_figs_4_and_6() {
+    // Fig. 4 (no limit): one unstable equilibrium, no stable grasp in either form.
+    let (k, _) = cross_form(&design(&["theta2_ml=none"]));
+    assert_eq!(k, 0);
+    // Fig. 6 (spring K = 70, θ20 = 0.40, no limit): the stable grasp at 153.6 mm.
+    let (k, reasons) = cross_form(&design(&["theta2_ml=none", "K=70", "theta2_0=0.40"]));
+    assert_eq!(k, 1);
+    eprintln!("Fig. 6: {reasons:?}");
 }
 
 /// A small deterministic generator (xorshift) for random designs.
@@ -136,10 +305,14 @@ impl Rng {
 
 #[test]
 fn the_paper_finger_agrees_with_the_fast_path_on_random_designs() {
+    // Includes the design whose inward branch ends in a release from the limit that the
+    // relaxation cannot follow (Rph = 183.9, Robj = 31.8: a snap at 122.620 mm where θ2 jumps by
+    // 0.028 rad and θ1 by only 0.009; the free state coexists up to 122.625 mm).
     let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
     let mut n = 0;
     let mut tries = 0;
-    while n < 4 && tries < 60 {
+    let mut reasons = Vec::new();
+    while n < 6 && tries < 80 {
         tries += 1;
         let sets = [
             format!("Rph={}", 80.0 + 120.0 * rng.next()),
@@ -150,9 +323,12 @@ fn the_paper_finger_agrees_with_the_fast_path_on_random_designs() {
         let Ok(d) = Design::from_sources(None, &sets) else {
             continue;
         };
-        n += agree(&d);
+        let (k, r) = cross_form(&d);
+        n += k;
+        reasons.extend(r);
     }
-    assert!(n >= 4, "{n} grasps compared in {tries} designs");
+    eprintln!("random designs' basin ends: {reasons:?}");
+    assert!(n >= 6, "{n} grasps compared in {tries} designs");
 }
 
 #[test]
@@ -575,5 +751,128 @@ fn a_resisting_part_shorter_than_a_step_is_walked() {
         close_rel(h.out.force, m, 5e-3, 1e-5) && h.out.force >= m - 1e-9,
         "{:?} vs the pull-out's {m}",
         h.out
+    );
+}
+
+/// The largest change of any joint angle between neighbouring samples of a run, and where.
+fn largest_jump(p: &GeneralPullout) -> (f64, f64) {
+    p.samples
+        .windows(2)
+        .map(|w| {
+            let d = w[0]
+                .relaxed
+                .angles
+                .iter()
+                .zip(&w[1].relaxed.angles)
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            (d, w[1].y)
+        })
+        .fold((0.0, f64::NAN), |a, b| if b.0 > a.0 { b } else { a })
+}
+
+#[test]
+fn a_kink_where_the_finger_leaves_its_limit_is_no_snap() {
+    // Issue 12's disagreement: Fig. 5's finger at Robj = 40 (θ2ML = π/4), the grasp at 160.17 mm.
+    // Pushed in, the distal phalanx leaves its limit at 125.02 mm onto a steep free branch; the
+    // general walk called that a snap and gave an inward barrier of 12.008 N·mm. A pull-out in
+    // 0.001 mm steps (plain relaxations, no snap rule) from the grasp down is continuous there
+    // (no angle changes by 1e-3 rad between samples) and V rises by the barrier up to the
+    // unstable free equilibrium at 114.64 mm, the integral of F dY.
+    let d = design(&["Robj=40"]);
+    let g = GeneralDesign::from_paper(&d);
+    let e = find_equilibria(&d)
+        .into_iter()
+        .find(Equilibrium::is_stable_grasp)
+        .unwrap();
+    let ge = general_grasp(&g, &e);
+    let q = gq::quality(&g, &ge);
+    let want = fast::quality(&d, &e);
+    assert_eq!(q.barrier.inward.stop, Stop::UnstableEquilibrium);
+    assert!((q.barrier.inward.y - 114.643).abs() < 1e-3, "{q:?}");
+    let p = general_pullout(
+        &g,
+        &PulloutOptions {
+            from: q.barrier.inward.y,
+            to: e.y,
+            step: 0.001,
+            reverse: true,
+        },
+    )
+    .unwrap();
+    assert!(starts_on_grasp(&p, &ge));
+    let (jump, at) = largest_jump(&p);
+    assert!(jump < 1e-3, "a jump of {jump} rad at {at} mm");
+    let v0 = p.samples[0].relaxed.energy;
+    let rise = p
+        .samples
+        .iter()
+        .map(|s| s.relaxed.energy - v0)
+        .fold(f64::NEG_INFINITY, f64::max);
+    // The run goes down: ΔV = ∫ F dY with dY < 0.
+    let integral: f64 = p
+        .samples
+        .windows(2)
+        .map(|w| 0.5 * (w[0].relaxed.force + w[1].relaxed.force) * (w[1].y - w[0].y))
+        .sum::<f64>();
+    for b in [q.barrier.inward.energy, want.barrier.inward.energy] {
+        assert!(
+            close_rel(b, rise, 1e-6, 1e-6),
+            "{b} vs the run's rise {rise}"
+        );
+        assert!(
+            close_rel(b, integral, 1e-5, 1e-5),
+            "{b} vs ∫F dY {integral}"
+        );
+    }
+    assert!((q.barrier.inward.energy - 14.619).abs() < 1e-3);
+}
+
+#[test]
+fn a_release_from_the_limit_the_relaxation_cannot_follow_is_a_snap() {
+    // Rph = 183.9, Robj = 31.8, θ2ML = 0.705, K = 7.29 (a random design): pushed in from the
+    // grasp at 162.73 mm, the distal phalanx's limit reaction vanishes at 122.620 mm and the
+    // finger jumps to a free state (θ2 by 0.028 rad, θ1 by 0.009: the paper walk, looking at θ1
+    // alone, took it for a smooth path and ended the branch 0.02 mm further by a distance rule).
+    // A 0.01 mm pull-out jumps there; relaxed back up from the state after the jump, the finger
+    // stays free up to 122.625 mm: two states coexist, a real snap. Both forms end the branch
+    // there.
+    let d = design(&[
+        "Rph=183.9055909316273",
+        "theta2_ml=0.7052470177315047",
+        "K=7.2934085814209615",
+        "Robj=31.82311861277212",
+    ]);
+    let g = GeneralDesign::from_paper(&d);
+    let e = find_equilibria(&d)
+        .into_iter()
+        .find(Equilibrium::is_stable_grasp)
+        .unwrap();
+    let ge = general_grasp(&g, &e);
+    let w = gq::walk(&g, &ge, Direction::In);
+    let v = fast::walk(&d, &e, Direction::In);
+    assert_eq!((w.stop, v.stop), (Stop::Snap, Stop::Snap));
+    assert!((w.end - v.end).abs() < 1e-3, "{} vs {}", w.end, v.end);
+    let p = fine(&g, w.end - 0.05, w.end + 0.05, true);
+    let (jump, at) = largest_jump(&p);
+    assert!(
+        jump > 0.02 && (at - w.end).abs() <= 0.011,
+        "{jump} at {at}, end {}",
+        w.end
+    );
+    let after = p.samples.iter().find(|s| s.y <= at + 1e-9).unwrap();
+    // Relaxed from the jumped state up past the end, in 0.0005 mm steps.
+    let mut theta = after.relaxed.angles.clone();
+    let mut active: Vec<Active> = after.relaxed.active.iter().map(|a| a.0).collect();
+    let mut y = at;
+    while y < w.end + 0.004 {
+        y += 0.0005;
+        let r = relax(&g, y, &theta, &active, 2_000);
+        theta.clone_from(&r.angles);
+        active = r.active.iter().map(|a| a.0).collect();
+    }
+    let limit = d.limit().unwrap();
+    assert!(
+        theta[1] < limit - 0.01,
+        "the free state at {y} mm: θ = {theta:?}"
     );
 }
