@@ -561,7 +561,7 @@ pub(crate) fn sample(f: &GeneralDesign, y: f64, r: Relaxed) -> GeneralSample {
 /// Move the finger from sample `s` to object position `y` (a step of at most
 /// [`crate::analyses::quality::WALK_STEP`]): one relaxation from where it was.
 pub(crate) fn step_to(f: &GeneralDesign, s: &GeneralSample, y: f64) -> GeneralSample {
-    let mut r = relax(f, y, &s.relaxed.angles, &&keys(&s.relaxed), STEP_ITERATIONS);
+    let mut r = relax(f, y, &s.relaxed.angles, &keys(&s.relaxed), STEP_ITERATIONS);
     // The relaxation switches a profile contact whose foot has passed the profile's end to the
     // end corner at its next iteration; one that converged just past the end is relaxed again
     // (on the extended arc or line the force is not the model's).
@@ -675,12 +675,18 @@ fn retraces(f: &GeneralDesign, s: &GeneralSample, t: &GeneralSample) -> bool {
 }
 
 /// Follow the branch of the relaxed path from sample `s` (a local minimum) to object position
-/// `y`: the one rule by which a walk, a pull-out run and a release tell a snap from a smooth or
-/// kinked path. Sub-steps start at the whole distance; a sub-step is accepted when it
-/// [`retraces`] (and, longer than [`BRANCH_TOL`], changes no angle by more than [`LOOK`] rad),
-/// and halved otherwise; after an accepted one the next is twice as long. The branch ends where a
-/// sub-step of [`BRANCH_TOL`] does not retrace: a snap confirmed at that resolution, not read off
-/// the size of a jump between samples.
+/// `y`: the one rule by which a walk tells a snap from a smooth or kinked path. Sub-steps start
+/// at the whole distance; a sub-step is accepted when it retraces (its end converged, touching,
+/// and the finger relaxed from it back at the sub-step's start returns to the same local minimum,
+/// every joint within 1e-5 rad) and, longer than [`BRANCH_TOL`], changes no angle by more than
+/// 0.01 rad; it is halved otherwise, and after an accepted one the next is twice as long. Along a
+/// branch, smooth or with a kink where a constraint becomes active or is released (the distal
+/// phalanx leaving its limit), the minimum is unique near the path and the return retraces it.
+/// Past the end of a branch (a fold, where the minimum merges with a saddle and disappears, or a
+/// release the relaxation cannot follow) the finger jumps to another minimum, which still exists
+/// a little back (the two states coexist there), and the return stays in it. The branch ends
+/// where a sub-step of [`BRANCH_TOL`] does not retrace: a snap confirmed at that resolution, not
+/// read off the size of a jump between samples (the 0.01 rad only decides where to look closer).
 pub fn follow(f: &GeneralDesign, s: &GeneralSample, y: f64) -> Follow {
     let mut s = s.clone();
     let mut h = y - s.y;

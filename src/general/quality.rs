@@ -419,7 +419,9 @@ fn at_grasp(f: &GeneralDesign, grasp: &GeneralEquilibrium) -> GeneralSample {
 
 /// Walk from the grasp in one direction along its branch of the path, until the force (in that
 /// direction's sense: F out, -F in) vanishes, the finger snaps, the object reaches the palm or
-/// the contact is lost.
+/// the contact is lost. Each step follows the branch by [`follow`]: a snap is reported only where
+/// the branch really ends (confirmed by retracing it to 1e-4 mm), a kink where a bound or contact
+/// switches is walked through.
 pub fn walk(f: &GeneralDesign, grasp: &GeneralEquilibrium, direction: Direction) -> GeneralWalk {
     let sgn = sign(direction);
     let first = at_grasp(f, grasp);
