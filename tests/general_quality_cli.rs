@@ -157,3 +157,50 @@ fn close_refuses_bad_input_with_exit_2() {
         &["--y0", "30", "inside the finger", "phalanx 1"],
     );
 }
+
+/// A grasp that rests on the palm (the four-bar finger's first two: the object on the palm,
+/// against the proximal phalanx) cannot be pushed further in: the palm, rigid, takes any inward
+/// load (its gap Y - Robj has gradient e_Y alone, so an inward load P raises the palm's contact
+/// force by P and leaves the finger's balance as it is). Its holding force and barrier inward
+/// are infinite, written `null` in the JSON (not 0: a grasp the palm holds is not the weakest
+/// inward), and the weaker direction by which maps and `design` rank grasps is the pull out.
+#[test]
+fn a_grasp_on_the_palm_is_not_pushed_in() {
+    const FOURBAR: &str = "examples/fourbar.toml";
+    let v = json(&["equilibria", "--design", FOURBAR, "--json"]);
+    let f = load(FOURBAR, &[]);
+    let eqs = find_general_equilibria(&f);
+    let mut on_palm = 0;
+    for (p, e) in v["equilibria"].as_array().unwrap().iter().zip(&eqs) {
+        if !gq::is_stable_grasp(e) {
+            continue;
+        }
+        let q = gq::quality(&f, e);
+        let palm = e
+            .contacts
+            .iter()
+            .find(|c| c.candidate == stablegrasp::general::model::Candidate::Palm);
+        if !gq::at_palm(&f, e.y) {
+            assert!(palm.is_none());
+            assert!(q.holding_force.inward.force.is_finite(), "{p}");
+            assert!(p["holding_force"]["in"].as_f64().is_some(), "{p}");
+            continue;
+        }
+        on_palm += 1;
+        let palm = palm.expect("a grasp at Y = Robj touches the palm");
+        assert!(palm.force > 0.0, "the palm pushes: {p}");
+        assert!(q.holding_force.inward.force.is_infinite(), "{q:?}");
+        assert!(q.barrier.inward.energy.is_infinite(), "{q:?}");
+        assert!(p["holding_force"]["in"].is_null(), "{p}");
+        assert!(p["barrier"]["in"].is_null(), "{p}");
+        let out = p["holding_force"]["out"].as_f64().unwrap();
+        assert!(
+            out > 0.0 && (out - q.holding_force.out.force).abs() < 1e-12,
+            "{p}"
+        );
+        let (weakest, direction) = q.holding_force.weakest();
+        assert!((weakest - out).abs() < 1e-12, "{p}");
+        assert_eq!(direction, stablegrasp::analyses::quality::Direction::Out);
+    }
+    assert!(on_palm >= 2, "{on_palm} grasps on the palm");
+}

@@ -558,6 +558,14 @@ fn branch_end(
 /// The largest resisting force along a walk: the best sample, refined by a golden-section search
 /// between its neighbours on the same branch.
 fn peak(f: &GeneralDesign, w: &GeneralWalk) -> Peak {
+    if held_by_palm(f, w) {
+        return Peak {
+            force: f64::INFINITY,
+            y: w.end,
+            end: w.end,
+            stop: w.stop,
+        };
+    }
     let sgn = sign(w.direction);
     let force = |s: &GeneralSample| sgn * s.relaxed.force;
     let k =
@@ -616,7 +624,23 @@ pub fn holding_force(f: &GeneralDesign, grasp: &GeneralEquilibrium) -> Holding {
     )
 }
 
-fn rise(w: &GeneralWalk) -> Rise {
+/// Whether the walk pushes a grasp that rests on the palm into it: the palm, rigid, takes any
+/// inward force, so nothing moves and the grasp does not give way in that direction (its
+/// holding force and energy barrier that way are infinite; the JSON writes them as `null`).
+fn held_by_palm(f: &GeneralDesign, w: &GeneralWalk) -> bool {
+    w.direction == Direction::In
+        && w.stop == Stop::Palm
+        && w.samples.first().is_some_and(|s| at_palm(f, s.y))
+}
+
+fn rise(f: &GeneralDesign, w: &GeneralWalk) -> Rise {
+    if held_by_palm(f, w) {
+        return Rise {
+            energy: f64::INFINITY,
+            y: w.end,
+            stop: w.stop,
+        };
+    }
     let v0 = w.samples.first().map_or(f64::NAN, |s| s.relaxed.energy);
     let best = w
         .samples
@@ -633,10 +657,10 @@ fn rise(w: &GeneralWalk) -> Rise {
 }
 
 /// [`barrier`] from the walks out and in.
-pub fn barrier_of(out: &GeneralWalk, inward: &GeneralWalk) -> Barrier {
+pub fn barrier_of(f: &GeneralDesign, out: &GeneralWalk, inward: &GeneralWalk) -> Barrier {
     Barrier {
-        out: rise(out),
-        inward: rise(inward),
+        out: rise(f, out),
+        inward: rise(f, inward),
     }
 }
 
@@ -644,6 +668,7 @@ pub fn barrier_of(out: &GeneralWalk, inward: &GeneralWalk) -> Barrier {
 /// the highest point of its branch in each direction (N·mm), the integral of the force F dY.
 pub fn barrier(f: &GeneralDesign, grasp: &GeneralEquilibrium) -> Barrier {
     barrier_of(
+        f,
         &walk(f, grasp, Direction::Out),
         &walk(f, grasp, Direction::In),
     )
@@ -869,7 +894,7 @@ pub fn quality_from(f: &GeneralDesign, grasp: &GeneralEquilibrium, start: &[f64]
     Quality {
         basin: basin_of(f, grasp, start, &out, &inward),
         holding_force: holding_of(f, &out, &inward),
-        barrier: barrier_of(&out, &inward),
+        barrier: barrier_of(f, &out, &inward),
         stiffness: stiffness(f, grasp),
     }
 }

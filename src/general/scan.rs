@@ -270,7 +270,7 @@ impl GraspMeasures for GeneralGrasp<'_> {
         quality::holding_of(self.design, out, inward)
     }
     fn barrier(&self, out: &quality::GeneralWalk, inward: &quality::GeneralWalk) -> Barrier {
-        quality::barrier_of(out, inward)
+        quality::barrier_of(self.design, out, inward)
     }
     fn basin(&self, out: &quality::GeneralWalk, inward: &quality::GeneralWalk) -> Basin {
         let start = open_configuration(self.design);
