@@ -27,12 +27,21 @@ const FOURBAR: &str = "examples/fourbar.toml";
 /// The metric's value of one equilibrium of `equilibria --json`, read from its quality fields
 /// by the metric's definition (README, `map --metric`): the smaller of out and in for the
 /// holding force and the barrier, the width hi - lo of the basin, the stiffness itself (`null`
-/// where it is not finite, as the JSON writes an infinite one).
+/// where it is not finite, as the JSON writes an infinite one). A `null` holding force or
+/// barrier of a direction is an infinite one (a grasp on the palm pushed in; README,
+/// `equilibria`), so the smaller is the other direction's.
 fn expected(e: &Value, metric: &str) -> Option<f64> {
     let f = |v: &Value| v.as_f64();
+    let weaker = |q: &Value| {
+        let (out, inward) = (f(&q["out"]), f(&q["in"]));
+        match (out, inward) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        }
+    };
     match metric {
-        "holding_force" => Some(f(&e["holding_force"]["out"])?.min(f(&e["holding_force"]["in"])?)),
-        "barrier" => Some(f(&e["barrier"]["out"])?.min(f(&e["barrier"]["in"])?)),
+        "holding_force" => weaker(&e["holding_force"]),
+        "barrier" => weaker(&e["barrier"]),
         "basin" => Some(f(&e["basin"][1])? - f(&e["basin"][0])?),
         "stiffness" => f(&e["stiffness"]),
         _ => panic!("unknown metric {metric}"),
