@@ -47,7 +47,10 @@
 //! The cost is in evaluating the reduced energy (and the margins) along the 1-D lines: each
 //! evaluation runs the closed-form eliminations with dual numbers. The runs where the manifold is
 //! defined along a line are shared by the branch combinations that agree on the branches they
-//! depend on, and a margin stops the configuration as soon as it is known.
+//! depend on, and a margin stops the configuration as soon as it is known. The 1-D searches
+//! sample with one dual order less than their refinement needs ([`all_roots_split`]): the
+//! sign scans and the roots' Newton steps use g and g' only, g'' is computed only where a
+//! critical point of g is refined; the samples and so the completeness argument are unchanged.
 //!
 //! Every candidate is polished on the full KKT system in (θ, Y, λ) unless it already satisfies it
 //! to rounding (`polish`), then checked on it: multipliers from ∇V = Jᵀλ, contact
@@ -73,7 +76,7 @@ use crate::general::model::{
     Candidate, P2, assembly_margin, atan2, chain, corner_point, energy, gap, joint_domain,
     joint_energy, profile_distance_at, profile_position_at, rot, table_torque,
 };
-use crate::numerics::roots::all_roots;
+use crate::numerics::roots::{all_roots, all_roots_split};
 
 /// Which bound of a joint is active.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -556,6 +559,27 @@ fn margin_along(
     Some([m, d1, d2])
 }
 
+/// [`margin_along`] with its first derivative only (one dual order less), for the samples of
+/// the search for the margin's roots.
+fn margin_along_first(
+    f: &GeneralDesign,
+    plan: &Plan,
+    branches: u32,
+    k: usize,
+    at: impl Fn(num_dual::Dual64) -> Vec<num_dual::Dual64>,
+    x: f64,
+) -> Option<[f64; 2]> {
+    let (m, d1) = first_derivative(
+        |x| {
+            let mut margins = Vec::new();
+            let _ = configure_with_margins(f, plan, &at(x), branches, Some(&mut margins), k);
+            margins.get(k).cloned()
+        },
+        x,
+    )?;
+    Some([m, d1])
+}
+
 /// Π over the eliminated joints of sin θj at the parameters `at(x)` (a line through parameter
 /// space), with its first two derivatives in x. It is smooth where the manifold is defined (sin
 /// does not see the wrap of θj into (-π, π]) and vanishes where an eliminated joint crosses 0 or
@@ -663,6 +687,19 @@ fn positive_windows(
     lo: f64,
     hi: f64,
 ) -> Vec<(f64, f64)> {
+    positive_windows_split(&|x| margin(x).map(|v| [v[0], v[1]]), margin, lo, hi)
+}
+
+/// [`positive_windows`] with the margin and its first derivative from `sample` and its second
+/// derivative (with the first two again) from `curvature`, called only where a critical point of
+/// the margin is refined ([`crate::numerics::roots::all_roots_split`]): the same search with one
+/// dual order less at every sample.
+fn positive_windows_split(
+    sample: &impl Fn(f64) -> Option<[f64; 2]>,
+    curvature: &impl Fn(f64) -> Option<[f64; 3]>,
+    lo: f64,
+    hi: f64,
+) -> Vec<(f64, f64)> {
     // The margins before this one vanish at the ends of [lo, hi] (or it is the whole domain):
     // keep clear of them by a rounding-sized pad.
     let pad = 1e-12 * (hi - lo).max(1e-12);
@@ -670,7 +707,8 @@ fn positive_windows(
     if !(b > a) {
         return Vec::new();
     }
-    let eval = |x: f64| margin(x).unwrap_or([f64::NAN; 3]);
+    let eval = |x: f64| sample(x).unwrap_or([f64::NAN; 2]);
+    let curv = |x: f64| curvature(x).unwrap_or([f64::NAN; 3]);
     let scale = [a, 0.5 * (a + b), b]
         .into_iter()
         .map(eval)
@@ -679,9 +717,17 @@ fn positive_windows(
         .fold(1e-300, f64::max);
     let mut cuts = vec![a];
     cuts.extend(
-        all_roots(eval, a, b, CELLS, 1e-14 * (1.0 + a.abs()), 1e-14 * scale)
-            .into_iter()
-            .map(|r| r.x),
+        all_roots_split(
+            eval,
+            curv,
+            a,
+            b,
+            CELLS,
+            1e-14 * (1.0 + a.abs()),
+            1e-14 * scale,
+        )
+        .into_iter()
+        .map(|r| r.x),
     );
     cuts.push(b);
     cuts.windows(2)
@@ -714,16 +760,30 @@ fn padded(runs: &[(f64, f64)]) -> impl Iterator<Item = (f64, f64)> + '_ {
 
 /// Every root of g in the runs (complete 1-D search in each); `eval` gives [g, g', g''].
 fn roots_in_runs(runs: &[(f64, f64)], eval: impl Fn(f64) -> Option<[f64; 3]>) -> Vec<f64> {
+    let sample = |x: f64| eval(x).map(|v| [v[0], v[1]]);
+    roots_in_runs_split(runs, sample, &eval)
+}
+
+/// [`roots_in_runs`] with [g, g'] from `sample` and [g, g', g''] from `curvature`, the latter
+/// only where a critical point of g is refined (see
+/// [`crate::numerics::roots::all_roots_split`]): the same search with one dual order less at
+/// every sample. The two must agree on g and g' (to rounding).
+fn roots_in_runs_split(
+    runs: &[(f64, f64)],
+    sample: impl Fn(f64) -> Option<[f64; 2]>,
+    curvature: impl Fn(f64) -> Option<[f64; 3]>,
+) -> Vec<f64> {
     let mut out = Vec::new();
     for (a, b) in padded(runs) {
         let scale = [a, 0.5 * (a + b), b]
             .into_iter()
-            .filter_map(&eval)
+            .filter_map(&sample)
             .map(|v| v[0].abs() + v[1].abs() * (b - a))
             .fold(1e-300, f64::max);
-        let g = |x: f64| eval(x).unwrap_or([f64::NAN; 3]);
+        let g = |x: f64| sample(x).unwrap_or([f64::NAN; 2]);
+        let c = |x: f64| curvature(x).unwrap_or([f64::NAN; 3]);
         out.extend(
-            all_roots(g, a, b, CELLS, 1e-14 * (1.0 + a.abs()), 1e-12 * scale)
+            all_roots_split(g, c, a, b, CELLS, 1e-14 * (1.0 + a.abs()), 1e-12 * scale)
                 .into_iter()
                 .map(|r| r.x),
         );
@@ -795,9 +855,19 @@ impl Search<'_> {
                 x,
             )
         };
+        let sample = |x: f64| {
+            margin_along_first(
+                self.f,
+                self.plan,
+                self.branches,
+                k,
+                |x| point(prefix, &[x]),
+                x,
+            )
+        };
         let runs: Vec<(f64, f64)> = parent
             .iter()
-            .flat_map(|&(a, b)| positive_windows(&margin, a, b))
+            .flat_map(|&(a, b)| positive_windows_split(&sample, &margin, a, b))
             .collect();
         let runs = Rc::new(runs);
         self.cache.0.borrow_mut().insert(key, runs.clone());
@@ -892,11 +962,15 @@ impl Search<'_> {
             0 => vec![prefix.to_vec()],
             1 => {
                 let runs = self.full_runs(prefix);
+                let sample = |x: f64| {
+                    let (_, d1, d2) = second_derivative(|x| self.energy(prefix, &[x]), x)?;
+                    Some([d1, d2])
+                };
                 let eval = |x: f64| {
                     let (_, d1, d2, d3) = third_derivative(|x| self.energy(prefix, &[x]), x)?;
                     Some([d1, d2, d3])
                 };
-                roots_in_runs(&runs, eval)
+                roots_in_runs_split(&runs, sample, eval)
                     .into_iter()
                     .map(|x| point(prefix, &[x]))
                     .collect()
@@ -931,6 +1005,11 @@ impl Search<'_> {
                 edges.push(edge_sign(u, b));
             }
             edges.push(edge_sign(u, vhi - vpad));
+            let sample = |v: f64| {
+                let (_, d1, d2) =
+                    second_derivative(|v| self.energy(prefix, &[Dual2_64::from(u), v]), v)?;
+                Some([d1, d2])
+            };
             let eval = |v: f64| {
                 let (_, d1, d2, d3) = third_derivative(
                     |v| self.energy(prefix, &[num_dual::Dual3_64::from(u), v]),
@@ -938,7 +1017,7 @@ impl Search<'_> {
                 )?;
                 Some([d1, d2, d3])
             };
-            let roots = roots_in_runs(&runs, eval)
+            let roots = roots_in_runs_split(&runs, sample, eval)
                 .into_iter()
                 .filter_map(|v| {
                     let (_, gu) = first_derivative(
@@ -1227,14 +1306,23 @@ fn constrained_points(
         let (jj, ph) = chain(f, &theta);
         Some(gap(f, c, &jj, &ph, &y?))
     };
+    let gap_first = |params: &[num_dual::Dual64]| -> Option<num_dual::Dual64> {
+        let (theta, y) = configure(f, plan, params, branches)?;
+        let (jj, ph) = chain(f, &theta);
+        Some(gap(f, c, &jj, &ph, &y?))
+    };
     match plan.dim() {
         1 => {
             let runs = s.full_runs(&[]);
+            let sample = |x: f64| {
+                let (g, d1) = first_derivative(|x| gap_first(&[x]), x)?;
+                Some([g, d1])
+            };
             let eval = |x: f64| {
                 let (g, d1, d2) = second_derivative(|x| gap_at(&[x]), x)?;
                 Some([g, d1, d2])
             };
-            roots_in_runs(&runs, eval)
+            roots_in_runs_split(&runs, sample, eval)
                 .into_iter()
                 .map(|x| vec![x])
                 .collect()
@@ -1277,11 +1365,16 @@ fn constrained_points(
                     edges.push(gap_sign(u, a));
                     edges.push(gap_sign(u, b));
                 }
+                let sample = |v: f64| {
+                    let (g, d1) =
+                        first_derivative(|v| gap_first(&[num_dual::Dual64::from(u), v]), v)?;
+                    Some([g, d1])
+                };
                 let eval = |v: f64| {
                     let (g, d1, d2) = second_derivative(|v| gap_at(&[Dual2_64::from(u), v]), v)?;
                     Some([g, d1, d2])
                 };
-                let roots = roots_in_runs(&runs, eval)
+                let roots = roots_in_runs_split(&runs, sample, eval)
                     .into_iter()
                     .filter_map(|v| {
                         let (_, gg, _, vg, _) = both([u, v])?;

@@ -88,9 +88,39 @@ pub fn all_roots(
     xtol: f64,
     gtol: f64,
 ) -> Vec<Root> {
+    all_roots_split(
+        |x| {
+            let v = eval(x);
+            [v[0], v[1]]
+        },
+        &eval,
+        a,
+        b,
+        cells,
+        xtol,
+        gtol,
+    )
+}
+
+/// [`all_roots`] with g and g' from `sample` (every sample, the roots' refinement and the
+/// values at the critical points) and g'' from `curvature` (which returns [g, g', g''], called
+/// only where a critical point of g is refined): the same search, for a g whose first
+/// derivative is much cheaper to evaluate than its second (a lower-order dual number). With
+/// `sample(x)` equal to the first two entries of `curvature(x)` it returns what [`all_roots`]
+/// returns, to the bit.
+pub fn all_roots_split(
+    sample: impl Fn(f64) -> [f64; 2],
+    curvature: impl Fn(f64) -> [f64; 3],
+    a: f64,
+    b: f64,
+    cells: usize,
+    xtol: f64,
+    gtol: f64,
+) -> Vec<Root> {
+    let eval = sample;
     let n = cells.max(2);
     let xs: Vec<f64> = (0..=n).map(|i| a + (b - a) * i as f64 / n as f64).collect();
-    let vals: Vec<[f64; 3]> = xs.iter().map(|&x| eval(x)).collect();
+    let vals: Vec<[f64; 2]> = xs.iter().map(|&x| eval(x)).collect();
 
     // Break points: the ends and every critical point of g, each with its value of g.
     let mut breaks: Vec<(f64, f64, bool)> = vec![(a, vals[0][0], false)];
@@ -101,7 +131,7 @@ pub fn all_roots(
         } else if d0 * d1 < 0.0 {
             let c = refine(
                 |x| {
-                    let v = eval(x);
+                    let v = curvature(x);
                     (v[1], v[2])
                 },
                 xs[i],
@@ -199,6 +229,28 @@ mod tests {
         assert_eq!(r.len(), 1, "{r:?}");
         assert!(r[0].double);
         assert_abs_diff_eq!(r[0].x, 0.3, epsilon = 1e-9);
+    }
+
+    #[test]
+    fn split_search_needs_the_curvature_only_at_critical_points() {
+        // (x - 0.5)(x - 0.5001) again, with g'' withheld from the samples: the same two roots
+        // (the known ones), and g'' asked for only while the one critical point (x = 0.50005)
+        // is refined.
+        let f = poly(&[0.25005, -1.0001, 1.0]);
+        let calls = std::cell::Cell::new(0usize);
+        let curvature = |x: f64| {
+            calls.set(calls.get() + 1);
+            f(x)
+        };
+        let sample = |x: f64| {
+            let v = f(x);
+            [v[0], v[1]]
+        };
+        let r = all_roots_split(sample, curvature, 0.0, 1.0, 3, 1e-14, 1e-16);
+        assert_eq!(r.len(), 2, "{r:?}");
+        assert_abs_diff_eq!(r[0].x, 0.5, epsilon = 1e-10);
+        assert_abs_diff_eq!(r[1].x, 0.5001, epsilon = 1e-10);
+        assert!(calls.get() > 0 && calls.get() < 10, "{} calls", calls.get());
     }
 
     #[test]
