@@ -371,6 +371,45 @@ fn partial<D: DualNum<Primitive = f64>>(
     Some((j, phi))
 }
 
+/// [`partial`] taken up the chain in steps: `to(theta, j)` gives J_j and φ_{j-1} like
+/// `partial(f, &theta[..j])`, by the same operations in the same order (the same values to the
+/// bit), continuing from where the previous call stopped, so that the eliminations of several
+/// contacts, which go up the chain, walk it once instead of once each.
+struct ChainWalk<D> {
+    next: usize,
+    joint: P2<D>,
+    phi: D,
+}
+
+impl<D: DualNum<Primitive = f64>> ChainWalk<D> {
+    fn new(f: &GeneralDesign) -> Self {
+        ChainWalk {
+            next: 0,
+            joint: [D::from(-f.l0), D::from(0.0)],
+            phi: D::from(0.0),
+        }
+    }
+
+    /// J_j and φ_{j-1}; `j` must not be below the previous call's (`None` then, and where an
+    /// angle below j is not known yet).
+    fn to(&mut self, f: &GeneralDesign, theta: &[Option<D>], j: usize) -> Option<(P2<D>, D)> {
+        if j < self.next {
+            return None;
+        }
+        while self.next < j {
+            let k = self.next;
+            self.phi += theta[k].clone()?;
+            let d = rot(&self.phi, [f.phalanges[k].length, 0.0]);
+            self.joint = [
+                self.joint[0].clone() + d[0].clone(),
+                self.joint[1].clone() + d[1].clone(),
+            ];
+            self.next += 1;
+        }
+        Some((self.joint.clone(), self.phi.clone()))
+    }
+}
+
 /// Phalanx i's joint and direction in the frame of phalanx j (mm, rad), the joints between
 /// fixed at their bounds.
 fn rigid(f: &GeneralDesign, fixed: &[Option<f64>], j: usize, i: usize) -> ([f64; 2], f64) {
@@ -473,8 +512,9 @@ fn configure_with_margins<D: DualNum<Primitive = f64>>(
             } else {
                 params[plan.joints.len()].clone()
             };
+            let mut walk = ChainWalk::new(f);
             for (bit, &(c, j)) in elims.iter().enumerate() {
-                let (jj, phi_prev) = partial(f, &theta[..j])?;
+                let (jj, phi_prev) = walk.to(f, &theta, j)?;
                 let i = phalanx_of(c)?;
                 let ph = &f.phalanges[i];
                 let (a, b, k) = match (c, ph.profile) {
