@@ -51,6 +51,8 @@
 //! sample with one dual order less than their refinement needs ([`all_roots_split`]): the
 //! sign scans and the roots' Newton steps use g and g' only, g'' is computed only where a
 //! critical point of g is refined; the samples and so the completeness argument are unchanged.
+//! A margin that is one constant on its manifold (a contact at an end corner that is the next
+//! joint itself, see `constant_margins`) is decided by its sign at one point.
 //!
 //! Every candidate is polished on the full KKT system in (θ, Y, λ) unless it already satisfies it
 //! to rounding (`polish`), then checked on it: multipliers from ∇V = Jᵀλ, contact
@@ -207,6 +209,9 @@ struct Plan {
     extra: Option<Candidate>,
     /// Each elimination's rigid piece of the chain, in order (none for a straight fold).
     rigid: Vec<Rigid>,
+    /// Whether elimination k's margin is one constant on the manifold of the conditions before
+    /// it (see [`constant_margins`]).
+    constant: Vec<bool>,
 }
 
 impl Plan {
@@ -294,7 +299,9 @@ fn plan(f: &GeneralDesign, set: &ActiveSet) -> Option<Plan> {
             .map(|&(c, j)| Rigid::new(f, &fixed, j, c))
             .collect(),
     };
+    let constant = constant_margins(f, &kind);
     Some(Plan {
+        constant,
         kind,
         fixed,
         joints,
@@ -305,6 +312,41 @@ fn plan(f: &GeneralDesign, set: &ActiveSet) -> Option<Plan> {
         extra,
         rigid,
     })
+}
+
+/// Which eliminations of a multi-contact plan have a margin that is one constant wherever the
+/// conditions before it hold, so that its sign at one point decides the whole run and the
+/// search for its roots can be skipped (it would only refine rounding noise: in every cell of
+/// the sampling grid the noise of the derivative changes sign, and each such critical point is
+/// bisected down to 1e-14).
+///
+/// Elimination k solves |J_j + Rot(φ) p - O| = r (a corner, an arc's circle) or
+/// (O - J_j)·Rot(φ) m = c (a straight profile) for φ; its margin is |p|² |J_j - O|² - k² with
+/// k = (r² - |p|² - |J_j - O|²) / 2 (resp. |J_j - O|² - c²), a function of |J_j - O| alone
+/// (the constants p, r, m, c are fixed by the plan). When the contact before it is the end
+/// corner of phalanx j - 1 and that corner is the joint J_j itself (a straight profile of zero
+/// thickness: the corner is (L, 0) in the phalanx's frame), that contact holds |J_j - O| = Robj
+/// exactly, so the margin is the same number all over the manifold.
+fn constant_margins(f: &GeneralDesign, kind: &Kind) -> Vec<bool> {
+    let Kind::Multi { elims, .. } = kind else {
+        return vec![false];
+    };
+    elims
+        .iter()
+        .enumerate()
+        .map(|(k, &(_, j))| {
+            k > 0
+                && match elims[k - 1].0 {
+                    Candidate::Corner(i) => {
+                        let p = &f.phalanges[i];
+                        i + 1 == j
+                            && matches!(p.profile, Profile::Straight)
+                            && p.thickness.abs() < f64::MIN_POSITIVE
+                    }
+                    _ => false,
+                }
+        })
+        .collect()
 }
 
 /// The rigid piece of the chain an elimination turns: from the eliminated joint j to the
@@ -905,10 +947,23 @@ impl Search<'_> {
                 x,
             )
         };
-        let runs: Vec<(f64, f64)> = parent
-            .iter()
-            .flat_map(|&(a, b)| positive_windows_split(&sample, &margin, a, b))
-            .collect();
+        let runs: Vec<(f64, f64)> = if self.plan.constant.get(k).copied().unwrap_or(false) {
+            // One constant (see `constant_margins`): its sign at the middle of each run, with
+            // the pad of `positive_windows`.
+            parent
+                .iter()
+                .filter_map(|&(lo, hi)| {
+                    let pad = 1e-12 * (hi - lo).max(1e-12);
+                    let (a, b) = (lo + pad, hi - pad);
+                    (b > a && sample(0.5 * (a + b)).is_some_and(|v| v[0] > 0.0)).then_some((a, b))
+                })
+                .collect()
+        } else {
+            parent
+                .iter()
+                .flat_map(|&(a, b)| positive_windows_split(&sample, &margin, a, b))
+                .collect()
+        };
         let runs = Rc::new(runs);
         self.cache.0.borrow_mut().insert(key, runs.clone());
         runs
@@ -2275,5 +2330,63 @@ fn reduced_stability(
             stability: Stability::Neutral,
             ..base
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::finger::design::Design;
+
+    /// The paper's finger (straight proximal phalanx of zero thickness) with its proximal end
+    /// corner and its distal arc touching: the corner is the distal joint J2, so the distal
+    /// elimination's margin is flagged constant, and sampled along Y (both branches of the
+    /// proximal elimination, wherever it holds) it equals the geometric constant
+    /// Robj² |c|² - ((R - Robj)² - |c|² - Robj²)² / 4 with c = (0, -(R + d)) the arc's centre in
+    /// the distal frame (|J2 - O| = Robj on the manifold), to 1e-9 relative.
+    #[test]
+    fn a_contact_at_the_corner_on_the_next_joint_makes_the_next_margin_constant() {
+        let f = GeneralDesign::from_paper(&Design::default());
+        let set = ActiveSet {
+            contacts: vec![Candidate::Corner(0), Candidate::Profile(1)],
+            limits: vec![],
+        };
+        let plan = plan(&f, &set).unwrap();
+        assert_eq!(plan.constant, vec![false, true]);
+        let d = &f.phalanges[1];
+        let Profile::Arc { radius } = d.profile else {
+            panic!("the paper's distal phalanx is an arc");
+        };
+        let c2 = (radius + d.thickness).powi(2);
+        let r2 = (radius - f.robj).powi(2);
+        let o2 = f.robj * f.robj;
+        let expected = o2 * c2 - 0.25 * (r2 - c2 - o2).powi(2);
+        let (lo, hi) = (f.robj, y_top(&f));
+        let mut seen = 0;
+        for branches in 0..2u32 {
+            for k in 0..=400 {
+                let y = lo + (hi - lo) * k as f64 / 400.0;
+                if let Some(m) = margin_along(&f, &plan, branches, 1, |x| vec![x], y) {
+                    assert!(
+                        (m[0] - expected).abs() <= 1e-9 * expected.abs(),
+                        "Y {y}: margin {} vs {expected}",
+                        m[0]
+                    );
+                    seen += 1;
+                }
+            }
+        }
+        assert!(
+            seen > 50,
+            "only {seen} points on the proximal corner's manifold"
+        );
+        // With a proximal phalanx of some thickness the corner is off the joint: not flagged.
+        let mut thick = f.clone();
+        thick.phalanges[0].thickness = 2.0;
+        assert_eq!(plan_of(&thick, &set).constant, vec![false, false]);
+    }
+
+    fn plan_of(f: &GeneralDesign, set: &ActiveSet) -> Plan {
+        plan(f, set).unwrap()
     }
 }
