@@ -47,7 +47,12 @@
 //! The cost is in evaluating the reduced energy (and the margins) along the 1-D lines: each
 //! evaluation runs the closed-form eliminations with dual numbers. The runs where the manifold is
 //! defined along a line are shared by the branch combinations that agree on the branches they
-//! depend on, and a margin stops the configuration as soon as it is known.
+//! depend on, and a margin stops the configuration as soon as it is known. The 1-D searches
+//! sample with one dual order less than their refinement needs ([`all_roots_split`]): the
+//! sign scans and the roots' Newton steps use g and g' only, g'' is computed only where a
+//! critical point of g is refined; the samples and so the completeness argument are unchanged.
+//! A margin that is one constant on its manifold (a contact at an end corner that is the next
+//! joint itself, see `constant_margins`) is decided by its sign at one point.
 //!
 //! Every candidate is polished on the full KKT system in (θ, Y, λ) unless it already satisfies it
 //! to rounding (`polish`), then checked on it: multipliers from ∇V = Jᵀλ, contact
@@ -73,7 +78,7 @@ use crate::general::model::{
     Candidate, P2, assembly_margin, atan2, chain, corner_point, energy, gap, joint_domain,
     joint_energy, profile_distance_at, profile_position_at, rot, table_torque,
 };
-use crate::numerics::roots::all_roots;
+use crate::numerics::roots::{all_roots, all_roots_split};
 
 /// Which bound of a joint is active.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -204,6 +209,9 @@ struct Plan {
     extra: Option<Candidate>,
     /// Each elimination's rigid piece of the chain, in order (none for a straight fold).
     rigid: Vec<Rigid>,
+    /// Whether elimination k's margin is one constant on the manifold of the conditions before
+    /// it (see [`constant_margins`]).
+    constant: Vec<bool>,
 }
 
 impl Plan {
@@ -291,7 +299,9 @@ fn plan(f: &GeneralDesign, set: &ActiveSet) -> Option<Plan> {
             .map(|&(c, j)| Rigid::new(f, &fixed, j, c))
             .collect(),
     };
+    let constant = constant_margins(f, &kind);
     Some(Plan {
+        constant,
         kind,
         fixed,
         joints,
@@ -302,6 +312,41 @@ fn plan(f: &GeneralDesign, set: &ActiveSet) -> Option<Plan> {
         extra,
         rigid,
     })
+}
+
+/// Which eliminations of a multi-contact plan have a margin that is one constant wherever the
+/// conditions before it hold, so that its sign at one point decides the whole run and the
+/// search for its roots can be skipped (it would only refine rounding noise: in every cell of
+/// the sampling grid the noise of the derivative changes sign, and each such critical point is
+/// bisected down to 1e-14).
+///
+/// Elimination k solves |J_j + Rot(φ) p - O| = r (a corner, an arc's circle) or
+/// (O - J_j)·Rot(φ) m = c (a straight profile) for φ; its margin is |p|² |J_j - O|² - k² with
+/// k = (r² - |p|² - |J_j - O|²) / 2 (resp. |J_j - O|² - c²), a function of |J_j - O| alone
+/// (the constants p, r, m, c are fixed by the plan). When the contact before it is the end
+/// corner of phalanx j - 1 and that corner is the joint J_j itself (a straight profile of zero
+/// thickness: the corner is (L, 0) in the phalanx's frame), that contact holds |J_j - O| = Robj
+/// exactly, so the margin is the same number all over the manifold.
+fn constant_margins(f: &GeneralDesign, kind: &Kind) -> Vec<bool> {
+    let Kind::Multi { elims, .. } = kind else {
+        return vec![false];
+    };
+    elims
+        .iter()
+        .enumerate()
+        .map(|(k, &(_, j))| {
+            k > 0
+                && match elims[k - 1].0 {
+                    Candidate::Corner(i) => {
+                        let p = &f.phalanges[i];
+                        i + 1 == j
+                            && matches!(p.profile, Profile::Straight)
+                            && p.thickness.abs() < f64::MIN_POSITIVE
+                    }
+                    _ => false,
+                }
+        })
+        .collect()
 }
 
 /// The rigid piece of the chain an elimination turns: from the eliminated joint j to the
@@ -366,6 +411,45 @@ fn partial<D: DualNum<Primitive = f64>>(
         j = [j[0].clone() + d[0].clone(), j[1].clone() + d[1].clone()];
     }
     Some((j, phi))
+}
+
+/// [`partial`] taken up the chain in steps: `to(theta, j)` gives J_j and φ_{j-1} like
+/// `partial(f, &theta[..j])`, by the same operations in the same order (the same values to the
+/// bit), continuing from where the previous call stopped, so that the eliminations of several
+/// contacts, which go up the chain, walk it once instead of once each.
+struct ChainWalk<D> {
+    next: usize,
+    joint: P2<D>,
+    phi: D,
+}
+
+impl<D: DualNum<Primitive = f64>> ChainWalk<D> {
+    fn new(f: &GeneralDesign) -> Self {
+        ChainWalk {
+            next: 0,
+            joint: [D::from(-f.l0), D::from(0.0)],
+            phi: D::from(0.0),
+        }
+    }
+
+    /// J_j and φ_{j-1}; `j` must not be below the previous call's (`None` then, and where an
+    /// angle below j is not known yet).
+    fn to(&mut self, f: &GeneralDesign, theta: &[Option<D>], j: usize) -> Option<(P2<D>, D)> {
+        if j < self.next {
+            return None;
+        }
+        while self.next < j {
+            let k = self.next;
+            self.phi += theta[k].clone()?;
+            let d = rot(&self.phi, [f.phalanges[k].length, 0.0]);
+            self.joint = [
+                self.joint[0].clone() + d[0].clone(),
+                self.joint[1].clone() + d[1].clone(),
+            ];
+            self.next += 1;
+        }
+        Some((self.joint.clone(), self.phi.clone()))
+    }
 }
 
 /// Phalanx i's joint and direction in the frame of phalanx j (mm, rad), the joints between
@@ -470,8 +554,9 @@ fn configure_with_margins<D: DualNum<Primitive = f64>>(
             } else {
                 params[plan.joints.len()].clone()
             };
+            let mut walk = ChainWalk::new(f);
             for (bit, &(c, j)) in elims.iter().enumerate() {
-                let (jj, phi_prev) = partial(f, &theta[..j])?;
+                let (jj, phi_prev) = walk.to(f, &theta, j)?;
                 let i = phalanx_of(c)?;
                 let ph = &f.phalanges[i];
                 let (a, b, k) = match (c, ph.profile) {
@@ -554,6 +639,27 @@ fn margin_along(
         x,
     )?;
     Some([m, d1, d2])
+}
+
+/// [`margin_along`] with its first derivative only (one dual order less), for the samples of
+/// the search for the margin's roots.
+fn margin_along_first(
+    f: &GeneralDesign,
+    plan: &Plan,
+    branches: u32,
+    k: usize,
+    at: impl Fn(num_dual::Dual64) -> Vec<num_dual::Dual64>,
+    x: f64,
+) -> Option<[f64; 2]> {
+    let (m, d1) = first_derivative(
+        |x| {
+            let mut margins = Vec::new();
+            let _ = configure_with_margins(f, plan, &at(x), branches, Some(&mut margins), k);
+            margins.get(k).cloned()
+        },
+        x,
+    )?;
+    Some([m, d1])
 }
 
 /// Π over the eliminated joints of sin θj at the parameters `at(x)` (a line through parameter
@@ -663,6 +769,19 @@ fn positive_windows(
     lo: f64,
     hi: f64,
 ) -> Vec<(f64, f64)> {
+    positive_windows_split(&|x| margin(x).map(|v| [v[0], v[1]]), margin, lo, hi)
+}
+
+/// [`positive_windows`] with the margin and its first derivative from `sample` and its second
+/// derivative (with the first two again) from `curvature`, called only where a critical point of
+/// the margin is refined ([`crate::numerics::roots::all_roots_split`]): the same search with one
+/// dual order less at every sample.
+fn positive_windows_split(
+    sample: &impl Fn(f64) -> Option<[f64; 2]>,
+    curvature: &impl Fn(f64) -> Option<[f64; 3]>,
+    lo: f64,
+    hi: f64,
+) -> Vec<(f64, f64)> {
     // The margins before this one vanish at the ends of [lo, hi] (or it is the whole domain):
     // keep clear of them by a rounding-sized pad.
     let pad = 1e-12 * (hi - lo).max(1e-12);
@@ -670,7 +789,8 @@ fn positive_windows(
     if !(b > a) {
         return Vec::new();
     }
-    let eval = |x: f64| margin(x).unwrap_or([f64::NAN; 3]);
+    let eval = |x: f64| sample(x).unwrap_or([f64::NAN; 2]);
+    let curv = |x: f64| curvature(x).unwrap_or([f64::NAN; 3]);
     let scale = [a, 0.5 * (a + b), b]
         .into_iter()
         .map(eval)
@@ -679,9 +799,17 @@ fn positive_windows(
         .fold(1e-300, f64::max);
     let mut cuts = vec![a];
     cuts.extend(
-        all_roots(eval, a, b, CELLS, 1e-14 * (1.0 + a.abs()), 1e-14 * scale)
-            .into_iter()
-            .map(|r| r.x),
+        all_roots_split(
+            eval,
+            curv,
+            a,
+            b,
+            CELLS,
+            1e-14 * (1.0 + a.abs()),
+            1e-14 * scale,
+        )
+        .into_iter()
+        .map(|r| r.x),
     );
     cuts.push(b);
     cuts.windows(2)
@@ -714,16 +842,30 @@ fn padded(runs: &[(f64, f64)]) -> impl Iterator<Item = (f64, f64)> + '_ {
 
 /// Every root of g in the runs (complete 1-D search in each); `eval` gives [g, g', g''].
 fn roots_in_runs(runs: &[(f64, f64)], eval: impl Fn(f64) -> Option<[f64; 3]>) -> Vec<f64> {
+    let sample = |x: f64| eval(x).map(|v| [v[0], v[1]]);
+    roots_in_runs_split(runs, sample, &eval)
+}
+
+/// [`roots_in_runs`] with [g, g'] from `sample` and [g, g', g''] from `curvature`, the latter
+/// only where a critical point of g is refined (see
+/// [`crate::numerics::roots::all_roots_split`]): the same search with one dual order less at
+/// every sample. The two must agree on g and g' (to rounding).
+fn roots_in_runs_split(
+    runs: &[(f64, f64)],
+    sample: impl Fn(f64) -> Option<[f64; 2]>,
+    curvature: impl Fn(f64) -> Option<[f64; 3]>,
+) -> Vec<f64> {
     let mut out = Vec::new();
     for (a, b) in padded(runs) {
         let scale = [a, 0.5 * (a + b), b]
             .into_iter()
-            .filter_map(&eval)
+            .filter_map(&sample)
             .map(|v| v[0].abs() + v[1].abs() * (b - a))
             .fold(1e-300, f64::max);
-        let g = |x: f64| eval(x).unwrap_or([f64::NAN; 3]);
+        let g = |x: f64| sample(x).unwrap_or([f64::NAN; 2]);
+        let c = |x: f64| curvature(x).unwrap_or([f64::NAN; 3]);
         out.extend(
-            all_roots(g, a, b, CELLS, 1e-14 * (1.0 + a.abs()), 1e-12 * scale)
+            all_roots_split(g, c, a, b, CELLS, 1e-14 * (1.0 + a.abs()), 1e-12 * scale)
                 .into_iter()
                 .map(|r| r.x),
         );
@@ -795,10 +937,33 @@ impl Search<'_> {
                 x,
             )
         };
-        let runs: Vec<(f64, f64)> = parent
-            .iter()
-            .flat_map(|&(a, b)| positive_windows(&margin, a, b))
-            .collect();
+        let sample = |x: f64| {
+            margin_along_first(
+                self.f,
+                self.plan,
+                self.branches,
+                k,
+                |x| point(prefix, &[x]),
+                x,
+            )
+        };
+        let runs: Vec<(f64, f64)> = if self.plan.constant.get(k).copied().unwrap_or(false) {
+            // One constant (see `constant_margins`): its sign at the middle of each run, with
+            // the pad of `positive_windows`.
+            parent
+                .iter()
+                .filter_map(|&(lo, hi)| {
+                    let pad = 1e-12 * (hi - lo).max(1e-12);
+                    let (a, b) = (lo + pad, hi - pad);
+                    (b > a && sample(0.5 * (a + b)).is_some_and(|v| v[0] > 0.0)).then_some((a, b))
+                })
+                .collect()
+        } else {
+            parent
+                .iter()
+                .flat_map(|&(a, b)| positive_windows_split(&sample, &margin, a, b))
+                .collect()
+        };
         let runs = Rc::new(runs);
         self.cache.0.borrow_mut().insert(key, runs.clone());
         runs
@@ -892,11 +1057,15 @@ impl Search<'_> {
             0 => vec![prefix.to_vec()],
             1 => {
                 let runs = self.full_runs(prefix);
+                let sample = |x: f64| {
+                    let (_, d1, d2) = second_derivative(|x| self.energy(prefix, &[x]), x)?;
+                    Some([d1, d2])
+                };
                 let eval = |x: f64| {
                     let (_, d1, d2, d3) = third_derivative(|x| self.energy(prefix, &[x]), x)?;
                     Some([d1, d2, d3])
                 };
-                roots_in_runs(&runs, eval)
+                roots_in_runs_split(&runs, sample, eval)
                     .into_iter()
                     .map(|x| point(prefix, &[x]))
                     .collect()
@@ -931,6 +1100,11 @@ impl Search<'_> {
                 edges.push(edge_sign(u, b));
             }
             edges.push(edge_sign(u, vhi - vpad));
+            let sample = |v: f64| {
+                let (_, d1, d2) =
+                    second_derivative(|v| self.energy(prefix, &[Dual2_64::from(u), v]), v)?;
+                Some([d1, d2])
+            };
             let eval = |v: f64| {
                 let (_, d1, d2, d3) = third_derivative(
                     |v| self.energy(prefix, &[num_dual::Dual3_64::from(u), v]),
@@ -938,7 +1112,7 @@ impl Search<'_> {
                 )?;
                 Some([d1, d2, d3])
             };
-            let roots = roots_in_runs(&runs, eval)
+            let roots = roots_in_runs_split(&runs, sample, eval)
                 .into_iter()
                 .filter_map(|v| {
                     let (_, gu) = first_derivative(
@@ -1227,14 +1401,23 @@ fn constrained_points(
         let (jj, ph) = chain(f, &theta);
         Some(gap(f, c, &jj, &ph, &y?))
     };
+    let gap_first = |params: &[num_dual::Dual64]| -> Option<num_dual::Dual64> {
+        let (theta, y) = configure(f, plan, params, branches)?;
+        let (jj, ph) = chain(f, &theta);
+        Some(gap(f, c, &jj, &ph, &y?))
+    };
     match plan.dim() {
         1 => {
             let runs = s.full_runs(&[]);
+            let sample = |x: f64| {
+                let (g, d1) = first_derivative(|x| gap_first(&[x]), x)?;
+                Some([g, d1])
+            };
             let eval = |x: f64| {
                 let (g, d1, d2) = second_derivative(|x| gap_at(&[x]), x)?;
                 Some([g, d1, d2])
             };
-            roots_in_runs(&runs, eval)
+            roots_in_runs_split(&runs, sample, eval)
                 .into_iter()
                 .map(|x| vec![x])
                 .collect()
@@ -1277,11 +1460,16 @@ fn constrained_points(
                     edges.push(gap_sign(u, a));
                     edges.push(gap_sign(u, b));
                 }
+                let sample = |v: f64| {
+                    let (g, d1) =
+                        first_derivative(|v| gap_first(&[num_dual::Dual64::from(u), v]), v)?;
+                    Some([g, d1])
+                };
                 let eval = |v: f64| {
                     let (g, d1, d2) = second_derivative(|v| gap_at(&[Dual2_64::from(u), v]), v)?;
                     Some([g, d1, d2])
                 };
-                let roots = roots_in_runs(&runs, eval)
+                let roots = roots_in_runs_split(&runs, sample, eval)
                     .into_iter()
                     .filter_map(|v| {
                         let (_, gg, _, vg, _) = both([u, v])?;
@@ -2142,5 +2330,63 @@ fn reduced_stability(
             stability: Stability::Neutral,
             ..base
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::finger::design::Design;
+
+    /// The paper's finger (straight proximal phalanx of zero thickness) with its proximal end
+    /// corner and its distal arc touching: the corner is the distal joint J2, so the distal
+    /// elimination's margin is flagged constant, and sampled along Y (both branches of the
+    /// proximal elimination, wherever it holds) it equals the geometric constant
+    /// Robj² |c|² - ((R - Robj)² - |c|² - Robj²)² / 4 with c = (0, -(R + d)) the arc's centre in
+    /// the distal frame (|J2 - O| = Robj on the manifold), to 1e-9 relative.
+    #[test]
+    fn a_contact_at_the_corner_on_the_next_joint_makes_the_next_margin_constant() {
+        let f = GeneralDesign::from_paper(&Design::default());
+        let set = ActiveSet {
+            contacts: vec![Candidate::Corner(0), Candidate::Profile(1)],
+            limits: vec![],
+        };
+        let plan = plan(&f, &set).unwrap();
+        assert_eq!(plan.constant, vec![false, true]);
+        let d = &f.phalanges[1];
+        let Profile::Arc { radius } = d.profile else {
+            panic!("the paper's distal phalanx is an arc");
+        };
+        let c2 = (radius + d.thickness).powi(2);
+        let r2 = (radius - f.robj).powi(2);
+        let o2 = f.robj * f.robj;
+        let expected = o2 * c2 - 0.25 * (r2 - c2 - o2).powi(2);
+        let (lo, hi) = (f.robj, y_top(&f));
+        let mut seen = 0;
+        for branches in 0..2u32 {
+            for k in 0..=400 {
+                let y = lo + (hi - lo) * k as f64 / 400.0;
+                if let Some(m) = margin_along(&f, &plan, branches, 1, |x| vec![x], y) {
+                    assert!(
+                        (m[0] - expected).abs() <= 1e-9 * expected.abs(),
+                        "Y {y}: margin {} vs {expected}",
+                        m[0]
+                    );
+                    seen += 1;
+                }
+            }
+        }
+        assert!(
+            seen > 50,
+            "only {seen} points on the proximal corner's manifold"
+        );
+        // With a proximal phalanx of some thickness the corner is off the joint: not flagged.
+        let mut thick = f.clone();
+        thick.phalanges[0].thickness = 2.0;
+        assert_eq!(plan_of(&thick, &set).constant, vec![false, false]);
+    }
+
+    fn plan_of(f: &GeneralDesign, set: &ActiveSet) -> Plan {
+        plan(f, set).unwrap()
     }
 }
