@@ -171,6 +171,11 @@ pub struct Sensitivity {
 /// counts as lying there (the golden-section search stops at 1e-5 mm, the branch's end at 1e-4).
 const END_GAP: f64 = 1e-3;
 
+/// Gap (mm) between a peak and a kink of the force inside the branch below which the peak is the
+/// kink: ten times the golden-section search's resolution (1e-5 mm). A smooth maximum farther
+/// from the kink than this is a different peak, not differentiated as the kink.
+const KINK_GAP: f64 = 1e-4;
+
 /// The relaxed finger at `y` on the walk's branch: resumed from the last sample before `y`.
 fn finger_on(fc: &Finger, w: &Walk, y: f64) -> Relaxed {
     let sign = match w.direction {
@@ -225,23 +230,23 @@ pub fn peak_sensitivity(f: &Design, w: &Walk, peak: &Peak) -> ForceSensitivity {
     }
     let r = finger_on(&fc, w, y);
     let (s, _) = sample(&fc, y, r);
-    match s.state {
-        PathState::Corner => {
-            return Nd(
-                "the force peaks with the end corner of the distal phalanx touching, which is not differentiated",
-            );
-        }
-        PathState::NoContact => return Nd("no contact at the peak"),
-        PathState::Free | PathState::Limit => {}
+    if s.state == PathState::NoContact {
+        return Nd("no contact at the peak");
     }
     let state_at = |dy: f64| sample(&fc, y + dy, step_to(&fc, Some(r), y + dy)).0.state;
     let (before, after) = (state_at(-sign * END_GAP), state_at(sign * END_GAP));
-    if s.state == PathState::Limit
-        && before == PathState::Limit
+    // The contact, against the limit, passes from the profile to the end corner at the peak:
+    // the golden-section search leaves the peak on either side of the kink (within 1e-5 mm).
+    if before == PathState::Limit
         && after == PathState::Corner
         && let (Relaxed::Limit(t), Some(ml)) = (r, f.limit())
     {
         return tip_kink(f, ml, t, y, sign);
+    }
+    if s.state == PathState::Corner {
+        return Nd(
+            "the force peaks with the end corner of the distal phalanx touching, which is not differentiated",
+        );
     }
     let on_profile = [before, after].iter().all(|s| s.on_phalanx());
     if on_profile
@@ -303,6 +308,22 @@ fn tip_gap(
     )
 }
 
+/// Where the contact against the limit, on root `branch` of the contact condition, reaches the
+/// tip of the distal phalanx (mm): Newton steps on c(Y) = Ψ - Ψtip = 0 from `y` (the
+/// golden-section peak is within 1e-5 mm of it). `None` if c cannot be evaluated.
+fn tip_switch(f: &Design, ml: f64, branch: usize, y: f64) -> Option<f64> {
+    let mut ys = y;
+    for _ in 0..20 {
+        let (c, g) = tip_gap(f, Param::L1, ml, branch, ys)?;
+        let step = c / g[0];
+        ys -= step;
+        if !(step.abs() > 1e-13 * ys.abs()) {
+            break;
+        }
+    }
+    ys.is_finite().then_some(ys)
+}
+
 /// The holding force when it peaks where the contact, against the limit, reaches the tip of the
 /// distal phalanx and passes to the end corner (Table III's grasps pulled out): the force rises
 /// along the limit up to the switch Y_s and falls on the corner, so Fmax = F(Y_s(p), p) with
@@ -313,19 +334,10 @@ fn tip_kink(f: &Design, ml: f64, theta1: f64, y: f64, sign: f64) -> ForceSensiti
     let Some(branch) = nearest_branch(f, ml, y, theta1) else {
         return Nd("the energy's derivatives cannot be computed at the peak");
     };
-    // Refine the switch by Newton steps on c(Y) = 0 (the golden-section peak is within 1e-5 mm).
-    let mut ys = y;
-    for _ in 0..20 {
-        let Some((c, g)) = tip_gap(f, Param::L1, ml, branch, ys) else {
-            return Nd("the energy's derivatives cannot be computed at the peak");
-        };
-        let step = c / g[0];
-        ys -= step;
-        if !(step.abs() > 1e-13 * ys.abs()) {
-            break;
-        }
-    }
-    if !((ys - y).abs() < END_GAP) {
+    let Some(ys) = tip_switch(f, ml, branch, y) else {
+        return Nd("the energy's derivatives cannot be computed at the peak");
+    };
+    if !((ys - y).abs() < KINK_GAP) {
         return Nd(
             "the force peaks where the finger changes state (free, limit, end corner): a kink",
         );
@@ -673,6 +685,9 @@ pub(crate) fn sensitivity_json<'a>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::finger::design::View;
+    use num_dual::DualNum;
+    use std::f64::consts::PI;
 
     /// Table III's grasp at Rph 140, Robj 20 (the paper's Fig. 5 finger, θ2ML 0.78) pushed in:
     /// the force peaks where the finger leaves the limit and snaps.
@@ -757,5 +772,105 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// V against the limit with the end corner touching, V_C(Y, p) = Fa (r1 θ1C + r2 θ2ML) +
+    /// ½ K (θ2ML - θ20)², θ1C(Y, p) the root nearest `near` of |K(θ1) - O| = Robj for the corner
+    /// K = J + Rot(θ1 + θ2ML)(a, -b), a = Rph sin Ψtip, b = d + Rph (1 - cos Ψtip): the same
+    /// circle-against-circle closed form as the profile's, written here from the geometry alone
+    /// (A cos θ1 + B sin θ1 = k with w = (L1, 0) + Rot(θ2ML)(a, -b), q = (-L0, -Y)). Its Hessian
+    /// in (Y, p): F_C = V_C,Y on the corner side of the tip kink, with its slope and p-partial.
+    fn corner_side(f: &Design, param: Param, y: f64, near: f64) -> (f64, Matrix2<f64>) {
+        let p0 = value_of(f, param).unwrap();
+        let q = SVector::from([y, p0]);
+        let (_, g, h) = hessian(
+            |v: SVector<Dual2SVec64<2>, 2>| {
+                let g = f.perturbed(param, v[1])?;
+                let ml = g.limit()?;
+                let radius = g.radius()?;
+                let tip = tip_angle(&g)?;
+                let a = radius * tip.sin();
+                let b = g.d() + radius * (-tip.cos() + 1.0);
+                let (s2, c2) = ml.sin_cos();
+                let w = [g.l1() + c2 * a + s2 * b, s2 * a - c2 * b];
+                let qv = [-g.l0(), -v[0]];
+                let aa = qv[0] * w[0] + qv[1] * w[1];
+                let bb = qv[1] * w[0] - qv[0] * w[1];
+                let k = (g.robj() * g.robj()
+                    - (w[0] * w[0] + w[1] * w[1])
+                    - (qv[0] * qv[0] + qv[1] * qv[1]))
+                    * 0.5;
+                let r = (aa * aa + bb * bb).sqrt();
+                let (base, delta) = (bb.atan2(aa), (k / r).acos());
+                // Each root taken to the turn of θ1 nearest `near`.
+                let turn =
+                    |t: Dual2SVec64<2>| t + (2.0 * PI) * ((near - t.re) / (2.0 * PI)).round();
+                let t1 = [turn(base + delta), turn(base - delta)]
+                    .into_iter()
+                    .min_by(|x, y| (x.re - near).abs().total_cmp(&(y.re - near).abs()))?;
+                Some(crate::finger::energy::potential(&g, t1, ml))
+            },
+            &q,
+        )
+        .unwrap();
+        (g[0], h)
+    }
+
+    #[test]
+    fn both_sides_of_the_tip_kink_give_the_same_total_derivative() {
+        // Table III's Rph 80 / Robj 55 and Rph 100 / Robj 40 pulled out: the force rises along
+        // the limit with the contact on the profile and falls with the end corner touching.
+        for sets in [["Rph=80", "Robj=55"], ["Rph=100", "Robj=40"]] {
+            let f = Design::from_sources(None, &[sets[0], sets[1], "theta2_ml=0.78"]).unwrap();
+            let e = find_equilibria(&f)
+                .into_iter()
+                .find(Equilibrium::is_stable_grasp)
+                .unwrap();
+            let (out, inward) = (walk(&f, &e, Direction::Out), walk(&f, &e, Direction::In));
+            let peak = holding_of(&f, &out, &inward).out;
+            let exact = peak_sensitivity(&f, &out, &peak);
+            assert!(exact.reason().is_none(), "{sets:?}: {:?}", exact.reason());
+            let fc = Finger::new(&f);
+            let Relaxed::Limit(t) = finger_on(&fc, &out, peak.y) else {
+                panic!("{sets:?}: not on the limit at the peak");
+            };
+            let ml = f.limit().unwrap();
+            let branch = nearest_branch(&f, ml, peak.y, t).unwrap();
+            let ys = tip_switch(&f, ml, branch, peak.y).unwrap();
+            assert!((ys - peak.y).abs() < 1e-4, "{sets:?}: {ys} vs {}", peak.y);
+            for param in PARAMS {
+                let (_, c) = tip_gap(&f, param, ml, branch, ys).unwrap();
+                let dys = -c[1] / c[0];
+                let hl = limit_hessian(&f, param, branch, ys).unwrap();
+                let (fc_force, hc) = corner_side(&f, param, ys, t);
+                let fl_force = limit_energy_force(&f, ml, branch, ys);
+                // F is continuous at the kink, its slope is not: it rises on the profile and
+                // falls on the corner.
+                assert!(
+                    (fc_force - fl_force).abs() < 1e-9,
+                    "{param}: {fc_force} vs {fl_force}"
+                );
+                assert!(hl[(0, 0)] > 0.0 && hc[(0, 0)] < 0.0, "{param}: {hl} {hc}");
+                let from_profile = hl[(0, 1)] + hl[(0, 0)] * dys;
+                let from_corner = hc[(0, 1)] + hc[(0, 0)] * dys;
+                let d = exact.get(param).unwrap();
+                let tol = 1e-8 * (1.0 + d.abs());
+                assert!(
+                    (from_profile - d).abs() < tol,
+                    "{param}: {from_profile} vs {d}"
+                );
+                assert!(
+                    (from_corner - d).abs() < tol,
+                    "{param}: {from_corner} vs {d}"
+                );
+            }
+        }
+    }
+
+    /// F = dV/dY against the limit on the profile, root `branch`.
+    fn limit_energy_force(f: &Design, ml: f64, branch: usize, y: f64) -> f64 {
+        crate::finger::energy::limit_derivatives(f, ml, branch, 0.0, y)
+            .unwrap()
+            .1
     }
 }
