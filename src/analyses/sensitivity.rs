@@ -243,6 +243,13 @@ pub fn peak_sensitivity(f: &Design, w: &Walk, peak: &Peak) -> ForceSensitivity {
     {
         return tip_kink(f, ml, t, y, sign);
     }
+    if before == PathState::Free
+        && after == PathState::Corner
+        && let Relaxed::Free(t) = r
+        && let Some(exact) = free_tip_kink(f, t, y, sign)
+    {
+        return exact;
+    }
     if s.state == PathState::Corner {
         return Nd(
             "the force peaks with the end corner of the distal phalanx touching, which is not differentiated",
@@ -370,13 +377,15 @@ fn tip_kink(f: &Design, ml: f64, theta1: f64, y: f64, sign: f64) -> ForceSensiti
     ForceSensitivity::Exact(out)
 }
 
-/// The free energy at the switch between the free finger and the finger against the limit,
-/// at (θ1, Y) and one parameter p: the two conditions that define the switch and their
+/// The free energy at a switch between the free finger with its contact on the profile and a
+/// boundary of that state ([`Boundary`]: the limit, the tip), at (θ1, Y) and one parameter p:
+/// the two conditions that define the switch and their
 /// derivatives, every one exact (one second-order dual evaluation of [`free_energy`] and one
 /// first-order evaluation of [`theta2_from_contact`], the design read through
 /// [`crate::finger::design::Perturbed`]).
 struct SwitchTerms {
-    /// (g1, g2) = (θ2c(θ1, Y, p) - θ2ML(p), ∂V/∂θ1): rad, N·mm/rad. Both vanish at the switch.
+    /// (g1, g2) = (the boundary's gap, θ2c - θ2ML or Ψ - Ψtip, ∂V/∂θ1): rad, N·mm/rad. Both
+    /// vanish at the switch.
     g: Vector2<f64>,
     /// ∂g1/∂(θ1, Y, p).
     g1: Vector3<f64>,
@@ -422,7 +431,28 @@ impl SwitchTerms {
     }
 }
 
+/// Which boundary of the free finger's profile state a switch lies on: g1 = 0 there.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Boundary {
+    /// The mechanical limit: g1 = θ2c(θ1, Y, p) - θ2ML(p).
+    Limit,
+    /// The tip of the distal phalanx, where the profile's contact passes to the end corner:
+    /// g1 = Ψ(θ1, θ2c, Y, p) - Ψtip(p).
+    Tip,
+}
+
 fn switch_terms(f: &Design, param: Param, theta1: f64, y: f64) -> Option<SwitchTerms> {
+    boundary_terms(f, param, Boundary::Limit, theta1, y)
+}
+
+/// [`SwitchTerms`] at (θ1, Y) on either boundary.
+fn boundary_terms(
+    f: &Design,
+    param: Param,
+    boundary: Boundary,
+    theta1: f64,
+    y: f64,
+) -> Option<SwitchTerms> {
     let p0 = value_of(f, param)?;
     let q = SVector::from([theta1, y, p0]);
     let (_, grad, h) = hessian(
@@ -435,8 +465,14 @@ fn switch_terms(f: &Design, param: Param, theta1: f64, y: f64) -> Option<SwitchT
     let (c, g1) = gradient(
         |v: SVector<DualSVec64<3>, 3>| {
             let g = f.perturbed(param, v[2])?;
-            let ml = g.limit()?;
-            Some(theta2_from_contact(&g, v[0], DualSVec64::<3>::from(0.0), v[1])? - ml)
+            let zero = DualSVec64::<3>::from(0.0);
+            let theta2 = theta2_from_contact(&g, v[0], zero, v[1])?;
+            match boundary {
+                Boundary::Limit => Some(theta2 - g.limit()?),
+                Boundary::Tip => {
+                    Some(contact_angle(&g, v[0], theta2, zero, v[1])? - tip_angle(&g)?)
+                }
+            }
         },
         &q,
     )?;
@@ -450,9 +486,14 @@ fn switch_terms(f: &Design, param: Param, theta1: f64, y: f64) -> Option<SwitchT
 /// The switch between the free finger and the finger against the limit nearest (θ1, Y): the
 /// root of [`SwitchTerms::g`] by Newton steps, `None` if they do not converge.
 fn switch_point(f: &Design, theta1: f64, y: f64) -> Option<(f64, f64)> {
+    boundary_point(f, Boundary::Limit, theta1, y)
+}
+
+/// The switch on `boundary` nearest (θ1, Y): Newton steps on [`SwitchTerms::g`].
+fn boundary_point(f: &Design, boundary: Boundary, theta1: f64, y: f64) -> Option<(f64, f64)> {
     let (mut t, mut ys) = (theta1, y);
     for _ in 0..30 {
-        let st = switch_terms(f, Param::L0, t, ys)?;
+        let st = boundary_terms(f, Param::L0, boundary, t, ys)?;
         let step = st.jz().lu().solve(&st.g)?;
         t -= step[0];
         ys -= step[1];
@@ -522,12 +563,19 @@ fn limit_switch(
             "the force peaks just before the finger leaves or reaches the limit: neither the switch nor a resolved smooth maximum",
         ));
     }
+    Some(on_manifold(f, Boundary::Limit, t, ys, sign))
+}
+
+/// dFmax/dp = V_Yp + V_Yθ dθ1*/dp + V_YY dY*/dp (`sign` +1 out, -1 in) for every applicable
+/// parameter, at the switch z* = (θ1*, Y*) on `boundary`: the peak's value as one smooth function
+/// on the switch manifold (the derivation beside [`limit_switch`]).
+fn on_manifold(f: &Design, boundary: Boundary, t: f64, ys: f64, sign: f64) -> ForceSensitivity {
     let mut out = Vec::new();
     for param in PARAMS {
         if not_applicable(f, param).is_some() {
             continue;
         }
-        let d = switch_terms(f, param, t, ys).and_then(|st| {
+        let d = boundary_terms(f, param, boundary, t, ys).and_then(|st| {
             let dz = st.dz()?;
             let h = &st.h;
             Some(sign * (h[(1, 2)] + h[(1, 0)] * dz[0] + h[(1, 1)] * dz[1]))
@@ -535,13 +583,41 @@ fn limit_switch(
         match d {
             Some(d) if d.is_finite() => out.push((param, d)),
             _ => {
-                return Some(Nd(
+                return ForceSensitivity::NotDifferentiable(
                     "the energy's derivatives cannot be computed at the peak",
-                ));
+                );
             }
         }
     }
-    Some(ForceSensitivity::Exact(out))
+    ForceSensitivity::Exact(out)
+}
+
+/// The holding force when the free finger's force peaks where the contact reaches the tip of
+/// the distal phalanx and passes to its end corner. The two contact curves θ2(θ1, Y) meet
+/// tangentially there, so V is continuously differentiable across the switch but its second
+/// derivatives jump: F = V_Y (θ1 relaxed) is continuous with a kink. The switch z* = (θ1*, Y*)
+/// is the root of g1 = Ψ(θ1, θ2c, Y, p) - Ψtip(p) = 0 and g2 = ∂V/∂θ1 = 0; V_θ and V_Y are
+/// continuous across the surface g1 = 0, so their derivatives along it (every direction the
+/// switch moves in with p) are the same from both sides (a jump of a continuous function's
+/// gradient across a surface is normal to it), and dz*/dp and dFmax/dp = V_Yp + V_Yθ dθ1*/dp +
+/// V_YY dY*/dp come out the same with either side's Hessian (a unit test checks it with the
+/// corner's). The profile side's is used. `None` when no such switch lies at the peak.
+fn free_tip_kink(f: &Design, theta1: f64, y: f64, sign: f64) -> Option<ForceSensitivity> {
+    let (t, ys) = boundary_point(f, Boundary::Tip, theta1, y)?;
+    if !((ys - y).abs() < KINK_GAP && (t - theta1).abs() < 1e-3) {
+        return None;
+    }
+    let st = boundary_terms(f, Param::L0, Boundary::Tip, t, ys)?;
+    if !(st.g[0].abs() < 1e-9) {
+        return None;
+    }
+    // The resisting force must rise into the kink on the profile (F_Y > 0 along the walk).
+    if !(st.free_stiffness() > 0.0) {
+        return Some(ForceSensitivity::NotDifferentiable(
+            "the force peaks just before the contact reaches the tip: neither the kink nor a resolved smooth maximum",
+        ));
+    }
+    Some(on_manifold(f, Boundary::Tip, t, ys, sign))
 }
 
 /// The holding force's sensitivities from the walks out and in and their peaks.
@@ -864,6 +940,121 @@ mod tests {
                     "{param}: {from_corner} vs {d}"
                 );
             }
+        }
+    }
+
+    /// The free energy with the end corner touching, V_C(θ1, Y, p) = V(θ1, θ2C): θ2C from
+    /// |J + Rot(θ1 + θ2)(a, -b) - O| = Robj (the corner as in [`corner_side`]), A cos φ + B sin φ
+    /// = k with q = J - O, A = q·(a, -b), B = q × (a, -b), at the root nearest `phi`. Value,
+    /// gradient and Hessian in (θ1, Y, p).
+    fn corner_free(
+        f: &Design,
+        param: Param,
+        theta1: f64,
+        y: f64,
+        phi: f64,
+    ) -> (f64, Vector3<f64>, Matrix3<f64>) {
+        let p0 = value_of(f, param).unwrap();
+        let q = SVector::from([theta1, y, p0]);
+        hessian(
+            |v: SVector<Dual2SVec64<3>, 3>| {
+                let g = f.perturbed(param, v[2])?;
+                let radius = g.radius()?;
+                let tip = tip_angle(&g)?;
+                let (a, b) = (radius * tip.sin(), g.d() + radius * (-tip.cos() + 1.0));
+                let (s1, c1) = v[0].sin_cos();
+                let qv = [c1 * g.l1() - g.l0(), s1 * g.l1() - v[1]];
+                let aa = qv[0] * a - qv[1] * b;
+                let bb = qv[1] * a + qv[0] * b;
+                let k =
+                    (g.robj() * g.robj() - (a * a + b * b) - (qv[0] * qv[0] + qv[1] * qv[1])) * 0.5;
+                let r = (aa * aa + bb * bb).sqrt();
+                let (base, delta) = (bb.atan2(aa), (k / r).acos());
+                let turn = |t: Dual2SVec64<3>| t + (2.0 * PI) * ((phi - t.re) / (2.0 * PI)).round();
+                let p = [turn(base + delta), turn(base - delta)]
+                    .into_iter()
+                    .min_by(|x, y| (x.re - phi).abs().total_cmp(&(y.re - phi).abs()))?;
+                Some(crate::finger::energy::potential(&g, v[0], p - v[0]))
+            },
+            &q,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn both_sides_of_the_free_tip_kink_give_the_same_total_derivative() {
+        // A spring finger without a limit (a seeded random design of the survey) pulled out:
+        // the free finger's force rises with the contact on the profile and falls with the end
+        // corner touching.
+        let sets = [
+            "L0=35.05173590647354",
+            "L1=71.01353941731199",
+            "L2=108.74652988822872",
+            "r1=18.556933664262143",
+            "r2=4.3639076239490935",
+            "d=9.574800646830829",
+            "Rph=198.05990845634057",
+            "theta2_ml=none",
+            "K=101.20230983636095",
+            "theta2_0=-0.16698645973183407",
+            "Fa=9.37756551792084",
+            "Robj=58.12826089868748",
+        ];
+        let f = Design::from_sources(None, &sets).unwrap();
+        let e = find_equilibria(&f)
+            .into_iter()
+            .find(Equilibrium::is_stable_grasp)
+            .unwrap();
+        assert_eq!(e.state, State::Free);
+        let (out, inward) = (walk(&f, &e, Direction::Out), walk(&f, &e, Direction::In));
+        let peak = holding_of(&f, &out, &inward).out;
+        let exact = peak_sensitivity(&f, &out, &peak);
+        assert!(exact.reason().is_none(), "{:?}", exact.reason());
+        let fc = Finger::new(&f);
+        let Relaxed::Free(t) = finger_on(&fc, &out, peak.y) else {
+            panic!("not free at the peak");
+        };
+        let (ts, ys) = boundary_point(&f, Boundary::Tip, t, peak.y).unwrap();
+        assert!((ys - peak.y).abs() < 1e-4, "{ys} vs {}", peak.y);
+        let phi = ts + theta2_from_contact(&f, ts, 0.0, ys).unwrap();
+        for param in PARAMS {
+            if not_applicable(&f, param).is_some() {
+                continue;
+            }
+            let st = boundary_terms(&f, param, Boundary::Tip, ts, ys).unwrap();
+            let (_, gc, hc) = corner_free(&f, param, ts, ys, phi);
+            // V and its gradient are continuous at the switch (the corner's V_θ vanishes too).
+            let (_, gp, _) = hessian(
+                |v: SVector<Dual2SVec64<3>, 3>| {
+                    let g = f.perturbed(param, v[2])?;
+                    free_energy(&g, v[0], Dual2SVec64::<3>::from(0.0), v[1])
+                },
+                &SVector::from([ts, ys, value_of(&f, param).unwrap()]),
+            )
+            .unwrap();
+            for i in 0..3 {
+                assert!(
+                    (gc[i] - gp[i]).abs() < 1e-8 * (1.0 + gp[i].abs()),
+                    "{param} [{i}]"
+                );
+            }
+            // Either side's Hessian in the manifold form.
+            let side = |h: &Matrix3<f64>| {
+                let jz = Matrix2::new(st.g1[0], st.g1[1], h[(0, 0)], h[(0, 1)]);
+                let dz = -jz.lu().solve(&Vector2::new(st.g1[2], h[(0, 2)])).unwrap();
+                h[(1, 2)] + h[(1, 0)] * dz[0] + h[(1, 1)] * dz[1]
+            };
+            let d = exact.get(param).unwrap();
+            let tol = 1e-7 * (1.0 + d.abs());
+            assert!(
+                (side(&st.h) - d).abs() < tol,
+                "{param}: {} vs {d}",
+                side(&st.h)
+            );
+            assert!((side(&hc) - d).abs() < tol, "{param}: {} vs {d}", side(&hc));
+            // The kink: the reduced slope rises on the profile and falls on the corner.
+            let corner_slope = hc[(1, 1)] - hc[(0, 1)] * hc[(0, 1)] / hc[(0, 0)];
+            assert!(st.free_stiffness() > 0.0 && corner_slope < 0.0, "{param}");
         }
     }
 
