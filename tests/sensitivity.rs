@@ -26,6 +26,7 @@ use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
 use stablegrasp::analyses::quality::{Direction, Peak, Walk, holding_force, holding_of, walk};
 use stablegrasp::analyses::sensitivity::{ForceSensitivity, PARAMS, sensitivity};
+use stablegrasp::analyses::pullout::PathState;
 use stablegrasp::{Design, Equilibrium, Param, State, Value, find_equilibria};
 
 /// The least error allowed a holding force at a kink of the force curve (N): see the module's
@@ -379,5 +380,163 @@ fn every_parameter_is_reported_or_skipped_with_a_reason() {
             hf[dir].is_object() || hf["not_differentiable"][dir].is_string(),
             "{dir}: {hf}"
         );
+    }
+}
+
+/// Whether the walk's force peaks where the contact passes from the profile (free or against
+/// the limit) to the end corner: the walk's samples within 1 mm before the peak touch the
+/// profile, those within 1 mm after it the corner (the sample states are the walk's own).
+fn peaks_at_tip(w: &Walk, peak: &Peak) -> bool {
+    let sign = match w.direction {
+        Direction::Out => 1.0,
+        Direction::In => -1.0,
+    };
+    let near = |lo: f64, hi: f64| {
+        w.samples
+            .iter()
+            .filter(move |s| (lo..hi).contains(&(sign * (s.y - peak.y))))
+            .map(|s| s.state)
+            .collect::<Vec<_>>()
+    };
+    let (before, after) = (near(-1.0, -1e-3), near(1e-3, 1.0));
+    !before.is_empty()
+        && !after.is_empty()
+        && before.iter().all(|s| s.on_phalanx())
+        && after.iter().all(|s| *s == PathState::Corner)
+}
+
+/// d(holding force)/dp by Richardson extrapolation of central differences of the whole
+/// computation (equilibrium re-solved, branch re-walked, peak re-found) at steps h and h/2:
+/// (4 D(h/2) - D(h)) / 3, whose truncation is O(h⁴). Where the walk's own noise at a kink is ε
+/// (|F_Y| times the peak's resolution, [`peak_noise`]) each D(h) errs by ε/h, and the
+/// extrapolation by at most (4 · 2ε/h + ε/h) / 3 = 3ε/h: returned with the value.
+fn richardson(
+    f: &Design,
+    e: &Equilibrium,
+    p: Param,
+    h: f64,
+    eps: f64,
+    force: &dyn Fn(&Design, &Equilibrium) -> f64,
+) -> Option<(f64, f64)> {
+    let d1 = quotient(f, e, p, h, force)?;
+    let d2 = quotient(f, e, p, 0.5 * h, force)?;
+    Some(((4.0 * d2 - d1) / 3.0, 3.0 * eps / h))
+}
+
+/// Check the pulled-out holding force's derivatives of every stable grasp of `f` whose force
+/// peaks at the tip kink against [`richardson`]; returns how many were compared.
+fn check_tip_kinks(f: &Design) -> usize {
+    let mut n = 0;
+    for e in find_equilibria(f)
+        .into_iter()
+        .filter(|e| e.is_stable_grasp())
+    {
+        let out = walk(f, &e, Direction::Out);
+        let inward = walk(f, &e, Direction::In);
+        let peak = holding_of(f, &out, &inward).out;
+        if !peaks_at_tip(&out, &peak) {
+            continue;
+        }
+        let s = sensitivity(f, &e, true);
+        let h = s.holding_force.unwrap();
+        let ForceSensitivity::Exact(values) = &h.out else {
+            panic!("{f:?} at Y = {}: {:?}", e.y, h.out.reason());
+        };
+        let eps = peak_noise(&out, &peak);
+        let force = |g: &Design, q: &Equilibrium| holding_force(g, q).out.force;
+        for &(p, exact) in values {
+            let Some((fd, noise)) = richardson(f, &e, p, step(f, p, 1e-3), eps, &force) else {
+                continue;
+            };
+            let tol = 1e-5 * (1.0 + exact.abs()) + noise;
+            eprintln!(
+                "{p}: exact {exact:.6e}, Richardson {fd:.6e}, |diff| {:.1e}, tol {tol:.1e}",
+                (exact - fd).abs()
+            );
+            assert!(
+                (exact - fd).abs() <= tol,
+                "d(holding force out)/d{p} at the tip kink: exact {exact}, Richardson {fd} (tol {tol}), {f:?} at Y = {}",
+                e.y
+            );
+            n += 1;
+        }
+    }
+    n
+}
+
+#[test]
+fn the_tip_kink_of_table_iii_cells_matches_richardson_differences() {
+    // Table III's cells whose pulled-out force peaks with the end corner touching the object
+    // (the contact passing from the distal profile to its end corner, against the limit):
+    // Rph 80 / Robj 55, Rph 90 / Robj 40, and Rph 100 (a column the table does not print).
+    let mut n = 0;
+    for (r1, rph, robj) in [
+        ("15.5", "80", "55"),
+        ("15.5", "90", "40"),
+        ("15.5", "100", "20"),
+        ("15.5", "100", "40"),
+        ("15.5", "100", "55"),
+        ("10.0", "100", "55"),
+    ] {
+        let sets = [
+            format!("r1={r1}"),
+            format!("Rph={rph}"),
+            format!("Robj={robj}"),
+            "theta2_ml=0.78".to_string(),
+        ];
+        let f = Design::from_sources(None, &sets).unwrap();
+        let m = check_tip_kinks(&f);
+        assert!(m >= 12, "{sets:?}: {m} compared");
+        n += m;
+    }
+    assert!(n >= 72, "{n}");
+}
+
+#[test]
+fn the_tip_kink_of_random_designs_matches_richardson_differences() {
+    // Seeded random designs whose pulled-out force peaks at the tip kink, free or against the
+    // limit.
+    let mut rng = ChaCha8Rng::seed_from_u64(12_5);
+    let (mut designs, mut n, mut tried) = (0, 0, 0);
+    while designs < 12 && tried < 2000 {
+        tried += 1;
+        let sets = oracle::designs::paperlike(&mut rng);
+        let Some(f) = oracle::designs::build(&sets) else {
+            continue;
+        };
+        let m = check_tip_kinks(&f);
+        if m > 0 {
+            designs += 1;
+            n += m;
+        }
+    }
+    assert!(designs >= 12, "only {designs} designs peak at the tip kink");
+    assert!(n >= 120, "{n}");
+}
+
+#[test]
+fn equilibria_sensitivity_json_has_no_null_pulled_out_for_the_tip_kink_cells() {
+    for (rph, robj) in [("80", "55"), ("90", "40"), ("100", "20"), ("100", "55")] {
+        let sets = [
+            format!("Rph={rph}"),
+            format!("Robj={robj}"),
+            "theta2_ml=0.78".to_string(),
+        ];
+        let mut args = vec!["equilibria", "--sensitivity", "--json"];
+        for s in &sets {
+            args.extend(["--set", s.as_str()]);
+        }
+        let v = common::json(&args);
+        let e = v["equilibria"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|e| e["sensitivity"].is_object())
+            .unwrap();
+        let hf = &e["sensitivity"]["holding_force"];
+        assert!(hf["not_differentiable"].get("out").is_none(), "{hf}");
+        for p in PARAMS {
+            assert!(hf["out"][p.symbol()].is_number(), "{p}: {hf}");
+        }
     }
 }
