@@ -260,6 +260,71 @@ fn holding_force_derivatives_equal_finite_differences_of_the_rewalked_force() {
     assert!(exact > 10, "{exact}");
 }
 
+/// The holding force's derivatives at a kink of the force (the active set switching at the
+/// peak), one case: the general form's (KKT rows of the larger set and the switch condition)
+/// against the paper form's (its own energy, the contact eliminated in closed form, the switch
+/// solved on Ψ = Ψtip or θ2c = θ2ML) on the paper's finger; returns how many were compared.
+fn compare_kinks(sets: &[&str]) -> usize {
+    let d = Design::from_sources(None, sets).unwrap();
+    let g = GeneralDesign::from_paper(&d);
+    let geqs = find_general_equilibria(&g);
+    let mut compared = 0;
+    for e in find_equilibria(&d).iter().filter(|e| e.is_stable_grasp()) {
+        let ge = geqs
+            .iter()
+            .filter(|x| is_stable_grasp(x))
+            .min_by(|a, b| (a.y - e.y).abs().total_cmp(&(b.y - e.y).abs()))
+            .unwrap();
+        let ps = paper::sensitivity(&d, e, true).holding_force.unwrap();
+        let gs = sensitivity(&g, ge, true).holding_force.unwrap();
+        for (dir, p, q) in [("out", &ps.out, &gs.out), ("in", &ps.inward, &gs.inward)] {
+            let PeakSensitivity::Exact(values) = q else {
+                continue;
+            };
+            for (path, dg) in values {
+                let (Some(param), true) = (paper_param(path), p.reason().is_none()) else {
+                    continue;
+                };
+                let dp = p.get(param).unwrap();
+                assert!(
+                    (dg - dp).abs() <= 1e-6 * dp.abs() + 1e-8,
+                    "{sets:?} {dir} {path} ({param}): general {dg} vs paper {dp}"
+                );
+                compared += 1;
+            }
+        }
+    }
+    compared
+}
+
+#[test]
+fn the_kinks_holding_force_derivatives_agree_with_the_paper_form() {
+    // Pulled out, each of these peaks where the contact, against the limit, passes from the
+    // distal profile to its end corner (Fig. 5's finger and Table III's kink cells).
+    let mut n = 0;
+    for sets in [
+        &["theta2_ml=0.7853981633974483"][..],
+        &["Rph=80", "Robj=55", "theta2_ml=0.78"],
+        &["Rph=90", "Robj=40", "theta2_ml=0.78"],
+        &["Rph=100", "Robj=20", "theta2_ml=0.78"],
+        &["Rph=100", "Robj=55", "theta2_ml=0.78"],
+        &["Rph=140", "Robj=20", "theta2_ml=0.78"],
+    ] {
+        let d = Design::from_sources(None, sets).unwrap();
+        let g = GeneralDesign::from_paper(&d);
+        let ge = find_general_equilibria(&g)
+            .into_iter()
+            .find(|x| is_stable_grasp(x))
+            .unwrap();
+        let out = sensitivity(&g, &ge, true).holding_force.unwrap().out;
+        assert!(out.reason().is_none(), "{sets:?}: {:?}", out.reason());
+        let m = compare_kinks(sets);
+        assert!(m >= 11, "{sets:?}: {m}");
+        n += m;
+    }
+    assert!(n >= 66, "{n}");
+}
+
 // ---- end to end ---------------------------------------------------------------------------------
 
 mod common;

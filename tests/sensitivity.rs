@@ -24,9 +24,9 @@ mod oracle;
 
 use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
+use stablegrasp::analyses::pullout::PathState;
 use stablegrasp::analyses::quality::{Direction, Peak, Walk, holding_force, holding_of, walk};
 use stablegrasp::analyses::sensitivity::{ForceSensitivity, PARAMS, sensitivity};
-use stablegrasp::analyses::pullout::PathState;
 use stablegrasp::{Design, Equilibrium, Param, State, Value, find_equilibria};
 
 /// The least error allowed a holding force at a kink of the force curve (N): see the module's

@@ -41,7 +41,7 @@ use crate::analyses::sensitivity::sensitivity_json;
 use crate::error::{Error, Result};
 use crate::general::design::{Actuation, GeneralDesign, Profile};
 use crate::general::equilibria::{BoundKind, GeneralEquilibrium, torques};
-use crate::general::model::{Candidate, gap_jet};
+use crate::general::model::{Candidate, chain, corner_point, gap_jet, rot};
 use crate::general::pullout::{Active, Stop as RelaxStop, relax};
 use crate::general::quality::{
     Direction, GeneralWalk, Holding, Peak, Stop, holding_of, is_stable_grasp, walk,
@@ -649,13 +649,19 @@ pub fn peak_sensitivity(
     if set.contacts.is_empty() {
         return Nd("no contact at the peak");
     }
-    // A switch of the active set at the peak is a kink, not a smooth maximum.
+    // A switch of the active set at the peak is a kink, not a smooth maximum: differentiated on
+    // the switch manifold where it is one the model defines.
     let keys: Vec<Active> = r.active.iter().map(|a| a.0).collect();
-    for dy in [-END_GAP, END_GAP] {
-        let side = relax(f, peak.y + dy, &r.angles, &keys, RELAX_ITERATIONS);
-        if side.stop != RelaxStop::Converged || !Kkt::of_active(&side.active).same(&set) {
+    let sides = [-sign * END_GAP, sign * END_GAP]
+        .map(|dy| relax(f, peak.y + dy, &r.angles, &keys, RELAX_ITERATIONS));
+    if sides
+        .iter()
+        .any(|side| side.stop != RelaxStop::Converged || !Kkt::of_active(&side.active).same(&set))
+    {
+        if sides.iter().any(|side| side.stop != RelaxStop::Converged) {
             return Nd("the force peaks where a contact or a bound switches: a kink");
         }
+        return kink_sensitivity(f, peak, sign, &sides, paths);
     }
     let m = f.m();
     let mut w0: Vec<f64> = r.angles.clone();
@@ -675,6 +681,271 @@ pub fn peak_sensitivity(
     }
     PeakSensitivity::Exact(out)
 }
+
+// ---- kinks: the peak where the active set switches ------------------------------------------
+
+/// The condition that, with the KKT rows of the larger active set at the switch (every row but
+/// the object's, whose residual is the force), fixes where the active set switches.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum SwitchCondition {
+    /// A constraint joins or leaves the active set: its multiplier (index in w) is zero there
+    /// (a contact whose force vanishes, a bound whose reaction vanishes; where it joins, its gap
+    /// is zero with a zero multiplier, the same point).
+    Multiplier(usize),
+    /// The contact on phalanx i passes from its profile to its end corner: the object lies on
+    /// the profile's normal at the corner, (O - K)·τ = 0 with K the corner and τ the profile's
+    /// tangent there (Rot(φi)(cos Ψend, -sin Ψend); Ψend = 0 for a straight profile).
+    Tip(usize),
+}
+
+/// (O - K)·τ (mm) of [`SwitchCondition::Tip`] at (θ, Y), generic for its exact gradient.
+fn tip_offset<D: num_dual::DualNum<Primitive = f64>>(
+    f: &GeneralDesign,
+    i: usize,
+    theta: &[D],
+    y: &D,
+) -> D {
+    let (joints, phis) = chain(f, theta);
+    let p = &f.phalanges[i];
+    let k = corner_point(p, &joints[i], &phis[i]);
+    let end = p.end_angle().unwrap_or(0.0);
+    let t = rot(&phis[i], [end.cos(), -end.sin()]);
+    -k[0].clone() * t[0].clone() + (y.clone() - k[1].clone()) * t[1].clone()
+}
+
+/// The switch system R(w) = [r without the object's row m; the switch condition] of the active
+/// set `set` (square in w) and, with `jacobian`, ∂R/∂w.
+fn switch_residual(
+    f: &GeneralDesign,
+    set: &Kkt,
+    cond: SwitchCondition,
+    w: &DVector<f64>,
+    jacobian: bool,
+) -> Option<(DVector<f64>, DMatrix<f64>)> {
+    let m = f.m();
+    let (r, k) = set.evaluate(f, w, jacobian)?;
+    let size = w.len();
+    let rows = without_y(m, size);
+    let mut rr = DVector::zeros(size);
+    let mut kk = DMatrix::zeros(if jacobian { size } else { 0 }, size);
+    for (a, &i) in rows.iter().enumerate() {
+        rr[a] = r[i];
+        if jacobian {
+            kk.set_row(a, &k.row(i));
+        }
+    }
+    let last = size - 1;
+    match cond {
+        SwitchCondition::Multiplier(idx) => {
+            rr[last] = w[idx];
+            if jacobian {
+                kk[(last, idx)] = 1.0;
+            }
+        }
+        SwitchCondition::Tip(i) => {
+            let z = DVector::from_iterator(m + 1, w.iter().take(m + 1).copied());
+            let (v, g) = num_dual::gradient(
+                |q: DVector<num_dual::DualDVec64>| {
+                    let (theta, y) = q.as_slice().split_at(m);
+                    tip_offset(f, i, theta, &y[0])
+                },
+                &z,
+            );
+            rr[last] = v;
+            if jacobian {
+                for c in 0..=m {
+                    kk[(last, c)] = g[c];
+                }
+            }
+        }
+    }
+    rr.iter().all(|x| x.is_finite()).then_some((rr, kk))
+}
+
+/// The switch point near `w` by Newton steps on R = 0; `None` if they do not converge.
+fn switch_point(
+    f: &GeneralDesign,
+    set: &Kkt,
+    cond: SwitchCondition,
+    w: &DVector<f64>,
+) -> Option<DVector<f64>> {
+    let mut w = w.clone();
+    for _ in 0..30 {
+        let (r, k) = switch_residual(f, set, cond, &w, true)?;
+        let step = k.lu().solve(&r)?;
+        w -= &step;
+        if !step.iter().all(|s| s.is_finite()) {
+            return None;
+        }
+        if step
+            .iter()
+            .zip(w.iter())
+            .all(|(s, x)| s.abs() <= 1e-12 * (1.0 + x.abs()))
+        {
+            let (r, _) = switch_residual(f, set, cond, &w, false)?;
+            let worst = r.iter().map(|x| x.abs()).fold(0.0, f64::max);
+            return (worst <= 1e-7 * (1.0 + f.robj)).then_some(w);
+        }
+    }
+    None
+}
+
+/// dFmax/dp at a switch point w: dw/dp = -(∂R/∂w)⁻¹ ∂R/∂p (∂R/∂p as [`Kkt::residual_partial`]
+/// gives ∂r/∂p: the switch condition does not read the design's values but through the chain,
+/// and a multiplier's not at all), then dF/dp = ∂r_m/∂p + ∂r_m/∂w dw/dp (F = r_m).
+fn switch_derivative(
+    f: &GeneralDesign,
+    set: &Kkt,
+    cond: SwitchCondition,
+    w: &DVector<f64>,
+    path: DesignPath,
+) -> Option<f64> {
+    let m = f.m();
+    let (_, kk) = switch_residual(f, set, cond, w, true)?;
+    let (_, k) = set.evaluate(f, w, true)?;
+    let rp = set.residual_partial(f, w, path)?;
+    let size = w.len();
+    let mut rhs = DVector::zeros(size);
+    for (a, &i) in without_y(m, size).iter().enumerate() {
+        rhs[a] = -rp[i];
+    }
+    if let SwitchCondition::Tip(i) = cond {
+        // The corner and the tangent move with the phalanx's length, thickness and radius.
+        let p0 = path.value(f)?;
+        let h = 1e-3 * p0.abs().max(1.0);
+        let z: Vec<f64> = w.iter().take(m + 1).copied().collect();
+        let at = |dp: f64| -> Option<f64> {
+            let g = path.with(f, p0 + dp)?;
+            Some(tip_offset(&g, i, &z[..m], &z[m]))
+        };
+        let central = |h: f64| -> Option<f64> { Some((at(h)? - at(-h)?) / (2.0 * h)) };
+        let (d1, d2) = (central(h)?, central(0.5 * h)?);
+        rhs[size - 1] = -(4.0 * d2 - d1) / 3.0;
+    }
+    let dw = kk.lu().solve(&rhs)?;
+    let d = rp[m] + (0..size).map(|c| k[(m, c)] * dw[c]).sum::<f64>();
+    d.is_finite().then_some(d)
+}
+
+/// The active set of a relaxed finger with w = (θ, Y, multipliers) in [`Kkt::of_active`]'s
+/// order.
+fn point_of(r: &crate::general::pullout::Relaxed, y: f64) -> (Kkt, DVector<f64>) {
+    let set = Kkt::of_active(&r.active);
+    let mut w: Vec<f64> = r.angles.clone();
+    w.push(y);
+    w.extend(
+        r.active
+            .iter()
+            .filter(|a| matches!(a.0, Active::Contact(_)))
+            .map(|a| a.1),
+    );
+    w.extend(
+        r.active
+            .iter()
+            .filter(|a| matches!(a.0, Active::Bound(..)))
+            .map(|a| a.1),
+    );
+    (set, DVector::from_vec(w))
+}
+
+/// d(holding force)/dp where the force peaks at a switch of the active set between `sides`
+/// (the finger relaxed END_GAP before and after the peak along the walk). The peak is the force
+/// at the switch point, one smooth function of p on the switch manifold (the KKT rows of the
+/// larger set without the object's row, and the switch condition); the force is continuous
+/// there, so each side's one-sided form F_p + F_Y dY*/dp gives the same number (a unit test
+/// checks it). Kinks of other kinds (two constraints switching at once) keep their reason.
+fn kink_sensitivity(
+    f: &GeneralDesign,
+    peak: &Peak,
+    sign: f64,
+    sides: &[crate::general::pullout::Relaxed; 2],
+    paths: &[DesignPath],
+) -> PeakSensitivity {
+    use PeakSensitivity::NotDifferentiable as Nd;
+    let kink = "the force peaks where a contact or a bound switches: a kink";
+    let ys = [peak.y - sign * END_GAP, peak.y + sign * END_GAP];
+    let (a, wa) = point_of(&sides[0], ys[0]);
+    let (b, wb) = point_of(&sides[1], ys[1]);
+    let keys = |k: &Kkt| -> Vec<Active> {
+        let mut v: Vec<Active> = k.contacts.iter().map(|&c| Active::Contact(c)).collect();
+        v.extend(k.limits.iter().map(|&(j, b)| Active::Bound(j, b)));
+        v
+    };
+    let (ka, kb) = (keys(&a), keys(&b));
+    let only = |x: &[Active], y: &[Active]| -> Vec<Active> {
+        x.iter().copied().filter(|k| !y.contains(k)).collect()
+    };
+    let (extra_a, extra_b) = (only(&ka, &kb), only(&kb, &ka));
+    // The larger set, its point and the switch condition.
+    let m = f.m();
+    let index = |set: &Kkt, key: Active| -> Option<usize> {
+        match key {
+            Active::Contact(c) => set.contacts.iter().position(|&x| x == c).map(|i| m + 1 + i),
+            Active::Bound(j, bk) => set
+                .limits
+                .iter()
+                .position(|&x| x == (j, bk))
+                .map(|l| m + 1 + set.contacts.len() + l),
+        }
+    };
+    let (set, w0, cond) = match (extra_a.as_slice(), extra_b.as_slice()) {
+        ([k], []) => match index(&a, *k) {
+            Some(i) => (a, wa, SwitchCondition::Multiplier(i)),
+            None => return Nd(kink),
+        },
+        ([], [k]) => match index(&b, *k) {
+            Some(i) => (b, wb, SwitchCondition::Multiplier(i)),
+            None => return Nd(kink),
+        },
+        // The contact passes from a profile to its end corner (or back): the profile's side.
+        ([Active::Contact(Candidate::Profile(i))], [Active::Contact(Candidate::Corner(j))])
+            if i == j =>
+        {
+            (a, wa, SwitchCondition::Tip(*i))
+        }
+        ([Active::Contact(Candidate::Corner(j))], [Active::Contact(Candidate::Profile(i))])
+            if i == j =>
+        {
+            (b, wb, SwitchCondition::Tip(*i))
+        }
+        _ => {
+            return Nd(
+                "the force peaks where two contacts or bounds switch at once: a kink, not differentiated",
+            );
+        }
+    };
+    let failed = "the energy's derivatives cannot be computed at the peak";
+    let Some(w) = switch_point(f, &set, cond, &w0) else {
+        return Nd(failed);
+    };
+    // The switch is the peak: within the golden-section search's resolution of it, with the
+    // force the walk found there, and the force falls on both sides of it.
+    let Some((r, _)) = set.evaluate(f, &w, false) else {
+        return Nd(failed);
+    };
+    let fmax = sign * r[m];
+    let below = sides.iter().all(|s| sign * s.force < fmax);
+    if !((w[m] - peak.y).abs() < KINK_GAP
+        && (fmax - peak.force).abs() < 1e-4 * (1.0 + fmax)
+        && below)
+    {
+        return Nd(
+            "the force peaks next to a switch of a contact or a bound: neither the kink nor a resolved smooth maximum",
+        );
+    }
+    let mut out = Vec::new();
+    for &p in paths {
+        match switch_derivative(f, &set, cond, &w, p) {
+            Some(d) => out.push((p.to_string(), sign * d)),
+            None => return Nd(failed),
+        }
+    }
+    PeakSensitivity::Exact(out)
+}
+
+/// Gap (mm) between a peak and a switch of the active set below which the peak is the switch:
+/// ten times the golden-section search's resolution (1e-5 mm).
+const KINK_GAP: f64 = 1e-4;
 
 /// The holding force's sensitivities out and in.
 #[derive(Debug, Clone, PartialEq)]
