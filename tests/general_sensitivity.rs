@@ -215,7 +215,7 @@ fn the_paper_finger_agrees_with_the_paper_forms_sensitivities() {
 
 #[test]
 fn holding_force_derivatives_equal_finite_differences_of_the_rewalked_force() {
-    let mut exact = 0;
+    let (mut exact, mut retried) = (0, 0);
     let mut cases: Vec<(String, GeneralDesign)> = examples();
     cases.push((
         "paper Fig. 6 (free, spring)".into(),
@@ -246,9 +246,19 @@ fn holding_force_derivatives_equal_finite_differences_of_the_rewalked_force() {
                         })
                     };
                     let hstep = 1e-3 * p.value(&f).unwrap().abs().max(1.0);
-                    let fd = central(&f, p, hstep, &force).unwrap();
+                    let close = |fd: f64| (d - fd).abs() <= 2e-3 * d.abs().max(fd.abs()) + 2e-4;
+                    let mut fd = central(&f, p, hstep, &force).unwrap();
+                    if !close(fd) {
+                        // The walk may change its course within the stencil (where the force
+                        // peaks at a snap, the branch's end found by its own rule can jump
+                        // with p: three-phalanx with phalanx.3.max = 0.3 pushed in, between
+                        // max 0.299 and 0.2999): the quotient over a tenth of the step is the
+                        // reference then, counted.
+                        fd = central(&f, p, 0.1 * hstep, &force).unwrap();
+                        retried += 1;
+                    }
                     assert!(
-                        (d - fd).abs() <= 2e-3 * d.abs().max(fd.abs()) + 2e-4,
+                        close(fd),
                         "{name}, grasp at {:.4}, {dir}, {path}: dF/dp {d} vs finite difference {fd}",
                         e.y
                     );
@@ -258,6 +268,10 @@ fn holding_force_derivatives_equal_finite_differences_of_the_rewalked_force() {
         }
     }
     assert!(exact > 10, "{exact}");
+    assert!(
+        retried * 20 <= exact,
+        "{retried} of {exact} needed the shorter step"
+    );
 }
 
 /// The holding force's derivatives at a kink of the force (the active set switching at the

@@ -630,6 +630,13 @@ pub fn peak_sensitivity(
         return Nd("the grasp resists no force in this direction");
     }
     if (peak.y - peak.end).abs() < END_GAP {
+        // The branch ends where a constraint's multiplier vanishes (a bound's reaction, the
+        // finger then snapping off it): the peak is that switch point.
+        if peak.stop == Stop::Snap
+            && let Some(exact) = snap_sensitivity(f, w, peak, sign, paths)
+        {
+            return exact;
+        }
         return Nd(match peak.stop {
             Stop::Snap => "the force peaks where the finger snaps, at the end of its branch",
             Stop::LostContact => {
@@ -799,7 +806,7 @@ fn switch_derivative(
     cond: SwitchCondition,
     w: &DVector<f64>,
     path: DesignPath,
-) -> Option<f64> {
+) -> Option<(DVector<f64>, f64)> {
     let m = f.m();
     let (_, kk) = switch_residual(f, set, cond, w, true)?;
     let (_, k) = set.evaluate(f, w, true)?;
@@ -824,7 +831,7 @@ fn switch_derivative(
     }
     let dw = kk.lu().solve(&rhs)?;
     let d = rp[m] + (0..size).map(|c| k[(m, c)] * dw[c]).sum::<f64>();
-    d.is_finite().then_some(d)
+    d.is_finite().then_some((dw, d))
 }
 
 /// The active set of a relaxed finger with w = (θ, Y, multipliers) in [`Kkt::of_active`]'s
@@ -936,11 +943,52 @@ fn kink_sensitivity(
     let mut out = Vec::new();
     for &p in paths {
         match switch_derivative(f, &set, cond, &w, p) {
-            Some(d) => out.push((p.to_string(), sign * d)),
+            Some((_, d)) => out.push((p.to_string(), sign * d)),
             None => return Nd(failed),
         }
     }
     PeakSensitivity::Exact(out)
+}
+
+/// d(holding force)/dp where the force peaks at the end of its branch, the finger snapping, if
+/// the branch ends where one active constraint's multiplier vanishes (a bound's reaction: the
+/// finger leaves the bound and finds no minimum near; Fig. 5's finger pushed in): the switch
+/// point of [`SwitchCondition::Multiplier`], as at a kink. `None` where no such switch lies at
+/// the end (the caller gives its reason).
+fn snap_sensitivity(
+    f: &GeneralDesign,
+    w: &GeneralWalk,
+    peak: &Peak,
+    sign: f64,
+    paths: &[DesignPath],
+) -> Option<PeakSensitivity> {
+    let r = relaxed_at(f, w, peak.y)?;
+    let (set, w0) = point_of(&r, peak.y);
+    let m = f.m();
+    let before = relaxed_at(f, w, peak.y - sign * END_GAP)?;
+    for idx in m + 1..w0.len() {
+        let cond = SwitchCondition::Multiplier(idx);
+        let Some(ws) = switch_point(f, &set, cond, &w0) else {
+            continue;
+        };
+        let (res, _) = set.evaluate(f, &ws, false)?;
+        let fmax = sign * res[m];
+        // The switch is the branch's end (found to 1e-4 mm) and the force rises into it.
+        if (ws[m] - peak.end).abs() < 2e-4
+            && (fmax - peak.force).abs() < 1e-4 * (1.0 + fmax)
+            && sign * before.force < fmax
+        {
+            let mut out = Vec::new();
+            for &p in paths {
+                out.push((
+                    p.to_string(),
+                    sign * switch_derivative(f, &set, cond, &ws, p)?.1,
+                ));
+            }
+            return Some(PeakSensitivity::Exact(out));
+        }
+    }
+    None
 }
 
 /// Gap (mm) between a peak and a switch of the active set below which the peak is the switch:
@@ -1054,5 +1102,89 @@ impl GeneralSensitivity {
             }),
             self.skipped.iter().map(|(p, r)| (p.clone(), *r)),
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::finger::design::Design;
+    use crate::general::equilibria::find_general_equilibria;
+
+    /// The one-sided form F_p + F_Y dY*/dp of the force on one side's active set at the switch
+    /// point w (F_p, F_Y from that set's KKT system with the object held: the smooth peak's
+    /// formula, and its Y-derivative), with dY*/dp from the switch system.
+    fn one_sided(f: &GeneralDesign, set: &Kkt, w: &DVector<f64>, p: DesignPath, dys: f64) -> f64 {
+        let m = f.m();
+        let free = without_y(m, w.len());
+        let (_, fp) = implicit(f, set, w, &free, p, m).unwrap();
+        let (_, k) = set.evaluate(f, w, true).unwrap();
+        let kk = k.select_rows(&free).select_columns(&free);
+        let ky = DVector::from_iterator(free.len(), free.iter().map(|&i| -k[(i, m)]));
+        let dwdy = kk.lu().solve(&ky).unwrap();
+        let fy = k[(m, m)]
+            + free
+                .iter()
+                .enumerate()
+                .map(|(c, &i)| k[(m, i)] * dwdy[c])
+                .sum::<f64>();
+        fp + fy * dys
+    }
+
+    #[test]
+    fn both_sides_of_the_profile_to_corner_kink_give_the_same_total_derivative() {
+        // Fig. 5's finger pulled out: against the limit, the contact passes from the distal
+        // profile (rising force) to its end corner (falling).
+        let d = Design::from_sources(None, &["theta2_ml=0.7853981633974483"]).unwrap();
+        let f = GeneralDesign::from_paper(&d);
+        let e = find_general_equilibria(&f)
+            .into_iter()
+            .find(is_stable_grasp)
+            .unwrap();
+        let out = walk(&f, &e, Direction::Out);
+        let inward = walk(&f, &e, Direction::In);
+        let peak = holding_of(&f, &out, &inward).out;
+        let (paths, _) = DesignPath::split(&f);
+        let exact = peak_sensitivity(&f, &e, &out, &peak, &paths);
+        assert!(exact.reason().is_none(), "{:?}", exact.reason());
+        let r = relaxed_at(&f, &out, peak.y - END_GAP).unwrap();
+        let (profile, w0) = point_of(&r, peak.y - END_GAP);
+        let cond = SwitchCondition::Tip(1);
+        let ws = switch_point(&f, &profile, cond, &w0).unwrap();
+        let mut corner = profile.clone();
+        for c in &mut corner.contacts {
+            if *c == Candidate::Profile(1) {
+                *c = Candidate::Corner(1);
+            }
+        }
+        assert_ne!(corner, profile);
+        // The same KKT point on both sides: the corner's gap vanishes there too, and both
+        // stationarity residuals are zero (the gaps are tangent at the tip).
+        let (rp, kp) = profile.evaluate(&f, &ws, true).unwrap();
+        let (rc, kc) = corner.evaluate(&f, &ws, true).unwrap();
+        let m = f.m();
+        for i in 0..rp.len() {
+            if i != m {
+                assert!(
+                    rp[i].abs() < 1e-7 && rc[i].abs() < 1e-7,
+                    "[{i}] {} {}",
+                    rp[i],
+                    rc[i]
+                );
+            }
+        }
+        assert!((rp[m] - rc[m]).abs() < 1e-9, "{} vs {}", rp[m], rc[m]);
+        // A kink: the two sides' Hessians differ.
+        assert!((kp[(m, m)] - kc[(m, m)]).abs() + (kp[(0, 0)] - kc[(0, 0)]).abs() > 1e-6);
+        for p in paths {
+            let (dw, d) = switch_derivative(&f, &profile, cond, &ws, p).unwrap();
+            let want = exact.get(&p.to_string()).unwrap();
+            assert!((d - want).abs() < 1e-12 * (1.0 + want.abs()));
+            let a = one_sided(&f, &profile, &ws, p, dw[m]);
+            let b = one_sided(&f, &corner, &ws, p, dw[m]);
+            let tol = 1e-6 * (1.0 + d.abs());
+            assert!((a - d).abs() < tol, "{p}: profile side {a} vs {d}");
+            assert!((b - d).abs() < tol, "{p}: corner side {b} vs {d}");
+        }
     }
 }
