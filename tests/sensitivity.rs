@@ -215,8 +215,8 @@ fn position_and_holding_force_sensitivities_match_finite_differences_on_table_ii
         n += check(&f, true);
     }
     // Table III has 11 grasps, each with 12 applicable parameters. Pulled out, their holding
-    // forces peak where the contact reaches the tip (a kink, differentiated exactly) or with
-    // the end corner touching (not differentiated); pushed in, every one where the finger
+    // forces peak where the contact reaches the tip (a kink, differentiated exactly, whichever
+    // side of it the peak sample lies on); pushed in, every one where the finger
     // leaves the limit, snapping at the end of its branch or going on free (exact too).
     eprintln!("compared {n:?}");
     assert!(n.y >= 100, "only {} position derivatives compared", n.y);

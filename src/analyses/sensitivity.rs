@@ -26,10 +26,15 @@
 //! F = V_θ dθ1/dY + V_Y, free F = V_Y, and V_θ = 0 at z*), so the peak is one smooth function
 //! on the switch manifold, Fmax(p) = V_Y(z*(p), p), and dFmax/dp = V_Yp + V_Yθ dθ1*/dp +
 //! V_YY dY*/dp; either state's one-sided form F_p + F_Y dY*/dp gives the same number (the
-//! derivation in full beside `limit_switch`). Where the force peaks at the end of its branch
-//! for another reason (a snap of the free finger, the contact lost, the palm), at a switch to
-//! the end corner of the free finger, or with the end corner touching, the derivative is not
-//! given: such a direction reports `null` and the reason, never a number that might be wrong.
+//! derivation in full beside `limit_switch`). The tip kink is the peak on whichever side of it
+//! the golden-section search stops (the peak sample may already have the end corner touching).
+//! Where the free finger's contact passes to the end corner at the peak, V is continuously
+//! differentiable across the switch and its Hessian jumps (a kink of F): the switch is the root
+//! of Ψ(θ1, θ2c, Y, p) = Ψtip(p) and ∂V/∂θ1 = 0, differentiated as the limit's switch
+//! ([`Boundary::Tip`], derivation beside `free_tip_kink`). Where the force peaks at the end of
+//! its branch for another reason (a snap of the free finger, the contact lost, the palm), the
+//! derivative is not given: such a direction reports `null` and the reason, never a number that
+//! might be wrong.
 //!
 //! Units: dY/dp in mm per unit of p (mm/mm, mm/rad, mm/N, mm/(N·mm/rad)); dF/dp in N per unit.
 

@@ -23,9 +23,17 @@
 //! same active set on both sides) the envelope theorem gives dFmax/dp = ∂F/∂p at Y*, with the
 //! object held at Y* and the finger relaxed: the finger's KKT system with Y fixed (r without its
 //! Y row and column) gives d(θ, λ, μ)/dp, and the force F = ∂L/∂Y = -Σ λc ∂gc/∂Y (the Y row of
-//! r) moves by dF/dp = ∂rY/∂p + ∂rY/∂w dw/dp. Where the peak is not smooth (the branch ends
-//! there: a snap, the contact lost, the palm; the active set switches there: a kink) the
-//! direction reports `null` and the reason.
+//! r) moves by dF/dp = ∂rY/∂p + ∂rY/∂w dw/dp. Where the active set switches at the peak (a
+//! kink) the peak is the force at the switch point w*(p): the larger set's KKT rows without
+//! the object's row (Y is an unknown there, its row's residual the force) and one switch
+//! condition ([`SwitchCondition`]: the multiplier of the constraint that joins or leaves is
+//! zero; or, where a contact passes from a profile to its end corner, the object lies on the
+//! profile's normal at the corner), a square system differentiated by the implicit function
+//! theorem, dFmax/dp = ∂rY/∂p + ∂rY/∂w dw*/dp. The force is continuous at the switch, so either
+//! side's one-sided form gives the same number (a unit test checks it). A branch that ends at a
+//! snap where a bound's reaction vanishes is the same switch. Where the peak is otherwise not
+//! smooth (the branch ends there: the contact lost, the palm, another snap; two constraints
+//! switch at once) the direction reports `null` and the reason.
 //!
 //! Left out: the torque tables' points (their values are not differentiated: `skipped`), the
 //! four-bar's `branch` (a discrete choice), the radius of a straight phalanx (infinite) and bounds
