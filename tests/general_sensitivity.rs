@@ -335,7 +335,7 @@ fn the_kinks_holding_force_derivatives_agree_with_the_paper_form() {
         let g = GeneralDesign::from_paper(&d);
         let ge = find_general_equilibria(&g)
             .into_iter()
-            .find(|x| is_stable_grasp(x))
+            .find(is_stable_grasp)
             .unwrap();
         let out = sensitivity(&g, &ge, true).holding_force.unwrap().out;
         assert!(out.reason().is_none(), "{sets:?}: {:?}", out.reason());

@@ -496,7 +496,7 @@ fn the_tip_kink_of_table_iii_cells_matches_richardson_differences() {
 fn the_tip_kink_of_random_designs_matches_richardson_differences() {
     // Seeded random designs whose pulled-out force peaks at the tip kink, free or against the
     // limit.
-    let mut rng = ChaCha8Rng::seed_from_u64(12_5);
+    let mut rng = ChaCha8Rng::seed_from_u64(125);
     let (mut designs, mut n, mut tried) = (0, 0, 0);
     while designs < 12 && tried < 2000 {
         tried += 1;

@@ -31,7 +31,7 @@
 //! Where the free finger's contact passes to the end corner at the peak, V is continuously
 //! differentiable across the switch and its Hessian jumps (a kink of F): the switch is the root
 //! of Ψ(θ1, θ2c, Y, p) = Ψtip(p) and ∂V/∂θ1 = 0, differentiated as the limit's switch
-//! ([`Boundary::Tip`], derivation beside `free_tip_kink`). Where the force peaks at the end of
+//! (`Boundary::Tip`, derivation beside `free_tip_kink`). Where the force peaks at the end of
 //! its branch for another reason (a snap of the free finger, the contact lost, the palm), the
 //! derivative is not given: such a direction reports `null` and the reason, never a number that
 //! might be wrong.

@@ -26,7 +26,7 @@
 //! r) moves by dF/dp = ∂rY/∂p + ∂rY/∂w dw/dp. Where the active set switches at the peak (a
 //! kink) the peak is the force at the switch point w*(p): the larger set's KKT rows without
 //! the object's row (Y is an unknown there, its row's residual the force) and one switch
-//! condition ([`SwitchCondition`]: the multiplier of the constraint that joins or leaves is
+//! condition (`SwitchCondition`: the multiplier of the constraint that joins or leaves is
 //! zero; or, where a contact passes from a profile to its end corner, the object lies on the
 //! profile's normal at the corner), a square system differentiated by the implicit function
 //! theorem, dFmax/dp = ∂rY/∂p + ∂rY/∂w dw*/dp. The force is continuous at the switch, so either
