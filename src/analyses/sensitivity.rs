@@ -26,10 +26,15 @@
 //! F = V_θ dθ1/dY + V_Y, free F = V_Y, and V_θ = 0 at z*), so the peak is one smooth function
 //! on the switch manifold, Fmax(p) = V_Y(z*(p), p), and dFmax/dp = V_Yp + V_Yθ dθ1*/dp +
 //! V_YY dY*/dp; either state's one-sided form F_p + F_Y dY*/dp gives the same number (the
-//! derivation in full beside `limit_switch`). Where the force peaks at the end of its branch
-//! for another reason (a snap of the free finger, the contact lost, the palm), at a switch to
-//! the end corner of the free finger, or with the end corner touching, the derivative is not
-//! given: such a direction reports `null` and the reason, never a number that might be wrong.
+//! derivation in full beside `limit_switch`). The tip kink is the peak on whichever side of it
+//! the golden-section search stops (the peak sample may already have the end corner touching).
+//! Where the free finger's contact passes to the end corner at the peak, V is continuously
+//! differentiable across the switch and its Hessian jumps (a kink of F): the switch is the root
+//! of Ψ(θ1, θ2c, Y, p) = Ψtip(p) and ∂V/∂θ1 = 0, differentiated as the limit's switch
+//! (`Boundary::Tip`, derivation beside `free_tip_kink`). Where the force peaks at the end of
+//! its branch for another reason (a snap of the free finger, the contact lost, the palm), the
+//! derivative is not given: such a direction reports `null` and the reason, never a number that
+//! might be wrong.
 //!
 //! Units: dY/dp in mm per unit of p (mm/mm, mm/rad, mm/N, mm/(N·mm/rad)); dF/dp in N per unit.
 
@@ -171,6 +176,11 @@ pub struct Sensitivity {
 /// counts as lying there (the golden-section search stops at 1e-5 mm, the branch's end at 1e-4).
 const END_GAP: f64 = 1e-3;
 
+/// Gap (mm) between a peak and a kink of the force inside the branch below which the peak is the
+/// kink: ten times the golden-section search's resolution (1e-5 mm). A smooth maximum farther
+/// from the kink than this is a different peak, not differentiated as the kink.
+const KINK_GAP: f64 = 1e-4;
+
 /// The relaxed finger at `y` on the walk's branch: resumed from the last sample before `y`.
 fn finger_on(fc: &Finger, w: &Walk, y: f64) -> Relaxed {
     let sign = match w.direction {
@@ -225,23 +235,30 @@ pub fn peak_sensitivity(f: &Design, w: &Walk, peak: &Peak) -> ForceSensitivity {
     }
     let r = finger_on(&fc, w, y);
     let (s, _) = sample(&fc, y, r);
-    match s.state {
-        PathState::Corner => {
-            return Nd(
-                "the force peaks with the end corner of the distal phalanx touching, which is not differentiated",
-            );
-        }
-        PathState::NoContact => return Nd("no contact at the peak"),
-        PathState::Free | PathState::Limit => {}
+    if s.state == PathState::NoContact {
+        return Nd("no contact at the peak");
     }
     let state_at = |dy: f64| sample(&fc, y + dy, step_to(&fc, Some(r), y + dy)).0.state;
     let (before, after) = (state_at(-sign * END_GAP), state_at(sign * END_GAP));
-    if s.state == PathState::Limit
-        && before == PathState::Limit
+    // The contact, against the limit, passes from the profile to the end corner at the peak:
+    // the golden-section search leaves the peak on either side of the kink (within 1e-5 mm).
+    if before == PathState::Limit
         && after == PathState::Corner
         && let (Relaxed::Limit(t), Some(ml)) = (r, f.limit())
     {
         return tip_kink(f, ml, t, y, sign);
+    }
+    if before == PathState::Free
+        && after == PathState::Corner
+        && let Relaxed::Free(t) = r
+        && let Some(exact) = free_tip_kink(f, t, y, sign)
+    {
+        return exact;
+    }
+    if s.state == PathState::Corner {
+        return Nd(
+            "the force peaks with the end corner of the distal phalanx touching, which is not differentiated",
+        );
     }
     let on_profile = [before, after].iter().all(|s| s.on_phalanx());
     if on_profile
@@ -303,6 +320,22 @@ fn tip_gap(
     )
 }
 
+/// Where the contact against the limit, on root `branch` of the contact condition, reaches the
+/// tip of the distal phalanx (mm): Newton steps on c(Y) = Ψ - Ψtip = 0 from `y` (the
+/// golden-section peak is within 1e-5 mm of it). `None` if c cannot be evaluated.
+fn tip_switch(f: &Design, ml: f64, branch: usize, y: f64) -> Option<f64> {
+    let mut ys = y;
+    for _ in 0..20 {
+        let (c, g) = tip_gap(f, Param::L1, ml, branch, ys)?;
+        let step = c / g[0];
+        ys -= step;
+        if !(step.abs() > 1e-13 * ys.abs()) {
+            break;
+        }
+    }
+    ys.is_finite().then_some(ys)
+}
+
 /// The holding force when it peaks where the contact, against the limit, reaches the tip of the
 /// distal phalanx and passes to the end corner (Table III's grasps pulled out): the force rises
 /// along the limit up to the switch Y_s and falls on the corner, so Fmax = F(Y_s(p), p) with
@@ -313,19 +346,10 @@ fn tip_kink(f: &Design, ml: f64, theta1: f64, y: f64, sign: f64) -> ForceSensiti
     let Some(branch) = nearest_branch(f, ml, y, theta1) else {
         return Nd("the energy's derivatives cannot be computed at the peak");
     };
-    // Refine the switch by Newton steps on c(Y) = 0 (the golden-section peak is within 1e-5 mm).
-    let mut ys = y;
-    for _ in 0..20 {
-        let Some((c, g)) = tip_gap(f, Param::L1, ml, branch, ys) else {
-            return Nd("the energy's derivatives cannot be computed at the peak");
-        };
-        let step = c / g[0];
-        ys -= step;
-        if !(step.abs() > 1e-13 * ys.abs()) {
-            break;
-        }
-    }
-    if !((ys - y).abs() < END_GAP) {
+    let Some(ys) = tip_switch(f, ml, branch, y) else {
+        return Nd("the energy's derivatives cannot be computed at the peak");
+    };
+    if !((ys - y).abs() < KINK_GAP) {
         return Nd(
             "the force peaks where the finger changes state (free, limit, end corner): a kink",
         );
@@ -358,13 +382,15 @@ fn tip_kink(f: &Design, ml: f64, theta1: f64, y: f64, sign: f64) -> ForceSensiti
     ForceSensitivity::Exact(out)
 }
 
-/// The free energy at the switch between the free finger and the finger against the limit,
-/// at (θ1, Y) and one parameter p: the two conditions that define the switch and their
+/// The free energy at a switch between the free finger with its contact on the profile and a
+/// boundary of that state ([`Boundary`]: the limit, the tip), at (θ1, Y) and one parameter p:
+/// the two conditions that define the switch and their
 /// derivatives, every one exact (one second-order dual evaluation of [`free_energy`] and one
 /// first-order evaluation of [`theta2_from_contact`], the design read through
 /// [`crate::finger::design::Perturbed`]).
 struct SwitchTerms {
-    /// (g1, g2) = (θ2c(θ1, Y, p) - θ2ML(p), ∂V/∂θ1): rad, N·mm/rad. Both vanish at the switch.
+    /// (g1, g2) = (the boundary's gap, θ2c - θ2ML or Ψ - Ψtip, ∂V/∂θ1): rad, N·mm/rad. Both
+    /// vanish at the switch.
     g: Vector2<f64>,
     /// ∂g1/∂(θ1, Y, p).
     g1: Vector3<f64>,
@@ -410,7 +436,28 @@ impl SwitchTerms {
     }
 }
 
+/// Which boundary of the free finger's profile state a switch lies on: g1 = 0 there.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Boundary {
+    /// The mechanical limit: g1 = θ2c(θ1, Y, p) - θ2ML(p).
+    Limit,
+    /// The tip of the distal phalanx, where the profile's contact passes to the end corner:
+    /// g1 = Ψ(θ1, θ2c, Y, p) - Ψtip(p).
+    Tip,
+}
+
 fn switch_terms(f: &Design, param: Param, theta1: f64, y: f64) -> Option<SwitchTerms> {
+    boundary_terms(f, param, Boundary::Limit, theta1, y)
+}
+
+/// [`SwitchTerms`] at (θ1, Y) on either boundary.
+fn boundary_terms(
+    f: &Design,
+    param: Param,
+    boundary: Boundary,
+    theta1: f64,
+    y: f64,
+) -> Option<SwitchTerms> {
     let p0 = value_of(f, param)?;
     let q = SVector::from([theta1, y, p0]);
     let (_, grad, h) = hessian(
@@ -423,8 +470,14 @@ fn switch_terms(f: &Design, param: Param, theta1: f64, y: f64) -> Option<SwitchT
     let (c, g1) = gradient(
         |v: SVector<DualSVec64<3>, 3>| {
             let g = f.perturbed(param, v[2])?;
-            let ml = g.limit()?;
-            Some(theta2_from_contact(&g, v[0], DualSVec64::<3>::from(0.0), v[1])? - ml)
+            let zero = DualSVec64::<3>::from(0.0);
+            let theta2 = theta2_from_contact(&g, v[0], zero, v[1])?;
+            match boundary {
+                Boundary::Limit => Some(theta2 - g.limit()?),
+                Boundary::Tip => {
+                    Some(contact_angle(&g, v[0], theta2, zero, v[1])? - tip_angle(&g)?)
+                }
+            }
         },
         &q,
     )?;
@@ -438,9 +491,14 @@ fn switch_terms(f: &Design, param: Param, theta1: f64, y: f64) -> Option<SwitchT
 /// The switch between the free finger and the finger against the limit nearest (θ1, Y): the
 /// root of [`SwitchTerms::g`] by Newton steps, `None` if they do not converge.
 fn switch_point(f: &Design, theta1: f64, y: f64) -> Option<(f64, f64)> {
+    boundary_point(f, Boundary::Limit, theta1, y)
+}
+
+/// The switch on `boundary` nearest (θ1, Y): Newton steps on [`SwitchTerms::g`].
+fn boundary_point(f: &Design, boundary: Boundary, theta1: f64, y: f64) -> Option<(f64, f64)> {
     let (mut t, mut ys) = (theta1, y);
     for _ in 0..30 {
-        let st = switch_terms(f, Param::L0, t, ys)?;
+        let st = boundary_terms(f, Param::L0, boundary, t, ys)?;
         let step = st.jz().lu().solve(&st.g)?;
         t -= step[0];
         ys -= step[1];
@@ -510,12 +568,19 @@ fn limit_switch(
             "the force peaks just before the finger leaves or reaches the limit: neither the switch nor a resolved smooth maximum",
         ));
     }
+    Some(on_manifold(f, Boundary::Limit, t, ys, sign))
+}
+
+/// dFmax/dp = V_Yp + V_Yθ dθ1*/dp + V_YY dY*/dp (`sign` +1 out, -1 in) for every applicable
+/// parameter, at the switch z* = (θ1*, Y*) on `boundary`: the peak's value as one smooth function
+/// on the switch manifold (the derivation beside [`limit_switch`]).
+fn on_manifold(f: &Design, boundary: Boundary, t: f64, ys: f64, sign: f64) -> ForceSensitivity {
     let mut out = Vec::new();
     for param in PARAMS {
         if not_applicable(f, param).is_some() {
             continue;
         }
-        let d = switch_terms(f, param, t, ys).and_then(|st| {
+        let d = boundary_terms(f, param, boundary, t, ys).and_then(|st| {
             let dz = st.dz()?;
             let h = &st.h;
             Some(sign * (h[(1, 2)] + h[(1, 0)] * dz[0] + h[(1, 1)] * dz[1]))
@@ -523,13 +588,41 @@ fn limit_switch(
         match d {
             Some(d) if d.is_finite() => out.push((param, d)),
             _ => {
-                return Some(Nd(
+                return ForceSensitivity::NotDifferentiable(
                     "the energy's derivatives cannot be computed at the peak",
-                ));
+                );
             }
         }
     }
-    Some(ForceSensitivity::Exact(out))
+    ForceSensitivity::Exact(out)
+}
+
+/// The holding force when the free finger's force peaks where the contact reaches the tip of
+/// the distal phalanx and passes to its end corner. The two contact curves θ2(θ1, Y) meet
+/// tangentially there, so V is continuously differentiable across the switch but its second
+/// derivatives jump: F = V_Y (θ1 relaxed) is continuous with a kink. The switch z* = (θ1*, Y*)
+/// is the root of g1 = Ψ(θ1, θ2c, Y, p) - Ψtip(p) = 0 and g2 = ∂V/∂θ1 = 0; V_θ and V_Y are
+/// continuous across the surface g1 = 0, so their derivatives along it (every direction the
+/// switch moves in with p) are the same from both sides (a jump of a continuous function's
+/// gradient across a surface is normal to it), and dz*/dp and dFmax/dp = V_Yp + V_Yθ dθ1*/dp +
+/// V_YY dY*/dp come out the same with either side's Hessian (a unit test checks it with the
+/// corner's). The profile side's is used. `None` when no such switch lies at the peak.
+fn free_tip_kink(f: &Design, theta1: f64, y: f64, sign: f64) -> Option<ForceSensitivity> {
+    let (t, ys) = boundary_point(f, Boundary::Tip, theta1, y)?;
+    if !((ys - y).abs() < KINK_GAP && (t - theta1).abs() < 1e-3) {
+        return None;
+    }
+    let st = boundary_terms(f, Param::L0, Boundary::Tip, t, ys)?;
+    if !(st.g[0].abs() < 1e-9) {
+        return None;
+    }
+    // The resisting force must rise into the kink on the profile (F_Y > 0 along the walk).
+    if !(st.free_stiffness() > 0.0) {
+        return Some(ForceSensitivity::NotDifferentiable(
+            "the force peaks just before the contact reaches the tip: neither the kink nor a resolved smooth maximum",
+        ));
+    }
+    Some(on_manifold(f, Boundary::Tip, t, ys, sign))
 }
 
 /// The holding force's sensitivities from the walks out and in and their peaks.
@@ -673,6 +766,9 @@ pub(crate) fn sensitivity_json<'a>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::finger::design::View;
+    use num_dual::DualNum;
+    use std::f64::consts::PI;
 
     /// Table III's grasp at Rph 140, Robj 20 (the paper's Fig. 5 finger, θ2ML 0.78) pushed in:
     /// the force peaks where the finger leaves the limit and snaps.
@@ -757,5 +853,220 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// V against the limit with the end corner touching, V_C(Y, p) = Fa (r1 θ1C + r2 θ2ML) +
+    /// ½ K (θ2ML - θ20)², θ1C(Y, p) the root nearest `near` of |K(θ1) - O| = Robj for the corner
+    /// K = J + Rot(θ1 + θ2ML)(a, -b), a = Rph sin Ψtip, b = d + Rph (1 - cos Ψtip): the same
+    /// circle-against-circle closed form as the profile's, written here from the geometry alone
+    /// (A cos θ1 + B sin θ1 = k with w = (L1, 0) + Rot(θ2ML)(a, -b), q = (-L0, -Y)). Its Hessian
+    /// in (Y, p): F_C = V_C,Y on the corner side of the tip kink, with its slope and p-partial.
+    fn corner_side(f: &Design, param: Param, y: f64, near: f64) -> (f64, Matrix2<f64>) {
+        let p0 = value_of(f, param).unwrap();
+        let q = SVector::from([y, p0]);
+        let (_, g, h) = hessian(
+            |v: SVector<Dual2SVec64<2>, 2>| {
+                let g = f.perturbed(param, v[1])?;
+                let ml = g.limit()?;
+                let radius = g.radius()?;
+                let tip = tip_angle(&g)?;
+                let a = radius * tip.sin();
+                let b = g.d() + radius * (-tip.cos() + 1.0);
+                let (s2, c2) = ml.sin_cos();
+                let w = [g.l1() + c2 * a + s2 * b, s2 * a - c2 * b];
+                let qv = [-g.l0(), -v[0]];
+                let aa = qv[0] * w[0] + qv[1] * w[1];
+                let bb = qv[1] * w[0] - qv[0] * w[1];
+                let k = (g.robj() * g.robj()
+                    - (w[0] * w[0] + w[1] * w[1])
+                    - (qv[0] * qv[0] + qv[1] * qv[1]))
+                    * 0.5;
+                let r = (aa * aa + bb * bb).sqrt();
+                let (base, delta) = (bb.atan2(aa), (k / r).acos());
+                // Each root taken to the turn of θ1 nearest `near`.
+                let turn =
+                    |t: Dual2SVec64<2>| t + (2.0 * PI) * ((near - t.re) / (2.0 * PI)).round();
+                let t1 = [turn(base + delta), turn(base - delta)]
+                    .into_iter()
+                    .min_by(|x, y| (x.re - near).abs().total_cmp(&(y.re - near).abs()))?;
+                Some(crate::finger::energy::potential(&g, t1, ml))
+            },
+            &q,
+        )
+        .unwrap();
+        (g[0], h)
+    }
+
+    #[test]
+    fn both_sides_of_the_tip_kink_give_the_same_total_derivative() {
+        // Table III's Rph 80 / Robj 55 and Rph 100 / Robj 40 pulled out: the force rises along
+        // the limit with the contact on the profile and falls with the end corner touching.
+        for sets in [["Rph=80", "Robj=55"], ["Rph=100", "Robj=40"]] {
+            let f = Design::from_sources(None, &[sets[0], sets[1], "theta2_ml=0.78"]).unwrap();
+            let e = find_equilibria(&f)
+                .into_iter()
+                .find(Equilibrium::is_stable_grasp)
+                .unwrap();
+            let (out, inward) = (walk(&f, &e, Direction::Out), walk(&f, &e, Direction::In));
+            let peak = holding_of(&f, &out, &inward).out;
+            let exact = peak_sensitivity(&f, &out, &peak);
+            assert!(exact.reason().is_none(), "{sets:?}: {:?}", exact.reason());
+            let fc = Finger::new(&f);
+            let Relaxed::Limit(t) = finger_on(&fc, &out, peak.y) else {
+                panic!("{sets:?}: not on the limit at the peak");
+            };
+            let ml = f.limit().unwrap();
+            let branch = nearest_branch(&f, ml, peak.y, t).unwrap();
+            let ys = tip_switch(&f, ml, branch, peak.y).unwrap();
+            assert!((ys - peak.y).abs() < 1e-4, "{sets:?}: {ys} vs {}", peak.y);
+            for param in PARAMS {
+                let (_, c) = tip_gap(&f, param, ml, branch, ys).unwrap();
+                let dys = -c[1] / c[0];
+                let hl = limit_hessian(&f, param, branch, ys).unwrap();
+                let (fc_force, hc) = corner_side(&f, param, ys, t);
+                let fl_force = limit_energy_force(&f, ml, branch, ys);
+                // F is continuous at the kink, its slope is not: it rises on the profile and
+                // falls on the corner.
+                assert!(
+                    (fc_force - fl_force).abs() < 1e-9,
+                    "{param}: {fc_force} vs {fl_force}"
+                );
+                assert!(hl[(0, 0)] > 0.0 && hc[(0, 0)] < 0.0, "{param}: {hl} {hc}");
+                let from_profile = hl[(0, 1)] + hl[(0, 0)] * dys;
+                let from_corner = hc[(0, 1)] + hc[(0, 0)] * dys;
+                let d = exact.get(param).unwrap();
+                let tol = 1e-8 * (1.0 + d.abs());
+                assert!(
+                    (from_profile - d).abs() < tol,
+                    "{param}: {from_profile} vs {d}"
+                );
+                assert!(
+                    (from_corner - d).abs() < tol,
+                    "{param}: {from_corner} vs {d}"
+                );
+            }
+        }
+    }
+
+    /// The free energy with the end corner touching, V_C(θ1, Y, p) = V(θ1, θ2C): θ2C from
+    /// |J + Rot(θ1 + θ2)(a, -b) - O| = Robj (the corner as in [`corner_side`]), A cos φ + B sin φ
+    /// = k with q = J - O, A = q·(a, -b), B = q × (a, -b), at the root nearest `phi`. Value,
+    /// gradient and Hessian in (θ1, Y, p).
+    fn corner_free(
+        f: &Design,
+        param: Param,
+        theta1: f64,
+        y: f64,
+        phi: f64,
+    ) -> (f64, Vector3<f64>, Matrix3<f64>) {
+        let p0 = value_of(f, param).unwrap();
+        let q = SVector::from([theta1, y, p0]);
+        hessian(
+            |v: SVector<Dual2SVec64<3>, 3>| {
+                let g = f.perturbed(param, v[2])?;
+                let radius = g.radius()?;
+                let tip = tip_angle(&g)?;
+                let (a, b) = (radius * tip.sin(), g.d() + radius * (-tip.cos() + 1.0));
+                let (s1, c1) = v[0].sin_cos();
+                let qv = [c1 * g.l1() - g.l0(), s1 * g.l1() - v[1]];
+                let aa = qv[0] * a - qv[1] * b;
+                let bb = qv[1] * a + qv[0] * b;
+                let k =
+                    (g.robj() * g.robj() - (a * a + b * b) - (qv[0] * qv[0] + qv[1] * qv[1])) * 0.5;
+                let r = (aa * aa + bb * bb).sqrt();
+                let (base, delta) = (bb.atan2(aa), (k / r).acos());
+                let turn = |t: Dual2SVec64<3>| t + (2.0 * PI) * ((phi - t.re) / (2.0 * PI)).round();
+                let p = [turn(base + delta), turn(base - delta)]
+                    .into_iter()
+                    .min_by(|x, y| (x.re - phi).abs().total_cmp(&(y.re - phi).abs()))?;
+                Some(crate::finger::energy::potential(&g, v[0], p - v[0]))
+            },
+            &q,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn both_sides_of_the_free_tip_kink_give_the_same_total_derivative() {
+        // A spring finger without a limit (a seeded random design of the survey) pulled out:
+        // the free finger's force rises with the contact on the profile and falls with the end
+        // corner touching.
+        let sets = [
+            "L0=35.05173590647354",
+            "L1=71.01353941731199",
+            "L2=108.74652988822872",
+            "r1=18.556933664262143",
+            "r2=4.3639076239490935",
+            "d=9.574800646830829",
+            "Rph=198.05990845634057",
+            "theta2_ml=none",
+            "K=101.20230983636095",
+            "theta2_0=-0.16698645973183407",
+            "Fa=9.37756551792084",
+            "Robj=58.12826089868748",
+        ];
+        let f = Design::from_sources(None, &sets).unwrap();
+        let e = find_equilibria(&f)
+            .into_iter()
+            .find(Equilibrium::is_stable_grasp)
+            .unwrap();
+        assert_eq!(e.state, State::Free);
+        let (out, inward) = (walk(&f, &e, Direction::Out), walk(&f, &e, Direction::In));
+        let peak = holding_of(&f, &out, &inward).out;
+        let exact = peak_sensitivity(&f, &out, &peak);
+        assert!(exact.reason().is_none(), "{:?}", exact.reason());
+        let fc = Finger::new(&f);
+        let Relaxed::Free(t) = finger_on(&fc, &out, peak.y) else {
+            panic!("not free at the peak");
+        };
+        let (ts, ys) = boundary_point(&f, Boundary::Tip, t, peak.y).unwrap();
+        assert!((ys - peak.y).abs() < 1e-4, "{ys} vs {}", peak.y);
+        let phi = ts + theta2_from_contact(&f, ts, 0.0, ys).unwrap();
+        for param in PARAMS {
+            if not_applicable(&f, param).is_some() {
+                continue;
+            }
+            let st = boundary_terms(&f, param, Boundary::Tip, ts, ys).unwrap();
+            let (_, gc, hc) = corner_free(&f, param, ts, ys, phi);
+            // V and its gradient are continuous at the switch (the corner's V_θ vanishes too).
+            let (_, gp, _) = hessian(
+                |v: SVector<Dual2SVec64<3>, 3>| {
+                    let g = f.perturbed(param, v[2])?;
+                    free_energy(&g, v[0], Dual2SVec64::<3>::from(0.0), v[1])
+                },
+                &SVector::from([ts, ys, value_of(&f, param).unwrap()]),
+            )
+            .unwrap();
+            for i in 0..3 {
+                assert!(
+                    (gc[i] - gp[i]).abs() < 1e-8 * (1.0 + gp[i].abs()),
+                    "{param} [{i}]"
+                );
+            }
+            // Either side's Hessian in the manifold form.
+            let side = |h: &Matrix3<f64>| {
+                let jz = Matrix2::new(st.g1[0], st.g1[1], h[(0, 0)], h[(0, 1)]);
+                let dz = -jz.lu().solve(&Vector2::new(st.g1[2], h[(0, 2)])).unwrap();
+                h[(1, 2)] + h[(1, 0)] * dz[0] + h[(1, 1)] * dz[1]
+            };
+            let d = exact.get(param).unwrap();
+            let tol = 1e-7 * (1.0 + d.abs());
+            assert!(
+                (side(&st.h) - d).abs() < tol,
+                "{param}: {} vs {d}",
+                side(&st.h)
+            );
+            assert!((side(&hc) - d).abs() < tol, "{param}: {} vs {d}", side(&hc));
+            // The kink: the reduced slope rises on the profile and falls on the corner.
+            let corner_slope = hc[(1, 1)] - hc[(0, 1)] * hc[(0, 1)] / hc[(0, 0)];
+            assert!(st.free_stiffness() > 0.0 && corner_slope < 0.0, "{param}");
+        }
+    }
+
+    /// F = dV/dY against the limit on the profile, root `branch`.
+    fn limit_energy_force(f: &Design, ml: f64, branch: usize, y: f64) -> f64 {
+        crate::finger::energy::limit_derivatives(f, ml, branch, 0.0, y)
+            .unwrap()
+            .1
     }
 }

@@ -23,9 +23,17 @@
 //! same active set on both sides) the envelope theorem gives dFmax/dp = ∂F/∂p at Y*, with the
 //! object held at Y* and the finger relaxed: the finger's KKT system with Y fixed (r without its
 //! Y row and column) gives d(θ, λ, μ)/dp, and the force F = ∂L/∂Y = -Σ λc ∂gc/∂Y (the Y row of
-//! r) moves by dF/dp = ∂rY/∂p + ∂rY/∂w dw/dp. Where the peak is not smooth (the branch ends
-//! there: a snap, the contact lost, the palm; the active set switches there: a kink) the
-//! direction reports `null` and the reason.
+//! r) moves by dF/dp = ∂rY/∂p + ∂rY/∂w dw/dp. Where the active set switches at the peak (a
+//! kink) the peak is the force at the switch point w*(p): the larger set's KKT rows without
+//! the object's row (Y is an unknown there, its row's residual the force) and one switch
+//! condition (`SwitchCondition`: the multiplier of the constraint that joins or leaves is
+//! zero; or, where a contact passes from a profile to its end corner, the object lies on the
+//! profile's normal at the corner), a square system differentiated by the implicit function
+//! theorem, dFmax/dp = ∂rY/∂p + ∂rY/∂w dw*/dp. The force is continuous at the switch, so either
+//! side's one-sided form gives the same number (a unit test checks it). A branch that ends at a
+//! snap where a bound's reaction vanishes is the same switch. Where the peak is otherwise not
+//! smooth (the branch ends there: the contact lost, the palm, another snap; two constraints
+//! switch at once) the direction reports `null` and the reason.
 //!
 //! Left out: the torque tables' points (their values are not differentiated: `skipped`), the
 //! four-bar's `branch` (a discrete choice), the radius of a straight phalanx (infinite) and bounds
@@ -41,7 +49,7 @@ use crate::analyses::sensitivity::sensitivity_json;
 use crate::error::{Error, Result};
 use crate::general::design::{Actuation, GeneralDesign, Profile};
 use crate::general::equilibria::{BoundKind, GeneralEquilibrium, torques};
-use crate::general::model::{Candidate, gap_jet};
+use crate::general::model::{Candidate, chain, corner_point, gap_jet, rot};
 use crate::general::pullout::{Active, Stop as RelaxStop, relax};
 use crate::general::quality::{
     Direction, GeneralWalk, Holding, Peak, Stop, holding_of, is_stable_grasp, walk,
@@ -630,6 +638,13 @@ pub fn peak_sensitivity(
         return Nd("the grasp resists no force in this direction");
     }
     if (peak.y - peak.end).abs() < END_GAP {
+        // The branch ends where a constraint's multiplier vanishes (a bound's reaction, the
+        // finger then snapping off it): the peak is that switch point.
+        if peak.stop == Stop::Snap
+            && let Some(exact) = snap_sensitivity(f, w, peak, sign, paths)
+        {
+            return exact;
+        }
         return Nd(match peak.stop {
             Stop::Snap => "the force peaks where the finger snaps, at the end of its branch",
             Stop::LostContact => {
@@ -649,13 +664,19 @@ pub fn peak_sensitivity(
     if set.contacts.is_empty() {
         return Nd("no contact at the peak");
     }
-    // A switch of the active set at the peak is a kink, not a smooth maximum.
+    // A switch of the active set at the peak is a kink, not a smooth maximum: differentiated on
+    // the switch manifold where it is one the model defines.
     let keys: Vec<Active> = r.active.iter().map(|a| a.0).collect();
-    for dy in [-END_GAP, END_GAP] {
-        let side = relax(f, peak.y + dy, &r.angles, &keys, RELAX_ITERATIONS);
-        if side.stop != RelaxStop::Converged || !Kkt::of_active(&side.active).same(&set) {
+    let sides = [-sign * END_GAP, sign * END_GAP]
+        .map(|dy| relax(f, peak.y + dy, &r.angles, &keys, RELAX_ITERATIONS));
+    if sides
+        .iter()
+        .any(|side| side.stop != RelaxStop::Converged || !Kkt::of_active(&side.active).same(&set))
+    {
+        if sides.iter().any(|side| side.stop != RelaxStop::Converged) {
             return Nd("the force peaks where a contact or a bound switches: a kink");
         }
+        return kink_sensitivity(f, peak, sign, &sides, paths);
     }
     let m = f.m();
     let mut w0: Vec<f64> = r.angles.clone();
@@ -675,6 +696,312 @@ pub fn peak_sensitivity(
     }
     PeakSensitivity::Exact(out)
 }
+
+// ---- kinks: the peak where the active set switches ------------------------------------------
+
+/// The condition that, with the KKT rows of the larger active set at the switch (every row but
+/// the object's, whose residual is the force), fixes where the active set switches.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum SwitchCondition {
+    /// A constraint joins or leaves the active set: its multiplier (index in w) is zero there
+    /// (a contact whose force vanishes, a bound whose reaction vanishes; where it joins, its gap
+    /// is zero with a zero multiplier, the same point).
+    Multiplier(usize),
+    /// The contact on phalanx i passes from its profile to its end corner: the object lies on
+    /// the profile's normal at the corner, (O - K)·τ = 0 with K the corner and τ the profile's
+    /// tangent there (Rot(φi)(cos Ψend, -sin Ψend); Ψend = 0 for a straight profile).
+    Tip(usize),
+}
+
+/// (O - K)·τ (mm) of [`SwitchCondition::Tip`] at (θ, Y), generic for its exact gradient.
+fn tip_offset<D: num_dual::DualNum<Primitive = f64>>(
+    f: &GeneralDesign,
+    i: usize,
+    theta: &[D],
+    y: &D,
+) -> D {
+    let (joints, phis) = chain(f, theta);
+    let p = &f.phalanges[i];
+    let k = corner_point(p, &joints[i], &phis[i]);
+    let end = p.end_angle().unwrap_or(0.0);
+    let t = rot(&phis[i], [end.cos(), -end.sin()]);
+    -k[0].clone() * t[0].clone() + (y.clone() - k[1].clone()) * t[1].clone()
+}
+
+/// The switch system R(w) = [r without the object's row m; the switch condition] of the active
+/// set `set` (square in w) and, with `jacobian`, ∂R/∂w.
+fn switch_residual(
+    f: &GeneralDesign,
+    set: &Kkt,
+    cond: SwitchCondition,
+    w: &DVector<f64>,
+    jacobian: bool,
+) -> Option<(DVector<f64>, DMatrix<f64>)> {
+    let m = f.m();
+    let (r, k) = set.evaluate(f, w, jacobian)?;
+    let size = w.len();
+    let rows = without_y(m, size);
+    let mut rr = DVector::zeros(size);
+    let mut kk = DMatrix::zeros(if jacobian { size } else { 0 }, size);
+    for (a, &i) in rows.iter().enumerate() {
+        rr[a] = r[i];
+        if jacobian {
+            kk.set_row(a, &k.row(i));
+        }
+    }
+    let last = size - 1;
+    match cond {
+        SwitchCondition::Multiplier(idx) => {
+            rr[last] = w[idx];
+            if jacobian {
+                kk[(last, idx)] = 1.0;
+            }
+        }
+        SwitchCondition::Tip(i) => {
+            let z = DVector::from_iterator(m + 1, w.iter().take(m + 1).copied());
+            let (v, g) = num_dual::gradient(
+                |q: DVector<num_dual::DualDVec64>| {
+                    let (theta, y) = q.as_slice().split_at(m);
+                    tip_offset(f, i, theta, &y[0])
+                },
+                &z,
+            );
+            rr[last] = v;
+            if jacobian {
+                for c in 0..=m {
+                    kk[(last, c)] = g[c];
+                }
+            }
+        }
+    }
+    rr.iter().all(|x| x.is_finite()).then_some((rr, kk))
+}
+
+/// The switch point near `w` by Newton steps on R = 0; `None` if they do not converge.
+fn switch_point(
+    f: &GeneralDesign,
+    set: &Kkt,
+    cond: SwitchCondition,
+    w: &DVector<f64>,
+) -> Option<DVector<f64>> {
+    let mut w = w.clone();
+    for _ in 0..30 {
+        let (r, k) = switch_residual(f, set, cond, &w, true)?;
+        let step = k.lu().solve(&r)?;
+        w -= &step;
+        if !step.iter().all(|s| s.is_finite()) {
+            return None;
+        }
+        if step
+            .iter()
+            .zip(w.iter())
+            .all(|(s, x)| s.abs() <= 1e-12 * (1.0 + x.abs()))
+        {
+            let (r, _) = switch_residual(f, set, cond, &w, false)?;
+            let worst = r.iter().map(|x| x.abs()).fold(0.0, f64::max);
+            return (worst <= 1e-7 * (1.0 + f.robj)).then_some(w);
+        }
+    }
+    None
+}
+
+/// dFmax/dp at a switch point w: dw/dp = -(∂R/∂w)⁻¹ ∂R/∂p (∂R/∂p as [`Kkt::residual_partial`]
+/// gives ∂r/∂p: the switch condition does not read the design's values but through the chain,
+/// and a multiplier's not at all), then dF/dp = ∂r_m/∂p + ∂r_m/∂w dw/dp (F = r_m).
+fn switch_derivative(
+    f: &GeneralDesign,
+    set: &Kkt,
+    cond: SwitchCondition,
+    w: &DVector<f64>,
+    path: DesignPath,
+) -> Option<(DVector<f64>, f64)> {
+    let m = f.m();
+    let (_, kk) = switch_residual(f, set, cond, w, true)?;
+    let (_, k) = set.evaluate(f, w, true)?;
+    let rp = set.residual_partial(f, w, path)?;
+    let size = w.len();
+    let mut rhs = DVector::zeros(size);
+    for (a, &i) in without_y(m, size).iter().enumerate() {
+        rhs[a] = -rp[i];
+    }
+    if let SwitchCondition::Tip(i) = cond {
+        // The corner and the tangent move with the phalanx's length, thickness and radius.
+        let p0 = path.value(f)?;
+        let h = 1e-3 * p0.abs().max(1.0);
+        let z: Vec<f64> = w.iter().take(m + 1).copied().collect();
+        let at = |dp: f64| -> Option<f64> {
+            let g = path.with(f, p0 + dp)?;
+            Some(tip_offset(&g, i, &z[..m], &z[m]))
+        };
+        let central = |h: f64| -> Option<f64> { Some((at(h)? - at(-h)?) / (2.0 * h)) };
+        let (d1, d2) = (central(h)?, central(0.5 * h)?);
+        rhs[size - 1] = -(4.0 * d2 - d1) / 3.0;
+    }
+    let dw = kk.lu().solve(&rhs)?;
+    let d = rp[m] + (0..size).map(|c| k[(m, c)] * dw[c]).sum::<f64>();
+    d.is_finite().then_some((dw, d))
+}
+
+/// The active set of a relaxed finger with w = (θ, Y, multipliers) in [`Kkt::of_active`]'s
+/// order.
+fn point_of(r: &crate::general::pullout::Relaxed, y: f64) -> (Kkt, DVector<f64>) {
+    let set = Kkt::of_active(&r.active);
+    let mut w: Vec<f64> = r.angles.clone();
+    w.push(y);
+    w.extend(
+        r.active
+            .iter()
+            .filter(|a| matches!(a.0, Active::Contact(_)))
+            .map(|a| a.1),
+    );
+    w.extend(
+        r.active
+            .iter()
+            .filter(|a| matches!(a.0, Active::Bound(..)))
+            .map(|a| a.1),
+    );
+    (set, DVector::from_vec(w))
+}
+
+/// d(holding force)/dp where the force peaks at a switch of the active set between `sides`
+/// (the finger relaxed END_GAP before and after the peak along the walk). The peak is the force
+/// at the switch point, one smooth function of p on the switch manifold (the KKT rows of the
+/// larger set without the object's row, and the switch condition); the force is continuous
+/// there, so each side's one-sided form F_p + F_Y dY*/dp gives the same number (a unit test
+/// checks it). Kinks of other kinds (two constraints switching at once) keep their reason.
+fn kink_sensitivity(
+    f: &GeneralDesign,
+    peak: &Peak,
+    sign: f64,
+    sides: &[crate::general::pullout::Relaxed; 2],
+    paths: &[DesignPath],
+) -> PeakSensitivity {
+    use PeakSensitivity::NotDifferentiable as Nd;
+    let kink = "the force peaks where a contact or a bound switches: a kink";
+    let ys = [peak.y - sign * END_GAP, peak.y + sign * END_GAP];
+    let (a, wa) = point_of(&sides[0], ys[0]);
+    let (b, wb) = point_of(&sides[1], ys[1]);
+    let keys = |k: &Kkt| -> Vec<Active> {
+        let mut v: Vec<Active> = k.contacts.iter().map(|&c| Active::Contact(c)).collect();
+        v.extend(k.limits.iter().map(|&(j, b)| Active::Bound(j, b)));
+        v
+    };
+    let (ka, kb) = (keys(&a), keys(&b));
+    let only = |x: &[Active], y: &[Active]| -> Vec<Active> {
+        x.iter().copied().filter(|k| !y.contains(k)).collect()
+    };
+    let (extra_a, extra_b) = (only(&ka, &kb), only(&kb, &ka));
+    // The larger set, its point and the switch condition.
+    let m = f.m();
+    let index = |set: &Kkt, key: Active| -> Option<usize> {
+        match key {
+            Active::Contact(c) => set.contacts.iter().position(|&x| x == c).map(|i| m + 1 + i),
+            Active::Bound(j, bk) => set
+                .limits
+                .iter()
+                .position(|&x| x == (j, bk))
+                .map(|l| m + 1 + set.contacts.len() + l),
+        }
+    };
+    let (set, w0, cond) = match (extra_a.as_slice(), extra_b.as_slice()) {
+        ([k], []) => match index(&a, *k) {
+            Some(i) => (a, wa, SwitchCondition::Multiplier(i)),
+            None => return Nd(kink),
+        },
+        ([], [k]) => match index(&b, *k) {
+            Some(i) => (b, wb, SwitchCondition::Multiplier(i)),
+            None => return Nd(kink),
+        },
+        // The contact passes from a profile to its end corner (or back): the profile's side.
+        ([Active::Contact(Candidate::Profile(i))], [Active::Contact(Candidate::Corner(j))])
+            if i == j =>
+        {
+            (a, wa, SwitchCondition::Tip(*i))
+        }
+        ([Active::Contact(Candidate::Corner(j))], [Active::Contact(Candidate::Profile(i))])
+            if i == j =>
+        {
+            (b, wb, SwitchCondition::Tip(*i))
+        }
+        _ => {
+            return Nd(
+                "the force peaks where two contacts or bounds switch at once: a kink, not differentiated",
+            );
+        }
+    };
+    let failed = "the energy's derivatives cannot be computed at the peak";
+    let Some(w) = switch_point(f, &set, cond, &w0) else {
+        return Nd(failed);
+    };
+    // The switch is the peak: within the golden-section search's resolution of it, with the
+    // force the walk found there, and the force falls on both sides of it.
+    let Some((r, _)) = set.evaluate(f, &w, false) else {
+        return Nd(failed);
+    };
+    let fmax = sign * r[m];
+    let below = sides.iter().all(|s| sign * s.force < fmax);
+    if !((w[m] - peak.y).abs() < KINK_GAP
+        && (fmax - peak.force).abs() < 1e-4 * (1.0 + fmax)
+        && below)
+    {
+        return Nd(
+            "the force peaks next to a switch of a contact or a bound: neither the kink nor a resolved smooth maximum",
+        );
+    }
+    let mut out = Vec::new();
+    for &p in paths {
+        match switch_derivative(f, &set, cond, &w, p) {
+            Some((_, d)) => out.push((p.to_string(), sign * d)),
+            None => return Nd(failed),
+        }
+    }
+    PeakSensitivity::Exact(out)
+}
+
+/// d(holding force)/dp where the force peaks at the end of its branch, the finger snapping, if
+/// the branch ends where one active constraint's multiplier vanishes (a bound's reaction: the
+/// finger leaves the bound and finds no minimum near; Fig. 5's finger pushed in): the switch
+/// point of [`SwitchCondition::Multiplier`], as at a kink. `None` where no such switch lies at
+/// the end (the caller gives its reason).
+fn snap_sensitivity(
+    f: &GeneralDesign,
+    w: &GeneralWalk,
+    peak: &Peak,
+    sign: f64,
+    paths: &[DesignPath],
+) -> Option<PeakSensitivity> {
+    let r = relaxed_at(f, w, peak.y)?;
+    let (set, w0) = point_of(&r, peak.y);
+    let m = f.m();
+    let before = relaxed_at(f, w, peak.y - sign * END_GAP)?;
+    for idx in m + 1..w0.len() {
+        let cond = SwitchCondition::Multiplier(idx);
+        let Some(ws) = switch_point(f, &set, cond, &w0) else {
+            continue;
+        };
+        let (res, _) = set.evaluate(f, &ws, false)?;
+        let fmax = sign * res[m];
+        // The switch is the branch's end (found to 1e-4 mm) and the force rises into it.
+        if (ws[m] - peak.end).abs() < 2e-4
+            && (fmax - peak.force).abs() < 1e-4 * (1.0 + fmax)
+            && sign * before.force < fmax
+        {
+            let mut out = Vec::new();
+            for &p in paths {
+                out.push((
+                    p.to_string(),
+                    sign * switch_derivative(f, &set, cond, &ws, p)?.1,
+                ));
+            }
+            return Some(PeakSensitivity::Exact(out));
+        }
+    }
+    None
+}
+
+/// Gap (mm) between a peak and a switch of the active set below which the peak is the switch:
+/// ten times the golden-section search's resolution (1e-5 mm).
+const KINK_GAP: f64 = 1e-4;
 
 /// The holding force's sensitivities out and in.
 #[derive(Debug, Clone, PartialEq)]
@@ -783,5 +1110,89 @@ impl GeneralSensitivity {
             }),
             self.skipped.iter().map(|(p, r)| (p.clone(), *r)),
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::finger::design::Design;
+    use crate::general::equilibria::find_general_equilibria;
+
+    /// The one-sided form F_p + F_Y dY*/dp of the force on one side's active set at the switch
+    /// point w (F_p, F_Y from that set's KKT system with the object held: the smooth peak's
+    /// formula, and its Y-derivative), with dY*/dp from the switch system.
+    fn one_sided(f: &GeneralDesign, set: &Kkt, w: &DVector<f64>, p: DesignPath, dys: f64) -> f64 {
+        let m = f.m();
+        let free = without_y(m, w.len());
+        let (_, fp) = implicit(f, set, w, &free, p, m).unwrap();
+        let (_, k) = set.evaluate(f, w, true).unwrap();
+        let kk = k.select_rows(&free).select_columns(&free);
+        let ky = DVector::from_iterator(free.len(), free.iter().map(|&i| -k[(i, m)]));
+        let dwdy = kk.lu().solve(&ky).unwrap();
+        let fy = k[(m, m)]
+            + free
+                .iter()
+                .enumerate()
+                .map(|(c, &i)| k[(m, i)] * dwdy[c])
+                .sum::<f64>();
+        fp + fy * dys
+    }
+
+    #[test]
+    fn both_sides_of_the_profile_to_corner_kink_give_the_same_total_derivative() {
+        // Fig. 5's finger pulled out: against the limit, the contact passes from the distal
+        // profile (rising force) to its end corner (falling).
+        let d = Design::from_sources(None, &["theta2_ml=0.7853981633974483"]).unwrap();
+        let f = GeneralDesign::from_paper(&d);
+        let e = find_general_equilibria(&f)
+            .into_iter()
+            .find(is_stable_grasp)
+            .unwrap();
+        let out = walk(&f, &e, Direction::Out);
+        let inward = walk(&f, &e, Direction::In);
+        let peak = holding_of(&f, &out, &inward).out;
+        let (paths, _) = DesignPath::split(&f);
+        let exact = peak_sensitivity(&f, &e, &out, &peak, &paths);
+        assert!(exact.reason().is_none(), "{:?}", exact.reason());
+        let r = relaxed_at(&f, &out, peak.y - END_GAP).unwrap();
+        let (profile, w0) = point_of(&r, peak.y - END_GAP);
+        let cond = SwitchCondition::Tip(1);
+        let ws = switch_point(&f, &profile, cond, &w0).unwrap();
+        let mut corner = profile.clone();
+        for c in &mut corner.contacts {
+            if *c == Candidate::Profile(1) {
+                *c = Candidate::Corner(1);
+            }
+        }
+        assert_ne!(corner, profile);
+        // The same KKT point on both sides: the corner's gap vanishes there too, and both
+        // stationarity residuals are zero (the gaps are tangent at the tip).
+        let (rp, kp) = profile.evaluate(&f, &ws, true).unwrap();
+        let (rc, kc) = corner.evaluate(&f, &ws, true).unwrap();
+        let m = f.m();
+        for i in 0..rp.len() {
+            if i != m {
+                assert!(
+                    rp[i].abs() < 1e-7 && rc[i].abs() < 1e-7,
+                    "[{i}] {} {}",
+                    rp[i],
+                    rc[i]
+                );
+            }
+        }
+        assert!((rp[m] - rc[m]).abs() < 1e-9, "{} vs {}", rp[m], rc[m]);
+        // A kink: the two sides' Hessians differ.
+        assert!((kp[(m, m)] - kc[(m, m)]).abs() + (kp[(0, 0)] - kc[(0, 0)]).abs() > 1e-6);
+        for p in paths {
+            let (dw, d) = switch_derivative(&f, &profile, cond, &ws, p).unwrap();
+            let want = exact.get(&p.to_string()).unwrap();
+            assert!((d - want).abs() < 1e-12 * (1.0 + want.abs()));
+            let a = one_sided(&f, &profile, &ws, p, dw[m]);
+            let b = one_sided(&f, &corner, &ws, p, dw[m]);
+            let tol = 1e-6 * (1.0 + d.abs());
+            assert!((a - d).abs() < tol, "{p}: profile side {a} vs {d}");
+            assert!((b - d).abs() < tol, "{p}: corner side {b} vs {d}");
+        }
     }
 }
