@@ -456,10 +456,11 @@ fn holding_force_and_barrier_are_the_maximum_and_integral_of_the_pullout_curve()
             let b = gq::barrier(&f, &e);
             for (peak, rise, sign) in [(h.out, b.out, 1.0), (h.inward, b.inward, -1.0)] {
                 if (peak.end - e.y).abs() < 0.05 {
-                    // A grasp on the palm pushed in: no branch.
+                    // A grasp on the palm pushed in: no branch, and the rigid palm takes any
+                    // inward load (tests/general_quality_cli.rs checks the JSON's `null`).
                     assert_eq!(peak.stop, Stop::Palm, "{name}");
                     assert!(
-                        peak.force.abs() < 1e-9 && rise.energy.abs() < 1e-9,
+                        peak.force.is_infinite() && rise.energy.is_infinite(),
                         "{name}"
                     );
                     continue;

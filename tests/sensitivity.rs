@@ -189,19 +189,23 @@ fn check(f: &Design, holding: bool) -> Compared {
     n
 }
 
+/// The `--set` values of one cell of Table III (θ2ML = 0.78).
+fn cell(r1: &str, rph: &str, robj: &str) -> [String; 4] {
+    [
+        format!("r1={r1}"),
+        format!("Rph={rph}"),
+        format!("Robj={robj}"),
+        "theta2_ml=0.78".to_string(),
+    ]
+}
+
 /// Table III's designs (θ2ML = 0.78, r1 15.5 or 10.0, Rph 80..200, Robj 20, 40, 55).
 fn table3() -> Vec<Design> {
     let mut out = Vec::new();
     for r1 in ["15.5", "10.0"] {
         for rph in ["80", "90", "140", "200"] {
             for robj in ["20", "40", "55"] {
-                let sets = [
-                    format!("r1={r1}"),
-                    format!("Rph={rph}"),
-                    format!("Robj={robj}"),
-                    "theta2_ml=0.78".to_string(),
-                ];
-                out.push(Design::from_sources(None, &sets).unwrap());
+                out.push(Design::from_sources(None, &cell(r1, rph, robj)).unwrap());
             }
         }
     }
@@ -259,12 +263,7 @@ fn equilibria_sensitivity_json_has_no_null_pushed_in_for_table_iii_limit_grasps(
         ("10.0", "140", "40"),
         ("15.5", "90", "55"),
     ] {
-        let sets = [
-            format!("r1={r1}"),
-            format!("Rph={rph}"),
-            format!("Robj={robj}"),
-            "theta2_ml=0.78".to_string(),
-        ];
+        let sets = cell(r1, rph, robj);
         let mut args = vec!["equilibria", "--sensitivity", "--json"];
         for s in &sets {
             args.extend(["--set", s.as_str()]);
@@ -478,12 +477,7 @@ fn the_tip_kink_of_table_iii_cells_matches_richardson_differences() {
         ("15.5", "100", "55"),
         ("10.0", "100", "55"),
     ] {
-        let sets = [
-            format!("r1={r1}"),
-            format!("Rph={rph}"),
-            format!("Robj={robj}"),
-            "theta2_ml=0.78".to_string(),
-        ];
+        let sets = cell(r1, rph, robj);
         let f = Design::from_sources(None, &sets).unwrap();
         let m = check_tip_kinks(&f);
         assert!(m >= 12, "{sets:?}: {m} compared");
@@ -517,11 +511,7 @@ fn the_tip_kink_of_random_designs_matches_richardson_differences() {
 #[test]
 fn equilibria_sensitivity_json_has_no_null_pulled_out_for_the_tip_kink_cells() {
     for (rph, robj) in [("80", "55"), ("90", "40"), ("100", "20"), ("100", "55")] {
-        let sets = [
-            format!("Rph={rph}"),
-            format!("Robj={robj}"),
-            "theta2_ml=0.78".to_string(),
-        ];
+        let sets = cell("15.5", rph, robj);
         let mut args = vec!["equilibria", "--sensitivity", "--json"];
         for s in &sets {
             args.extend(["--set", s.as_str()]);
