@@ -7,7 +7,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::{json, rejects, run_ok, stablegrasp, temp_dir};
+use common::{curve_colours, json, rejects, run_ok, stablegrasp, temp_dir};
 use serde_json::Value;
 
 /// Two designs of the paper's form: A differs from the default finger only in a parameter it
@@ -274,21 +274,7 @@ fn the_figure_has_one_curve_per_design() {
     let palette = ["rgb(0,90,181)", "rgb(220,50,32)", "rgb(0,150,60)"];
     for pair in panels.chunks(2) {
         let (chart, drawing) = (pair[0], pair[1]);
-        let data = chart
-            .descendants()
-            .find(|n| n.attribute("class") == Some("data"))
-            .unwrap();
-        let mut colours: Vec<&str> = data
-            .descendants()
-            .filter(|n| {
-                n.tag_name().name() == "polyline"
-                    && n.attribute("stroke-width") == Some("2")
-                    && n.attribute("stroke-dasharray").is_none()
-            })
-            .filter_map(|n| n.attribute("stroke"))
-            .collect();
-        colours.sort_unstable();
-        colours.dedup();
+        let colours = curve_colours(chart);
         let mut expected = palette.to_vec();
         expected.sort_unstable();
         assert_eq!(colours, expected, "one curve colour per design");

@@ -13,7 +13,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::{json, rejects, run_ok, temp_dir};
+use common::{curve_colours, json, rejects, run_ok, temp_dir};
 use serde_json::Value;
 
 fn example(name: &str) -> PathBuf {
@@ -365,21 +365,7 @@ fn the_figure_draws_the_general_finger_and_its_curve() {
         .collect();
     assert_eq!(panels.len(), 2, "one object × (chart, drawing)");
     let palette = ["rgb(0,90,181)", "rgb(220,50,32)"];
-    let data = panels[0]
-        .descendants()
-        .find(|n| n.attribute("class") == Some("data"))
-        .unwrap();
-    let mut colours: Vec<&str> = data
-        .descendants()
-        .filter(|n| {
-            n.tag_name().name() == "polyline"
-                && n.attribute("stroke-width") == Some("2")
-                && n.attribute("stroke-dasharray").is_none()
-        })
-        .filter_map(|n| n.attribute("stroke"))
-        .collect();
-    colours.sort_unstable();
-    colours.dedup();
+    let colours = curve_colours(panels[0]);
     let mut expected = palette.to_vec();
     expected.sort_unstable();
     assert_eq!(colours, expected, "one curve colour per design");
@@ -538,21 +524,7 @@ fn pullout_variants_of_a_general_design_are_the_runs_alone() {
     run_ok(&args);
     let text = std::fs::read_to_string(&svg).unwrap();
     let doc = roxmltree::Document::parse(&text).unwrap();
-    let data = doc
-        .descendants()
-        .find(|n| n.attribute("class") == Some("data"))
-        .unwrap();
-    let mut colours: Vec<&str> = data
-        .descendants()
-        .filter(|n| {
-            n.tag_name().name() == "polyline"
-                && n.attribute("stroke-width") == Some("2")
-                && n.attribute("stroke-dasharray").is_none()
-        })
-        .filter_map(|n| n.attribute("stroke"))
-        .collect();
-    colours.sort_unstable();
-    colours.dedup();
+    let colours = curve_colours(doc.root());
     assert_eq!(colours.len(), 2, "{colours:?}");
     let texts: Vec<&str> = doc.descendants().filter_map(|n| n.text()).collect();
     for label in ["phalanx.3.radius=60", "phalanx.3.radius=120"] {

@@ -48,3 +48,24 @@ pub fn temp_dir(name: &str) -> PathBuf {
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
+
+/// The colours of the solid (undashed, 2 px) curves of the plot's data group (`class="data"`)
+/// below `node` of an SVG: sorted, each once.
+pub fn curve_colours<'a>(node: roxmltree::Node<'a, '_>) -> Vec<&'a str> {
+    let data = node
+        .descendants()
+        .find(|n| n.attribute("class") == Some("data"))
+        .expect("a data group");
+    let mut colours: Vec<&str> = data
+        .descendants()
+        .filter(|n| {
+            n.tag_name().name() == "polyline"
+                && n.attribute("stroke-width") == Some("2")
+                && n.attribute("stroke-dasharray").is_none()
+        })
+        .filter_map(|n| n.attribute("stroke"))
+        .collect();
+    colours.sort_unstable();
+    colours.dedup();
+    colours
+}
