@@ -8,7 +8,8 @@
 //!   a second difference of the relaxed energy, and a brute-force scan of `close` outcomes.
 
 use std::f64::consts::PI;
-use std::path::Path;
+mod common;
+use common::{example, examples};
 
 use stablegrasp::analyses::pullout::PulloutOptions;
 use stablegrasp::analyses::quality as fast;
@@ -23,29 +24,6 @@ use stablegrasp::{Design, Equilibrium, find_equilibria, paper};
 
 fn design(sets: &[&str]) -> Design {
     Design::from_sources(None, sets).unwrap()
-}
-
-fn example(name: &str, sets: &[&str]) -> GeneralDesign {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("examples")
-        .join(name);
-    GeneralDesign::from_sources(&path, sets).unwrap()
-}
-
-/// The example designs with a stable grasp: the three-phalanx finger with its distal bound at
-/// 0.3 rad (a precision grasp at 146.9 mm; the shipped file has none), and with Robj = 25 (a
-/// power grasp on the palm), the four-bar finger (power grasps at the palm, a precision grasp at
-/// 140.2 mm) and the torque-table finger.
-fn examples() -> Vec<(String, GeneralDesign)> {
-    [
-        ("three-phalanx.toml", vec!["phalanx.3.max=0.3"]),
-        ("three-phalanx.toml", vec!["Robj=25"]),
-        ("fourbar.toml", vec![]),
-        ("torque-table.toml", vec![]),
-    ]
-    .into_iter()
-    .map(|(n, sets)| (format!("{n} {sets:?}"), example(n, &sets)))
-    .collect()
 }
 
 /// The paper's start of the closing (`analyses::quality::Start::open`) as joint angles.
@@ -633,7 +611,7 @@ fn walks_end_where_the_stop_says() {
 
 #[test]
 fn bad_input_names_the_value() {
-    let f = example("three-phalanx.toml", &[]);
+    let f = example::<&str>("three-phalanx.toml", &[]);
     let err = gq::close(&f, 10.0, None).unwrap_err().to_string();
     assert!(
         err.contains("--y0") && err.contains("10") && err.contains("palm"),

@@ -9,7 +9,8 @@
 //! - on the paper's finger through `GeneralDesign::from_paper`, dY/dp against the paper form's
 //!   `analyses::sensitivity` (its own energy, the contact eliminated in closed form).
 
-use std::path::Path;
+mod common;
+use common::{example, examples};
 
 use stablegrasp::analyses::sensitivity as paper;
 use stablegrasp::general::equilibria::GeneralEquilibrium;
@@ -17,26 +18,6 @@ use stablegrasp::general::quality::{self as gq, is_stable_grasp};
 use stablegrasp::general::sensitivity::{DesignPath, Kkt, PeakSensitivity, sensitivity};
 use stablegrasp::general::{GeneralDesign, find_general_equilibria};
 use stablegrasp::{Design, Param, find_equilibria};
-
-fn example<S: AsRef<str>>(name: &str, sets: &[S]) -> GeneralDesign {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("examples")
-        .join(name);
-    GeneralDesign::from_sources(&path, sets).unwrap()
-}
-
-/// The example designs with a stable grasp (as tests/general_quality.rs chooses them).
-fn examples() -> Vec<(String, GeneralDesign)> {
-    [
-        ("three-phalanx.toml", vec!["phalanx.3.max=0.3"]),
-        ("three-phalanx.toml", vec!["Robj=25"]),
-        ("fourbar.toml", vec![]),
-        ("torque-table.toml", vec![]),
-    ]
-    .into_iter()
-    .map(|(n, sets)| (format!("{n} {sets:?}"), example(n, &sets)))
-    .collect()
-}
 
 /// The stable valid grasp of `g` with the active set of `e` nearest it in Y.
 fn matched(g: &GeneralDesign, e: &GeneralEquilibrium) -> Option<GeneralEquilibrium> {
@@ -348,7 +329,6 @@ fn the_kinks_holding_force_derivatives_agree_with_the_paper_form() {
 
 // ---- end to end ---------------------------------------------------------------------------------
 
-mod common;
 use common::{json, rejects};
 
 const THREE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/three-phalanx.toml");

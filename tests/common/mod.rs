@@ -69,3 +69,27 @@ pub fn curve_colours<'a>(node: roxmltree::Node<'a, '_>) -> Vec<&'a str> {
     colours.dedup();
     colours
 }
+
+/// A shipped general design, `examples/NAME`, with `--set` values.
+pub fn example<S: AsRef<str>>(name: &str, sets: &[S]) -> stablegrasp::general::GeneralDesign {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("examples")
+        .join(name);
+    stablegrasp::general::GeneralDesign::from_sources(&path, sets).unwrap()
+}
+
+/// The example designs with a stable grasp, each with a name for messages: the three-phalanx
+/// finger with its distal bound at 0.3 rad (a precision grasp at 146.9 mm; the shipped file has
+/// none), and with Robj = 25 (a power grasp on the palm), the four-bar finger (power grasps at
+/// the palm, a precision grasp at 140.2 mm) and the torque-table finger.
+pub fn examples() -> Vec<(String, stablegrasp::general::GeneralDesign)> {
+    [
+        ("three-phalanx.toml", vec!["phalanx.3.max=0.3"]),
+        ("three-phalanx.toml", vec!["Robj=25"]),
+        ("fourbar.toml", vec![]),
+        ("torque-table.toml", vec![]),
+    ]
+    .into_iter()
+    .map(|(n, sets)| (format!("{n} {sets:?}"), example(n, &sets)))
+    .collect()
+}
