@@ -5,7 +5,7 @@
 use std::io::{self, Write};
 
 use super::reports::{
-    box_json, box_object, box_unsafe_reason, dash, write_box_csv, write_box_json, write_worst_cases,
+    box_json, box_object, box_unsafe_reason, dash, write_box_csv, write_box_json, write_box_summary,
 };
 use super::write::{Report, json_pretty};
 use crate::analyses::tolerance::{GeneralTolerance, GeneralToleranceResult};
@@ -196,28 +196,12 @@ impl Report for GeneralToleranceReport<'_> {
                 writeln!(w, "  verdict: unsafe: {}", why.unwrap_or_default())?;
                 continue;
             };
-            writeln!(
-                w,
-                "  nominal grasp: Y = {:.3} mm ({}), holding force out {:.4} N, in {:.4} N",
-                n.grasp.y,
-                grasp_name(&n.grasp),
-                n.holding.0,
-                n.holding.1
-            )?;
-            match why {
-                None => writeln!(w, "  verdict: safe (every point keeps a stable grasp)")?,
-                Some(why) => {
-                    let failures = r.points.iter().filter(|p| !p.stable_grasp).count();
-                    writeln!(
-                        w,
-                        "  verdict: unsafe: {why}; {failures} of {} points fail",
-                        r.points.len()
-                    )?
-                }
-            }
-            write_worst_cases(
+            write_box_summary(
                 w,
                 &names,
+                (n.grasp.y, grasp_name(&n.grasp)),
+                n.holding,
+                why,
                 &r.points,
                 (
                     r.y_min.as_ref(),

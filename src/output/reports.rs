@@ -1715,6 +1715,43 @@ pub struct ToleranceReport<'a> {
     pub results: &'a [crate::analyses::tolerance::ToleranceResult],
 }
 
+/// One object's tolerance box as `tolerance`'s table prints it for either finger form, after
+/// its `Robj` line: the nominal grasp (Y in mm, the state's name, the holding force out and in,
+/// N), the verdict (`why`: the reason the box is unsafe, `None` when safe) and the worst cases
+/// ([`write_worst_cases`]).
+pub(crate) fn write_box_summary(
+    w: &mut dyn Write,
+    names: &[String],
+    grasp: (f64, &str),
+    holding: (f64, f64),
+    why: Option<String>,
+    points: &[crate::analyses::tolerance::Point],
+    worst: (
+        Option<&crate::analyses::tolerance::Worst>,
+        Option<&crate::analyses::tolerance::Worst>,
+        Option<&(crate::analyses::tolerance::Worst, &str)>,
+    ),
+    lin: Option<crate::analyses::tolerance::Linear>,
+) -> io::Result<()> {
+    writeln!(
+        w,
+        "  nominal grasp: Y = {:.3} mm ({}), holding force out {:.4} N, in {:.4} N",
+        grasp.0, grasp.1, holding.0, holding.1
+    )?;
+    match why {
+        None => writeln!(w, "  verdict: safe (every point keeps a stable grasp)")?,
+        Some(why) => {
+            let failures = points.iter().filter(|p| !p.stable_grasp).count();
+            writeln!(
+                w,
+                "  verdict: unsafe: {why}; {failures} of {} points fail",
+                points.len()
+            )?
+        }
+    }
+    write_worst_cases(w, names, points, worst, lin)
+}
+
 /// A tolerance box's worst cases as `tolerance`'s table prints them: sampled Y min and max and the
 /// smallest holding force, each beside its linear prediction and the point (by `names`) where
 /// it was found.
@@ -2019,28 +2056,12 @@ impl Report for ToleranceReport<'_> {
                 )?;
                 continue;
             };
-            writeln!(
-                w,
-                "  nominal grasp: Y = {:.3} mm ({}), holding force out {:.4} N, in {:.4} N",
-                n.grasp.y,
-                n.grasp.state.name(),
-                n.holding.0,
-                n.holding.1
-            )?;
-            match Self::unsafe_reason(r) {
-                None => writeln!(w, "  verdict: safe (every point keeps a stable grasp)")?,
-                Some(why) => {
-                    let failures = r.points.iter().filter(|p| !p.stable_grasp).count();
-                    writeln!(
-                        w,
-                        "  verdict: unsafe: {why}; {failures} of {} points fail",
-                        r.points.len()
-                    )?
-                }
-            }
-            write_worst_cases(
+            write_box_summary(
                 w,
                 &names,
+                (n.grasp.y, n.grasp.state.name()),
+                n.holding,
+                Self::unsafe_reason(r),
                 &r.points,
                 (
                     r.y_min.as_ref(),
