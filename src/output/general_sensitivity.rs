@@ -199,8 +199,7 @@ impl Report for GeneralToleranceReport<'_> {
             write_box_summary(
                 w,
                 &names,
-                (n.grasp.y, grasp_name(&n.grasp)),
-                n.holding,
+                (n.grasp.y, grasp_name(&n.grasp), n.holding),
                 why,
                 &r.points,
                 (

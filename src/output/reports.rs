@@ -1716,14 +1716,13 @@ pub struct ToleranceReport<'a> {
 }
 
 /// One object's tolerance box as `tolerance`'s table prints it for either finger form, after
-/// its `Robj` line: the nominal grasp (Y in mm, the state's name, the holding force out and in,
-/// N), the verdict (`why`: the reason the box is unsafe, `None` when safe) and the worst cases
+/// its `Robj` line: the nominal grasp (`nominal`: Y in mm, the state's name, the holding force
+/// out and in, N), the verdict (`why`: the reason the box is unsafe, `None` when safe) and the worst cases
 /// ([`write_worst_cases`]).
 pub(crate) fn write_box_summary(
     w: &mut dyn Write,
     names: &[String],
-    grasp: (f64, &str),
-    holding: (f64, f64),
+    nominal: (f64, &str, (f64, f64)),
     why: Option<String>,
     points: &[crate::analyses::tolerance::Point],
     worst: (
@@ -1736,7 +1735,7 @@ pub(crate) fn write_box_summary(
     writeln!(
         w,
         "  nominal grasp: Y = {:.3} mm ({}), holding force out {:.4} N, in {:.4} N",
-        grasp.0, grasp.1, holding.0, holding.1
+        nominal.0, nominal.1, nominal.2.0, nominal.2.1
     )?;
     match why {
         None => writeln!(w, "  verdict: safe (every point keeps a stable grasp)")?,
@@ -2059,8 +2058,7 @@ impl Report for ToleranceReport<'_> {
             write_box_summary(
                 w,
                 &names,
-                (n.grasp.y, n.grasp.state.name()),
-                n.holding,
+                (n.grasp.y, n.grasp.state.name(), n.holding),
                 Self::unsafe_reason(r),
                 &r.points,
                 (
